@@ -1,0 +1,109 @@
+//! Baking (paper §3.1, §3.2): a validated surface → the grid texture and the data texture.
+//!
+//! Done on the CPU: segments are built with their ends decided, each footprint is rasterised
+//! exactly into the grid (see [`grid`]), and everything is packed (see [`pack`]).
+
+pub mod grid;
+pub mod pack;
+
+use crate::geometry::profile::ProfileShape;
+use crate::geometry::segments::{Segment, build_segments, footprint};
+use crate::scene::{Mesh, Surface};
+use glam::DVec2;
+use grid::{CellLists, GridLayout};
+use pack::{PackError, PackedTextures};
+use std::time::Instant;
+
+/// A surface baked into textures, ready to upload.
+#[derive(Debug, Clone)]
+pub struct BakedSurface {
+    /// The grid's resolution and placement.
+    pub grid: GridLayout,
+    /// The segments, numbered as DESIGN §3 says.
+    pub segments: Vec<Segment>,
+    /// Per profile, its derived shape.
+    pub shapes: Vec<ProfileShape>,
+    /// Per cell, the segments it lists.
+    pub lists: CellLists,
+    /// The two textures.
+    pub textures: PackedTextures,
+    /// Lowest and highest feature height over the surface (h_min ≤ 0 ≤ h_max): the slab rays
+    /// are traced through, and `h_max` is where the proxy geometry sits.
+    pub slab: (f64, f64),
+    /// ε of DESIGN §3: 1e-6 times the surface's size.
+    pub epsilon: f64,
+    /// Figures about the bake.
+    pub stats: BakeStats,
+}
+
+/// Figures about a bake, for `groovers info` and the benches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BakeStats {
+    /// Number of segments.
+    pub segments: usize,
+    /// Cells whose list is not empty.
+    pub nonempty_cells: usize,
+    /// Longest cell list.
+    pub longest_list: usize,
+    /// Mean length of the non-empty lists.
+    pub mean_list: f64,
+    /// Wall-clock seconds the bake took.
+    pub seconds: f64,
+}
+
+impl BakedSurface {
+    /// Bakes `surface` as applied to `mesh`.
+    pub fn bake(surface: &Surface, mesh: &Mesh) -> Result<Self, PackError> {
+        let started = Instant::now();
+        let extent = mesh.uv_extent();
+        let epsilon = 1e-6 * mesh.scale();
+        let shapes: Vec<ProfileShape> = surface.profiles.iter().map(|(_, p)| ProfileShape::new(p)).collect();
+        let mean_width = (!surface.paths.is_empty()).then(|| {
+            surface.paths.iter().map(|p| shapes[p.profile].width()).sum::<f64>() / surface.paths.len() as f64
+        });
+        let grid = GridLayout::resolve(surface.grid, extent, mean_width);
+        let segments = build_segments(surface);
+        let footprints: Vec<Vec<DVec2>> = segments
+            .iter()
+            .map(|s| {
+                let shape = &shapes[s.profile];
+                footprint(s, shape.x_min, shape.x_max)
+            })
+            .collect();
+        let lists = CellLists::build(&grid, &footprints, epsilon);
+
+        let cell_heights: Vec<(f32, f32)> = (0..grid.cell_count())
+            .map(|c| {
+                lists.cell(c).iter().fold((0.0f32, 0.0f32), |(hi, lo), &k| {
+                    let shape = &shapes[segments[k as usize].profile];
+                    (hi.max(shape.y_max as f32), lo.min(shape.y_min as f32))
+                })
+            })
+            .collect();
+        let slab = segments.iter().fold((0.0f64, 0.0f64), |(lo, hi), s| {
+            let shape = &shapes[s.profile];
+            (lo.min(shape.y_min), hi.max(shape.y_max))
+        });
+        let textures = pack::pack(surface, &grid, &segments, &shapes, &lists, &cell_heights, slab, epsilon)?;
+
+        let lengths: Vec<usize> = (0..grid.cell_count()).map(|c| lists.cell(c).len()).filter(|&n| n > 0).collect();
+        let stats = BakeStats {
+            segments: segments.len(),
+            nonempty_cells: lengths.len(),
+            longest_list: lengths.iter().copied().max().unwrap_or(0),
+            mean_list: if lengths.is_empty() { 0.0 } else { lengths.iter().sum::<usize>() as f64 / lengths.len() as f64 },
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        Ok(Self { grid, segments, shapes, lists, textures, slab, epsilon, stats })
+    }
+
+    /// Bytes of the grid texture (16 per cell).
+    pub fn grid_bytes(&self) -> usize {
+        self.textures.grid_texels.len() * 16
+    }
+
+    /// Bytes of the data texture (16 per texel).
+    pub fn data_bytes(&self) -> usize {
+        self.textures.data_texels.len() * 16
+    }
+}

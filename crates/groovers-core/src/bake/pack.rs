@@ -1,0 +1,146 @@
+//! Packing of the baked surface into the two textures (paper §3.1). The layout is documented
+//! in `docs/baked-format.md`; `shaders/groovers.wgsl` reads it. Keep all three in sync.
+
+use super::grid::{CellLists, GridLayout};
+use crate::geometry::profile::ProfileShape;
+use crate::geometry::segments::{EndKind, Segment};
+use crate::scene::{Cap, Surface};
+
+/// Version of the packed layout; bump on any change to it.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Width in texels of the data texture (its height grows with the content).
+pub const DATA_TEXTURE_WIDTH: u32 = 4096;
+
+/// Texels per segment record.
+pub const SEGMENT_TEXELS: u32 = 4;
+
+/// Texels in the header at the start of the data texture.
+pub const HEADER_TEXELS: u32 = 5;
+
+/// Largest index stored in a float channel: f32 holds integers exactly up to 2^24.
+pub const MAX_FLOAT_INDEX: u32 = 1 << 24;
+
+/// End kinds as stored in a segment's clip texel.
+pub mod end_kind {
+    /// A plane wall at the end (free "butt" end).
+    pub const BUTT: f32 = 0.0;
+    /// A free end revolved about its endpoint ("round" cap).
+    pub const ROUND: f32 = 1.0;
+    /// A mitred join: the clip line is the bisector; no wall is ever seen there.
+    pub const MITRE: f32 = 2.0;
+}
+
+/// The two textures and where things sit in the data texture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackedTextures {
+    /// Rgba32Uint, `grid.nx × grid.ny`, row-major from v = 0: per cell
+    /// `[list texel offset, count, bits(h_max), bits(h_min)]`.
+    pub grid_texels: Vec<[u32; 4]>,
+    /// Rgba32Float, [`DATA_TEXTURE_WIDTH`] wide (less when the content is smaller).
+    pub data_texels: Vec<[f32; 4]>,
+    /// Width of the data texture.
+    pub data_width: u32,
+    /// Height of the data texture.
+    pub data_height: u32,
+}
+
+/// Why a surface cannot be packed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PackError {
+    /// More content than float channels can index.
+    #[error("the baked data needs {0} texels, more than the 2^24 the format can address")]
+    TooLarge(usize),
+}
+
+/// Packs segments, cell lists, profiles and materials.
+pub fn pack(
+    surface: &Surface,
+    grid: &GridLayout,
+    segments: &[Segment],
+    shapes: &[ProfileShape],
+    lists: &CellLists,
+    cell_heights: &[(f32, f32)],
+    slab: (f64, f64),
+    epsilon: f64,
+) -> Result<PackedTextures, PackError> {
+    let mut data: Vec<[f32; 4]> = vec![[0.0; 4]; HEADER_TEXELS as usize];
+
+    // Profiles first: segments refer to their offsets.
+    let profiles_offset = data.len();
+    let mut profile_offsets = Vec::with_capacity(shapes.len());
+    for (shape, (_, profile)) in shapes.iter().zip(&surface.profiles) {
+        profile_offsets.push(data.len() as f32);
+        let n = shape.points.len();
+        data.push([n as f32, shape.opening.len() as f32, shape.x_min as f32, shape.x_max as f32]);
+        data.push([shape.y_min as f32, shape.y_max as f32, 0.0, 0.0]);
+        push_packed(&mut data, shape.points.iter().flat_map(|p| [p.x as f32, p.y as f32]));
+        push_packed(&mut data, shape.opening.iter().flat_map(|&(lo, hi)| [lo as f32, hi as f32]));
+        push_packed(
+            &mut data,
+            profile.facet_materials.iter().map(|m| m.map_or(-1.0, |i| i as f32)),
+        );
+    }
+
+    let materials_offset = data.len();
+    for (_, m) in &surface.materials {
+        data.push([m.diffuse.x as f32, m.diffuse.y as f32, m.diffuse.z as f32, m.shininess as f32]);
+        data.push([m.specular.x as f32, m.specular.y as f32, m.specular.z as f32, 0.0]);
+    }
+
+    let segments_offset = data.len();
+    for s in segments {
+        data.push([s.a.x as f32, s.a.y as f32, s.dir.x as f32, s.dir.y as f32]);
+        data.push([s.length as f32, profile_offsets[s.profile], s.material as f32, s.path as f32]);
+        for end in [&s.start, &s.end] {
+            let kind = match end.kind {
+                EndKind::Free(Cap::Butt) => end_kind::BUTT,
+                EndKind::Free(Cap::Round) => end_kind::ROUND,
+                EndKind::Mitre => end_kind::MITRE,
+            };
+            data.push([end.clip.normal.x as f32, end.clip.normal.y as f32, end.clip.offset as f32, kind]);
+        }
+    }
+
+    // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding.
+    let lists_offset = data.len();
+    let mut grid_texels = Vec::with_capacity(grid.cell_count());
+    for (c, &(h_max, h_min)) in cell_heights.iter().enumerate() {
+        let items = lists.cell(c);
+        let offset = if items.is_empty() { 0 } else { data.len() as u32 };
+        push_packed(&mut data, items.iter().map(|&k| k as f32));
+        grid_texels.push([offset, items.len() as u32, h_max.to_bits(), h_min.to_bits()]);
+    }
+
+    if data.len() >= MAX_FLOAT_INDEX as usize {
+        return Err(PackError::TooLarge(data.len()));
+    }
+    data[0] = [FORMAT_VERSION as f32, segments.len() as f32, shapes.len() as f32, surface.materials.len() as f32];
+    data[1] = [segments_offset as f32, profiles_offset as f32, materials_offset as f32, lists_offset as f32];
+    data[2] = [grid.nx as f32, grid.ny as f32, grid.cell.x as f32, grid.cell.y as f32];
+    data[3] = [grid.extent.x as f32, grid.extent.y as f32, slab.0 as f32, slab.1 as f32];
+    data[4] = [surface.base_material as f32, epsilon as f32, 0.0, 0.0];
+
+    let data_width = DATA_TEXTURE_WIDTH.min(data.len() as u32);
+    let data_height = (data.len() as u32).div_ceil(data_width);
+    data.resize((data_width * data_height) as usize, [0.0; 4]);
+    Ok(PackedTextures { grid_texels, data_texels: data, data_width, data_height })
+}
+
+/// Appends `values` four to a texel, padding the last texel with −1.
+fn push_packed(data: &mut Vec<[f32; 4]>, values: impl Iterator<Item = f32>) {
+    let mut texel = [-1.0f32; 4];
+    let mut filled = 0;
+    for v in values {
+        texel[filled] = v;
+        filled += 1;
+        if filled == 4 {
+            data.push(texel);
+            texel = [-1.0; 4];
+            filled = 0;
+        }
+    }
+    if filled > 0 {
+        data.push(texel);
+    }
+}

@@ -1,0 +1,120 @@
+//! Image encoding and atomic file writes (a failed write never leaves a half-written file).
+
+use std::io::Write;
+use std::path::Path;
+
+/// Why an image could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    /// The pixel buffer does not match the size given.
+    #[error("expected {expected} values for a {width}x{height}x{channels} image, got {got}")]
+    Shape {
+        /// Values expected.
+        expected: usize,
+        /// Values given.
+        got: usize,
+        /// Width.
+        width: u32,
+        /// Height.
+        height: u32,
+        /// Channels.
+        channels: u32,
+    },
+    /// Encoding failed.
+    #[error("could not encode the image: {0}")]
+    Encode(#[from] image::ImageError),
+    /// Writing failed.
+    #[error("could not write {path}: {source}")]
+    Io {
+        /// The destination.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+fn check_len(len: usize, width: u32, height: u32, channels: u32) -> Result<(), ImageError> {
+    let expected = width as usize * height as usize * channels as usize;
+    if len != expected {
+        return Err(ImageError::Shape { expected, got: len, width, height, channels });
+    }
+    Ok(())
+}
+
+/// Encodes 8-bit RGBA pixels (row 0 at the top) as PNG bytes.
+pub fn encode_png_rgba8(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8>, ImageError> {
+    check_len(pixels.len(), width, height, 4)?;
+    let mut out = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut out);
+    image::ImageEncoder::write_image(encoder, pixels, width, height, image::ExtendedColorType::Rgba8)?;
+    Ok(out)
+}
+
+/// Encodes float pixels with 1, 3 or 4 channels (1 → luminance stored as RGB) as OpenEXR.
+pub fn encode_exr(pixels: &[f32], width: u32, height: u32, channels: u32) -> Result<Vec<u8>, ImageError> {
+    check_len(pixels.len(), width, height, channels)?;
+    let (data, kind): (Vec<f32>, _) = match channels {
+        1 => (pixels.iter().flat_map(|&v| [v, v, v]).collect(), image::ExtendedColorType::Rgb32F),
+        3 => (pixels.to_vec(), image::ExtendedColorType::Rgb32F),
+        4 => (pixels.to_vec(), image::ExtendedColorType::Rgba32F),
+        _ => return Err(ImageError::Shape { expected: 0, got: pixels.len(), width, height, channels }),
+    };
+    let mut out = std::io::Cursor::new(Vec::new());
+    let encoder = image::codecs::openexr::OpenExrEncoder::new(&mut out);
+    image::ImageEncoder::write_image(encoder, bytemuck::cast_slice(&data), width, height, kind)?;
+    Ok(out.into_inner())
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it.
+/// On any failure the temporary file is removed and `path` is untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
+    let io_err = |source| ImageError::Io { path: path.display().to_string(), source };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| {
+        io_err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file"))
+    })?;
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_err(e));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_round_trip_and_atomic_write() {
+        let pixels: Vec<u8> = (0..2 * 3 * 4).map(|v| v as u8 * 10).collect();
+        let png = encode_png_rgba8(&pixels, 2, 3).unwrap();
+        let decoded = image::load_from_memory(&png).unwrap().to_rgba8();
+        assert_eq!(decoded.as_raw(), &pixels);
+        let dir = std::env::temp_dir().join(format!("groovers-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.png");
+        write_atomic(&path, &png).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), png);
+        let missing = dir.join("no/such/dir/b.png");
+        assert!(write_atomic(&missing, &png).is_err());
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary file left behind");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn exr_encodes() {
+        let px = vec![0.5f32; 4 * 2];
+        assert!(encode_exr(&px, 4, 2, 1).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+        assert!(encode_exr(&px, 2, 2, 3).is_err());
+    }
+}

@@ -1,0 +1,17 @@
+//! groovers-core: the pure-Rust part of groovers, a renderer of path-based surface detail after
+//! Bosch & Patow, "Real-Time Path-Based Surface Detail".
+//!
+//! Scene loading and validation ([`scene`]), the texture-space geometry of features
+//! ([`geometry`]), baking into the grid and data textures ([`bake`]), the camera model shared
+//! with the GPU renderer ([`camera`]) and image output ([`image_io`]). No GPU and no Python here.
+
+pub mod bake;
+pub mod camera;
+pub mod error;
+pub mod geometry;
+pub mod image_io;
+pub mod scene;
+
+pub use bake::BakedSurface;
+pub use error::{SceneError, SceneResult};
+pub use scene::{Scene, parse_scene_json, scene_to_json};

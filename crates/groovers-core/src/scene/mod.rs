@@ -1,0 +1,207 @@
+//! The scene model (scene file v1, DESIGN §2): validated, with every default applied.
+//!
+//! Values are only ever built by [`parse`] (from JSON) so every `Scene` in the program has
+//! passed validation: indices are in range, vectors are finite and non-zero where they must be,
+//! profiles are simple polygons. Names (materials, profiles) keep the order the file lists them,
+//! which is the order of the `material` AOV.
+
+mod json_text;
+mod parse;
+mod to_json;
+
+pub use parse::{parse_scene_json, parse_scene_value};
+pub use to_json::scene_to_json;
+
+use glam::{DVec2, DVec3};
+
+/// The scene file version this crate reads and writes.
+pub const SCENE_VERSION: u64 = 1;
+
+/// A whole scene: what is seen (surface on a mesh), from where, under which lights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The viewpoint.
+    pub camera: Camera,
+    /// Light sources, in file order.
+    pub lights: Vec<Light>,
+    /// Linear RGB ambient light, multiplied by each hit's diffuse colour.
+    pub ambient: DVec3,
+    /// Linear RGBA colour where rays miss the mesh.
+    pub background: [f64; 4],
+    /// The mesh the surface is applied to.
+    pub mesh: Mesh,
+    /// The path features and materials in texture space.
+    pub surface: Surface,
+    /// Default output settings.
+    pub render: RenderSettings,
+}
+
+/// The camera (DESIGN §2 "Camera").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Camera {
+    /// World position of the eye (for orthographic cameras, the centre of the image plane).
+    pub eye: DVec3,
+    /// A world point the camera looks at.
+    pub target: DVec3,
+    /// World up hint; not parallel to `target - eye`.
+    pub up: DVec3,
+    /// How rays leave the eye.
+    pub projection: Projection,
+}
+
+/// Camera projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// Rays from the eye; `fov_y_deg` is the vertical field of view in degrees, in (0, 180).
+    Perspective {
+        /// Vertical field of view, degrees.
+        fov_y_deg: f64,
+    },
+    /// Parallel rays along the view direction; `ortho_height` world units are visible vertically.
+    Orthographic {
+        /// World units visible vertically.
+        ortho_height: f64,
+    },
+}
+
+/// A light source. Colours are linear RGB.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Light {
+    /// Light from infinitely far away.
+    Directional {
+        /// Unit vector from the surface towards the light.
+        to_light: DVec3,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale of `color`.
+        intensity: f64,
+    },
+    /// Light from a point, falling off with 1/d².
+    Point {
+        /// World position.
+        position: DVec3,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale of `color` at distance 1.
+        intensity: f64,
+    },
+}
+
+/// The mesh that carries the surface. Only planes exist in this version.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mesh {
+    /// The plane z = 0 over x ∈ [0, sx], y ∈ [0, sy], with u = x, v = y.
+    Plane {
+        /// Extent [sx, sy], both > 0.
+        size: DVec2,
+    },
+}
+
+impl Mesh {
+    /// The size of the texture-space rectangle the surface covers.
+    pub fn uv_extent(&self) -> DVec2 {
+        match self {
+            Mesh::Plane { size } => *size,
+        }
+    }
+
+    /// The length scale of the surface: ε of DESIGN §3 is 1e-6 times this.
+    pub fn scale(&self) -> f64 {
+        let e = self.uv_extent();
+        e.x.max(e.y)
+    }
+}
+
+/// Blinn-Phong material, linear RGB.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// Diffuse reflectance.
+    pub diffuse: DVec3,
+    /// Specular reflectance.
+    pub specular: DVec3,
+    /// Blinn-Phong exponent, ≥ 0 (0^0 = 1).
+    pub shininess: f64,
+}
+
+/// A cross-section (DESIGN §3 "Profile"): x is the offset to the left of the path, y the height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// The polyline; first and last on y = 0, x_first < x_last, not self-crossing.
+    pub points: Vec<DVec2>,
+    /// Per edge (points − 1 entries): material index, or `None` for the path's material.
+    pub facet_materials: Vec<Option<usize>>,
+}
+
+/// How a free path end looks (DESIGN §3 "Free end").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cap {
+    /// The profile revolved about the endpoint.
+    Round,
+    /// The feature stops in a plane wall at the endpoint.
+    Butt,
+}
+
+/// One path feature: a polyline swept with a profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathFeature {
+    /// Polyline vertices in texture space, consecutive duplicates (and a closed path's repeated
+    /// first point) already dropped; at least 2 (3 when closed).
+    pub points: Vec<DVec2>,
+    /// Index into [`Surface::profiles`].
+    pub profile: usize,
+    /// Index into [`Surface::materials`].
+    pub material: usize,
+    /// Whether the last point joins back to the first.
+    pub closed: bool,
+    /// Shape of free ends.
+    pub cap: Cap,
+}
+
+/// Grid resolution request.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GridSpec {
+    /// Cells about the mean feature width (paper §3.1).
+    Auto,
+    /// Exactly `nx` × `ny` cells.
+    Fixed {
+        /// Cells along u.
+        nx: u32,
+        /// Cells along v.
+        ny: u32,
+    },
+}
+
+/// The features and materials of a surface, in texture space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// Index into `materials` of the base surface.
+    pub base_material: usize,
+    /// Named materials, in file order.
+    pub materials: Vec<(String, Material)>,
+    /// Named profiles, in file order.
+    pub profiles: Vec<(String, Profile)>,
+    /// The features, in file order (segment numbering follows it).
+    pub paths: Vec<PathFeature>,
+    /// Grid resolution.
+    pub grid: GridSpec,
+}
+
+/// Antialiasing mode. Only point sampling exists in this version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Antialias {
+    /// One ray through each pixel centre.
+    None,
+}
+
+/// Default output settings of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Whether shadow rays are traced.
+    pub shadows: bool,
+    /// Antialiasing mode.
+    pub antialias: Antialias,
+}

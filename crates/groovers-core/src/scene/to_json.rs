@@ -1,0 +1,106 @@
+//! [`Scene`] → canonical scene-file JSON, every default written out.
+
+use super::*;
+use serde_json::{Map, Value, json};
+
+fn v2(v: DVec2) -> Value {
+    json!([v.x, v.y])
+}
+
+fn v3(v: DVec3) -> Value {
+    json!([v.x, v.y, v.z])
+}
+
+/// The scene as a scene v1 document with every default filled in and directions normalised;
+/// parsing it gives back the same scene.
+pub fn scene_to_json(scene: &Scene) -> Value {
+    let cam = &scene.camera;
+    let mut camera = Map::new();
+    camera.insert("eye".into(), v3(cam.eye));
+    camera.insert("target".into(), v3(cam.target));
+    camera.insert("up".into(), v3(cam.up));
+    match cam.projection {
+        Projection::Perspective { fov_y_deg } => {
+            camera.insert("projection".into(), json!("perspective"));
+            camera.insert("fov_y_deg".into(), json!(fov_y_deg));
+        }
+        Projection::Orthographic { ortho_height } => {
+            camera.insert("projection".into(), json!("orthographic"));
+            camera.insert("ortho_height".into(), json!(ortho_height));
+        }
+    }
+    let lights: Vec<Value> = scene
+        .lights
+        .iter()
+        .map(|l| match l {
+            Light::Directional { to_light, color, intensity } => json!({
+                "type": "directional", "to_light": v3(*to_light), "color": v3(*color), "intensity": intensity
+            }),
+            Light::Point { position, color, intensity } => json!({
+                "type": "point", "position": v3(*position), "color": v3(*color), "intensity": intensity
+            }),
+        })
+        .collect();
+    let Mesh::Plane { size } = scene.mesh;
+    let s = &scene.surface;
+    let material_name = |i: usize| json!(s.materials[i].0);
+    let materials: Map<String, Value> = s
+        .materials
+        .iter()
+        .map(|(name, m)| {
+            (name.clone(), json!({"diffuse": v3(m.diffuse), "specular": v3(m.specular), "shininess": m.shininess}))
+        })
+        .collect();
+    let profiles: Map<String, Value> = s
+        .profiles
+        .iter()
+        .map(|(name, p)| {
+            let mut obj = Map::new();
+            obj.insert("points".into(), Value::Array(p.points.iter().map(|&q| v2(q)).collect()));
+            if p.facet_materials.iter().any(Option::is_some) {
+                let facets = p.facet_materials.iter().map(|m| m.map_or(Value::Null, material_name)).collect();
+                obj.insert("facet_materials".into(), Value::Array(facets));
+            }
+            (name.clone(), Value::Object(obj))
+        })
+        .collect();
+    let paths: Vec<Value> = s
+        .paths
+        .iter()
+        .map(|p| {
+            json!({
+                "points": p.points.iter().map(|&q| v2(q)).collect::<Vec<_>>(),
+                "profile": s.profiles[p.profile].0,
+                "material": s.materials[p.material].0,
+                "closed": p.closed,
+                "cap": match p.cap { Cap::Round => "round", Cap::Butt => "butt" },
+            })
+        })
+        .collect();
+    let grid = match s.grid {
+        GridSpec::Auto => json!("auto"),
+        GridSpec::Fixed { nx, ny } => json!([nx, ny]),
+    };
+    let bg = scene.background;
+    json!({
+        "groovers_scene": SCENE_VERSION,
+        "camera": Value::Object(camera),
+        "lights": lights,
+        "ambient": v3(scene.ambient),
+        "background": [bg[0], bg[1], bg[2], bg[3]],
+        "mesh": {"type": "plane", "size": v2(size)},
+        "surface": {
+            "base_material": s.materials[s.base_material].0,
+            "materials": materials,
+            "profiles": profiles,
+            "paths": paths,
+            "grid": grid,
+        },
+        "render": {
+            "width": scene.render.width,
+            "height": scene.render.height,
+            "shadows": scene.render.shadows,
+            "antialias": match scene.render.antialias { Antialias::None => "none" },
+        },
+    })
+}
