@@ -21,7 +21,12 @@ impl CameraFrame {
     pub fn new(camera: &Camera) -> Self {
         let forward = (camera.target - camera.eye).normalize();
         let right = forward.cross(camera.up).normalize();
-        Self { eye: camera.eye, forward, right, up: right.cross(forward) }
+        Self {
+            eye: camera.eye,
+            forward,
+            right,
+            up: right.cross(forward),
+        }
     }
 }
 
@@ -44,12 +49,19 @@ pub fn pixel_ray(camera: &Camera, width: u32, height: u32, i: u32, j: u32) -> Ra
         Projection::Perspective { fov_y_deg } => {
             let t = (fov_y_deg.to_radians() * 0.5).tan();
             let dir = frame.forward + frame.right * (ndc_x * aspect * t) + frame.up * (ndc_y * t);
-            Ray { origin: frame.eye, dir: dir.normalize() }
+            Ray {
+                origin: frame.eye,
+                dir: dir.normalize(),
+            }
         }
         Projection::Orthographic { ortho_height } => {
             let half = ortho_height * 0.5;
-            let origin = frame.eye + frame.right * (ndc_x * aspect * half) + frame.up * (ndc_y * half);
-            Ray { origin, dir: frame.forward }
+            let origin =
+                frame.eye + frame.right * (ndc_x * aspect * half) + frame.up * (ndc_y * half);
+            Ray {
+                origin,
+                dir: frame.forward,
+            }
         }
     }
 }
@@ -65,7 +77,12 @@ pub fn view_projection(camera: &Camera, width: u32, height: u32, near: f64, far:
         DVec4::new(frame.right.x, frame.up.x, -frame.forward.x, 0.0),
         DVec4::new(frame.right.y, frame.up.y, -frame.forward.y, 0.0),
         DVec4::new(frame.right.z, frame.up.z, -frame.forward.z, 0.0),
-        DVec4::new(-frame.right.dot(frame.eye), -frame.up.dot(frame.eye), frame.forward.dot(frame.eye), 1.0),
+        DVec4::new(
+            -frame.right.dot(frame.eye),
+            -frame.up.dot(frame.eye),
+            frame.forward.dot(frame.eye),
+            1.0,
+        ),
     );
     let aspect = width as f64 / height as f64;
     // Right-handed view space looking down −z, depth mapped to [0, 1] as wgpu expects.
@@ -121,7 +138,9 @@ mod tests {
                 let ndc = p.truncate() / p.w;
                 let px = (ndc.x + 1.0) * 0.5 * w as f64;
                 let py = (1.0 - ndc.y) * 0.5 * h as f64;
-                assert!((px - (i as f64 + 0.5)).abs() < 1e-9 && (py - (j as f64 + 0.5)).abs() < 1e-9);
+                assert!(
+                    (px - (i as f64 + 0.5)).abs() < 1e-9 && (py - (j as f64 + 0.5)).abs() < 1e-9
+                );
                 assert!(ndc.z > 0.0 && ndc.z < 1.0);
             }
         }

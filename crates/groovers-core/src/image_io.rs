@@ -36,7 +36,13 @@ pub enum ImageError {
 fn check_len(len: usize, width: u32, height: u32, channels: u32) -> Result<(), ImageError> {
     let expected = width as usize * height as usize * channels as usize;
     if len != expected {
-        return Err(ImageError::Shape { expected, got: len, width, height, channels });
+        return Err(ImageError::Shape {
+            expected,
+            got: len,
+            width,
+            height,
+            channels,
+        });
     }
     Ok(())
 }
@@ -46,18 +52,40 @@ pub fn encode_png_rgba8(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8
     check_len(pixels.len(), width, height, 4)?;
     let mut out = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut out);
-    image::ImageEncoder::write_image(encoder, pixels, width, height, image::ExtendedColorType::Rgba8)?;
+    image::ImageEncoder::write_image(
+        encoder,
+        pixels,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )?;
     Ok(out)
 }
 
 /// Encodes float pixels with 1, 3 or 4 channels (1 → luminance stored as RGB) as OpenEXR.
-pub fn encode_exr(pixels: &[f32], width: u32, height: u32, channels: u32) -> Result<Vec<u8>, ImageError> {
+pub fn encode_exr(
+    pixels: &[f32],
+    width: u32,
+    height: u32,
+    channels: u32,
+) -> Result<Vec<u8>, ImageError> {
     check_len(pixels.len(), width, height, channels)?;
     let (data, kind): (Vec<f32>, _) = match channels {
-        1 => (pixels.iter().flat_map(|&v| [v, v, v]).collect(), image::ExtendedColorType::Rgb32F),
+        1 => (
+            pixels.iter().flat_map(|&v| [v, v, v]).collect(),
+            image::ExtendedColorType::Rgb32F,
+        ),
         3 => (pixels.to_vec(), image::ExtendedColorType::Rgb32F),
         4 => (pixels.to_vec(), image::ExtendedColorType::Rgba32F),
-        _ => return Err(ImageError::Shape { expected: 0, got: pixels.len(), width, height, channels }),
+        _ => {
+            return Err(ImageError::Shape {
+                expected: 0,
+                got: pixels.len(),
+                width,
+                height,
+                channels,
+            });
+        }
     };
     let mut out = std::io::Cursor::new(Vec::new());
     let encoder = image::codecs::openexr::OpenExrEncoder::new(&mut out);
@@ -68,15 +96,25 @@ pub fn encode_exr(pixels: &[f32], width: u32, height: u32, channels: u32) -> Res
 /// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it.
 /// On any failure the temporary file is removed and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
-    let io_err = |source| ImageError::Io { path: path.display().to_string(), source };
+    let io_err = |source| ImageError::Io {
+        path: path.display().to_string(),
+        source,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
     let name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file"))
+        io_err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "the path names no file",
+        ))
     })?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -107,14 +145,22 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), png);
         let missing = dir.join("no/such/dir/b.png");
         assert!(write_atomic(&missing, &png).is_err());
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary file left behind");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            1,
+            "no temporary file left behind"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn exr_encodes() {
         let px = vec![0.5f32; 4 * 2];
-        assert!(encode_exr(&px, 4, 2, 1).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+        assert!(
+            encode_exr(&px, 4, 2, 1)
+                .unwrap()
+                .starts_with(&[0x76, 0x2f, 0x31, 0x01])
+        );
         assert!(encode_exr(&px, 2, 2, 3).is_err());
     }
 }

@@ -1,1 +1,31 @@
-//! placeholder
+//! `groovers._native`: the PyO3 bindings of groovers. No logic of its own: each function
+//! converts its arguments, calls groovers-core or groovers-gpu with the GIL released where the
+//! work is heavy, and maps errors to the exception types of [`errors`].
+
+mod errors;
+mod images;
+mod renderer;
+mod surface;
+
+use pyo3::prelude::*;
+
+/// Validates a scene v1 JSON text and returns it canonical: every default filled in, direction
+/// vectors normalised, consecutive duplicate path points dropped.
+#[pyfunction]
+fn normalize_scene(py: Python<'_>, scene_json: &str) -> PyResult<String> {
+    let scene =
+        groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+    Ok(groovers_core::scene_to_json(&scene).to_string())
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_function(wrap_pyfunction!(normalize_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(images::encode_png, m)?)?;
+    m.add_function(wrap_pyfunction!(images::write_exr, m)?)?;
+    m.add_class::<surface::BakedSurface>()?;
+    m.add_class::<renderer::Renderer>()?;
+    m.add("FORMAT_VERSION", groovers_core::bake::pack::FORMAT_VERSION)?;
+    Ok(())
+}

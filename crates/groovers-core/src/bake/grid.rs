@@ -40,7 +40,12 @@ impl GridLayout {
                 (count(extent.x), count(extent.y))
             }
         };
-        Self { nx, ny, cell: extent / DVec2::new(nx as f64, ny as f64), extent }
+        Self {
+            nx,
+            ny,
+            cell: extent / DVec2::new(nx as f64, ny as f64),
+            extent,
+        }
     }
 
     /// Number of cells.
@@ -70,18 +75,34 @@ impl GridLayout {
         }
         let (lo, hi) = bounds(polygon);
         let row_lo = ((lo.y - eps) / self.cell.y - 1.0).ceil().max(0.0) as i64;
-        let row_hi = ((hi.y + eps) / self.cell.y).floor().min(self.ny as f64 - 1.0) as i64;
+        let row_hi = ((hi.y + eps) / self.cell.y)
+            .floor()
+            .min(self.ny as f64 - 1.0) as i64;
         for j in row_lo..=row_hi {
             let band_lo = j as f64 * self.cell.y - eps;
             let band_hi = (j + 1) as f64 * self.cell.y + eps;
-            let clipped = clip_polygon(polygon, &ClipLine { normal: DVec2::Y, offset: band_lo });
-            let clipped = clip_polygon(&clipped, &ClipLine { normal: -DVec2::Y, offset: -band_hi });
+            let clipped = clip_polygon(
+                polygon,
+                &ClipLine {
+                    normal: DVec2::Y,
+                    offset: band_lo,
+                },
+            );
+            let clipped = clip_polygon(
+                &clipped,
+                &ClipLine {
+                    normal: -DVec2::Y,
+                    offset: -band_hi,
+                },
+            );
             if clipped.is_empty() {
                 continue;
             }
             let (a, b) = bounds(&clipped);
             let col_lo = ((a.x - eps) / self.cell.x - 1.0).ceil().max(0.0) as i64;
-            let col_hi = ((b.x + eps) / self.cell.x).floor().min(self.nx as f64 - 1.0) as i64;
+            let col_hi = ((b.x + eps) / self.cell.x)
+                .floor()
+                .min(self.nx as f64 - 1.0) as i64;
             for i in col_lo..=col_hi {
                 out.push(self.index(i as u32, j as u32) as u32);
             }
@@ -91,7 +112,11 @@ impl GridLayout {
 
 /// Axis-aligned bounds of a point set.
 pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
-    points.iter().fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+    points
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        })
 }
 
 /// Per-cell lists of item indices in compressed-row form: cell c lists
@@ -158,10 +183,22 @@ mod tests {
                 let (lo, hi) = grid.cell_bounds(i, j, eps);
                 let mut p = poly.to_vec();
                 for line in [
-                    ClipLine { normal: DVec2::X, offset: lo.x },
-                    ClipLine { normal: -DVec2::X, offset: -hi.x },
-                    ClipLine { normal: DVec2::Y, offset: lo.y },
-                    ClipLine { normal: -DVec2::Y, offset: -hi.y },
+                    ClipLine {
+                        normal: DVec2::X,
+                        offset: lo.x,
+                    },
+                    ClipLine {
+                        normal: -DVec2::X,
+                        offset: -hi.x,
+                    },
+                    ClipLine {
+                        normal: DVec2::Y,
+                        offset: lo.y,
+                    },
+                    ClipLine {
+                        normal: -DVec2::Y,
+                        offset: -hi.y,
+                    },
                 ] {
                     p = clip_polygon(&p, &line);
                 }
@@ -178,7 +215,10 @@ mod tests {
         let dir = DVec2::from_angle(rng.random_range(0.0..std::f64::consts::TAU));
         let length = rng.random_range(0.001..0.4);
         let b = a + dir * length;
-        let free = |p: DVec2, n: DVec2| End { kind: EndKind::Free(Cap::Butt), clip: ClipLine::through(p, n) };
+        let free = |p: DVec2, n: DVec2| End {
+            kind: EndKind::Free(Cap::Butt),
+            clip: ClipLine::through(p, n),
+        };
         let mut s = Segment {
             path: 0,
             a,
@@ -195,11 +235,17 @@ mod tests {
         if rng.random_bool(0.5) {
             let prev = DVec2::from_angle(rng.random_range(-2.0..2.0)).rotate(dir);
             if let Some(bis) = mitre_bisector(prev, dir) {
-                s.start = End { kind: EndKind::Mitre, clip: ClipLine::through(a, bis) };
+                s.start = End {
+                    kind: EndKind::Mitre,
+                    clip: ClipLine::through(a, bis),
+                };
             }
             let next = DVec2::from_angle(rng.random_range(-2.0..2.0)).rotate(dir);
             if let Some(bis) = mitre_bisector(dir, next) {
-                s.end = End { kind: EndKind::Mitre, clip: ClipLine::through(b, -bis) };
+                s.end = End {
+                    kind: EndKind::Mitre,
+                    clip: ClipLine::through(b, -bis),
+                };
             }
         }
         s
@@ -233,7 +279,12 @@ mod tests {
     #[test]
     fn footprint_ending_on_a_cell_line_is_listed_on_both_sides() {
         let grid = GridLayout::resolve(GridSpec::Fixed { nx: 4, ny: 4 }, DVec2::ONE, None);
-        let square = vec![DVec2::new(0.1, 0.3), DVec2::new(0.5, 0.3), DVec2::new(0.5, 0.4), DVec2::new(0.1, 0.4)];
+        let square = vec![
+            DVec2::new(0.1, 0.3),
+            DVec2::new(0.5, 0.3),
+            DVec2::new(0.5, 0.4),
+            DVec2::new(0.1, 0.4),
+        ];
         let mut cells = Vec::new();
         grid.cells_touching(&square, 1e-6, &mut cells);
         // x ∈ [0.1, 0.5] touches columns 0, 1 and (at x = 0.5) 2; y ∈ [0.3, 0.4] is row 1.

@@ -57,9 +57,18 @@ impl BakedSurface {
         let started = Instant::now();
         let extent = mesh.uv_extent();
         let epsilon = 1e-6 * mesh.scale();
-        let shapes: Vec<ProfileShape> = surface.profiles.iter().map(|(_, p)| ProfileShape::new(p)).collect();
+        let shapes: Vec<ProfileShape> = surface
+            .profiles
+            .iter()
+            .map(|(_, p)| ProfileShape::new(p))
+            .collect();
         let mean_width = (!surface.paths.is_empty()).then(|| {
-            surface.paths.iter().map(|p| shapes[p.profile].width()).sum::<f64>() / surface.paths.len() as f64
+            surface
+                .paths
+                .iter()
+                .map(|p| shapes[p.profile].width())
+                .sum::<f64>()
+                / surface.paths.len() as f64
         });
         let grid = GridLayout::resolve(surface.grid, extent, mean_width);
         let segments = build_segments(surface);
@@ -84,17 +93,42 @@ impl BakedSurface {
             let shape = &shapes[s.profile];
             (lo.min(shape.y_min), hi.max(shape.y_max))
         });
-        let textures = pack::pack(surface, &grid, &segments, &shapes, &lists, &cell_heights, slab, epsilon)?;
+        let textures = pack::pack(
+            surface,
+            &grid,
+            &segments,
+            &shapes,
+            &lists,
+            &cell_heights,
+            slab,
+            epsilon,
+        )?;
 
-        let lengths: Vec<usize> = (0..grid.cell_count()).map(|c| lists.cell(c).len()).filter(|&n| n > 0).collect();
+        let lengths: Vec<usize> = (0..grid.cell_count())
+            .map(|c| lists.cell(c).len())
+            .filter(|&n| n > 0)
+            .collect();
         let stats = BakeStats {
             segments: segments.len(),
             nonempty_cells: lengths.len(),
             longest_list: lengths.iter().copied().max().unwrap_or(0),
-            mean_list: if lengths.is_empty() { 0.0 } else { lengths.iter().sum::<usize>() as f64 / lengths.len() as f64 },
+            mean_list: if lengths.is_empty() {
+                0.0
+            } else {
+                lengths.iter().sum::<usize>() as f64 / lengths.len() as f64
+            },
             seconds: started.elapsed().as_secs_f64(),
         };
-        Ok(Self { grid, segments, shapes, lists, textures, slab, epsilon, stats })
+        Ok(Self {
+            grid,
+            segments,
+            shapes,
+            lists,
+            textures,
+            slab,
+            epsilon,
+            stats,
+        })
     }
 
     /// Bytes of the grid texture (16 per cell).

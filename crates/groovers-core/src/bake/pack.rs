@@ -72,33 +72,70 @@ pub fn pack(
     for (shape, (_, profile)) in shapes.iter().zip(&surface.profiles) {
         profile_offsets.push(data.len() as f32);
         let n = shape.points.len();
-        data.push([n as f32, shape.opening.len() as f32, shape.x_min as f32, shape.x_max as f32]);
+        data.push([
+            n as f32,
+            shape.opening.len() as f32,
+            shape.x_min as f32,
+            shape.x_max as f32,
+        ]);
         data.push([shape.y_min as f32, shape.y_max as f32, 0.0, 0.0]);
-        push_packed(&mut data, shape.points.iter().flat_map(|p| [p.x as f32, p.y as f32]));
-        push_packed(&mut data, shape.opening.iter().flat_map(|&(lo, hi)| [lo as f32, hi as f32]));
         push_packed(
             &mut data,
-            profile.facet_materials.iter().map(|m| m.map_or(-1.0, |i| i as f32)),
+            shape.points.iter().flat_map(|p| [p.x as f32, p.y as f32]),
+        );
+        push_packed(
+            &mut data,
+            shape
+                .opening
+                .iter()
+                .flat_map(|&(lo, hi)| [lo as f32, hi as f32]),
+        );
+        push_packed(
+            &mut data,
+            profile
+                .facet_materials
+                .iter()
+                .map(|m| m.map_or(-1.0, |i| i as f32)),
         );
     }
 
     let materials_offset = data.len();
     for (_, m) in &surface.materials {
-        data.push([m.diffuse.x as f32, m.diffuse.y as f32, m.diffuse.z as f32, m.shininess as f32]);
-        data.push([m.specular.x as f32, m.specular.y as f32, m.specular.z as f32, 0.0]);
+        data.push([
+            m.diffuse.x as f32,
+            m.diffuse.y as f32,
+            m.diffuse.z as f32,
+            m.shininess as f32,
+        ]);
+        data.push([
+            m.specular.x as f32,
+            m.specular.y as f32,
+            m.specular.z as f32,
+            0.0,
+        ]);
     }
 
     let segments_offset = data.len();
     for s in segments {
         data.push([s.a.x as f32, s.a.y as f32, s.dir.x as f32, s.dir.y as f32]);
-        data.push([s.length as f32, profile_offsets[s.profile], s.material as f32, s.path as f32]);
+        data.push([
+            s.length as f32,
+            profile_offsets[s.profile],
+            s.material as f32,
+            s.path as f32,
+        ]);
         for end in [&s.start, &s.end] {
             let kind = match end.kind {
                 EndKind::Free(Cap::Butt) => end_kind::BUTT,
                 EndKind::Free(Cap::Round) => end_kind::ROUND,
                 EndKind::Mitre => end_kind::MITRE,
             };
-            data.push([end.clip.normal.x as f32, end.clip.normal.y as f32, end.clip.offset as f32, kind]);
+            data.push([
+                end.clip.normal.x as f32,
+                end.clip.normal.y as f32,
+                end.clip.offset as f32,
+                kind,
+            ]);
         }
     }
 
@@ -107,7 +144,11 @@ pub fn pack(
     let mut grid_texels = Vec::with_capacity(grid.cell_count());
     for (c, &(h_max, h_min)) in cell_heights.iter().enumerate() {
         let items = lists.cell(c);
-        let offset = if items.is_empty() { 0 } else { data.len() as u32 };
+        let offset = if items.is_empty() {
+            0
+        } else {
+            data.len() as u32
+        };
         push_packed(&mut data, items.iter().map(|&k| k as f32));
         grid_texels.push([offset, items.len() as u32, h_max.to_bits(), h_min.to_bits()]);
     }
@@ -115,16 +156,41 @@ pub fn pack(
     if data.len() >= MAX_FLOAT_INDEX as usize {
         return Err(PackError::TooLarge(data.len()));
     }
-    data[0] = [FORMAT_VERSION as f32, segments.len() as f32, shapes.len() as f32, surface.materials.len() as f32];
-    data[1] = [segments_offset as f32, profiles_offset as f32, materials_offset as f32, lists_offset as f32];
-    data[2] = [grid.nx as f32, grid.ny as f32, grid.cell.x as f32, grid.cell.y as f32];
-    data[3] = [grid.extent.x as f32, grid.extent.y as f32, slab.0 as f32, slab.1 as f32];
+    data[0] = [
+        FORMAT_VERSION as f32,
+        segments.len() as f32,
+        shapes.len() as f32,
+        surface.materials.len() as f32,
+    ];
+    data[1] = [
+        segments_offset as f32,
+        profiles_offset as f32,
+        materials_offset as f32,
+        lists_offset as f32,
+    ];
+    data[2] = [
+        grid.nx as f32,
+        grid.ny as f32,
+        grid.cell.x as f32,
+        grid.cell.y as f32,
+    ];
+    data[3] = [
+        grid.extent.x as f32,
+        grid.extent.y as f32,
+        slab.0 as f32,
+        slab.1 as f32,
+    ];
     data[4] = [surface.base_material as f32, epsilon as f32, 0.0, 0.0];
 
     let data_width = DATA_TEXTURE_WIDTH.min(data.len() as u32);
     let data_height = (data.len() as u32).div_ceil(data_width);
     data.resize((data_width * data_height) as usize, [0.0; 4]);
-    Ok(PackedTextures { grid_texels, data_texels: data, data_width, data_height })
+    Ok(PackedTextures {
+        grid_texels,
+        data_texels: data,
+        data_width,
+        data_height,
+    })
 }
 
 /// Appends `values` four to a texel, padding the last texel with −1.

@@ -43,6 +43,10 @@ mod tests {
         assert!(segments_cross(p(0., 0.), p(2., 0.), p(1., 0.), p(1., 1.)));
         assert!(!segments_cross(p(0., 0.), p(1., 0.), p(2., 0.), p(3., 1.)));
         assert!(strictly_collinear_reversal(p(0., 0.), p(2., 0.), p(1., 0.)));
-        assert!(!strictly_collinear_reversal(p(0., 0.), p(1., 0.), p(2., 0.)));
+        assert!(!strictly_collinear_reversal(
+            p(0., 0.),
+            p(1., 0.),
+            p(2., 0.)
+        ));
     }
 }

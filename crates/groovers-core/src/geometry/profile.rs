@@ -139,7 +139,10 @@ mod tests {
     fn shape(points: &[[f64; 2]]) -> ProfileShape {
         let points: Vec<DVec2> = points.iter().map(|&p| DVec2::from(p)).collect();
         let n = points.len();
-        ProfileShape::new(&Profile { points, facet_materials: vec![None; n - 1] })
+        ProfileShape::new(&Profile {
+            points,
+            facet_materials: vec![None; n - 1],
+        })
     }
 
     #[test]
@@ -148,7 +151,11 @@ mod tests {
         assert_eq!(s.opening, vec![(-1., 1.)]);
         assert_eq!(s.classify(DVec2::new(0., -0.5)), Class::Sub);
         assert_eq!(s.classify(DVec2::new(0.9, -0.5)), Class::None);
-        assert_eq!(s.classify(DVec2::new(0.5, 3.0)), Class::Sub, "the wedge extends upward");
+        assert_eq!(
+            s.classify(DVec2::new(0.5, 3.0)),
+            Class::Sub,
+            "the wedge extends upward"
+        );
         assert_eq!(s.classify(DVec2::new(1.5, 0.5)), Class::None);
     }
 
@@ -164,15 +171,31 @@ mod tests {
     fn dovetail_opening_is_the_mouth() {
         let s = shape(&[[-1., 0.], [-2., -1.], [2., -1.], [1., 0.]]);
         assert_eq!(s.opening, vec![(-1., 1.)]);
-        assert_eq!(s.classify(DVec2::new(1.8, -0.9)), Class::Sub, "under the overhang");
-        assert_eq!(s.classify(DVec2::new(1.5, -0.1)), Class::None, "in the overhang");
+        assert_eq!(
+            s.classify(DVec2::new(1.8, -0.9)),
+            Class::Sub,
+            "under the overhang"
+        );
+        assert_eq!(
+            s.classify(DVec2::new(1.5, -0.1)),
+            Class::None,
+            "in the overhang"
+        );
         assert_eq!((s.x_min, s.x_max, s.y_min, s.y_max), (-2., 2., -1., 0.));
     }
 
     #[test]
     fn groove_with_a_raised_rim() {
         // Rims above the base on both sides, a groove in the middle.
-        let s = shape(&[[-2., 0.], [-1.5, 0.5], [-1., 0.], [0., -1.], [1., 0.], [1.5, 0.5], [2., 0.]]);
+        let s = shape(&[
+            [-2., 0.],
+            [-1.5, 0.5],
+            [-1., 0.],
+            [0., -1.],
+            [1., 0.],
+            [1.5, 0.5],
+            [2., 0.],
+        ]);
         assert_eq!(s.opening, vec![(-1., 1.)]);
         assert_eq!(s.classify(DVec2::new(-1.5, 0.2)), Class::Add);
         assert_eq!(s.classify(DVec2::new(0., 0.2)), Class::Sub);

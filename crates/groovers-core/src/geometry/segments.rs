@@ -23,7 +23,10 @@ pub struct ClipLine {
 impl ClipLine {
     /// The line through `point` keeping the side `normal` points to.
     pub fn through(point: DVec2, normal: DVec2) -> Self {
-        Self { normal, offset: normal.dot(point) }
+        Self {
+            normal,
+            offset: normal.dot(point),
+        }
     }
 
     /// Signed distance of `p` into the kept side.
@@ -117,8 +120,14 @@ pub fn build_segments(surface: &Surface) -> Vec<Segment> {
                 dir,
                 left: dir.perp(),
                 length,
-                start: End { kind: free, clip: ClipLine::through(a, dir) },
-                end: End { kind: free, clip: ClipLine::through(b, -dir) },
+                start: End {
+                    kind: free,
+                    clip: ClipLine::through(a, dir),
+                },
+                end: End {
+                    kind: free,
+                    clip: ClipLine::through(b, -dir),
+                },
                 profile: path.profile,
                 material: path.material,
             });
@@ -129,8 +138,14 @@ pub fn build_segments(surface: &Surface) -> Vec<Segment> {
             let (i, o) = (first + k, first + (k + 1) % count);
             if let Some(bisector) = mitre_bisector(out[i].dir, out[o].dir) {
                 let vertex = out[i].b;
-                out[i].end = End { kind: EndKind::Mitre, clip: ClipLine::through(vertex, -bisector) };
-                out[o].start = End { kind: EndKind::Mitre, clip: ClipLine::through(vertex, bisector) };
+                out[i].end = End {
+                    kind: EndKind::Mitre,
+                    clip: ClipLine::through(vertex, -bisector),
+                };
+                out[o].start = End {
+                    kind: EndKind::Mitre,
+                    clip: ClipLine::through(vertex, bisector),
+                };
             }
         }
     }
@@ -195,7 +210,10 @@ mod tests {
             dir: DVec2::X,
             left: DVec2::Y,
             length: 2.0,
-            start: End { kind: EndKind::Free(Cap::Butt), clip: ClipLine::through(DVec2::ZERO, DVec2::X) },
+            start: End {
+                kind: EndKind::Free(Cap::Butt),
+                clip: ClipLine::through(DVec2::ZERO, DVec2::X),
+            },
             end: End {
                 kind: EndKind::Free(Cap::Butt),
                 clip: ClipLine::through(DVec2::new(2.0, 0.0), -DVec2::X),
@@ -204,7 +222,11 @@ mod tests {
             material: 0,
         };
         let f = footprint(&s, -0.5, 0.25);
-        let (lo, hi) = f.iter().fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let (lo, hi) = f
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
         assert!((lo - DVec2::new(0.0, -0.5)).length() < 1e-12);
         assert!((hi - DVec2::new(2.0, 0.25)).length() < 1e-12);
     }

@@ -13,6 +13,9 @@ use serde_json::{Map, Value};
 /// Largest image side and grid side accepted (lavapipe's texture limit).
 pub const MAX_DIMENSION: u64 = 16384;
 
+/// Most lights a scene may have (the shader's fixed light array).
+pub const MAX_LIGHTS: usize = 8;
+
 /// Parses and validates a scene file's text.
 pub fn parse_scene_json(text: &str) -> SceneResult<Scene> {
     let value: Value = serde_json::from_str(&quote_non_finite_tokens(text))
@@ -46,10 +49,21 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
     Ok(Scene {
         camera: parse_camera(&top.required("camera")?)?,
         lights: match top.optional("lights") {
-            Some(n) => n.array()?.iter().map(parse_light).collect::<SceneResult<_>>()?,
+            Some(n) => {
+                let items = n.array()?;
+                if items.len() > MAX_LIGHTS {
+                    return Err(n.error(format!(
+                        "at most {MAX_LIGHTS} lights are supported, got {}",
+                        items.len()
+                    )));
+                }
+                items.iter().map(parse_light).collect::<SceneResult<_>>()?
+            }
             None => Vec::new(),
         },
-        ambient: top.optional("ambient").map_or(Ok(DVec3::ZERO), |n| n.color3())?,
+        ambient: top
+            .optional("ambient")
+            .map_or(Ok(DVec3::ZERO), |n| n.color3())?,
         background: match top.optional("background") {
             Some(n) => n.color4()?,
             None => [0.0, 0.0, 0.0, 1.0],
@@ -69,7 +83,14 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
 }
 
 fn parse_camera(node: &Node) -> SceneResult<Camera> {
-    let obj = node.object(&["eye", "target", "up", "projection", "fov_y_deg", "ortho_height"])?;
+    let obj = node.object(&[
+        "eye",
+        "target",
+        "up",
+        "projection",
+        "fov_y_deg",
+        "ortho_height",
+    ])?;
     let eye = obj.required("eye")?.vec3()?;
     let target_node = obj.required("target")?;
     let target = target_node.vec3()?;
@@ -109,7 +130,9 @@ fn parse_camera(node: &Node) -> SceneResult<Camera> {
         }
         "orthographic" => {
             obj.forbid("fov_y_deg", "only applies to \"perspective\" cameras")?;
-            Projection::Orthographic { ortho_height: obj.required("ortho_height")?.positive()? }
+            Projection::Orthographic {
+                ortho_height: obj.required("ortho_height")?.positive()?,
+            }
         }
         other => {
             return Err(projection_node.error(format!(
@@ -117,7 +140,12 @@ fn parse_camera(node: &Node) -> SceneResult<Camera> {
             )));
         }
     };
-    Ok(Camera { eye, target, up: up.normalize(), projection })
+    Ok(Camera {
+        eye,
+        target,
+        up: up.normalize(),
+        projection,
+    })
 }
 
 fn parse_light(node: &Node) -> SceneResult<Light> {
@@ -128,20 +156,29 @@ fn parse_light(node: &Node) -> SceneResult<Light> {
             let obj = node.object(&["type", "to_light", "color", "intensity"])?;
             Ok(Light::Directional {
                 to_light: obj.required("to_light")?.nonzero_vec3()?.normalize(),
-                color: obj.optional("color").map_or(Ok(DVec3::ONE), |n| n.color3())?,
-                intensity: obj.optional("intensity").map_or(Ok(1.0), |n| n.non_negative())?,
+                color: obj
+                    .optional("color")
+                    .map_or(Ok(DVec3::ONE), |n| n.color3())?,
+                intensity: obj
+                    .optional("intensity")
+                    .map_or(Ok(1.0), |n| n.non_negative())?,
             })
         }
         "point" => {
             let obj = node.object(&["type", "position", "color", "intensity"])?;
             Ok(Light::Point {
                 position: obj.required("position")?.vec3()?,
-                color: obj.optional("color").map_or(Ok(DVec3::ONE), |n| n.color3())?,
-                intensity: obj.optional("intensity").map_or(Ok(1.0), |n| n.non_negative())?,
+                color: obj
+                    .optional("color")
+                    .map_or(Ok(DVec3::ONE), |n| n.color3())?,
+                intensity: obj
+                    .optional("intensity")
+                    .map_or(Ok(1.0), |n| n.non_negative())?,
             })
         }
-        other => Err(kind_node
-            .error(format!("unknown light type {other:?}; expected \"directional\" or \"point\""))),
+        other => Err(kind_node.error(format!(
+            "unknown light type {other:?}; expected \"directional\" or \"point\""
+        ))),
     }
 }
 
@@ -188,9 +225,15 @@ fn parse_surface(node: &Node, scale: f64) -> SceneResult<Surface> {
     }
     let material_index = |n: &Node| -> SceneResult<usize> {
         let name = n.string()?;
-        materials.iter().position(|(m, _)| m == name).ok_or_else(|| {
-            n.error(format!("unknown material {name:?}; defined: {}", names(&materials)))
-        })
+        materials
+            .iter()
+            .position(|(m, _)| m == name)
+            .ok_or_else(|| {
+                n.error(format!(
+                    "unknown material {name:?}; defined: {}",
+                    names(&materials)
+                ))
+            })
     };
     let base_material = material_index(&obj.required("base_material")?)?;
     let profiles: Vec<(String, Profile)> = match obj.optional("profiles") {
@@ -225,25 +268,44 @@ fn parse_surface(node: &Node, scale: f64) -> SceneResult<Surface> {
                 let ny = items[1].positive_int(MAX_DIMENSION)?;
                 GridSpec::Fixed { nx, ny }
             }
-            _ => return Err(n.error(format!("expected \"auto\" or [nx, ny], got {}", n.describe()))),
+            _ => {
+                return Err(n.error(format!(
+                    "expected \"auto\" or [nx, ny], got {}",
+                    n.describe()
+                )));
+            }
         },
     };
-    Ok(Surface { base_material, materials, profiles, paths, grid })
+    Ok(Surface {
+        base_material,
+        materials,
+        profiles,
+        paths,
+        grid,
+    })
 }
 
 fn names<T>(items: &[(String, T)]) -> String {
     if items.is_empty() {
         return "none".to_string();
     }
-    items.iter().map(|(n, _)| format!("{n:?}")).collect::<Vec<_>>().join(", ")
+    items
+        .iter()
+        .map(|(n, _)| format!("{n:?}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn parse_material(node: &Node) -> SceneResult<Material> {
     let obj = node.object(&["diffuse", "specular", "shininess"])?;
     Ok(Material {
         diffuse: obj.required("diffuse")?.color3()?,
-        specular: obj.optional("specular").map_or(Ok(DVec3::ZERO), |n| n.color3())?,
-        shininess: obj.optional("shininess").map_or(Ok(1.0), |n| n.non_negative())?,
+        specular: obj
+            .optional("specular")
+            .map_or(Ok(DVec3::ZERO), |n| n.color3())?,
+        shininess: obj
+            .optional("shininess")
+            .map_or(Ok(1.0), |n| n.non_negative())?,
     })
 }
 
@@ -263,11 +325,16 @@ fn parse_profile(
     }
     let (first, last) = (points[0], points[points.len() - 1]);
     if first.y != 0.0 {
-        return Err(items[0].error(format!("must start and end on y = 0; the first point has y = {}", first.y)));
+        return Err(items[0].error(format!(
+            "must start and end on y = 0; the first point has y = {}",
+            first.y
+        )));
     }
     if last.y != 0.0 {
-        return Err(items[points.len() - 1]
-            .error(format!("must start and end on y = 0; the last point has y = {}", last.y)));
+        return Err(items[points.len() - 1].error(format!(
+            "must start and end on y = 0; the last point has y = {}",
+            last.y
+        )));
     }
     if first.x >= last.x {
         return Err(points_node.error(format!(
@@ -276,7 +343,9 @@ fn parse_profile(
         )));
     }
     if points.iter().all(|p| p.y == 0.0) {
-        return Err(points_node.error("all points lie on y = 0: the profile has no depth or height"));
+        return Err(
+            points_node.error("all points lie on y = 0: the profile has no depth or height")
+        );
     }
     for k in 1..points.len() {
         if points[k] == points[k - 1] {
@@ -313,11 +382,20 @@ fn parse_profile(
             }
             entries
                 .iter()
-                .map(|e| if e.value.is_null() { Ok(None) } else { material_index(e).map(Some) })
+                .map(|e| {
+                    if e.value.is_null() {
+                        Ok(None)
+                    } else {
+                        material_index(e).map(Some)
+                    }
+                })
                 .collect::<SceneResult<_>>()?
         }
     };
-    Ok(Profile { points, facet_materials })
+    Ok(Profile {
+        points,
+        facet_materials,
+    })
 }
 
 fn parse_path(
@@ -335,16 +413,26 @@ fn parse_path(
             "round" => Cap::Round,
             "butt" => Cap::Butt,
             other => {
-                return Err(n.error(format!("unknown cap {other:?}; expected \"round\" or \"butt\"")));
+                return Err(n.error(format!(
+                    "unknown cap {other:?}; expected \"round\" or \"butt\""
+                )));
             }
         },
     };
     let profile_node = obj.required("profile")?;
     let profile_name = profile_node.string()?;
-    let profile = profiles.iter().position(|(p, _)| p == profile_name).ok_or_else(|| {
-        profile_node.error(format!("unknown profile {profile_name:?}; defined: {}", names(profiles)))
-    })?;
-    let material = obj.optional("material").map_or(Ok(base_material), |n| material_index(&n))?;
+    let profile = profiles
+        .iter()
+        .position(|(p, _)| p == profile_name)
+        .ok_or_else(|| {
+            profile_node.error(format!(
+                "unknown profile {profile_name:?}; defined: {}",
+                names(profiles)
+            ))
+        })?;
+    let material = obj
+        .optional("material")
+        .map_or(Ok(base_material), |n| material_index(&n))?;
 
     let points_node = obj.required("points")?;
     let items = points_node.array()?;
@@ -380,7 +468,13 @@ fn parse_path(
             )));
         }
     }
-    Ok(PathFeature { points: kept.into_iter().map(|(_, p)| p).collect(), profile, material, closed, cap })
+    Ok(PathFeature {
+        points: kept.into_iter().map(|(_, p)| p).collect(),
+        profile,
+        material,
+        closed,
+        cap,
+    })
 }
 
 fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
@@ -397,8 +491,12 @@ fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
         },
     };
     Ok(RenderSettings {
-        width: obj.optional("width").map_or(Ok(640), |n| n.positive_int(MAX_DIMENSION))?,
-        height: obj.optional("height").map_or(Ok(480), |n| n.positive_int(MAX_DIMENSION))?,
+        width: obj
+            .optional("width")
+            .map_or(Ok(640), |n| n.positive_int(MAX_DIMENSION))?,
+        height: obj
+            .optional("height")
+            .map_or(Ok(480), |n| n.positive_int(MAX_DIMENSION))?,
         shadows: obj.optional("shadows").map_or(Ok(true), |n| n.boolean())?,
         antialias,
     })
@@ -413,7 +511,10 @@ struct Node<'a> {
 
 impl<'a> Node<'a> {
     fn root(value: &'a Value) -> Self {
-        Node { value, path: String::new() }
+        Node {
+            value,
+            path: String::new(),
+        }
     }
 
     fn error(&self, message: impl Into<String>) -> SceneError {
@@ -421,7 +522,11 @@ impl<'a> Node<'a> {
     }
 
     fn child_key(&self, key: &str) -> String {
-        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
     }
 
     /// A short description of the value's type, for "expected X, got Y".
@@ -460,7 +565,10 @@ impl<'a> Node<'a> {
     /// This value as an object with any keys (maps of names, or objects checked later).
     fn object_any(&self) -> SceneResult<Obj<'a>> {
         match self.value {
-            Value::Object(map) => Ok(Obj { map, node: self.clone() }),
+            Value::Object(map) => Ok(Obj {
+                map,
+                node: self.clone(),
+            }),
             _ => Err(self.wrong_type("an object")),
         }
     }
@@ -470,7 +578,10 @@ impl<'a> Node<'a> {
             Value::Array(items) => Ok(items
                 .iter()
                 .enumerate()
-                .map(|(i, value)| Node { value, path: format!("{}[{i}]", self.path) })
+                .map(|(i, value)| Node {
+                    value,
+                    path: format!("{}[{i}]", self.path),
+                })
                 .collect()),
             _ => Err(self.wrong_type("an array")),
         }
@@ -484,7 +595,9 @@ impl<'a> Node<'a> {
     }
 
     fn boolean(&self) -> SceneResult<bool> {
-        self.value.as_bool().ok_or_else(|| self.wrong_type("true or false"))
+        self.value
+            .as_bool()
+            .ok_or_else(|| self.wrong_type("true or false"))
     }
 
     fn number(&self) -> SceneResult<f64> {
@@ -503,21 +616,30 @@ impl<'a> Node<'a> {
 
     fn positive(&self) -> SceneResult<f64> {
         let x = self.number()?;
-        if x > 0.0 { Ok(x) } else { Err(self.error(format!("must be positive, got {x}"))) }
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.error(format!("must be positive, got {x}")))
+        }
     }
 
     fn non_negative(&self) -> SceneResult<f64> {
         let x = self.number()?;
-        if x >= 0.0 { Ok(x) } else { Err(self.error(format!("must be ≥ 0, got {x}"))) }
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.error(format!("must be ≥ 0, got {x}")))
+        }
     }
 
     fn positive_int(&self, max: u64) -> SceneResult<u32> {
         match self.value.as_u64() {
             Some(n) if (1..=max).contains(&n) => Ok(n as u32),
             Some(n) => Err(self.error(format!("must be between 1 and {max}, got {n}"))),
-            None if self.value.is_number() => {
-                Err(self.error(format!("expected a positive whole number, got {}", self.describe())))
-            }
+            None if self.value.is_number() => Err(self.error(format!(
+                "expected a positive whole number, got {}",
+                self.describe()
+            ))),
             None => Err(self.wrong_type("a positive whole number")),
         }
     }
@@ -528,7 +650,10 @@ impl<'a> Node<'a> {
             _ => return Err(self.wrong_type(what)),
         };
         if items.len() != N {
-            return Err(self.error(format!("expected {what}, got an array of {} items", items.len())));
+            return Err(self.error(format!(
+                "expected {what}, got an array of {} items",
+                items.len()
+            )));
         }
         let mut out = [0.0; N];
         for (o, item) in out.iter_mut().zip(&items) {
@@ -547,7 +672,11 @@ impl<'a> Node<'a> {
 
     fn nonzero_vec3(&self) -> SceneResult<DVec3> {
         let v = self.vec3()?;
-        if v.length() > 0.0 { Ok(v) } else { Err(self.error("must not be the zero vector")) }
+        if v.length() > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.error("must not be the zero vector"))
+        }
     }
 
     fn color3(&self) -> SceneResult<DVec3> {
@@ -561,7 +690,9 @@ impl<'a> Node<'a> {
     fn color4(&self) -> SceneResult<[f64; 4]> {
         let c = self.numbers::<4>("[r, g, b, a]")?;
         if c.iter().any(|&x| x < 0.0) || c[3] > 1.0 {
-            return Err(self.error(format!("colour components must be ≥ 0 and alpha ≤ 1, got {c:?}")));
+            return Err(self.error(format!(
+                "colour components must be ≥ 0 and alpha ≤ 1, got {c:?}"
+            )));
         }
         Ok(c)
     }
@@ -575,11 +706,15 @@ struct Obj<'a> {
 
 impl<'a> Obj<'a> {
     fn optional(&self, key: &str) -> Option<Node<'a>> {
-        self.map.get(key).map(|value| Node { value, path: self.node.child_key(key) })
+        self.map.get(key).map(|value| Node {
+            value,
+            path: self.node.child_key(key),
+        })
     }
 
     fn required(&self, key: &str) -> SceneResult<Node<'a>> {
-        self.optional(key).ok_or_else(|| self.path_error(key, "is required"))
+        self.optional(key)
+            .ok_or_else(|| self.path_error(key, "is required"))
     }
 
     fn forbid(&self, key: &str, why: &str) -> SceneResult<()> {
@@ -595,8 +730,14 @@ impl<'a> Obj<'a> {
 
     /// Entries in file order, each with its path (`surface.profiles.v`).
     fn entries(&self) -> impl Iterator<Item = (&'a str, Node<'a>)> + '_ {
-        self.map
-            .iter()
-            .map(|(k, value)| (k.as_str(), Node { value, path: self.node.child_key(k) }))
+        self.map.iter().map(|(k, value)| {
+            (
+                k.as_str(),
+                Node {
+                    value,
+                    path: self.node.child_key(k),
+                },
+            )
+        })
     }
 }

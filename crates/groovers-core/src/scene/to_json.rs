@@ -56,9 +56,16 @@ pub fn scene_to_json(scene: &Scene) -> Value {
         .iter()
         .map(|(name, p)| {
             let mut obj = Map::new();
-            obj.insert("points".into(), Value::Array(p.points.iter().map(|&q| v2(q)).collect()));
+            obj.insert(
+                "points".into(),
+                Value::Array(p.points.iter().map(|&q| v2(q)).collect()),
+            );
             if p.facet_materials.iter().any(Option::is_some) {
-                let facets = p.facet_materials.iter().map(|m| m.map_or(Value::Null, material_name)).collect();
+                let facets = p
+                    .facet_materials
+                    .iter()
+                    .map(|m| m.map_or(Value::Null, material_name))
+                    .collect();
                 obj.insert("facet_materials".into(), Value::Array(facets));
             }
             (name.clone(), Value::Object(obj))

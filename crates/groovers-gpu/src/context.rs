@@ -1,0 +1,160 @@
+//! Adapter and device selection, and the compiled surface pipeline.
+
+use crate::error::GpuError;
+use crate::render::SurfacePipeline;
+use std::sync::{Arc, Mutex};
+
+/// Which graphics API wgpu may use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Backend {
+    /// Whatever adapter wgpu finds first (a real GPU before a software one).
+    Auto,
+    /// Vulkan (on machines without a GPU: Mesa's lavapipe).
+    Vulkan,
+    /// Metal (macOS).
+    Metal,
+    /// Direct3D 12 (Windows).
+    Dx12,
+    /// OpenGL / GLES.
+    Gl,
+}
+
+impl Backend {
+    /// Parses the names the Python API uses.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "auto" => Self::Auto,
+            "vulkan" => Self::Vulkan,
+            "metal" => Self::Metal,
+            "dx12" => Self::Dx12,
+            "gl" => Self::Gl,
+            _ => return None,
+        })
+    }
+
+    fn backends(self) -> wgpu::Backends {
+        match self {
+            Self::Auto => wgpu::Backends::all(),
+            Self::Vulkan => wgpu::Backends::VULKAN,
+            Self::Metal => wgpu::Backends::METAL,
+            Self::Dx12 => wgpu::Backends::DX12,
+            Self::Gl => wgpu::Backends::GL,
+        }
+    }
+}
+
+/// What adapter a context runs on, for users and reports.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AdapterSummary {
+    /// Adapter name (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+    pub name: String,
+    /// Graphics API.
+    pub backend: String,
+    /// Driver name and version.
+    pub driver: String,
+    /// Discrete, integrated, CPU, …
+    pub device_type: String,
+}
+
+/// A device ready to render: adapter, device, queue and the compiled pipeline.
+pub struct GpuContext {
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
+    pub(crate) pipeline: SurfacePipeline,
+    pub(crate) limits: wgpu::Limits,
+    /// Errors wgpu reported outside any error scope (instead of wgpu's default: a panic).
+    pub(crate) uncaptured: Arc<Mutex<Vec<String>>>,
+    summary: AdapterSummary,
+}
+
+/// How to get an adapter where there is none.
+const NO_ADAPTER_HELP: &str = "groovers renders through wgpu and needs a GPU adapter (Vulkan, \
+Metal, DX12 or GL). On a machine without a GPU install a software one: on Debian/Ubuntu \
+`sudo apt-get install mesa-vulkan-drivers` (Mesa's lavapipe); check with `vulkaninfo --summary`.";
+
+impl GpuContext {
+    /// Opens the first adapter wgpu finds for `backend`, with that adapter's own limits
+    /// (lavapipe allows 16384² textures, more than wgpu's defaults).
+    pub fn new(backend: Backend) -> Result<Self, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backend.backends();
+        let instance = wgpu::Instance::new(desc);
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| {
+            GpuError::NoAdapter(format!(
+                "no GPU adapter found for backend {backend:?} ({e}). {NO_ADAPTER_HELP}"
+            ))
+        })?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("groovers"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let sink = uncaptured.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        let pipeline = SurfacePipeline::new(&device)?;
+        Ok(Self {
+            device,
+            queue,
+            pipeline,
+            limits,
+            uncaptured,
+            summary: AdapterSummary {
+                name: info.name,
+                backend: format!("{:?}", info.backend),
+                driver: format!("{} {}", info.driver, info.driver_info)
+                    .trim()
+                    .to_string(),
+                device_type: format!("{:?}", info.device_type),
+            },
+        })
+    }
+
+    /// The adapter this context renders on.
+    pub fn adapter(&self) -> &AdapterSummary {
+        &self.summary
+    }
+
+    /// The largest 2D texture side the device accepts.
+    pub fn max_texture_side(&self) -> u32 {
+        self.limits.max_texture_dimension_2d
+    }
+
+    /// Runs `f` inside validation and out-of-memory error scopes and turns what they caught
+    /// (or what arrived uncaptured meanwhile) into an error.
+    pub(crate) fn checked<T>(
+        &self,
+        f: impl FnOnce() -> Result<T, GpuError>,
+    ) -> Result<T, GpuError> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let result = f();
+        let validation = pollster::block_on(validation.pop());
+        let oom = pollster::block_on(oom.pop());
+        if let Some(e) = validation.or(oom) {
+            return Err(GpuError::Wgpu(e.to_string()));
+        }
+        if let Ok(mut v) = self.uncaptured.lock()
+            && !v.is_empty()
+        {
+            return Err(GpuError::Wgpu(v.drain(..).collect::<Vec<_>>().join("; ")));
+        }
+        result
+    }
+}

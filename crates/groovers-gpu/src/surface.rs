@@ -1,0 +1,98 @@
+//! A baked surface uploaded to the GPU: the grid texture and the data texture (paper §3.1).
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use groovers_core::BakedSurface;
+
+/// The two textures of a baked surface on one device, and what the frame uniform needs of it.
+pub struct GpuSurface {
+    pub(crate) grid_view: wgpu::TextureView,
+    pub(crate) data_view: wgpu::TextureView,
+    /// Height of the proxy geometry: the highest protrusion (DESIGN §3 "The mesh's extent").
+    pub h_top: f64,
+    /// Bytes uploaded (both textures).
+    pub bytes: usize,
+}
+
+impl GpuSurface {
+    /// Uploads `baked` to the device of `ctx`.
+    pub fn upload(ctx: &GpuContext, baked: &BakedSurface) -> Result<Self, GpuError> {
+        let max = ctx.max_texture_side();
+        let t = &baked.textures;
+        for (what, w, h) in [
+            ("grid texture", baked.grid.nx, baked.grid.ny),
+            ("data texture", t.data_width, t.data_height),
+        ] {
+            if w > max || h > max {
+                return Err(GpuError::TooLarge(format!(
+                    "the {what} is {w}x{h} texels, more than this adapter's limit of {max} per side"
+                )));
+            }
+        }
+        ctx.checked(|| {
+            let grid = upload_texture(
+                ctx,
+                "groovers grid",
+                baked.grid.nx,
+                baked.grid.ny,
+                wgpu::TextureFormat::Rgba32Uint,
+                bytemuck::cast_slice(&t.grid_texels),
+            );
+            let data = upload_texture(
+                ctx,
+                "groovers data",
+                t.data_width,
+                t.data_height,
+                wgpu::TextureFormat::Rgba32Float,
+                bytemuck::cast_slice(&t.data_texels),
+            );
+            Ok(Self {
+                grid_view: grid.create_view(&Default::default()),
+                data_view: data.create_view(&Default::default()),
+                h_top: baked.slab.1,
+                bytes: baked.grid_bytes() + baked.data_bytes(),
+            })
+        })
+    }
+}
+
+fn upload_texture(
+    ctx: &GpuContext,
+    label: &str,
+    width: u32,
+    height: u32,
+    format: wgpu::TextureFormat,
+    bytes: &[u8],
+) -> wgpu::Texture {
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: 1,
+    };
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    ctx.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(width * 16),
+            rows_per_image: Some(height),
+        },
+        size,
+    );
+    texture
+}

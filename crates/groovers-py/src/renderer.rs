@@ -1,0 +1,207 @@
+//! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
+
+use crate::errors;
+use crate::surface::BakedSurface;
+use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+/// How many uploaded surfaces a renderer keeps (least recently used go first).
+const SURFACE_CACHE: usize = 16;
+
+/// A GPU device for one backend. Surfaces are uploaded on first use and then reused.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct Renderer {
+    ctx: Arc<GpuContext>,
+    surfaces: Mutex<SurfaceCache>,
+}
+
+#[derive(Default)]
+struct SurfaceCache {
+    by_id: HashMap<u64, (Arc<GpuSurface>, u64)>,
+    clock: u64,
+    uploads: u64,
+}
+
+const AOV_NAMES: [&str; 5] = ["color", "position", "normal", "material", "depth"];
+
+fn parse_aovs(names: &[String]) -> PyResult<Aovs> {
+    let mut a = Aovs::default();
+    for n in names {
+        match n.as_str() {
+            "color" => a.color = true,
+            "position" => a.position = true,
+            "normal" => a.normal = true,
+            "material" => a.material = true,
+            "depth" => a.depth = true,
+            other => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "unknown AOV {other:?}; expected some of {AOV_NAMES:?}"
+                )));
+            }
+        }
+    }
+    Ok(a)
+}
+
+impl Renderer {
+    fn gpu_surface(&self, py: Python<'_>, surface: &BakedSurface) -> PyResult<Arc<GpuSurface>> {
+        let mut cache = self
+            .surfaces
+            .lock()
+            .map_err(|_| errors::groovers_error(py, "renderer state poisoned"))?;
+        cache.clock += 1;
+        let now = cache.clock;
+        if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+            *used = now;
+            return Ok(s.clone());
+        }
+        let ctx = self.ctx.clone();
+        let baked = surface.baked.clone();
+        let uploaded = py
+            .detach(|| GpuSurface::upload(&ctx, &baked))
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        let uploaded = Arc::new(uploaded);
+        if cache.by_id.len() >= SURFACE_CACHE
+            && let Some(oldest) = cache
+                .by_id
+                .iter()
+                .min_by_key(|(_, (_, used))| *used)
+                .map(|(k, _)| *k)
+        {
+            cache.by_id.remove(&oldest);
+        }
+        cache.by_id.insert(surface.key(), (uploaded.clone(), now));
+        cache.uploads += 1;
+        Ok(uploaded)
+    }
+}
+
+#[pymethods]
+impl Renderer {
+    /// Opens a GPU adapter for `backend` ("auto", "vulkan", "metal", "dx12" or "gl").
+    #[new]
+    #[pyo3(signature = (backend = "auto"))]
+    fn new(py: Python<'_>, backend: &str) -> PyResult<Self> {
+        let b = Backend::from_name(backend).ok_or_else(|| {
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "unknown backend {backend:?}; expected \"auto\", \"vulkan\", \"metal\", \"dx12\" or \"gl\""
+            ))
+        })?;
+        let ctx = py
+            .detach(|| GpuContext::new(b))
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        Ok(Self {
+            ctx: Arc::new(ctx),
+            surfaces: Mutex::new(SurfaceCache::default()),
+        })
+    }
+
+    /// The adapter: name, backend, driver, device_type.
+    fn adapter_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = self.ctx.adapter();
+        let d = PyDict::new(py);
+        d.set_item("name", &a.name)?;
+        d.set_item("backend", &a.backend)?;
+        d.set_item("driver", &a.driver)?;
+        d.set_item("device_type", &a.device_type)?;
+        d.set_item("max_texture_side", self.ctx.max_texture_side())?;
+        Ok(d)
+    }
+
+    /// How many surfaces this renderer has uploaded so far.
+    #[getter]
+    fn uploads(&self) -> u64 {
+        self.surfaces.lock().map(|c| c.uploads).unwrap_or(0)
+    }
+
+    /// Renders `surface` with the camera, lights and settings of `scene_json` and returns the
+    /// AOVs asked for as numpy arrays (DESIGN §4). Releases the GIL while rendering.
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        surface: &BakedSurface,
+        scene_json: &str,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let aov_set = parse_aovs(&aovs)?;
+        let scene =
+            groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+        let gpu_surface = self.gpu_surface(py, surface)?;
+        let ctx = self.ctx.clone();
+        let images = py
+            .detach(|| {
+                ctx.render(
+                    &gpu_surface,
+                    &FrameRequest {
+                        scene: &scene,
+                        width,
+                        height,
+                        aovs: aov_set,
+                    },
+                )
+            })
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        images_to_dict(py, images)
+    }
+
+    /// Renders `count` frames without readback and returns each one's GPU seconds (benches).
+    fn time_frames(
+        &self,
+        py: Python<'_>,
+        surface: &BakedSurface,
+        scene_json: &str,
+        width: u32,
+        height: u32,
+        count: usize,
+    ) -> PyResult<Vec<f64>> {
+        let scene =
+            groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+        let gpu_surface = self.gpu_surface(py, surface)?;
+        let ctx = self.ctx.clone();
+        let aovs = Aovs {
+            color: true,
+            ..Default::default()
+        };
+        py.detach(|| {
+            ctx.time_frames(
+                &gpu_surface,
+                &FrameRequest {
+                    scene: &scene,
+                    width,
+                    height,
+                    aovs,
+                },
+                count,
+            )
+        })
+        .map_err(|e| errors::from_gpu(py, &e))
+    }
+}
+
+fn images_to_dict(py: Python<'_>, f: FrameImages) -> PyResult<Bound<'_, PyDict>> {
+    let (h, w) = (f.height as usize, f.width as usize);
+    let d = PyDict::new(py);
+    if let Some(c) = f.color {
+        d.set_item("color", c.into_pyarray(py).reshape([h, w, 4])?)?;
+    }
+    if let Some(p) = f.position {
+        d.set_item("position", p.into_pyarray(py).reshape([h, w, 4])?)?;
+    }
+    if let Some(n) = f.normal {
+        d.set_item("normal", n.into_pyarray(py).reshape([h, w, 4])?)?;
+    }
+    if let Some(m) = f.material {
+        d.set_item("material", m.into_pyarray(py).reshape([h, w])?)?;
+    }
+    if let Some(z) = f.depth {
+        d.set_item("depth", z.into_pyarray(py).reshape([h, w])?)?;
+    }
+    d.set_item("gpu_seconds", f.gpu_seconds)?;
+    Ok(d)
+}

@@ -1,0 +1,90 @@
+//! `BakedSurface`: a scene's surface baked into the grid and data textures.
+
+use crate::errors;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// A surface baked once; render it with any camera through `Renderer.render`.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct BakedSurface {
+    pub(crate) baked: Arc<groovers_core::BakedSurface>,
+    id: u64,
+}
+
+impl BakedSurface {
+    /// The id, for Rust callers (the getter is a Python method).
+    pub(crate) fn key(&self) -> u64 {
+        self.id
+    }
+}
+
+#[pymethods]
+impl BakedSurface {
+    /// Validates `scene_json` and bakes its surface.
+    #[new]
+    fn new(py: Python<'_>, scene_json: &str) -> PyResult<Self> {
+        let scene =
+            groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+        let baked = py
+            .detach(|| groovers_core::BakedSurface::bake(&scene.surface, &scene.mesh))
+            .map_err(|e| errors::groovers_error(py, e.to_string()))?;
+        Ok(Self {
+            baked: Arc::new(baked),
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        })
+    }
+
+    /// Unique per bake: equal ids mean the same textures.
+    #[getter]
+    fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// Seconds the bake took.
+    #[getter]
+    fn bake_seconds(&self) -> f64 {
+        self.baked.stats.seconds
+    }
+
+    /// Figures about the bake: grid, segments, cell lists, texture sizes and bytes.
+    fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let b = &self.baked;
+        let d = PyDict::new(py);
+        d.set_item("grid", [b.grid.nx, b.grid.ny])?;
+        d.set_item("cell_size", [b.grid.cell.x, b.grid.cell.y])?;
+        d.set_item("segments", b.stats.segments)?;
+        d.set_item("nonempty_cells", b.stats.nonempty_cells)?;
+        d.set_item("longest_list", b.stats.longest_list)?;
+        d.set_item("mean_list", b.stats.mean_list)?;
+        let texture =
+            |w: u32, h: u32, format: &str, bytes: usize| -> PyResult<Bound<'py, PyDict>> {
+                let t = PyDict::new(py);
+                t.set_item("width", w)?;
+                t.set_item("height", h)?;
+                t.set_item("format", format)?;
+                t.set_item("bytes", bytes)?;
+                Ok(t)
+            };
+        d.set_item(
+            "grid_texture",
+            texture(b.grid.nx, b.grid.ny, "rgba32uint", b.grid_bytes())?,
+        )?;
+        d.set_item(
+            "data_texture",
+            texture(
+                b.textures.data_width,
+                b.textures.data_height,
+                "rgba32float",
+                b.data_bytes(),
+            )?,
+        )?;
+        d.set_item("format_version", groovers_core::bake::pack::FORMAT_VERSION)?;
+        d.set_item("bake_seconds", b.stats.seconds)?;
+        d.set_item("slab", [b.slab.0, b.slab.1])?;
+        Ok(d)
+    }
+}
