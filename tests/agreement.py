@@ -1,0 +1,55 @@
+"""Comparison of a render against the ground-truth tracer, AOV by AOV (DESIGN §5).
+
+Tolerances (stated once, here): a pixel agrees in position when |Δu|, |Δv| and |Δh| are all
+≤ 1e-3 texture units and both hit or both miss; in material when the indices are equal; in normal
+when every component is within 1e-3; in colour when every channel is within 2 of 255 (the shader
+computes in f32 and the GPU rounds its unorm target, the tracer in f64). Only pixels away from
+discontinuities count: the tracer's `discontinuity_mask` (radius 1), which includes shadow edges.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+POSITION_TOL = 1e-3
+NORMAL_TOL = 1e-3
+COLOR_TOL = 2
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """Fractions of the compared pixels that agree, per AOV."""
+
+    compared: int
+    position: float
+    material: float
+    normal: float
+    color: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {"compared": self.compared, "position": self.position, "material": self.material,
+                "normal": self.normal, "color": self.color}
+
+
+def compare(render: dict[str, np.ndarray], truth: dict[str, np.ndarray]) -> Agreement:
+    """How far `render` (groovers' AOVs) agrees with `truth` (groundtruth.trace's)."""
+    from groundtruth import discontinuity_mask
+
+    keep = ~discontinuity_mask(truth, radius=1)
+    n = int(keep.sum())
+    hit_r = render["material"] >= 0
+    hit_t = truth["material"] >= 0
+    same_hit = hit_r == hit_t
+    dpos = np.abs(render["position"][..., :3] - truth["position"][..., :3]).max(axis=-1)
+    dnrm = np.abs(render["normal"][..., :3] - truth["normal"][..., :3]).max(axis=-1)
+    dcol = np.abs(render["color"].astype(int) - truth["color"].astype(int)).max(axis=-1)
+    frac = lambda ok: float((ok & keep).sum()) / max(n, 1)  # noqa: E731
+    return Agreement(
+        compared=n,
+        position=frac(same_hit & (dpos <= POSITION_TOL)),
+        material=frac(render["material"] == truth["material"]),
+        normal=frac(same_hit & (dnrm <= NORMAL_TOL)),
+        color=frac(dcol <= COLOR_TOL),
+    )

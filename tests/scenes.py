@@ -1,0 +1,140 @@
+"""Scenes the render tests compare against the ground-truth tracer (DESIGN §5).
+
+Each is a scene v1 dict on the unit plane, chosen to exercise one part of DESIGN §3: oblique and
+grazing views, an orthographic top-down view, crossings, protrusions, undercuts and shadows.
+Free ends are "butt" and placed where they are seen, since round caps are not rendered yet.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+MATERIALS = {
+    "stone": {"diffuse": [0.6, 0.55, 0.5], "specular": [0.1, 0.1, 0.1], "shininess": 16},
+    "groove": {"diffuse": [0.25, 0.2, 0.16], "specular": [0.3, 0.3, 0.3], "shininess": 64},
+    "ridge": {"diffuse": [0.3, 0.45, 0.6], "specular": [0.2, 0.2, 0.2], "shininess": 8},
+}
+
+PROFILES = {
+    "v": {"points": [[-0.05, 0], [0, -0.04], [0.05, 0]]},
+    "v_shallow": {"points": [[-0.04, 0], [0, -0.015], [0.04, 0]]},
+    "square": {"points": [[-0.04, 0], [-0.04, -0.05], [0.04, -0.05], [0.04, 0]]},
+    "ridge": {"points": [[-0.06, 0], [-0.02, 0.04], [0.02, 0.04], [0.06, 0]]},
+    "dovetail": {"points": [[-0.03, 0], [-0.06, -0.05], [0.06, -0.05], [0.03, 0]]},
+}
+
+
+def _scene(camera: dict[str, Any], paths: list[dict[str, Any]], **extra: Any) -> dict[str, Any]:
+    scene: dict[str, Any] = {
+        "groovers_scene": 1,
+        "camera": camera,
+        "lights": [
+            {"type": "directional", "to_light": [0.3, -0.5, 0.8], "intensity": 0.9},
+            {"type": "point", "position": [0.2, 0.3, 0.6], "color": [1, 0.9, 0.8], "intensity": 0.2},
+        ],
+        "ambient": [0.1, 0.1, 0.1],
+        "background": [0.05, 0.05, 0.08, 1.0],
+        "mesh": {"type": "plane", "size": [1, 1]},
+        "surface": {
+            "base_material": "stone",
+            "materials": copy.deepcopy(MATERIALS),
+            "profiles": copy.deepcopy(PROFILES),
+            "paths": paths,
+        },
+        "render": {"width": 64, "height": 48, "shadows": True},
+    }
+    for key, value in extra.items():
+        scene[key] = value
+    return scene
+
+
+def _persp(eye: list[float], target: list[float], fov: float = 40.0) -> dict[str, Any]:
+    return {"eye": eye, "target": target, "up": [0, 0, 1], "projection": "perspective", "fov_y_deg": fov}
+
+
+def _path(points: list[list[float]], profile: str, material: str = "groove", **kw: Any) -> dict[str, Any]:
+    return {"points": points, "profile": profile, "material": material, "cap": "butt", **kw}
+
+
+def oblique_crossing() -> dict[str, Any]:
+    """Two V grooves of different depths crossing, seen obliquely."""
+    return _scene(
+        _persp([0.5, -0.5, 0.9], [0.5, 0.5, 0.0]),
+        [_path([[0.05, 0.3], [0.95, 0.7]], "v"), _path([[0.2, 0.9], [0.8, 0.1]], "v_shallow")],
+    )
+
+
+def grazing_square() -> dict[str, Any]:
+    """A square groove and a bent one seen at a grazing angle: walls hide the floor."""
+    return _scene(
+        _persp([0.5, -0.35, 0.12], [0.5, 0.6, 0.0], fov=35.0),
+        [
+            _path([[0.05, 0.45], [0.95, 0.55]], "square"),
+            _path([[0.2, 0.75], [0.5, 0.95], [0.85, 0.7]], "v"),
+        ],
+    )
+
+
+def ortho_top_down() -> dict[str, Any]:
+    """Orthographic view straight down on a mitred polyline, a closed path and a crossing."""
+    return _scene(
+        {"eye": [0.5, 0.5, 2.0], "target": [0.5, 0.5, 0.0], "up": [0, 1, 0],
+         "projection": "orthographic", "ortho_height": 1.05},
+        [
+            _path([[0.1, 0.15], [0.5, 0.45], [0.9, 0.2]], "v"),
+            _path([[0.15, 0.6], [0.45, 0.6], [0.45, 0.9], [0.15, 0.9]], "square", closed=True),
+            _path([[0.6, 0.55], [0.9, 0.95]], "v_shallow"),
+        ],
+    )
+
+
+def ridge_cut_by_groove() -> dict[str, Any]:
+    """A protruding ridge crossed by a groove: the groove's wedge cuts through the ridge."""
+    return _scene(
+        _persp([0.9, -0.3, 0.7], [0.5, 0.5, 0.0]),
+        [_path([[0.1, 0.5], [0.9, 0.5]], "ridge", "ridge"), _path([[0.5, 0.05], [0.5, 0.95]], "v")],
+    )
+
+
+def dovetail_grazing() -> dict[str, Any]:
+    """An undercut (dovetail) groove seen at a grazing angle along and across it."""
+    return _scene(
+        _persp([0.15, -0.3, 0.15], [0.55, 0.6, 0.0], fov=35.0),
+        [_path([[0.05, 0.5], [0.95, 0.6]], "dovetail"), _path([[0.6, 0.1], [0.7, 0.95]], "dovetail")],
+    )
+
+
+def low_sun_shadows() -> dict[str, Any]:
+    """A ridge and a square groove under a low light: shadows on the base and inside the groove."""
+    scene = _scene(
+        _persp([0.5, -0.4, 0.8], [0.5, 0.5, 0.0]),
+        [_path([[0.1, 0.3], [0.9, 0.35]], "ridge", "ridge"), _path([[0.15, 0.7], [0.85, 0.65]], "square")],
+    )
+    scene["lights"] = [{"type": "directional", "to_light": [0.1, 0.6, 0.35], "intensity": 1.0},
+                       {"type": "point", "position": [0.9, 0.9, 0.15], "intensity": 0.05}]
+    return scene
+
+
+def ortho_oblique_mixed() -> dict[str, Any]:
+    """An oblique orthographic view of grooves, a ridge and a dovetail together."""
+    return _scene(
+        {"eye": [1.2, -0.4, 0.9], "target": [0.5, 0.5, 0.0], "up": [0, 0, 1],
+         "projection": "orthographic", "ortho_height": 1.1},
+        [
+            _path([[0.1, 0.2], [0.9, 0.3]], "ridge", "ridge"),
+            _path([[0.3, 0.05], [0.35, 0.95]], "v"),
+            _path([[0.1, 0.75], [0.5, 0.55], [0.9, 0.8]], "dovetail"),
+        ],
+    )
+
+
+ALL = {
+    "oblique_crossing": oblique_crossing,
+    "grazing_square": grazing_square,
+    "ortho_top_down": ortho_top_down,
+    "ridge_cut_by_groove": ridge_cut_by_groove,
+    "dovetail_grazing": dovetail_grazing,
+    "low_sun_shadows": low_sun_shadows,
+    "ortho_oblique_mixed": ortho_oblique_mixed,
+}

@@ -1,0 +1,45 @@
+"""Renders compared with the independent ground-truth tracer (issue 2, item 9; DESIGN §5).
+
+At least 99 % of the pixels away from discontinuities must agree in position (within 1e-3) and in
+material; normals and colour are held to the same 99 % (tolerances in agreement.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import groovers
+import groundtruth
+import scenes
+from agreement import compare
+
+AOVS = ("color", "position", "normal", "material", "depth")
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("name", sorted(scenes.ALL))
+def test_render_agrees_with_ground_truth(name: str) -> None:
+    scene = scenes.ALL[name]()
+    frame = groovers.render(scene, aovs=AOVS)
+    truth = groundtruth.trace(scene)
+    render = {a: frame[a] for a in AOVS}
+    result = compare(render, truth)
+    assert result.compared > 0.5 * frame.width * frame.height, "most of the image must be compared"
+    assert (truth["material"] >= 0).mean() > 0.3, "the scene must show the surface"
+    for aov in ("position", "material", "normal", "color"):
+        assert getattr(result, aov) >= 0.99, f"{name}: {aov} agrees in only {getattr(result, aov):.4f} ({result})"
+
+
+@pytest.mark.gpu
+def test_scenes_exercise_what_they_claim() -> None:
+    """The comparison would be hollow if the features were not seen: check the tracer's view."""
+    truth = groundtruth.trace(scenes.ridge_cut_by_groove())
+    assert (truth["position"][..., 2] > 0.01).mean() > 0.02, "the ridge is visible"
+    assert (truth["position"][..., 2] < -0.01).mean() > 0.02, "the groove is visible"
+    shadows = groundtruth.trace(scenes.low_sun_shadows())
+    lit = shadows["lit"][..., 0]
+    hit = shadows["material"] >= 0
+    assert (hit & ~lit).mean() > 0.05, "the low light casts visible shadows"
+    dove = groundtruth.trace(scenes.dovetail_grazing())
+    assert np.any(dove["position"][..., 2] < -0.04), "the undercut floor is seen"
