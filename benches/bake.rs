@@ -1,1 +1,27 @@
-fn main(){}
+//! Bake throughput (issue 2): segments per second for 1k, 10k and 100k random segments.
+//!
+//! `cargo bench -p groovers-benches --bench bake`; Criterion reports elements/s.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use groovers_benches::random_scratches;
+use groovers_core::BakedSurface;
+use groovers_core::scene::Mesh;
+
+fn bake_throughput(c: &mut Criterion) {
+    let mesh = Mesh::Plane {
+        size: glam::DVec2::ONE,
+    };
+    let mut group = c.benchmark_group("bake");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000, 100_000] {
+        let surface = random_scratches(n, 42);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &surface, |b, s| {
+            b.iter(|| BakedSurface::bake(s, &mesh).expect("bakes"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bake_throughput);
+criterion_main!(benches);

@@ -42,7 +42,7 @@ def _scene(camera: dict[str, Any], paths: list[dict[str, Any]], **extra: Any) ->
             "profiles": copy.deepcopy(PROFILES),
             "paths": paths,
         },
-        "render": {"width": 64, "height": 48, "shadows": True},
+        "render": {"width": 96, "height": 72, "shadows": True},
     }
     for key, value in extra.items():
         scene[key] = value

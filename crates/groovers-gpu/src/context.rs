@@ -76,18 +76,34 @@ impl GpuContext {
     /// Opens the first adapter wgpu finds for `backend`, with that adapter's own limits
     /// (lavapipe allows 16384² textures, more than wgpu's defaults).
     pub fn new(backend: Backend) -> Result<Self, GpuError> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = backend.backends();
-        let instance = wgpu::Instance::new(desc);
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| {
+        // "auto" asks the primary APIs first and GL only where they have nothing: probing GL
+        // needs a display server and complains on stderr where there is none.
+        let tries: &[wgpu::Backends] = match backend {
+            Backend::Auto => &[wgpu::Backends::PRIMARY, wgpu::Backends::GL],
+            other => &[other.backends()],
+        };
+        let mut last_error = String::new();
+        let mut found = None;
+        for &backends in tries {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            match pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: None,
+                apply_limit_buckets: false,
+            })) {
+                Ok(adapter) => {
+                    found = Some(adapter);
+                    break;
+                }
+                Err(e) => last_error = e.to_string(),
+            }
+        }
+        let adapter = found.ok_or_else(|| {
             GpuError::NoAdapter(format!(
-                "no GPU adapter found for backend {backend:?} ({e}). {NO_ADAPTER_HELP}"
+                "no GPU adapter found for backend {backend:?} ({last_error}). {NO_ADAPTER_HELP}"
             ))
         })?;
         let info = adapter.get_info();

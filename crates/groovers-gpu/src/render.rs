@@ -5,7 +5,7 @@ use crate::error::GpuError;
 use crate::readback::{padded_row_bytes, read_buffers, staging_buffer, wait_idle};
 use crate::surface::GpuSurface;
 use crate::uniforms::{FrameUniform, aov_bits};
-use groovers_core::scene::Scene;
+use groovers_core::scene::View;
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -27,8 +27,8 @@ pub struct Aovs {
 /// What to render.
 #[derive(Debug, Clone, Copy)]
 pub struct FrameRequest<'a> {
-    /// Camera, lights, ambient, background and shadows come from here.
-    pub scene: &'a Scene,
+    /// Camera, lights, ambient, background and shadows.
+    pub view: &'a View,
     /// Image width.
     pub width: u32,
     /// Image height.
@@ -278,7 +278,8 @@ impl GpuContext {
             let mask = (aovs.position as u32 * aov_bits::POSITION)
                 | (aovs.normal as u32 * aov_bits::NORMAL)
                 | (aovs.depth as u32 * aov_bits::DEPTH);
-            let uniform = FrameUniform::new(request.scene, w, h, surface.h_top, mask);
+            let uniform =
+                FrameUniform::new(request.view, surface.extent, w, h, surface.h_top, mask);
             self.queue
                 .write_buffer(&p.uniform, 0, bytemuck::bytes_of(&uniform));
             let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {

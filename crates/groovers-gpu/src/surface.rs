@@ -12,6 +12,8 @@ pub struct GpuSurface {
     pub h_top: f64,
     /// Bytes uploaded (both textures).
     pub bytes: usize,
+    /// The texture-space rectangle the surface covers (the plane's size).
+    pub extent: glam::DVec2,
 }
 
 impl GpuSurface {
@@ -51,6 +53,7 @@ impl GpuSurface {
                 data_view: data.create_view(&Default::default()),
                 h_top: baked.slab.1,
                 bytes: baked.grid_bytes() + baked.data_bytes(),
+                extent: baked.grid.extent,
             })
         })
     }

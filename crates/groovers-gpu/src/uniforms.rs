@@ -2,9 +2,10 @@
 //! two in sync; `tests/shaders.rs` checks the size against naga's layout).
 
 use bytemuck::{Pod, Zeroable};
+use glam::DVec2;
 use glam::DVec3;
 use groovers_core::camera::{CameraFrame, view_projection};
-use groovers_core::scene::{Light, Projection, Scene};
+use groovers_core::scene::{Light, Projection, View};
 
 /// Most lights one frame shades with (`MAX_LIGHTS` in the shader).
 pub const MAX_LIGHTS: usize = 8;
@@ -74,10 +75,17 @@ fn v4(v: DVec3, w: f64) -> [f32; 4] {
 }
 
 impl FrameUniform {
-    /// The uniform for rendering `scene` at `width` × `height` over a proxy at `h_top`.
-    pub fn new(scene: &Scene, width: u32, height: u32, h_top: f64, aov_mask: u32) -> Self {
+    /// The uniform for rendering `scene` at `width` × `height` over a plane of `size` whose
+    /// proxy sits at `h_top`.
+    pub fn new(
+        scene: &View,
+        size: DVec2,
+        width: u32,
+        height: u32,
+        h_top: f64,
+        aov_mask: u32,
+    ) -> Self {
         let frame = CameraFrame::new(&scene.camera);
-        let size = scene.mesh.uv_extent();
         // Depth range enclosing the proxy from this eye: the proxy's depth only decides coverage.
         let corners = [(0.0, 0.0), (size.x, 0.0), (0.0, size.y), (size.x, size.y)];
         let far = corners

@@ -118,20 +118,21 @@ impl Renderer {
         self.surfaces.lock().map(|c| c.uploads).unwrap_or(0)
     }
 
-    /// Renders `surface` with the camera, lights and settings of `scene_json` and returns the
-    /// AOVs asked for as numpy arrays (DESIGN §4). Releases the GIL while rendering.
+    /// Renders `surface` with the camera, lights and settings of `view_json` (a scene document
+    /// without `mesh` and `surface`) and returns the AOVs asked for as numpy arrays (DESIGN §4),
+    /// plus "gpu_seconds". Releases the GIL while rendering.
     fn render<'py>(
         &self,
         py: Python<'py>,
         surface: &BakedSurface,
-        scene_json: &str,
+        view_json: &str,
         width: u32,
         height: u32,
         aovs: Vec<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let aov_set = parse_aovs(&aovs)?;
-        let scene =
-            groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+        let view = groovers_core::scene::parse_view_json(view_json)
+            .map_err(|e| errors::from_scene(py, &e))?;
         let gpu_surface = self.gpu_surface(py, surface)?;
         let ctx = self.ctx.clone();
         let images = py
@@ -139,7 +140,7 @@ impl Renderer {
                 ctx.render(
                     &gpu_surface,
                     &FrameRequest {
-                        scene: &scene,
+                        view: &view,
                         width,
                         height,
                         aovs: aov_set,
@@ -155,13 +156,13 @@ impl Renderer {
         &self,
         py: Python<'_>,
         surface: &BakedSurface,
-        scene_json: &str,
+        view_json: &str,
         width: u32,
         height: u32,
         count: usize,
     ) -> PyResult<Vec<f64>> {
-        let scene =
-            groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+        let view = groovers_core::scene::parse_view_json(view_json)
+            .map_err(|e| errors::from_scene(py, &e))?;
         let gpu_surface = self.gpu_surface(py, surface)?;
         let ctx = self.ctx.clone();
         let aovs = Aovs {
@@ -172,7 +173,7 @@ impl Renderer {
             ctx.time_frames(
                 &gpu_surface,
                 &FrameRequest {
-                    scene: &scene,
+                    view: &view,
                     width,
                     height,
                     aovs,

@@ -9,7 +9,7 @@ mod json_text;
 mod parse;
 mod to_json;
 
-pub use parse::{parse_scene_json, parse_scene_value};
+pub use parse::{parse_scene_json, parse_scene_value, parse_view_json};
 pub use to_json::scene_to_json;
 
 use glam::{DVec2, DVec3};
@@ -34,6 +34,35 @@ pub struct Scene {
     pub surface: Surface,
     /// Default output settings.
     pub render: RenderSettings,
+}
+
+/// What a frame is rendered with besides the surface: the parts of a scene that may change
+/// from frame to frame without re-baking.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View {
+    /// The viewpoint.
+    pub camera: Camera,
+    /// Light sources, in file order.
+    pub lights: Vec<Light>,
+    /// Linear RGB ambient light.
+    pub ambient: DVec3,
+    /// Linear RGBA background.
+    pub background: [f64; 4],
+    /// Output settings.
+    pub render: RenderSettings,
+}
+
+impl Scene {
+    /// The scene's view (camera, lights, ambient, background, render settings).
+    pub fn view(&self) -> View {
+        View {
+            camera: self.camera.clone(),
+            lights: self.lights.clone(),
+            ambient: self.ambient,
+            background: self.background,
+            render: self.render,
+        }
+    }
 }
 
 /// The camera (DESIGN §2 "Camera").

@@ -36,6 +36,40 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
         "surface",
         "render",
     ])?;
+    check_version(&top)?;
+    let mesh = parse_mesh(&top.required("mesh")?)?;
+    let surface = parse_surface(&top.required("surface")?, mesh.scale())?;
+    let view = parse_view(&top)?;
+    Ok(Scene {
+        camera: view.camera,
+        lights: view.lights,
+        ambient: view.ambient,
+        background: view.background,
+        mesh,
+        surface,
+        render: view.render,
+    })
+}
+
+/// Parses and validates a view document: a scene file without its `mesh` and `surface`
+/// (what changes between frames of one baked surface).
+pub fn parse_view_json(text: &str) -> SceneResult<View> {
+    let value: Value = serde_json::from_str(&quote_non_finite_tokens(text))
+        .map_err(|e| SceneError::new("", format!("not valid JSON: {e}")))?;
+    let root = Node::root(&value);
+    let top = root.object(&[
+        "groovers_scene",
+        "camera",
+        "lights",
+        "ambient",
+        "background",
+        "render",
+    ])?;
+    check_version(&top)?;
+    parse_view(&top)
+}
+
+fn check_version(top: &Obj) -> SceneResult<()> {
     let version = top.required("groovers_scene")?;
     if version.value.as_u64() != Some(SCENE_VERSION) {
         return Err(version.error(format!(
@@ -43,10 +77,11 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
             version.value
         )));
     }
-    let mesh = parse_mesh(&top.required("mesh")?)?;
-    let scale = mesh.scale();
-    let surface = parse_surface(&top.required("surface")?, scale)?;
-    Ok(Scene {
+    Ok(())
+}
+
+fn parse_view(top: &Obj) -> SceneResult<View> {
+    Ok(View {
         camera: parse_camera(&top.required("camera")?)?,
         lights: match top.optional("lights") {
             Some(n) => {
@@ -68,8 +103,6 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
             Some(n) => n.color4()?,
             None => [0.0, 0.0, 0.0, 1.0],
         },
-        mesh,
-        surface,
         render: match top.optional("render") {
             Some(n) => parse_render(&n)?,
             None => RenderSettings {

@@ -1,0 +1,123 @@
+# Stubs of the extension module built from crates/groovers-py (PyO3). Checked against the built
+# module by tests/test_stubs.py (mypy.stubtest); keep the two in step.
+
+from typing import Any, Literal, Self, TypedDict, final, type_check_only
+
+import os
+
+import numpy as np
+import numpy.typing as npt
+
+class GrooversError(Exception):
+    """Base of every groovers exception."""
+
+class SceneError(GrooversError, ValueError):
+    """An invalid scene; the message is "FIELD.PATH: problem"."""
+
+class NoAdapterError(GrooversError, RuntimeError):
+    """wgpu found no adapter for the asked backend; the message says how to get one."""
+
+class RenderError(GrooversError, RuntimeError):
+    """The GPU failed while rendering or reading back."""
+
+__all__ = [
+    "GrooversError",
+    "SceneError",
+    "NoAdapterError",
+    "RenderError",
+    "normalize_scene",
+    "encode_png",
+    "write_exr",
+    "BakedSurface",
+    "Renderer",
+    "FORMAT_VERSION",
+]
+
+#: Version of the baked texture layout (also in BakedSurface.info()["format_version"]).
+FORMAT_VERSION: int
+
+def normalize_scene(scene_json: str) -> str:
+    """Validate scene v1 JSON; return it canonical (defaults filled in, directions unit)."""
+
+@type_check_only
+class _TextureInfo(TypedDict):
+    width: int
+    height: int
+    format: str
+    bytes: int
+
+@type_check_only
+class _SurfaceInfo(TypedDict):
+    grid: list[int]
+    cell_size: list[float]
+    segments: int
+    nonempty_cells: int
+    longest_list: int
+    mean_list: float
+    grid_texture: _TextureInfo
+    data_texture: _TextureInfo
+    format_version: int
+    bake_seconds: float
+    slab: list[float]
+
+@type_check_only
+class _AdapterInfo(TypedDict):
+    name: str
+    backend: str
+    driver: str
+    device_type: str
+    max_texture_side: int
+
+_Backend = Literal["auto", "vulkan", "metal", "dx12", "gl"]
+
+@final
+class BakedSurface:
+    """A scene's surface, validated and baked into the grid and data textures."""
+
+    def __new__(cls, scene_json: str) -> Self:
+        """Validate `scene_json` and bake its surface (raises SceneError)."""
+    @property
+    def id(self) -> int:
+        """Unique per bake: equal ids mean the same textures."""
+    @property
+    def bake_seconds(self) -> float:
+        """Seconds the bake took."""
+    def info(self) -> _SurfaceInfo: ...
+
+@final
+class Renderer:
+    """A wgpu device with the render pipeline; uploads each surface once."""
+
+    def __new__(cls, backend: _Backend | str = "auto") -> Self:
+        """Open an adapter for `backend` (raises NoAdapterError where there is none)."""
+    @property
+    def uploads(self) -> int:
+        """How many surfaces this renderer has uploaded."""
+    def adapter_info(self) -> _AdapterInfo: ...
+    def render(
+        self,
+        surface: BakedSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        aovs: list[str],
+    ) -> dict[str, Any]:
+        """The AOVs asked for, as numpy arrays, and "gpu_seconds" (float).
+
+        `view_json` is a scene document without its "mesh" and "surface": the camera, lights,
+        ambient, background and render settings, which may change without re-baking."""
+    def time_frames(
+        self,
+        surface: BakedSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        count: int,
+    ) -> list[float]:
+        """Render `count` frames without readback; each one's GPU seconds (benchmarks)."""
+
+def encode_png(rgba: npt.NDArray[np.uint8]) -> bytes:
+    """Encode an (H, W, 4) uint8 array as an RGBA PNG."""
+
+def write_exr(path: str | os.PathLike[str], array: npt.NDArray[np.float32]) -> None:
+    """Write an (H, W) or (H, W, C) float32 array as OpenEXR, atomically."""

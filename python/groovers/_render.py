@@ -1,0 +1,246 @@
+"""Rendering: :func:`render` a scene to a :class:`~groovers.Frame`, :func:`info` on its bake.
+
+Baking a surface (grid and data textures) and uploading it to the GPU are the slow steps, and
+they depend only on the surface and the mesh. So this module keeps
+
+- the last few :class:`~groovers.BakedSurface` objects, keyed by the canonical JSON of the
+  scene's ``surface`` and ``mesh``, and
+- one :class:`~groovers.Renderer` per backend, each of which uploads a surface once and reuses
+  it,
+
+and rendering the same scene again with another camera, other lights, background or image size
+re-bakes nothing and re-uploads nothing. The caches are shared by all threads; rendering itself
+releases the GIL.
+"""
+
+from __future__ import annotations
+
+import json
+import operator
+import os
+import threading
+from collections import OrderedDict
+from collections.abc import Iterable, Mapping
+from typing import Any, Final
+
+from groovers._native import BakedSurface, Renderer
+from groovers.errors import RenderError
+from groovers.frame import AOVS, Frame
+from groovers.scene import Scene
+
+__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_SIZE", "info", "render"]
+
+#: The backends :func:`render` accepts ("auto" lets wgpu choose).
+BACKENDS: Final = ("auto", "vulkan", "metal", "dx12", "gl")
+
+#: The largest width or height :func:`render` accepts, in pixels (lavapipe's texture limit).
+MAX_IMAGE_SIZE: Final = 16384
+
+#: How many baked surfaces are kept (least recently used ones are dropped first).
+_SURFACE_CACHE_SIZE: Final = 8
+
+_lock = threading.Lock()
+_surfaces: OrderedDict[str, BakedSurface] = OrderedDict()
+_renderers: dict[str, Renderer] = {}
+
+SceneLike = Scene | Mapping[str, Any] | str | os.PathLike[str]
+
+
+def _scene(scene: SceneLike) -> Scene:
+    if isinstance(scene, Scene):
+        return scene
+    if isinstance(scene, Mapping):
+        return Scene.from_dict(scene)
+    if isinstance(scene, (str, os.PathLike)):
+        return Scene.from_json(scene)
+    raise TypeError(
+        f"expected a Scene, a scene dict or the path of a scene file, got {type(scene).__name__}"
+    )
+
+
+def _size(value: object, name: str) -> int:
+    if isinstance(value, bool):
+        raise TypeError(f"{name} must be an integer, got bool")
+    try:
+        n = operator.index(value)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}") from None
+    if not 1 <= n <= MAX_IMAGE_SIZE:
+        raise ValueError(f"{name} must be between 1 and {MAX_IMAGE_SIZE} pixels, got {n}")
+    return n
+
+
+def _aovs(aovs: str | Iterable[str]) -> tuple[str, ...]:
+    names = (aovs,) if isinstance(aovs, str) else tuple(aovs)
+    for name in names:
+        if name not in AOVS:
+            raise ValueError(f"unknown AOV {name!r}; expected some of: {', '.join(AOVS)}")
+    if not names:
+        raise ValueError(f"aovs is empty; ask for some of: {', '.join(AOVS)}")
+    return tuple(dict.fromkeys(names))  # drop repeats, keep order
+
+
+def _backend(backend: str) -> str:
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; expected one of: {', '.join(BACKENDS)}")
+    return backend
+
+
+def _surface_key(d: Mapping[str, Any]) -> str:
+    return json.dumps(
+        {"mesh": d["mesh"], "surface": d["surface"]},
+        separators=(",", ":"),
+        allow_nan=False,
+        ensure_ascii=False,
+    )
+
+
+def _baked(
+    scene: Scene, d: Mapping[str, Any] | None = None, scene_json: str | None = None
+) -> BakedSurface:
+    """The cached bake of `scene`'s surface and mesh, baking it on a miss (`d` and
+    `scene_json`, when given, are the scene's dict and JSON, to save making them again)."""
+    if d is None:
+        d = scene.to_dict()
+    key = _surface_key(d)
+    with _lock:
+        baked = _surfaces.get(key)
+        if baked is not None:
+            _surfaces.move_to_end(key)
+            return baked
+        # Baked under the lock so that two threads never bake the same surface twice.
+        if scene_json is None:
+            scene_json = json.dumps(d, allow_nan=False, ensure_ascii=False)
+        baked = BakedSurface(scene_json)
+        _surfaces[key] = baked
+        while len(_surfaces) > _SURFACE_CACHE_SIZE:
+            _surfaces.popitem(last=False)
+        return baked
+
+
+def _view_json(d: Mapping[str, Any]) -> str:
+    """The scene without its mesh and surface: all a frame needs beside the baked surface, so
+    a re-render parses only this (however many paths the surface has)."""
+    view = {k: v for k, v in d.items() if k not in ("mesh", "surface")}
+    return json.dumps(view, allow_nan=False, ensure_ascii=False)
+
+
+def _renderer(backend: str = "auto") -> Renderer:
+    """The shared Renderer of `backend` (NoAdapterError is raised, and nothing kept, when
+    there is no adapter)."""
+    with _lock:
+        r = _renderers.get(backend)
+        if r is None:
+            r = Renderer(backend)
+            _renderers[backend] = r
+        return r
+
+
+def _clear_caches() -> None:
+    """Drop every cached bake and renderer (their GPU memory goes when nothing else holds them)."""
+    with _lock:
+        _surfaces.clear()
+        _renderers.clear()
+
+
+def render(
+    scene: SceneLike,
+    width: int | None = None,
+    height: int | None = None,
+    aovs: str | Iterable[str] = ("color",),
+    backend: str = "auto",
+) -> Frame:
+    """Render a scene on the GPU.
+
+    Parameters
+    ----------
+    scene : Scene, dict, or str or path-like
+        A :class:`~groovers.Scene`, a scene v1 dict, or the path of a scene file.
+    width, height : int, optional
+        Image size in pixels, 1 to 16384; default the scene's ``render`` settings.
+    aovs : str or iterable of str, default ("color",)
+        Which AOVs to render: some of "color", "position", "normal", "material", "depth"
+        (DESIGN.md §4). Rendering fewer is faster.
+    backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
+
+    Returns
+    -------
+    Frame
+        The AOVs asked for.
+
+    Raises
+    ------
+    SceneError
+        If the scene is invalid (the message names the field path).
+    NoAdapterError
+        If wgpu finds no adapter for `backend`.
+    RenderError
+        If the GPU fails.
+    ValueError, TypeError
+        For an unknown AOV or backend, or a size that is not an integer in range.
+
+    Examples
+    --------
+    >>> import groovers
+    >>> scene = groovers.Scene(
+    ...     camera=groovers.Camera(eye=(0.5, -0.6, 0.8), target=(0.5, 0.5, 0)),
+    ...     surface=groovers.Surface("stone", {"stone": groovers.Material((0.6, 0.55, 0.5))}, {}),
+    ... )
+    >>> frame = groovers.render(scene, 64, 48, aovs=("color", "depth"))  # doctest: +SKIP
+    >>> frame.color.shape, frame.depth.dtype  # doctest: +SKIP
+    ((48, 64, 4), dtype('float32'))
+
+    Arguments are checked before anything is rendered:
+
+    >>> groovers.render(scene, aovs=("colour",))
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown AOV 'colour'; expected some of: color, position, normal, material, depth
+    """
+    names = _aovs(aovs)
+    backend = _backend(backend)
+    w = None if width is None else _size(width, "width")
+    h = None if height is None else _size(height, "height")
+    s = _scene(scene)
+    w = _size(s.render.width, "width") if w is None else w
+    h = _size(s.render.height, "height") if h is None else h
+
+    d = s.to_dict()
+    baked = _baked(s, d)
+    renderer = _renderer(backend)
+    result = renderer.render(baked, _view_json(d), w, h, list(names))
+    arrays = {name: result[name] for name in names if name in result}
+    if len(arrays) != len(names):
+        missing = [name for name in names if name not in result]
+        raise RenderError(f"the renderer did not return the AOVs {missing} it was asked for")
+    gpu_seconds = result.get("gpu_seconds")
+    return Frame(arrays, gpu_seconds=gpu_seconds if isinstance(gpu_seconds, float) else None)
+
+
+def info(scene: SceneLike) -> dict[str, Any]:
+    """Statistics of a scene's baked surface (the bake is cached, as for :func:`render`).
+
+    Returns
+    -------
+    dict
+        ``grid`` [nx, ny], ``cell_size`` [w, h] (texture units), ``segments``,
+        ``nonempty_cells``, ``longest_list`` and ``mean_list`` (segments per cell; the mean
+        over non-empty cells), ``grid_texture`` and ``data_texture`` (each ``width``,
+        ``height``, ``format``, ``bytes``), ``format_version``, ``bake_seconds``.
+
+    Examples
+    --------
+    >>> import groovers
+    >>> scene = groovers.Scene(
+    ...     camera=groovers.Camera(eye=(0.5, -0.6, 0.8), target=(0.5, 0.5, 0)),
+    ...     surface=groovers.Surface(
+    ...         "stone", {"stone": groovers.Material((0.6, 0.55, 0.5))},
+    ...         {"v": groovers.Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
+    ...         [groovers.Path([(0.1, 0.5), (0.9, 0.5)], "v")]),
+    ... )
+    >>> stats = groovers.info(scene)
+    >>> stats["segments"], stats["longest_list"]
+    (1, 1)
+    """
+    s = _scene(scene)
+    return dict(_baked(s).info())

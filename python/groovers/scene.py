@@ -1,0 +1,1064 @@
+"""Scene builders: scene file version 1 (DESIGN.md §2) as small frozen dataclasses.
+
+A :class:`Scene` is a camera, lights and a :class:`Surface` (materials, profiles and the paths
+swept with them) on a mesh. Build one in Python, or load one with :meth:`Scene.from_json` /
+:meth:`Scene.from_dict`; :meth:`Scene.to_dict` and :meth:`Scene.to_json` give scene v1 back.
+
+Every scene is validated by the native core (``groovers._native.normalize_scene``) when it is
+made, so an invalid one raises :class:`~groovers.SceneError` whose message starts with the path
+of the offending field (``surface.paths[3].points[0]: expected a finite number, got NaN``).
+
+The dictionary form is *canonical*: keys in the order of DESIGN.md §2, every default written
+out, materials and profiles in the order they were given (which fixes the material indices of
+the ``material`` AOV). A scene loaded from a dict or file holds the canonical values the core
+returns (defaults filled in, direction vectors such as ``to_light`` normalised), so
+``Scene.from_dict(d).to_dict()`` is the canonical form of ``d``, and a canonical dict round-trips
+unchanged.
+
+Examples
+--------
+>>> from groovers import Camera, DirectionalLight, Material, Path, Profile, Scene, Surface
+>>> scene = Scene(
+...     camera=Camera(eye=(0.5, -0.6, 0.8), target=(0.5, 0.5, 0.0)),
+...     surface=Surface(
+...         base_material="stone",
+...         materials={"stone": Material((0.6, 0.55, 0.5)), "groove": Material((0.2, 0.18, 0.16))},
+...         profiles={"v": Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
+...         paths=[Path([(0.1, 0.2), (0.9, 0.8)], profile="v", material="groove")],
+...     ),
+...     lights=[DirectionalLight(to_light=(0, 0, 1))],
+... )
+>>> scene.to_dict()["surface"]["paths"]
+[{'points': [[0.1, 0.2], [0.9, 0.8]], 'profile': 'v', 'material': 'groove', 'closed': False, 'cap': 'round'}]
+>>> Scene.from_json(scene.to_json()) == scene
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import numbers
+import operator
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from types import MappingProxyType
+from typing import Any, Literal, TypeAlias, cast
+
+from groovers import _native
+from groovers.errors import SceneError
+
+__all__ = [
+    "SCENE_VERSION",
+    "Camera",
+    "DirectionalLight",
+    "Light",
+    "Material",
+    "Mesh",
+    "Path",
+    "Plane",
+    "PointLight",
+    "Profile",
+    "RenderSettings",
+    "Scene",
+    "Surface",
+]
+
+#: The scene file version this package reads and writes (the ``groovers_scene`` key).
+SCENE_VERSION = 1
+
+Vec2: TypeAlias = tuple[float, float]
+Vec3: TypeAlias = tuple[float, float, float]
+Vec4: TypeAlias = tuple[float, float, float, float]
+Projection: TypeAlias = Literal["perspective", "orthographic"]
+Cap: TypeAlias = Literal["round", "butt"]
+Grid: TypeAlias = Literal["auto"] | tuple[int, int]
+
+_DEFAULT_FOV_Y_DEG = 40.0
+
+
+# -------------------------------------------------------------------------------------------
+# Argument coercion. Builders turn what they are given into tuples of floats (so that scenes
+# are immutable, hashable and compare by value) and reject the wrong *kinds* of value at once.
+# Value checks (finite, positive, non-zero, names that exist...) are the core's: they run when a
+# Scene is made and their messages name the field path.
+# -------------------------------------------------------------------------------------------
+
+
+def _number(value: object, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{what}: expected a number, got {type(value).__name__}")
+    return float(value)
+
+
+def _integer(value: object, what: str) -> int:
+    if isinstance(value, bool):
+        raise TypeError(f"{what}: expected an integer, got bool")
+    try:
+        return operator.index(value)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(f"{what}: expected an integer, got {type(value).__name__}") from None
+
+
+def _boolean(value: object, what: str) -> bool:
+    # numpy.bool_ is not a bool subclass; accept it, but not 0/1 or strings.
+    if isinstance(value, bool) or type(value).__name__ == "bool_":
+        return bool(value)
+    raise TypeError(f"{what}: expected a bool, got {type(value).__name__}")
+
+
+def _string(value: object, what: str) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"{what}: expected a string, got {type(value).__name__}")
+    return value
+
+
+def _vector(value: object, n: int, what: str) -> tuple[float, ...]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"{what}: expected {n} numbers, got {type(value).__name__}")
+    items = tuple(value)
+    if len(items) != n:
+        raise ValueError(f"{what}: expected {n} numbers, got {len(items)}")
+    return tuple(_number(x, what) for x in items)
+
+
+def _vec2(value: object, what: str) -> Vec2:
+    return cast(Vec2, _vector(value, 2, what))
+
+
+def _vec3(value: object, what: str) -> Vec3:
+    return cast(Vec3, _vector(value, 3, what))
+
+
+def _vec4(value: object, what: str) -> Vec4:
+    return cast(Vec4, _vector(value, 4, what))
+
+
+def _points(value: object, what: str) -> tuple[Vec2, ...]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"{what}: expected a sequence of (x, y) points, got {type(value).__name__}")
+    return tuple(_vec2(p, f"{what}[{i}]") for i, p in enumerate(value))
+
+
+def _list(v: Sequence[float]) -> list[float]:
+    return list(v)
+
+
+# -------------------------------------------------------------------------------------------
+# Surface content
+# -------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Material:
+    """A Blinn-Phong material, in linear RGB.
+
+    Parameters
+    ----------
+    diffuse : (r, g, b)
+        Diffuse reflectance.
+    specular : (r, g, b), default (0, 0, 0)
+        Specular reflectance.
+    shininess : float, default 1.0
+        Blinn-Phong exponent, ``>= 0`` (``0 ** 0 == 1``).
+
+    Examples
+    --------
+    >>> Material((0.6, 0.55, 0.5), specular=(0.1, 0.1, 0.1), shininess=16).to_dict()
+    {'diffuse': [0.6, 0.55, 0.5], 'specular': [0.1, 0.1, 0.1], 'shininess': 16.0}
+    """
+
+    diffuse: Vec3
+    specular: Vec3
+    shininess: float
+
+    def __init__(
+        self,
+        diffuse: Sequence[float],
+        specular: Sequence[float] = (0.0, 0.0, 0.0),
+        shininess: float = 1.0,
+    ) -> None:
+        object.__setattr__(self, "diffuse", _vec3(diffuse, "Material.diffuse"))
+        object.__setattr__(self, "specular", _vec3(specular, "Material.specular"))
+        object.__setattr__(self, "shininess", _number(shininess, "Material.shininess"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this material."""
+        return {
+            "diffuse": _list(self.diffuse),
+            "specular": _list(self.specular),
+            "shininess": self.shininess,
+        }
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Profile:
+    """A feature's cross-section: a polyline of (x, y) points (DESIGN.md §3).
+
+    ``x`` is the lateral offset from the path's centreline, positive to the left of the
+    direction of travel; ``y`` is the height (negative inside a groove). The first and last
+    points lie on ``y = 0`` with ``x_first < x_last``, and the polyline must not cross itself.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        The profile polyline, in texture units.
+    facet_materials : sequence of (str or None), optional
+        One material name per profile edge (``len(points) - 1`` entries); ``None`` for an edge
+        means the path's own material. Omitted: every edge has the path's material.
+
+    Examples
+    --------
+    A V-groove 4 units wide and 1.5 deep whose left wall is "rust":
+
+    >>> v = Profile([(-0.02, 0), (0, -0.015), (0.02, 0)], facet_materials=["rust", None])
+    >>> v.to_dict()
+    {'points': [[-0.02, 0.0], [0.0, -0.015], [0.02, 0.0]], 'facet_materials': ['rust', None]}
+    """
+
+    points: tuple[Vec2, ...]
+    facet_materials: tuple[str | None, ...] | None
+
+    def __init__(
+        self,
+        points: Iterable[Sequence[float]],
+        facet_materials: Iterable[str | None] | None = None,
+    ) -> None:
+        object.__setattr__(self, "points", _points(points, "Profile.points"))
+        facets: tuple[str | None, ...] | None = None
+        if facet_materials is not None:
+            if isinstance(facet_materials, str):
+                raise TypeError("Profile.facet_materials: expected a sequence of names, got str")
+            facets = tuple(
+                None if m is None else _string(m, f"Profile.facet_materials[{i}]")
+                for i, m in enumerate(facet_materials)
+            )
+        object.__setattr__(self, "facet_materials", facets)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this profile (``facet_materials`` only when one is named)."""
+        d: dict[str, Any] = {"points": [_list(p) for p in self.points]}
+        if self.facet_materials is not None and any(m is not None for m in self.facet_materials):
+            d["facet_materials"] = list(self.facet_materials)
+        return d
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Path:
+    """A feature: a polyline in texture space swept with a named profile.
+
+    Parameters
+    ----------
+    points : sequence of (u, v)
+        The centreline. Consecutive duplicate points are dropped when the scene is loaded, as
+        is a closed path's repeated first point; at least 2 distinct points must remain.
+    profile : str
+        Name of a profile in :attr:`Surface.profiles`.
+    material : str, optional
+        Name of a material in :attr:`Surface.materials`; default the surface's
+        ``base_material``.
+    closed : bool, default False
+        Join the last point back to the first.
+    cap : {"round", "butt"}, default "round"
+        How free ends look: the profile revolved about the endpoint (as a rotating tool leaves
+        it), or cut square.
+
+    Examples
+    --------
+    >>> Path([(0.1, 0.2), (0.9, 0.8)], profile="v").to_dict(base_material="stone")
+    {'points': [[0.1, 0.2], [0.9, 0.8]], 'profile': 'v', 'material': 'stone', 'closed': False, 'cap': 'round'}
+    """
+
+    points: tuple[Vec2, ...]
+    profile: str
+    material: str | None
+    closed: bool
+    cap: Cap
+
+    def __init__(
+        self,
+        points: Iterable[Sequence[float]],
+        profile: str,
+        material: str | None = None,
+        closed: bool = False,
+        cap: Cap = "round",
+    ) -> None:
+        object.__setattr__(self, "points", _points(points, "Path.points"))
+        object.__setattr__(self, "profile", _string(profile, "Path.profile"))
+        object.__setattr__(
+            self, "material", None if material is None else _string(material, "Path.material")
+        )
+        object.__setattr__(self, "closed", _boolean(closed, "Path.closed"))
+        object.__setattr__(self, "cap", cast(Cap, _string(cap, "Path.cap")))
+
+    def to_dict(self, base_material: str | None = None) -> dict[str, Any]:
+        """The scene v1 form of this path.
+
+        Parameters
+        ----------
+        base_material : str, optional
+            Written as ``material`` when the path has none of its own (the default the core
+            applies); without it the key is left out.
+        """
+        d: dict[str, Any] = {"points": [_list(p) for p in self.points], "profile": self.profile}
+        material = self.material if self.material is not None else base_material
+        if material is not None:
+            d["material"] = material
+        d["closed"] = self.closed
+        d["cap"] = self.cap
+        return d
+
+
+@dataclasses.dataclass(frozen=True, init=False, eq=False, repr=False)
+class Surface:
+    """The detail on a mesh: materials, profiles, and the paths swept with them.
+
+    Parameters
+    ----------
+    base_material : str
+        Material of the base surface (``h = 0``), a key of `materials`.
+    materials : mapping of str to Material
+        The materials, by name. Their order is the order of the indices in the ``material``
+        AOV (the first is 0).
+    profiles : mapping of str to Profile
+        The profiles, by name.
+    paths : sequence of Path, default ()
+        The features; a surface without any is valid (a plain base).
+    grid : "auto" or (nx, ny), default "auto"
+        Size of the bake grid: "auto" picks cells about as wide as the mean feature.
+
+    Examples
+    --------
+    >>> s = Surface("stone", {"stone": Material((0.5, 0.5, 0.5)), "groove": Material((0.2, 0.2, 0.2))},
+    ...             {"v": Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])})
+    >>> list(s.materials)
+    ['stone', 'groove']
+    >>> s.material_index("groove")
+    1
+    """
+
+    base_material: str
+    materials: Mapping[str, Material]
+    profiles: Mapping[str, Profile]
+    paths: tuple[Path, ...]
+    grid: Grid
+
+    def __init__(
+        self,
+        base_material: str,
+        materials: Mapping[str, Material],
+        profiles: Mapping[str, Profile],
+        paths: Iterable[Path] = (),
+        grid: Literal["auto"] | Sequence[int] = "auto",
+    ) -> None:
+        object.__setattr__(self, "base_material", _string(base_material, "Surface.base_material"))
+        object.__setattr__(self, "materials", _named(materials, Material, "Surface.materials"))
+        object.__setattr__(self, "profiles", _named(profiles, Profile, "Surface.profiles"))
+        path_tuple = tuple(paths)
+        for i, p in enumerate(path_tuple):
+            if not isinstance(p, Path):
+                raise TypeError(f"Surface.paths[{i}]: expected a Path, got {type(p).__name__}")
+        object.__setattr__(self, "paths", path_tuple)
+        if isinstance(grid, str):
+            if grid != "auto":
+                raise ValueError(f"Surface.grid: expected 'auto' or (nx, ny), got {grid!r}")
+            object.__setattr__(self, "grid", "auto")
+        else:
+            g = tuple(_integer(n, "Surface.grid") for n in grid)
+            if len(g) != 2:
+                raise ValueError(f"Surface.grid: expected (nx, ny), got {len(g)} numbers")
+            object.__setattr__(self, "grid", g)
+
+    def material_index(self, name: str) -> int:
+        """Index of material `name` in the ``material`` AOV (its position in `materials`)."""
+        for i, key in enumerate(self.materials):
+            if key == name:
+                return i
+        raise KeyError(name)
+
+    def _key(self) -> tuple[Any, ...]:
+        # Order matters (material indices), so compare items in order, not as dicts.
+        return (
+            self.base_material,
+            tuple(self.materials.items()),
+            tuple(self.profiles.items()),
+            self.paths,
+            self.grid,
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Surface):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __repr__(self) -> str:
+        return (
+            f"Surface(base_material={self.base_material!r}, materials={dict(self.materials)!r}, "
+            f"profiles={dict(self.profiles)!r}, paths={list(self.paths)!r}, grid={self.grid!r})"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this surface (paths' default material written out)."""
+        return {
+            "base_material": self.base_material,
+            "materials": {k: m.to_dict() for k, m in self.materials.items()},
+            "profiles": {k: p.to_dict() for k, p in self.profiles.items()},
+            "paths": [p.to_dict(self.base_material) for p in self.paths],
+            "grid": self.grid if self.grid == "auto" else list(self.grid),
+        }
+
+
+def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{what}: expected a mapping of names to {kind.__name__}, got "
+                        f"{type(value).__name__}")
+    out: dict[str, Any] = {}
+    for k, v in value.items():
+        if not isinstance(k, str):
+            raise TypeError(f"{what}: names must be strings, got {type(k).__name__}")
+        if not isinstance(v, kind):
+            raise TypeError(f"{what}[{k!r}]: expected a {kind.__name__}, got {type(v).__name__}")
+        out[k] = v
+    return MappingProxyType(out)
+
+
+# -------------------------------------------------------------------------------------------
+# Camera, lights, mesh, render settings
+# -------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Camera:
+    """A pinhole or orthographic camera (DESIGN.md §2 gives the exact ray of each pixel).
+
+    Parameters
+    ----------
+    eye, target : (x, y, z)
+        World-space position of the camera and the point it looks at (they must differ).
+    up : (x, y, z), default (0, 0, 1)
+        World-space up; must not be parallel to ``target - eye``.
+    projection : {"perspective", "orthographic"}, default "perspective"
+    fov_y_deg : float, default 40.0
+        Vertical field of view in degrees (perspective).
+    ortho_height : float, optional
+        World units visible vertically (orthographic, where it is required).
+
+    Examples
+    --------
+    >>> Camera(eye=(0.5, 0.5, 1), target=(0.5, 0.5, 0), up=(0, 1, 0),
+    ...        projection="orthographic", ortho_height=1.2).to_dict()
+    {'eye': [0.5, 0.5, 1.0], 'target': [0.5, 0.5, 0.0], 'up': [0.0, 1.0, 0.0], 'projection': 'orthographic', 'ortho_height': 1.2}
+    """
+
+    eye: Vec3
+    target: Vec3
+    up: Vec3
+    projection: Projection
+    fov_y_deg: float
+    ortho_height: float | None
+
+    def __init__(
+        self,
+        eye: Sequence[float],
+        target: Sequence[float],
+        up: Sequence[float] = (0.0, 0.0, 1.0),
+        projection: Projection = "perspective",
+        fov_y_deg: float = _DEFAULT_FOV_Y_DEG,
+        ortho_height: float | None = None,
+    ) -> None:
+        object.__setattr__(self, "eye", _vec3(eye, "Camera.eye"))
+        object.__setattr__(self, "target", _vec3(target, "Camera.target"))
+        object.__setattr__(self, "up", _vec3(up, "Camera.up"))
+        object.__setattr__(
+            self, "projection", cast(Projection, _string(projection, "Camera.projection"))
+        )
+        object.__setattr__(self, "fov_y_deg", _number(fov_y_deg, "Camera.fov_y_deg"))
+        object.__setattr__(
+            self,
+            "ortho_height",
+            None if ortho_height is None else _number(ortho_height, "Camera.ortho_height"),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form: ``fov_y_deg`` for a perspective camera, ``ortho_height`` for an
+        orthographic one (the other only when it was set to something else than its default)."""
+        d: dict[str, Any] = {
+            "eye": _list(self.eye),
+            "target": _list(self.target),
+            "up": _list(self.up),
+            "projection": self.projection,
+        }
+        if self.projection != "orthographic" or self.fov_y_deg != _DEFAULT_FOV_Y_DEG:
+            d["fov_y_deg"] = self.fov_y_deg
+        if self.ortho_height is not None:
+            d["ortho_height"] = self.ortho_height
+        return d
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class DirectionalLight:
+    """A light at infinity.
+
+    Parameters
+    ----------
+    to_light : (x, y, z)
+        World-space direction from the surface towards the light (normalised on load; must not
+        be zero).
+    color : (r, g, b), default (1, 1, 1)
+        Linear RGB.
+    intensity : float, default 1.0
+
+    Examples
+    --------
+    >>> DirectionalLight((0, 0, 2)).to_dict()
+    {'type': 'directional', 'to_light': [0.0, 0.0, 2.0], 'color': [1.0, 1.0, 1.0], 'intensity': 1.0}
+    """
+
+    to_light: Vec3
+    color: Vec3
+    intensity: float
+
+    def __init__(
+        self,
+        to_light: Sequence[float],
+        color: Sequence[float] = (1.0, 1.0, 1.0),
+        intensity: float = 1.0,
+    ) -> None:
+        object.__setattr__(self, "to_light", _vec3(to_light, "DirectionalLight.to_light"))
+        object.__setattr__(self, "color", _vec3(color, "DirectionalLight.color"))
+        object.__setattr__(self, "intensity", _number(intensity, "DirectionalLight.intensity"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this light."""
+        return {
+            "type": "directional",
+            "to_light": _list(self.to_light),
+            "color": _list(self.color),
+            "intensity": self.intensity,
+        }
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class PointLight:
+    """A point light, falling off with 1/d².
+
+    Parameters
+    ----------
+    position : (x, y, z)
+        World-space position.
+    color : (r, g, b), default (1, 1, 1)
+        Linear RGB.
+    intensity : float, default 1.0
+
+    Examples
+    --------
+    >>> PointLight((0.2, 0.2, 1.0), intensity=1.5).to_dict()
+    {'type': 'point', 'position': [0.2, 0.2, 1.0], 'color': [1.0, 1.0, 1.0], 'intensity': 1.5}
+    """
+
+    position: Vec3
+    color: Vec3
+    intensity: float
+
+    def __init__(
+        self,
+        position: Sequence[float],
+        color: Sequence[float] = (1.0, 1.0, 1.0),
+        intensity: float = 1.0,
+    ) -> None:
+        object.__setattr__(self, "position", _vec3(position, "PointLight.position"))
+        object.__setattr__(self, "color", _vec3(color, "PointLight.color"))
+        object.__setattr__(self, "intensity", _number(intensity, "PointLight.intensity"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this light."""
+        return {
+            "type": "point",
+            "position": _list(self.position),
+            "color": _list(self.color),
+            "intensity": self.intensity,
+        }
+
+
+Light: TypeAlias = DirectionalLight | PointLight
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Plane:
+    """The plane mesh: world z = 0 over x in [0, sx], y in [0, sy], with u = x and v = y.
+
+    On a plane, texture space is world space and a height h is world z = h.
+
+    Parameters
+    ----------
+    size : (sx, sy), default (1, 1)
+        Both positive.
+
+    Examples
+    --------
+    >>> Plane((2, 1)).to_dict()
+    {'type': 'plane', 'size': [2.0, 1.0]}
+    """
+
+    size: Vec2
+
+    def __init__(self, size: Sequence[float] = (1.0, 1.0)) -> None:
+        object.__setattr__(self, "size", _vec2(size, "Plane.size"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this mesh."""
+        return {"type": "plane", "size": _list(self.size)}
+
+
+#: The meshes this version supports (scene v1 also names ``file``, ``sphere``, ``cylinder`` and
+#: ``box``, which the core rejects as "not supported yet").
+Mesh: TypeAlias = Plane
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class RenderSettings:
+    """Image size and switches a scene renders with by default.
+
+    Parameters
+    ----------
+    width, height : int, default 640, 480
+        Pixels; :func:`groovers.render` may override them.
+    shadows : bool, default True
+        Trace shadow rays.
+    antialias : str, default "none"
+
+    Examples
+    --------
+    >>> RenderSettings(64, 48).to_dict()
+    {'width': 64, 'height': 48, 'shadows': True, 'antialias': 'none'}
+    """
+
+    width: int
+    height: int
+    shadows: bool
+    antialias: str
+
+    def __init__(
+        self,
+        width: int = 640,
+        height: int = 480,
+        shadows: bool = True,
+        antialias: str = "none",
+    ) -> None:
+        object.__setattr__(self, "width", _integer(width, "RenderSettings.width"))
+        object.__setattr__(self, "height", _integer(height, "RenderSettings.height"))
+        object.__setattr__(self, "shadows", _boolean(shadows, "RenderSettings.shadows"))
+        object.__setattr__(self, "antialias", _string(antialias, "RenderSettings.antialias"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of these settings."""
+        return {
+            "width": self.width,
+            "height": self.height,
+            "shadows": self.shadows,
+            "antialias": self.antialias,
+        }
+
+
+# -------------------------------------------------------------------------------------------
+# Scene
+# -------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Scene:
+    """Everything one render needs: scene file v1 as an immutable value.
+
+    Making a Scene validates it (through the native core); an invalid scene raises
+    :class:`~groovers.SceneError` naming the field path, e.g. ``surface.paths[0].profile``.
+    Use :func:`dataclasses.replace` to change a part: ``replace(scene, camera=...)``.
+
+    Parameters
+    ----------
+    camera : Camera
+    surface : Surface
+    lights : sequence of DirectionalLight or PointLight, default ()
+    ambient : (r, g, b), default (0, 0, 0)
+        Linear RGB ambient light.
+    background : (r, g, b, a), default (0, 0, 0, 1)
+        Linear RGB and alpha where a ray misses the mesh.
+    mesh : Plane, default Plane()
+    render : RenderSettings, default RenderSettings()
+
+    Raises
+    ------
+    SceneError
+        If the scene is invalid.
+
+    Examples
+    --------
+    Looking straight down with the default ``up`` (0, 0, 1) leaves the image's up undefined:
+
+    >>> from groovers import Camera, Material, Scene, SceneError, Surface
+    >>> try:
+    ...     Scene(camera=Camera(eye=(0.5, 0.5, 1), target=(0.5, 0.5, 0)),
+    ...           surface=Surface("stone", {"stone": Material((0.5, 0.5, 0.5))}, {}))
+    ... except SceneError as e:
+    ...     print(e)
+    camera.up: ...
+    """
+
+    camera: Camera
+    surface: Surface
+    lights: tuple[Light, ...]
+    ambient: Vec3
+    background: Vec4
+    mesh: Mesh
+    render: RenderSettings
+
+    def __init__(
+        self,
+        camera: Camera,
+        surface: Surface,
+        lights: Iterable[Light] = (),
+        ambient: Sequence[float] = (0.0, 0.0, 0.0),
+        background: Sequence[float] = (0.0, 0.0, 0.0, 1.0),
+        mesh: Mesh | None = None,
+        render: RenderSettings | None = None,
+    ) -> None:
+        self._set(camera, surface, lights, ambient, background, mesh, render)
+        _normalize(self.to_dict())
+
+    def _set(
+        self,
+        camera: Camera,
+        surface: Surface,
+        lights: Iterable[Light],
+        ambient: Sequence[float],
+        background: Sequence[float],
+        mesh: Mesh | None,
+        render: RenderSettings | None,
+    ) -> None:
+        if not isinstance(camera, Camera):
+            raise TypeError(f"Scene.camera: expected a Camera, got {type(camera).__name__}")
+        if not isinstance(surface, Surface):
+            raise TypeError(f"Scene.surface: expected a Surface, got {type(surface).__name__}")
+        light_tuple = tuple(lights)
+        for i, light in enumerate(light_tuple):
+            if not isinstance(light, (DirectionalLight, PointLight)):
+                raise TypeError(
+                    f"Scene.lights[{i}]: expected a DirectionalLight or PointLight, got "
+                    f"{type(light).__name__}"
+                )
+        mesh = Plane() if mesh is None else mesh
+        if not isinstance(mesh, Plane):
+            raise TypeError(f"Scene.mesh: expected a Plane, got {type(mesh).__name__}")
+        render = RenderSettings() if render is None else render
+        if not isinstance(render, RenderSettings):
+            raise TypeError(
+                f"Scene.render: expected a RenderSettings, got {type(render).__name__}"
+            )
+        object.__setattr__(self, "camera", camera)
+        object.__setattr__(self, "surface", surface)
+        object.__setattr__(self, "lights", light_tuple)
+        object.__setattr__(self, "ambient", _vec3(ambient, "Scene.ambient"))
+        object.__setattr__(self, "background", _vec4(background, "Scene.background"))
+        object.__setattr__(self, "mesh", mesh)
+        object.__setattr__(self, "render", render)
+
+    # -- conversions --------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """The canonical scene v1 dict (keys in DESIGN.md §2 order, defaults written out).
+
+        Examples
+        --------
+        >>> from groovers import Camera, Material, Scene, Surface
+        >>> scene = Scene(Camera(eye=(0.5, -0.6, 0.8), target=(0.5, 0.5, 0)),
+        ...               Surface("stone", {"stone": Material((0.5, 0.5, 0.5))}, {}))
+        >>> list(scene.to_dict())
+        ['groovers_scene', 'camera', 'lights', 'ambient', 'background', 'mesh', 'surface', 'render']
+        """
+        return {
+            "groovers_scene": SCENE_VERSION,
+            "camera": self.camera.to_dict(),
+            "lights": [light.to_dict() for light in self.lights],
+            "ambient": _list(self.ambient),
+            "background": _list(self.background),
+            "mesh": self.mesh.to_dict(),
+            "surface": self.surface.to_dict(),
+            "render": self.render.to_dict(),
+        }
+
+    def to_json(self, path: str | os.PathLike[str] | None = None, indent: int | None = 2) -> str:
+        """Scene v1 JSON text; also written to `path` (atomically) when given.
+
+        Parameters
+        ----------
+        path : str or path-like, optional
+            File to write (UTF-8, with a final newline). It is replaced whole or not at all.
+        indent : int or None, default 2
+            As for :func:`json.dumps`; None gives one compact line.
+
+        Returns
+        -------
+        str
+            The JSON text (without the final newline).
+        """
+        text = json.dumps(self.to_dict(), indent=indent, allow_nan=False, ensure_ascii=False)
+        if path is not None:
+            from groovers.frame import _atomic_write
+
+            data = (text + "\n").encode("utf-8")
+            _atomic_write(path, lambda f: f.write(data))
+        return text
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Scene:
+        """Load a scene v1 dict (validated; defaults filled in).
+
+        Lists may be tuples or numpy arrays and numbers numpy scalars; the dict's order of
+        materials and profiles is kept.
+
+        Raises
+        ------
+        SceneError
+            If the scene is invalid; the message names the field path.
+
+        Examples
+        --------
+        >>> from groovers import Scene, SceneError
+        >>> d = {"groovers_scene": 1,
+        ...      "camera": {"eye": [0.5, -0.6, 0.8], "target": [0.5, 0.5, 0.0],
+        ...                 "projection": "perspective", "fov_y_deg": 40},
+        ...      "mesh": {"type": "plane"},
+        ...      "surface": {"base_material": "stone",
+        ...                  "materials": {"stone": {"diffuse": [0.6, 0.55, 0.5]}},
+        ...                  "profiles": {}}}
+        >>> scene = Scene.from_dict(d)
+        >>> scene.camera.up, scene.mesh.size, scene.surface.materials["stone"].shininess
+        ((0.0, 0.0, 1.0), (1.0, 1.0), 1.0)
+        >>> d["surface"]["paths"] = [{"points": [[0.1, 0.1], [0.9, 0.9]], "profile": "w"}]
+        >>> try:
+        ...     Scene.from_dict(d)
+        ... except SceneError as e:
+        ...     print(e)
+        surface.paths[0].profile: ...
+        """
+        if not isinstance(d, Mapping):
+            raise TypeError(f"Scene.from_dict: expected a mapping, got {type(d).__name__}")
+        return cls._from_canonical(_normalize(d))
+
+    @classmethod
+    def from_json(cls, path_or_text: str | bytes | os.PathLike[str]) -> Scene:
+        """Load scene v1 JSON from a file, or from the text itself.
+
+        Parameters
+        ----------
+        path_or_text : str, bytes or path-like
+            A path-like or a string that does not start with ``{`` is a file name; otherwise
+            the JSON text. ``NaN`` and ``Infinity`` in the text are reported as non-finite
+            numbers with their field path.
+
+        Raises
+        ------
+        SceneError
+            If the text is not JSON or the scene is invalid.
+        OSError
+            If the file cannot be read.
+
+        Examples
+        --------
+        >>> from groovers import Scene, SceneError
+        >>> try:
+        ...     Scene.from_json('{"groovers_scene": 1, "camera": {"eye": [0, 0, NaN]}}')
+        ... except SceneError as e:
+        ...     print(e)
+        camera.eye[2]: expected a finite number, got NaN
+        """
+        if isinstance(path_or_text, bytes):
+            text = path_or_text.decode("utf-8")
+        elif isinstance(path_or_text, str) and path_or_text.lstrip().startswith("{"):
+            text = path_or_text
+        elif isinstance(path_or_text, (str, os.PathLike)):
+            with open(path_or_text, encoding="utf-8") as f:
+                text = f.read()
+        else:
+            raise TypeError(
+                f"Scene.from_json: expected a path or JSON text, got {type(path_or_text).__name__}"
+            )
+        data = _loads(text)
+        if not isinstance(data, dict):
+            raise SceneError(f"expected an object, got {_describe(data)}")
+        return cls.from_dict(data)
+
+    @classmethod
+    def _from_canonical(cls, d: Mapping[str, Any]) -> Scene:
+        """Build from the core's canonical dict, which is valid already (no second check)."""
+        c = d["camera"]
+        camera = Camera(
+            eye=c["eye"],
+            target=c["target"],
+            up=c.get("up", (0.0, 0.0, 1.0)),
+            projection=c.get("projection", "perspective"),
+            fov_y_deg=c.get("fov_y_deg", _DEFAULT_FOV_Y_DEG),
+            ortho_height=c.get("ortho_height"),
+        )
+        lights: list[Light] = []
+        for i, light in enumerate(d.get("lights", ())):
+            kind = light["type"]
+            color = light.get("color", (1.0, 1.0, 1.0))
+            intensity = light.get("intensity", 1.0)
+            if kind == "directional":
+                lights.append(DirectionalLight(light["to_light"], color, intensity))
+            elif kind == "point":
+                lights.append(PointLight(light["position"], color, intensity))
+            else:  # the core rejects these; guard against a newer core
+                raise SceneError(f"lights[{i}].type: {kind!r} is not supported by this version")
+        m = d.get("mesh", {"type": "plane"})
+        if m.get("type") != "plane":
+            raise SceneError(f"mesh.type: {m.get('type')!r} is not supported yet")
+        mesh = Plane(m.get("size", (1.0, 1.0)))
+        s = d["surface"]
+        base = s["base_material"]
+        surface = Surface(
+            base_material=base,
+            materials={
+                name: Material(
+                    mat["diffuse"], mat.get("specular", (0.0, 0.0, 0.0)), mat.get("shininess", 1.0)
+                )
+                for name, mat in s["materials"].items()
+            },
+            profiles={
+                name: Profile(prof["points"], prof.get("facet_materials"))
+                for name, prof in s["profiles"].items()
+            },
+            paths=[
+                Path(
+                    p["points"],
+                    p["profile"],
+                    p.get("material", base),
+                    p.get("closed", False),
+                    p.get("cap", "round"),
+                )
+                for p in s.get("paths", ())
+            ],
+            grid=s.get("grid", "auto"),
+        )
+        r = d.get("render", {})
+        render = RenderSettings(
+            r.get("width", 640),
+            r.get("height", 480),
+            r.get("shadows", True),
+            r.get("antialias", "none"),
+        )
+        scene = cls.__new__(cls)
+        scene._set(
+            camera,
+            surface,
+            lights,
+            d.get("ambient", (0.0, 0.0, 0.0)),
+            d.get("background", (0.0, 0.0, 0.0, 1.0)),
+            mesh,
+            render,
+        )
+        return scene
+
+
+# -------------------------------------------------------------------------------------------
+# JSON plumbing: Python's json reads NaN/Infinity and keeps duplicate keys' last value, and
+# JSON text cannot carry non-finite numbers to the core at all, so both are caught here, with
+# the same "FIELD.PATH: problem" messages the core gives.
+# -------------------------------------------------------------------------------------------
+
+
+class _PairsDict(dict[str, Any]):
+    """A JSON object as parsed, remembering keys it had more than once."""
+
+    duplicates: tuple[str, ...] = ()
+
+
+def _pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    d = _PairsDict(pairs)
+    if len(d) != len(pairs):
+        seen: set[str] = set()
+        dups: list[str] = []
+        for k, _ in pairs:
+            if k in seen and k not in dups:
+                dups.append(k)
+            seen.add(k)
+        d.duplicates = tuple(dups)
+    return d
+
+
+def _loads(text: str) -> Any:
+    try:
+        return json.loads(text, object_pairs_hook=_pairs)
+    except json.JSONDecodeError as e:
+        raise SceneError(f"not valid JSON: {e.msg} at line {e.lineno} column {e.colno}") from None
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def _error(path: str, message: str) -> SceneError:
+    # The core's format: "FIELD.PATH: problem", or the bare problem for the document itself.
+    return SceneError(f"{path}: {message}" if path else message)
+
+
+def _describe(value: object) -> str:
+    if isinstance(value, list):
+        return f"an array of {len(value)} items"
+    if isinstance(value, dict):
+        return "an object"
+    return type(value).__name__
+
+
+def _nonfinite(x: float) -> str:
+    return "NaN" if math.isnan(x) else ("Infinity" if x > 0 else "-Infinity")
+
+
+def _plain(value: Any, path: str) -> Any:
+    """`value` as plain JSON data (dict, list, str, int, float, bool, None), checked.
+
+    Errors name the exact element, as the core's do: a NaN in a path's second point's y is
+    ``surface.paths[0].points[1][1]: expected a finite number, got NaN``.
+    """
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        x = float(value)
+        if not math.isfinite(x):
+            raise _error(path, f"expected a finite number, got {_nonfinite(x)}")
+        return x
+    if type(value).__name__ == "bool_":  # numpy.bool_
+        return bool(value)
+    if isinstance(value, Mapping):
+        dups = getattr(value, "duplicates", ())
+        if dups:
+            raise _error(_join(path, dups[0]), "duplicate key")
+        out: dict[str, Any] = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise _error(path, f"keys must be strings, got {type(k).__name__} {k!r}")
+            out[k] = _plain(v, _join(path, k))
+        return out
+    if hasattr(value, "tolist") and hasattr(value, "ndim"):  # numpy arrays
+        return _plain(value.tolist(), path)
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    raise _error(
+        path,
+        f"expected JSON data (dict, list, str, number, bool or None), got {type(value).__name__}",
+    )
+
+
+def _normalize(d: Mapping[str, Any]) -> dict[str, Any]:
+    """Validate scene dict `d` through the core; return its canonical form."""
+    data = _plain(d, "")
+    if not isinstance(data, dict):  # pragma: no cover - callers pass mappings
+        raise SceneError(f"expected an object, got {_describe(data)}")
+    text = json.dumps(data, allow_nan=False, ensure_ascii=False)
+    return cast(dict[str, Any], json.loads(_native.normalize_scene(text)))

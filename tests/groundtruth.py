@@ -1,0 +1,841 @@
+"""Independent ground-truth ray tracer for groovers scene files (DESIGN.md §2-§4).
+
+This module is written from DESIGN.md alone and shares no code or method with the renderer
+(crates/, shaders/): the renderer intersects rays with profile facets analytically, cell by cell;
+this tracer *classifies points*.  Along each camera ray it evaluates the §3 CSG rule
+
+    over all segments that cover a point: any SUB -> air; else any ADD -> solid; else solid iff h < 0
+
+at densely spaced samples, bisects the first air -> solid interval to ~1e-11 x the surface size,
+and then asks which primitive of which segment changed state across that final bracket to know
+the surface seen (material, normal).  Shadow rays are sampled the same way.
+
+Accuracy argument (sample spacing `step`, see `_sample_step`): a ray can only be misjudged where
+its chord through some solid region in front of the true hit is shorter than `step`.  For the
+polyhedral (and revolved) solids of §3 that happens only within about `step` of an edge of a solid
+seen edge-on, i.e. at an occlusion or shadow boundary.  `step` is at most 1/8 of the smallest
+feature dimension (profile edge, strip and opening width, height extent, segment length) and at
+most 1/8 of the smallest pixel footprint on the surface, so such rays lie within a fraction of a
+pixel of a boundary, where `discontinuity_mask` (radius >= 1) excludes the pixels from comparisons.
+Everywhere else the hit is exact to the bisection tolerance and material/normal are exact.
+
+Only plane meshes are supported.  Besides the AOVs of DESIGN §4, `trace` returns "lit" (whether
+each light reaches the hit) and "surface_id" (which primitive was hit, used by
+`discontinuity_mask`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["trace", "discontinuity_mask"]
+
+_MAX_SAMPLES_PER_CHUNK = 1_500_000
+
+# surface_id codes: base plane, and per segment k: 100 + 100*k + code, where code is the profile
+# edge index (< 50) or one of the wall codes below.
+_SID_BASE = 0
+_CODE_WEDGE, _CODE_START, _CODE_END, _CODE_SEAM, _CODE_RECT = 50, 60, 61, 62, 63
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+# --------------------------------------------------------------------------------------------
+# Profiles
+# --------------------------------------------------------------------------------------------
+
+
+class _Profile:
+    """A profile polyline, its polygon R, opening and strip (DESIGN §3 "Profile")."""
+
+    def __init__(self, name: str, spec: dict):
+        pts = np.asarray(spec["points"], dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 2:
+            raise ValueError(f"surface.profiles.{name}.points: need at least two [x, y] points")
+        if pts[0, 1] != 0 or pts[-1, 1] != 0 or not pts[0, 0] < pts[-1, 0]:
+            raise ValueError(f"surface.profiles.{name}.points: must start and end on y = 0 "
+                             "with x_first < x_last")
+        self.points = pts
+        self.edges = [(pts[i], pts[i + 1]) for i in range(len(pts) - 1)]
+        facets = spec.get("facet_materials")
+        self.facets = list(facets) if facets is not None else [None] * len(self.edges)
+        if len(self.facets) != len(self.edges):
+            raise ValueError(f"surface.profiles.{name}.facet_materials: need one entry per edge")
+        # "Closing it along y = 0 from the last point back to the first gives the polygon R".
+        self._ring = self.edges + [(pts[-1], pts[0])]
+        self._crossing = [(p, q) for p, q in self._ring if p[1] != q[1]]
+        self.x_min, self.x_max = float(pts[:, 0].min()), float(pts[:, 0].max())
+        self.y_min, self.y_max = float(pts[:, 1].min()), float(pts[:, 1].max())
+        self.r_max = max(abs(self.x_min), abs(self.x_max))
+        self.opening = self._opening()
+        nrm = []
+        for p, q in self.edges:
+            v = q - p
+            nrm.append(np.array([-v[1], v[0]]) / math.hypot(v[0], v[1]))
+        self.edge_normals = np.array(nrm)
+
+    def _opening(self) -> list[tuple[float, float]]:
+        """Intervals of x where "the point just below y = 0 is inside R" (DESIGN §3)."""
+        breaks = set()
+        for p, q in self._ring:
+            for r in (p, q):
+                if r[1] == 0:
+                    breaks.add(float(r[0]))
+            if (p[1] < 0 < q[1]) or (q[1] < 0 < p[1]):
+                breaks.add(float(p[0] - p[1] * (q[0] - p[0]) / (q[1] - p[1])))
+        breaks = sorted(breaks)
+        out: list[tuple[float, float]] = []
+        for a, b in zip(breaks, breaks[1:]):
+            xm = 0.5 * (a + b)
+            # Even-odd count for (xm, 0-): an edge crosses the line y = -delta (delta -> 0+)
+            # exactly when one end has y >= 0 and the other y < 0.
+            inside = False
+            for p, q in self._ring:
+                if (p[1] >= 0) != (q[1] >= 0):
+                    if xm < p[0] - p[1] * (q[0] - p[0]) / (q[1] - p[1]):
+                        inside = not inside
+            if inside:
+                if out and out[-1][1] == a:
+                    out[-1] = (out[-1][0], b)
+                else:
+                    out.append((a, b))
+        return out
+
+    def inside(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Even-odd inside test of cross-section points (x, y) against R."""
+        ins = np.zeros(x.shape, dtype=bool)
+        for p, q in self._crossing:
+            crosses = (p[1] > y) != (q[1] > y)
+            xc = p[0] + (y - p[1]) * (q[0] - p[0]) / (q[1] - p[1])
+            ins ^= crosses & (x < xc)
+        return ins
+
+    def in_opening(self, x: np.ndarray) -> np.ndarray:
+        """Whether lateral offsets x lie in the opening."""
+        res = np.zeros(x.shape, dtype=bool)
+        for a, b in self.opening:
+            res |= (x > a) & (x < b)
+        return res
+
+    def nearest_edge(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Index of the profile edge (not the closing edge) nearest to each point (x, y)."""
+        best = np.full(x.shape, np.inf)
+        idx = np.zeros(x.shape, dtype=np.int64)
+        for j, (p, q) in enumerate(self.edges):
+            v = q - p
+            u = np.clip(((x - p[0]) * v[0] + (y - p[1]) * v[1]) / (v @ v), 0.0, 1.0)
+            dist = np.hypot(x - p[0] - u * v[0], y - p[1] - u * v[1])
+            better = dist < best
+            best = np.where(better, dist, best)
+            idx = np.where(better, j, idx)
+        return idx
+
+
+# --------------------------------------------------------------------------------------------
+# Segments and their ends
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class _End:
+    """How a segment ends (DESIGN §3 "Segments, joins, ends").
+
+    kind "round": a free end whose cap is the revolved profile (no bounding plane).
+    kinds "mitre", "tclip", "butt": the segment owns the points X with (X - P)·c <= 0.
+    """
+
+    kind: str
+    P: np.ndarray | None = None
+    c: np.ndarray | None = None
+
+
+class _Segment:
+    """One path segment swept with its profile."""
+
+    def __init__(self, index, path, A, B, profile, material, facet_materials):
+        self.index, self.path = index, path
+        self.A, self.B = A, B
+        v = B - A
+        self.L = float(np.hypot(v[0], v[1]))
+        self.d = v / self.L
+        self.n = np.array([-self.d[1], self.d[0]])  # positive x is to the left of travel
+        self.profile = profile
+        self.material = material
+        self.facet_materials = facet_materials
+        self.ends: list[_End | None] = [None, None]
+        self.s_lo = self.s_hi = 0.0
+
+    def point(self, e: int) -> np.ndarray:
+        """The vertex at end e (0 = start, 1 = end)."""
+        return self.B if e else self.A
+
+    def into(self, e: int) -> np.ndarray:
+        """Unit direction along the segment pointing into the vertex at end e."""
+        return self.d if e else -self.d
+
+    def set_bounds(self) -> None:
+        """Conservative along-path range [s_lo, s_hi] outside which the segment is NONE."""
+        R = self.profile.r_max
+        bounds = []
+        for e, end in enumerate(self.ends):
+            if end.kind == "round":
+                bounds.append(self.L + R if e else -R)
+            else:
+                # On the plane (X - P)·c = 0 at lateral |x| <= R: extreme s of the owned side.
+                bounds.append(((end.P - self.A) @ end.c + R * abs(self.n @ end.c))
+                              / (self.d @ end.c))
+        self.s_lo, self.s_hi = bounds
+
+    def local(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Along-path s and lateral x (left positive) of points X."""
+        du = X[:, 0] - self.A[0]
+        dv = X[:, 1] - self.A[1]
+        return du * self.d[0] + dv * self.d[1], dv * self.d[0] - du * self.d[1]
+
+    def section(self, X, s, lat):
+        """Cross-section x' of points, with the cap zone (-1 start cap, +1 end cap, 0 body)
+        and the side sign.
+
+        DESIGN §3, round cap: "Past the end, at distance t > 0 along the path's direction and
+        lateral offset x, use the cross-section point (+sqrt(x^2 + t^2), y) for x >= 0 and
+        (-sqrt(x^2 + t^2), y) for x < 0."
+        """
+        zone = np.zeros(s.shape, dtype=np.int8)
+        if self.ends[0].kind == "round":
+            zone[s < 0] = -1
+        if self.ends[1].kind == "round":
+            zone[s > self.L] = 1
+        t = np.where(zone < 0, -s, np.where(zone > 0, s - self.L, 0.0))
+        sign = np.where(lat >= 0, 1.0, -1.0)
+        xs = np.where(zone != 0, sign * np.hypot(lat, t), lat)
+        return xs, zone, sign
+
+    def owns(self, e: int, X: np.ndarray) -> np.ndarray:
+        """Whether end e's rule leaves points X to this segment."""
+        end = self.ends[e]
+        if end.kind == "round":
+            return np.ones(len(X), dtype=bool)
+        return (X[:, 0] - end.P[0]) * end.c[0] + (X[:, 1] - end.P[1]) * end.c[1] <= 0
+
+    def classify(self, X, s, lat, inrect=None, detail=False):
+        """ADD/SUB masks of points X (DESIGN §3 "Classification"); with detail, every
+        ingredient too, so that `_Surface.identify` can tell which primitive separates two
+        points."""
+        h = X[:, 2]
+        ok0, ok1 = self.owns(0, X), self.owns(1, X)
+        xs, zone, sign = self.section(X, s, lat)
+        ins = self.profile.inside(xs, h)
+        opn = self.profile.in_opening(xs)
+        cov = ok0 & ok1
+        if inrect is not None:
+            cov &= inrect
+        # "ADD if (x, y) is inside R and y > 0"
+        add_here = ins & (h > 0)
+        # "SUB if (x, y) is inside R and y < 0, or if y >= 0 and x is in the opening and the
+        # point is not ADD (the groove's wedge extends upward ...)"
+        sub_here = (ins & (h < 0)) | ((h >= 0) & opn & ~add_here)
+        add, sub = cov & add_here, cov & sub_here
+        if not detail:
+            return add, sub
+        return dict(add=add, sub=sub, ok0=ok0, ok1=ok1, inrect=inrect, zone=zone, sign=sign,
+                    ins=ins, opn=opn)
+
+    def gradient(self, X, s, lat):
+        """Horizontal gradient of the cross-section coordinate x' at points X (N, 2)."""
+        xs, zone, sign = self.section(X, s, lat)
+        g = np.tile(self.n, (len(X), 1))
+        cap = zone != 0
+        if cap.any():
+            E = np.where((zone[cap] < 0)[:, None], self.A, self.B)
+            rho = X[cap, :2] - E
+            r = np.linalg.norm(rho, axis=1, keepdims=True)
+            g[cap] = sign[cap, None] * rho / np.maximum(r, 1e-300)
+        return xs, g
+
+
+# --------------------------------------------------------------------------------------------
+# The surface: segments, end rules, point classification, surface identification
+# --------------------------------------------------------------------------------------------
+
+
+class _Surface:
+    """Texture-space geometry of a scene's surface (plane mesh only)."""
+
+    def __init__(self, scene: dict):
+        mesh = scene.get("mesh", {"type": "plane", "size": [1, 1]})
+        if mesh.get("type") != "plane":
+            raise NotImplementedError(f"groundtruth tracer: mesh type {mesh.get('type')!r}")
+        self.sx, self.sy = (float(v) for v in mesh["size"])
+        self.size = max(self.sx, self.sy)
+        # "eps = 1e-6 x the surface's size, max(sx, sy) for a plane"
+        self.eps = 1e-6 * self.size
+        surf = scene["surface"]
+        self.material_names = list(surf["materials"].keys())
+        self.materials = [surf["materials"][k] for k in self.material_names]
+        mat_index = {k: i for i, k in enumerate(self.material_names)}
+        self.base_material = mat_index[surf["base_material"]]
+        profiles = {k: _Profile(k, v) for k, v in surf.get("profiles", {}).items()}
+
+        self.segments: list[_Segment] = []
+        paths = []  # per path: (segment indices, closed, cap)
+        for p, path in enumerate(surf.get("paths", [])):
+            pts = [np.asarray(q, dtype=float) for q in path["points"]]
+            # "Consecutive duplicate points are dropped, as is a closed path's repeated first
+            # point."
+            pts = [q for i, q in enumerate(pts) if i == 0 or not np.array_equal(q, pts[i - 1])]
+            closed = bool(path.get("closed", False))
+            if closed and len(pts) > 1 and np.array_equal(pts[-1], pts[0]):
+                pts.pop()
+            prof = profiles[path["profile"]]
+            mat = mat_index[path.get("material", surf["base_material"])]
+            facets = [mat if f is None else mat_index[f] for f in prof.facets]
+            n_seg = len(pts) if closed and len(pts) > 1 else len(pts) - 1
+            ks = []
+            for i in range(max(n_seg, 0)):
+                k = len(self.segments)
+                self.segments.append(_Segment(k, p, pts[i], pts[(i + 1) % len(pts)], prof,
+                                              mat, facets))
+                ks.append(k)
+            paths.append((ks, closed, path.get("cap", "round")))
+        self._decide_ends(paths)
+        for seg in self.segments:
+            seg.set_bounds()
+
+        used = {id(s.profile): s.profile for s in self.segments}.values()
+        # h_top: "the highest protrusion h_top"; the slab between the lowest and highest
+        # feature heights (base plane included).
+        self.h_top = max([0.0] + [p.y_max for p in used])
+        self.h_low = min([0.0] + [p.y_min for p in used])
+        dims = [s.L for s in self.segments]
+        for p in used:
+            dims += [math.hypot(*(q - r)) for r, q in p.edges]
+            dims += [p.x_max - p.x_min] + [b - a for a, b in p.opening]
+            dims += [v for v in (p.y_max, -p.y_min) if v > 0]
+        self.feature_size = min(dims) if dims else self.size
+
+    # -- DESIGN §3 "Segments, joins, ends" ----------------------------------------------------
+
+    def _decide_ends(self, paths) -> None:
+        """Give every segment end its rule, "decided in this order": join, intersected end,
+        free end."""
+        segs, eps = self.segments, self.eps
+        no_t: set[tuple[int, int]] = set()  # free ends of a mitre-limited join
+        free_points: list[list[np.ndarray]] = [[] for _ in paths]
+
+        def join(a, b, P):
+            # "with unit directions d1 (in) and d2 (out) at vertex P and b = normalise(d1 + d2),
+            # the incoming segment owns the points with (X - P)·b <= 0 and the outgoing one those
+            # with (X - P)·b >= 0".  With e1, e2 the directions pointing into P, d1 = e1 and
+            # d2 = -e2.
+            e1, e2 = segs[a[0]].into(a[1]), segs[b[0]].into(b[1])
+            # Interior angle theta between the two segments: cos(theta) = e1·e2.
+            sin_half = math.sqrt(max(0.0, (1.0 - float(e1 @ e2)) / 2.0))
+            if 4.0 * sin_half < 1.0:
+                # "A join whose mitre ratio 1/sin(theta/2) exceeds 4 ... becomes two free ends
+                # (not tested for T-junctions)."
+                no_t.update([a, b])
+                free_points[segs[a[0]].path].append(P)
+                free_points[segs[b[0]].path].append(P)
+                return
+            c = _unit(e1 - e2)
+            segs[a[0]].ends[a[1]] = _End("mitre", P, c)
+            segs[b[0]].ends[b[1]] = _End("mitre", P, -c)
+
+        # Joins at "an interior vertex of a path (every vertex of a closed path)".
+        for ks, closed, _ in paths:
+            pairs = list(zip(ks, ks[1:]))
+            if closed and len(ks) >= 2:
+                pairs.append((ks[-1], ks[0]))
+            for a, b in pairs:
+                join((a, 1), (b, 0), segs[a].B)
+
+        # Joins where "exactly two path endpoints coincide within eps"; P is their midpoint.
+        endpoints = []
+        for ks, closed, _ in paths:
+            if ks and not closed:
+                endpoints += [(ks[0], 0), (ks[-1], 1)]
+        pos = [segs[k].point(e) for k, e in endpoints]
+        near = [[j for j in range(len(pos)) if j != i and np.linalg.norm(pos[i] - pos[j]) <= eps]
+                for i in range(len(pos))]
+        joined = set()
+        for i, nb in enumerate(near):
+            if len(nb) == 1 and near[nb[0]] == [i] and i < nb[0]:
+                join(endpoints[i], endpoints[nb[0]], 0.5 * (pos[i] + pos[nb[0]]))
+                joined.update([i, nb[0]])
+        pending = []
+        for i, (k, e) in enumerate(endpoints):
+            if i not in joined:
+                free_points[segs[k].path].append(pos[i])
+                pending.append((k, e))
+
+        # Intersected ends (T-junctions).
+        for k, e in pending:
+            seg = segs[k]
+            E = seg.point(e)
+            best, best_dist = None, math.inf
+            for other in segs:
+                if other.path == seg.path:
+                    continue
+                # "... and farther than eps from that path's own free endpoints"
+                if any(np.linalg.norm(E - F) <= eps for F in free_points[other.path]):
+                    continue
+                s, x = (float(v[0]) for v in other.local(E[None, :]))
+                # "on some segment of it with 0 <= s <= L and x_min <= x <= x_max"
+                if (-eps <= s <= other.L + eps
+                        and other.profile.x_min - eps <= x <= other.profile.x_max + eps
+                        and abs(x) < best_dist - eps):  # nearest; ties: the lower index
+                    best, best_dist = other, abs(x)
+            if best is not None:
+                across = float(seg.into(e) @ best.n)
+                # "An ending segment parallel to that line gets a free end instead."
+                if abs(across) > 1e-6:
+                    # "stops exactly at the centreline line of the nearest such segment ...
+                    # with no cap"
+                    seg.ends[e] = _End("tclip", best.A, best.n * math.copysign(1.0, across))
+                    continue
+            no_t.add((k, e))
+
+        # Free ends with the path's cap.
+        for ks, _, cap in paths:
+            if cap not in ("round", "butt"):
+                raise ValueError(f"path cap {cap!r}: expected 'round' or 'butt'")
+            for k in ks:
+                for e in (0, 1):
+                    if (k, e) in no_t:
+                        seg = segs[k]
+                        segs[k].ends[e] = (_End("round") if cap == "round" else
+                                           _End("butt", seg.point(e), seg.into(e)))
+
+    # -- point classification ------------------------------------------------------------------
+
+    def in_rect(self, X: np.ndarray) -> np.ndarray:
+        """Whether points lie over the plane's rectangle; beyond it the texture space is bare
+        base (no features)."""
+        return (X[:, 0] >= 0) & (X[:, 0] <= self.sx) & (X[:, 1] >= 0) & (X[:, 1] <= self.sy)
+
+    def solid(self, X: np.ndarray) -> np.ndarray:
+        """Solid/air state of points X (N, 3) by DESIGN §3: "Over all segments that cover a
+        point: any SUB -> air; else any ADD -> solid; else solid iff h < 0"."""
+        inrect = self.in_rect(X)
+        add = np.zeros(len(X), dtype=bool)
+        sub = np.zeros(len(X), dtype=bool)
+        for seg in self.segments:
+            s, lat = seg.local(X)
+            idx = np.flatnonzero(inrect & (np.abs(lat) <= seg.profile.r_max)
+                                 & (s >= seg.s_lo) & (s <= seg.s_hi))
+            if idx.size:
+                a, b = seg.classify(X[idx], s[idx], lat[idx])
+                add[idx] |= a
+                sub[idx] |= b
+        return ~sub & (add | (X[:, 2] < 0))
+
+    def identify(self, Xa, Xs, D):
+        """Material index, unit normal (facing the ray) and surface id of hits bracketed by an
+        air point Xa and a solid point Xs a hair apart along rays D (DESIGN §3 "Which surface
+        is seen")."""
+        n = len(Xa)
+        Xm = 0.5 * (Xa + Xs)
+        mat = np.full(n, self.base_material, dtype=np.int32)
+        nrm = np.tile([0.0, 0.0, 1.0], (n, 1))
+        sid = np.full(n, _SID_BASE, dtype=np.int64)
+        if self.segments:
+            ra, rs = self.in_rect(Xa), self.in_rect(Xs)
+            ev_a = [seg.classify(Xa, *seg.local(Xa), inrect=ra, detail=True)
+                    for seg in self.segments]
+            ev_s = [seg.classify(Xs, *seg.local(Xs), inrect=rs, detail=True)
+                    for seg in self.segments]
+            sub_a = np.array([e["sub"] for e in ev_a])
+            sub_s = np.array([e["sub"] for e in ev_s])
+            add_a = np.array([e["add"] for e in ev_a])
+            add_s = np.array([e["add"] for e in ev_s])
+            was_sub = sub_a.any(axis=0)
+            # The segments whose change makes the point solid: those that stop subtracting
+            # (when the air came from a SUB), else those that start adding.  With no such
+            # segment the base plane was crossed.
+            cand = np.where(was_sub, sub_a & ~sub_s, add_s & ~add_a)
+            has = cand.any(axis=0)
+            # "Where coincident surfaces of several segments could claim a hit, the lowest
+            # index wins."
+            first = cand.argmax(axis=0)
+            for k, seg in enumerate(self.segments):
+                idx = np.flatnonzero(has & (first == k))
+                if idx.size:
+                    a = {key: v[idx] for key, v in ev_a[k].items()}
+                    b = {key: v[idx] for key, v in ev_s[k].items()}
+                    mat[idx], nrm[idx], sid[idx] = self._primitive(seg, Xm[idx], a, b)
+            # "A hit on the wall that one feature's wedge cuts through another's ridge has the
+            # cut feature's material, and this rule comes first": air from a subtraction, solid
+            # from an addition.
+            cut = np.flatnonzero(was_sub & add_s.any(axis=0))
+            if cut.size:
+                by = add_s[:, cut].argmax(axis=0)
+                mat[cut] = [self.segments[j].material for j in by]
+        flip = np.einsum("ij,ij->i", nrm, D) > 0  # "flipped to face the incoming ray"
+        nrm[flip] *= -1
+        return mat, nrm, sid
+
+    def _primitive(self, seg, X, a, b):
+        """Which primitive of `seg` separates the air state `a` from the solid state `b`."""
+        n = len(X)
+        mat = np.full(n, seg.material, dtype=np.int32)
+        nrm = np.zeros((n, 3))
+        code = np.full(n, -1, dtype=np.int64)
+        s, lat = seg.local(X)
+        xs, g = seg.gradient(X, s, lat)
+
+        def claim(mask, c, normal2d):
+            m = mask & (code < 0)
+            code[m] = c
+            nrm[m, :2] = normal2d[m] if normal2d.ndim == 2 else normal2d
+            nrm[m, 2] = 0.0
+
+        # The plane rectangle's edge: treated like a butt plane of the segment (path material).
+        rect = a["inrect"] != b["inrect"]
+        if rect.any():
+            dist = np.stack([np.abs(X[:, 0]), np.abs(X[:, 0] - self.sx),
+                             np.abs(X[:, 1]), np.abs(X[:, 1] - self.sy)], axis=1)
+            axis_n = np.array([[1.0, 0], [1, 0], [0, 1], [0, 1]])[dist.argmin(axis=1)]
+            claim(rect, _CODE_RECT, axis_n)
+        # "Any other wall (a mitre, T-clip or butt plane, or the seam where a round cap's two
+        # halves meet) has its segment's path material."
+        for e, c in ((0, _CODE_START), (1, _CODE_END)):
+            if seg.ends[e].kind != "round":
+                claim(a[f"ok{e}"] != b[f"ok{e}"], c, seg.ends[e].c)
+        seam = (a["zone"] != 0) & (a["zone"] == b["zone"]) & (a["sign"] != b["sign"])
+        claim(seam, _CODE_SEAM, seg.n)
+        # The wedge's vertical wall over a boundary of the opening (its material is set by the
+        # wedge-cut rule in `identify`).
+        claim((a["opn"] != b["opn"]) & (a["ins"] == b["ins"]), _CODE_WEDGE, g)
+        # The rest: a profile edge, or that edge revolved in a round cap, "has that feature's
+        # material, or the profile's facet_materials[k] for edge k when given".
+        edge = code < 0
+        if edge.any():
+            j = seg.profile.nearest_edge(xs[edge], X[edge, 2])
+            en = seg.profile.edge_normals[j]
+            nrm[edge] = np.column_stack([en[:, :1] * g[edge], en[:, 1]])
+            code[edge] = j
+            mat[edge] = np.asarray(seg.facet_materials)[j]
+        return mat, _unit(nrm), 100 + 100 * seg.index + code
+
+    # -- rays ----------------------------------------------------------------------------------
+
+    def rect_span(self, O, D):
+        """Ray parameter interval over which (x, y) lies in the plane's rectangle."""
+        lo = np.full(len(O), -np.inf)
+        hi = np.full(len(O), np.inf)
+        for ax, size in ((0, self.sx), (1, self.sy)):
+            o, d = O[:, ax], D[:, ax]
+            par = d == 0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t1, t2 = -o / d, (size - o) / d
+            inside = (o >= 0) & (o <= size)
+            tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+            tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+            lo, hi = np.maximum(lo, tmin), np.minimum(hi, tmax)
+        return lo, hi
+
+    def slab_end(self, O, D, ta):
+        """Where a ray leaves the slab [h_low, h_top] (just beyond it); for level rays, just
+        past the rectangle, beyond which nothing changes."""
+        eta = self.eps
+        dz = D[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tb = np.where(dz > 0, (self.h_top + eta - O[:, 2]) / dz,
+                          (self.h_low - eta - O[:, 2]) / dz)
+        level = dz == 0
+        if level.any():
+            _, rout = self.rect_span(O[level], D[level])
+            tb[level] = np.where(rout >= ta[level], rout + 2 * eta, ta[level])
+        return tb
+
+    def march(self, O, D, ta, tb, step, first_hit):
+        """Sample rays O + t·D on [ta, tb].
+
+        Samples are spaced at most `step` apart where the ray is over the rectangle, and
+        are added at ta, tb and just either side of the rectangle's edges and of h = 0, the only
+        places where the bare base beyond the rectangle can change state.  With first_hit,
+        returns (hit, t_air, t_solid) for the first air -> solid pair of samples; otherwise
+        whether any sample is solid.
+        """
+        n = len(O)
+        eta = self.eps
+        rin, rout = self.rect_span(O, D)
+        u0, u1 = np.maximum(ta, rin), np.minimum(tb, rout)
+        cnt = np.where(u1 > u0, np.ceil((u1 - u0) / step) + 1, 0).astype(np.int64)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tz = np.where(D[:, 2] != 0, -O[:, 2] / D[:, 2], np.nan)
+        keys = np.stack([ta, tb, rin - eta, rin + eta, rout - eta, rout + eta,
+                         tz - eta, tz + eta], axis=1)
+        with np.errstate(invalid="ignore"):
+            kvalid = np.isfinite(keys) & (keys >= ta[:, None]) & (keys <= tb[:, None])
+        kvalid &= (ta <= tb)[:, None]
+        total = cnt + kvalid.sum(axis=1)
+
+        hit = np.zeros(n, dtype=bool)
+        t_air = np.zeros(n)
+        t_solid = np.zeros(n)
+        r0 = 0
+        csum = np.cumsum(total)
+        while r0 < n:
+            base = csum[r0 - 1] if r0 else 0
+            r1 = max(r0 + 1, int(np.searchsorted(csum, base + _MAX_SAMPLES_PER_CHUNK, "right")))
+            c = cnt[r0:r1]
+            ray = np.repeat(np.arange(r1 - r0), c)
+            k = np.arange(ray.size) - np.repeat(np.cumsum(c) - c, c)
+            dt = np.where(c > 1, (u1[r0:r1] - u0[r0:r1]) / np.maximum(c - 1, 1), 0.0)
+            t = u0[r0:r1][ray] + k * dt[ray]
+            kr, kc = np.nonzero(kvalid[r0:r1])
+            ray = np.concatenate([ray, kr])
+            t = np.concatenate([t, keys[r0:r1][kr, kc]])
+            order = np.lexsort((t, ray))
+            ray, t = ray[order], t[order]
+            state = self.solid(O[r0:r1][ray] + t[:, None] * D[r0:r1][ray])
+            if first_hit:
+                trans = np.flatnonzero(state[1:] & ~state[:-1] & (ray[1:] == ray[:-1])) + 1
+                rays, at = np.unique(ray[trans], return_index=True)
+                hit[r0 + rays] = True
+                t_air[r0 + rays] = t[trans[at] - 1]
+                t_solid[r0 + rays] = t[trans[at]]
+            else:
+                hit[r0 + np.unique(ray[state])] = True
+            r0 = r1
+        if first_hit:
+            return hit, t_air, t_solid
+        return hit
+
+    def bisect(self, O, D, lo, hi):
+        """Shrink air/solid brackets [lo, hi] along rays to 1e-11 x the surface size."""
+        tol = 1e-11 * self.size
+        for _ in range(80):
+            if not np.any(hi - lo > tol):
+                break
+            mid = 0.5 * (lo + hi)
+            st = self.solid(O + mid[:, None] * D)
+            hi = np.where(st, mid, hi)
+            lo = np.where(st, lo, mid)
+        return lo, hi
+
+
+# --------------------------------------------------------------------------------------------
+# Camera, lights, shading
+# --------------------------------------------------------------------------------------------
+
+
+def _camera_rays(cam: dict, W: int, H: int):
+    """Ray origins and unit directions (H*W, 3), row-major from the top row (DESIGN §2)."""
+    eye = np.asarray(cam["eye"], dtype=float)
+    f = _unit(np.asarray(cam["target"], dtype=float) - eye)
+    right = _unit(np.cross(f, np.asarray(cam.get("up", [0, 0, 1]), dtype=float)))
+    up = np.cross(right, f)
+    ndc_x = 2 * (np.arange(W) + 0.5) / W - 1
+    ndc_y = 1 - 2 * (np.arange(H) + 0.5) / H
+    NX, NY = (a[..., None] for a in np.meshgrid(ndc_x, ndc_y))
+    proj = cam.get("projection")
+    if proj == "perspective":
+        th = math.tan(math.radians(float(cam["fov_y_deg"])) / 2)
+        D = _unit(f + NX * (W / H) * th * right + NY * th * up)
+        O = np.broadcast_to(eye, D.shape)
+    elif proj == "orthographic":
+        hh = float(cam["ortho_height"]) / 2
+        O = eye + NX * (W / H) * hh * right + NY * hh * up
+        D = np.broadcast_to(f, O.shape)
+    else:
+        raise ValueError(f"camera.projection: {proj!r}")
+    return np.ascontiguousarray(O.reshape(-1, 3)), np.ascontiguousarray(D.reshape(-1, 3))
+
+
+def _pixel_footprint(cam: dict, H: int, dist: np.ndarray) -> float:
+    """Smallest world size of a pixel on the surface, given the distances to it."""
+    if cam.get("projection") == "orthographic":
+        return float(cam["ortho_height"]) / H
+    th = math.tan(math.radians(float(cam["fov_y_deg"])) / 2)
+    return float(dist.min()) * 2 * th / H if dist.size else math.inf
+
+
+def _sample_step(surf: _Surface, footprint: float) -> float:
+    """Sample spacing along rays: 1/8 of the smallest feature dimension and of the smallest
+    pixel footprint (module docstring), but no finer than 1e-5 x the surface size."""
+    return max(min(surf.feature_size, footprint) / 8, 1e-5 * surf.size)
+
+
+def srgb_encode(linear: np.ndarray) -> np.ndarray:
+    """Linear RGB -> uint8 sRGB: "clamp to [0, 1], the standard sRGB curve,
+    uint8 = floor(255·c + 0.5)" (DESIGN §3 "Shading")."""
+    c = np.clip(np.asarray(linear, dtype=float), 0.0, 1.0)
+    c = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+    return np.floor(255 * c + 0.5).astype(np.uint8)
+
+
+def _lights(scene: dict):
+    out = []
+    for i, lt in enumerate(scene.get("lights", [])):
+        col = np.asarray(lt.get("color", [1, 1, 1]), dtype=float) * float(lt.get("intensity", 1.0))
+        if lt["type"] == "directional":
+            out.append(("directional", _unit(np.asarray(lt["to_light"], dtype=float)), col))
+        elif lt["type"] == "point":
+            out.append(("point", np.asarray(lt["position"], dtype=float), col))
+        else:
+            raise ValueError(f"lights[{i}].type: {lt['type']!r}")
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Public API
+# --------------------------------------------------------------------------------------------
+
+
+def trace(scene: dict, width: int | None = None, height: int | None = None) -> dict[str, np.ndarray]:
+    """Render a scene v1 dict (DESIGN §2) and return its AOVs (DESIGN §4).
+
+    Returns "color" (H, W, 4) uint8 sRGB, "position" (H, W, 4) float32 (u, v, h, 1; zeros on a
+    miss), "normal" (H, W, 4) float32 (unit world normal facing the viewer, 1; zeros on a
+    miss), "material" (H, W) int32 (index in the scene's `materials` order, -1 on a miss),
+    "depth" (H, W) float32 (distance along the ray from its origin, +inf on a miss), "lit"
+    (H, W, n_lights) bool (N·L > 0 and, with `render.shadows`, unshadowed) and "surface_id"
+    (H, W) int64 (which primitive was hit, -1 on a miss; see `discontinuity_mask`).
+    width/height default to scene["render"].  Only plane meshes are supported.
+    """
+    surf = _Surface(scene)
+    render = {"width": 640, "height": 480, "shadows": True, **scene.get("render", {})}
+    W = int(width if width is not None else render["width"])
+    H = int(height if height is not None else render["height"])
+    cam = scene["camera"]
+    O, D = _camera_rays(cam, W, H)
+    npix = W * H
+
+    # The proxy: "the mesh lifted to the highest protrusion h_top; a primary ray that does not
+    # cross it misses".  A ray whose origin is at or below h_top starts at its origin.
+    eta = surf.eps
+    oz, dz = O[:, 2], D[:, 2]
+    above = oz > surf.h_top
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tp = (surf.h_top - oz) / dz
+    P = O + np.where(np.isfinite(tp), tp, 0)[:, None] * D
+    crosses = (dz < 0) & (P[:, 0] >= 0) & (P[:, 0] <= surf.sx) & (P[:, 1] >= 0) & (P[:, 1] <= surf.sy)
+    cand = np.flatnonzero(~above | crosses)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta = np.where(above, np.maximum(0.0, (surf.h_top + eta - oz) / dz), 0.0)[cand]
+    Oc, Dc = O[cand], D[cand]
+    tb = surf.slab_end(Oc, Dc, ta)
+    step = _sample_step(surf, _pixel_footprint(cam, H, ta))
+
+    hit, lo, hi = surf.march(Oc, Dc, ta, tb, step, first_hit=True)
+    hits = cand[hit]
+    Oh, Dh = Oc[hit], Dc[hit]
+    lo, hi = surf.bisect(Oh, Dh, lo[hit], hi[hit])
+    Xa, Xs = Oh + lo[:, None] * Dh, Oh + hi[:, None] * Dh
+    mat, nrm, sid = surf.identify(Xa, Xs, Dh)
+    thit = 0.5 * (lo + hi)
+    X = Oh + thit[:, None] * Dh
+
+    # Shading: "ambient·diffuse + sum over lights with N·L > 0 that reach the point ... of
+    # intensity·colour·(diffuse·(N·L) + specular·max(0, N·H)^shininess), with V = -ray
+    # direction, H = normalise(L + V), point lights scaled by 1/d^2".
+    props = surf.materials
+    diffuse = np.array([m["diffuse"] for m in props], dtype=float)[mat]
+    specular = np.array([m.get("specular", [0, 0, 0]) for m in props], dtype=float)[mat]
+    shininess = np.array([float(m.get("shininess", 1)) for m in props])[mat]
+    ambient = np.asarray(scene.get("ambient", [0, 0, 0]), dtype=float)
+    rgb = ambient * diffuse
+    lights = _lights(scene)
+    lit = np.zeros((npix, len(lights)), dtype=bool)
+    offset = 1e-5 * surf.size  # shadow rays start this far along L, off the surface
+    for li, (kind, vec, col) in enumerate(lights):
+        if kind == "directional":
+            L = np.tile(vec, (len(X), 1))
+            dist = np.full(len(X), np.inf)
+            scale = np.ones(len(X))
+        else:
+            to = vec - X
+            dist = np.linalg.norm(to, axis=1)
+            L = to / dist[:, None]
+            scale = 1.0 / dist**2
+        NL = np.einsum("ij,ij->i", nrm, L)
+        reach = NL > 0
+        if render["shadows"] and reach.any():
+            r = np.flatnonzero(reach)
+            sta = np.full(r.size, offset)
+            stb = np.minimum(surf.slab_end(Xa[r], L[r], sta), dist[r])
+            reach[r] = ~surf.march(Xa[r], L[r], sta, stb, step, first_hit=False)
+        Hv = _unit(L - Dh)
+        NH = np.maximum(0.0, np.einsum("ij,ij->i", nrm, Hv))
+        term = diffuse * NL[:, None] + specular * np.power(NH[:, None], shininess[:, None])
+        rgb = rgb + np.where(reach[:, None], col * scale[:, None] * term, 0.0)
+        lit[hits, li] = reach
+
+    bg = np.asarray(scene.get("background", [0, 0, 0, 1]), dtype=float)
+    color = np.empty((npix, 4), dtype=np.uint8)
+    color[:, :3] = srgb_encode(bg[:3])
+    color[:, 3] = np.floor(255 * np.clip(bg[3], 0, 1) + 0.5)
+    color[hits, :3] = srgb_encode(rgb)
+    color[hits, 3] = 255
+
+    position = np.zeros((npix, 4), dtype=np.float32)
+    position[hits, :3] = X
+    position[hits, 3] = 1
+    normal = np.zeros((npix, 4), dtype=np.float32)
+    normal[hits, :3] = nrm
+    normal[hits, 3] = 1
+    material = np.full(npix, -1, dtype=np.int32)
+    material[hits] = mat
+    depth = np.full(npix, np.inf, dtype=np.float32)
+    depth[hits] = thit
+    surface_id = np.full(npix, -1, dtype=np.int64)
+    surface_id[hits] = sid
+    return {
+        "color": color.reshape(H, W, 4),
+        "position": position.reshape(H, W, 4),
+        "normal": normal.reshape(H, W, 4),
+        "material": material.reshape(H, W),
+        "depth": depth.reshape(H, W),
+        "lit": lit.reshape(H, W, len(lights)),
+        "surface_id": surface_id.reshape(H, W),
+    }
+
+
+def discontinuity_mask(aovs: dict, radius: int = 1) -> np.ndarray:
+    """(H, W) bool: True at pixels within `radius` pixels of a discontinuity.
+
+    A pair of 4-neighbours is discontinuous where their hit flags differ or, both hitting,
+    where their materials differ, where "lit" differs for any light (when present), where
+    their surfaces differ ("surface_id" when present, else normals differing by more than
+    1e-3 in any component), or where depth jumps more than the smooth change predicts: the
+    neighbour lies off the pair's mean tangent plane by more than 5 % of their distance.  Both
+    pixels of such a pair are marked, and the marks are dilated by `radius` (square).
+    """
+    mat = aovs["material"]
+    H, W = mat.shape
+    hit = mat >= 0
+    pos = aovs["position"][..., :3].astype(float)
+    nrm = aovs["normal"][..., :3].astype(float)
+    mark = np.zeros((H, W), dtype=bool)
+    for ax in (0, 1):
+        a = (slice(None, -1), slice(None)) if ax == 0 else (slice(None), slice(None, -1))
+        b = (slice(1, None), slice(None)) if ax == 0 else (slice(None), slice(1, None))
+        both = hit[a] & hit[b]
+        bad = hit[a] != hit[b]
+        bad |= both & (mat[a] != mat[b])
+        if "lit" in aovs:
+            bad |= (aovs["lit"][a] != aovs["lit"][b]).any(axis=-1)
+        if "surface_id" in aovs:
+            bad |= both & (aovs["surface_id"][a] != aovs["surface_id"][b])
+        else:
+            bad |= both & (np.abs(nrm[a] - nrm[b]).max(axis=-1) > 1e-3)
+        chord = pos[b] - pos[a]
+        mean_n = nrm[a] + nrm[b]
+        mean_n /= np.maximum(np.linalg.norm(mean_n, axis=-1, keepdims=True), 1e-30)
+        off = np.abs(np.einsum("...i,...i->...", chord, mean_n))
+        bad |= both & (off > 0.05 * np.linalg.norm(chord, axis=-1))
+        mark[a] |= bad
+        mark[b] |= bad
+    out = mark.copy()
+    for dy in range(-radius, radius + 1):
+        for dx in range(-radius, radius + 1):
+            src = mark[max(0, -dy):H - max(0, dy), max(0, -dx):W - max(0, dx)]
+            out[max(0, dy):H - max(0, -dy), max(0, dx):W - max(0, -dx)] |= src
+    return out
