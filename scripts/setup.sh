@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Sets up a development checkout of groovers: system packages (Mesa's lavapipe, a Vulkan driver
+# that runs on the CPU, for machines without a GPU), a virtual environment in .venv with the
+# Python tools, and groovers built into it (release build, in place).
+#
+# Needs: a Rust toolchain (cargo; https://rustup.rs) and Python >= 3.11. Debian/Ubuntu packages
+# are installed with apt-get when it is there (as root, or through sudo).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+apt_install() {
+    command -v apt-get >/dev/null 2>&1 || return 0
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    local missing=()
+    for pkg in "$@"; do
+        dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+    done
+    [ ${#missing[@]} -eq 0 ] && return 0
+    echo "setup: installing ${missing[*]}"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+}
+
+apt_install mesa-vulkan-drivers libvulkan1
+
+PYTHON=${PYTHON:-python3}
+if ! "$PYTHON" -c "import venv, ensurepip" >/dev/null 2>&1; then
+    apt_install python3-venv
+fi
+command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust from https://rustup.rs" >&2; exit 1; }
+
+[ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10"
+# In place (the extension lands in python/groovers/), so the tests run against this checkout.
+.venv/bin/maturin develop --release --quiet
+echo "setup: done; groovers is installed in .venv (try: .venv/bin/groovers --help)"
