@@ -51,7 +51,7 @@ struct Frame {
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-// Per cell: [list texel offset, count, bits(h_max), bits(h_min)].
+// Per cell: [list texel offset, count | flags << 24, bits(h_max), bits(h_min)].
 @group(0) @binding(1) var grid_tex: texture_2d<u32>;
 // Header, profiles, materials, segments and cell lists (docs/baked-format.md).
 @group(0) @binding(2) var data_tex: texture_2d<f32>;
@@ -68,7 +68,10 @@ const AOV_DEPTH: u32 = 4u;
 
 // Texels per segment record, and where the header keeps things (docs/baked-format.md).
 const SEGMENT_TEXELS: u32 = 4u;
+// End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
 const END_ROUND: f32 = 1.0;
+// The count channel of a grid texel carries flags above bit 24.
+const COUNT_MASK: u32 = 0xffffffu;
 
 // Event kinds, in the order that wins ties between coincident surfaces (DESIGN §3 "Which
 // surface is seen": the wedge-cut wall first, then profile edges, the base, other walls).
@@ -123,6 +126,7 @@ fn load_header() -> Header {
 struct Segment {
     a: vec2<f32>,
     dir: vec2<f32>,
+    length: f32,
     // Unit normal to the left of dir: the profile's +x.
     left: vec2<f32>,
     profile: u32,
@@ -136,7 +140,7 @@ fn load_segment(h: Header, k: u32) -> Segment {
     let base = h.segments_at + k * SEGMENT_TEXELS;
     let t0 = texel(base);
     let t1 = texel(base + 1u);
-    return Segment(t0.xy, t0.zw, vec2<f32>(-t0.w, t0.z), u32(t1.y), u32(t1.z),
+    return Segment(t0.xy, t0.zw, t1.x, vec2<f32>(-t0.w, t0.z), u32(t1.y), u32(t1.z),
                    texel(base + 2u), texel(base + 3u));
 }
 
@@ -215,13 +219,42 @@ fn within_ends(s: Segment, xy: vec2<f32>) -> bool {
     return dot(s.start.xy, xy) >= s.start.z && dot(s.end.xy, xy) >= s.end.z;
 }
 
+// The cross-section point of x for segment s: (lateral offset, height) between the end lines;
+// past a round cap the revolved coordinate (±√(x² + t²), y) of DESIGN §3 "Free end"; w is 0
+// where the segment has no say (past any other end).
+fn section_point(s: Segment, x: vec3<f32>) -> vec3<f32> {
+    let lateral = dot(x.xy - s.a, s.left);
+    let past_start = dot(s.start.xy, x.xy) < s.start.z;
+    let past_end = dot(s.end.xy, x.xy) < s.end.z;
+    if (!past_start && !past_end) {
+        return vec3<f32>(lateral, x.z, 1.0);
+    }
+    if (past_start && !past_end && s.start.w == END_ROUND) {
+        return vec3<f32>(sign_of(lateral) * length(x.xy - s.a), x.z, 1.0);
+    }
+    if (past_end && !past_start && s.end.w == END_ROUND) {
+        return vec3<f32>(sign_of(lateral) * length(x.xy - segment_end(s)), x.z, 1.0);
+    }
+    return vec3<f32>(0.0, 0.0, 0.0);
+}
+
+// +1 on the left of the path (x ≥ 0), −1 on the right: which half-profile a cap revolves.
+fn sign_of(lateral: f32) -> f32 {
+    return select(-1.0, 1.0, lateral >= 0.0);
+}
+
+fn segment_end(s: Segment) -> vec2<f32> {
+    return s.a + s.dir * s.length;
+}
+
 // How segment s classifies the point x (ADD, SUB or NONE).
 fn classify(s: Segment, x: vec3<f32>) -> u32 {
-    if (!within_ends(s, x.xy)) {
+    let sp = section_point(s, x);
+    if (sp.z == 0.0) {
         return CLASS_NONE;
     }
     let p = load_profile(s.profile);
-    let q = vec2<f32>(dot(x.xy - s.a, s.left), x.z);
+    let q = sp.xy;
     if (q.x < p.x_min || q.x > p.x_max) {
         return CLASS_NONE;
     }
@@ -327,10 +360,14 @@ fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: E
         }
     }
 
-    // The end lines, where they bound the strip.
+    // The end lines, where they bound the strip. Not a round end's line: there the straight
+    // part and the revolved cap meet without a step, so nothing changes on crossing it.
     for (var side = 0u; side < 2u; side++) {
         let line = select(s.end, s.start, side == 0u);
         let other = select(s.start, s.end, side == 0u);
+        if (line.w == END_ROUND) {
+            continue;
+        }
         let denom = dot(line.xy, r.d.xy);
         if (abs(denom) > 1e-12) {
             let t = (line.z - dot(line.xy, r.o.xy)) / denom;
@@ -339,6 +376,132 @@ fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: E
                 && dot(other.xy, ray_at(r, t).xy) >= other.z - tol) {
                 best = earlier(best, Event(t, KIND_CLIP, k, side), tol);
             }
+        }
+    }
+
+    // Round caps: the profile revolved about the endpoint (DESIGN §3 "Free end").
+    if (s.start.w == END_ROUND) {
+        best = cap_events(h, s, k, p, 0u, r, t_after, best);
+    }
+    if (s.end.w == END_ROUND) {
+        best = cap_events(h, s, k, p, 1u, r, t_after, best);
+    }
+    return best;
+}
+
+// Whether x lies past the round end `which` (0 start, 1 end) of s, with tol slack.
+fn past_cap(s: Segment, which: u32, xy: vec2<f32>, tol: f32) -> bool {
+    if (which == 0u) {
+        return dot(s.start.xy, xy) <= s.start.z + tol && dot(s.end.xy, xy) >= s.end.z - tol;
+    }
+    return dot(s.end.xy, xy) <= s.end.z + tol && dot(s.start.xy, xy) >= s.start.z - tol;
+}
+
+// Roots of a·t² + 2·b·t + c = 0 (NaN where there are none); a near zero makes it linear.
+fn quadratic_roots(a: f32, b: f32, c: f32) -> vec2<f32> {
+    if (abs(a) < 1e-12) {
+        if (abs(b) < 1e-20) {
+            return vec2<f32>(INF, INF);
+        }
+        let t = -c / (2.0 * b);
+        return vec2<f32>(t, INF);
+    }
+    let disc = b * b - a * c;
+    if (disc < 0.0) {
+        return vec2<f32>(INF, INF);
+    }
+    // The numerically stable pair: q = −(b + sign(b)·√disc), roots q/a and c/q.
+    let q = -(b + select(-1.0, 1.0, b >= 0.0) * sqrt(disc));
+    var t1 = q / a;
+    var t2 = INF;
+    if (q != 0.0) {
+        t2 = c / q;
+    }
+    return vec2<f32>(t1, t2);
+}
+
+// Events of the round cap at end `which` of s: revolved profile edges (cones, cylinders and
+// discs), revolved opening walls (cylinders, y ≥ 0) and the seam where the two half-profiles
+// meet (the vertical plane through the endpoint along the path).
+fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, r: Ray, t_after: f32,
+              best_in: Event) -> Event {
+    var best = best_in;
+    let tol = h.epsilon;
+    let centre = select(segment_end(s), s.a, which == 0u);
+    // Horizontal offset from the axis: w(t) = w0 + t·dxy; ρ(t)² = |w(t)|².
+    let w0 = r.o.xy - centre;
+    let dxy = r.d.xy;
+    let aa = dot(dxy, dxy);
+    let bw = dot(w0, dxy);
+    let cw = dot(w0, w0);
+    var a = profile_point(p, 0u);
+    for (var i = 1u; i < p.n_points; i++) {
+        let b = profile_point(p, i);
+        let e = b - a;
+        if (abs(e.y) < 1e-12) {
+            // A horizontal edge sweeps a flat ring at height a.y.
+            if (r.d.z != 0.0) {
+                let t = (a.y - r.o.z) / r.d.z;
+                let xy = r.o.xy + r.d.xy * t;
+                let sigma = sign_of(dot(xy - s.a, s.left)) * length(xy - centre);
+                if (t > t_after && t < best.t + tol && sigma >= min(a.x, b.x) - tol
+                    && sigma <= max(a.x, b.x) + tol && past_cap(s, which, xy, tol)) {
+                    best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
+                }
+            }
+        } else {
+            // Along the edge, the section x as a function of the ray parameter: α + β·t.
+            let slope = e.x / e.y;
+            let alpha = a.x + (r.o.z - a.y) * slope;
+            let beta = r.d.z * slope;
+            let roots = quadratic_roots(aa - beta * beta, bw - alpha * beta, cw - alpha * alpha);
+            for (var m = 0u; m < 2u; m++) {
+                let t = roots[m];
+                if (t > t_after && t < best.t + tol) {
+                    let y = r.o.z + r.d.z * t;
+                    let xe = alpha + beta * t;
+                    let xy = r.o.xy + r.d.xy * t;
+                    let side = sign_of(dot(xy - s.a, s.left));
+                    // The root must lie on the edge, on the half-profile of its side.
+                    if (y >= min(a.y, b.y) - tol && y <= max(a.y, b.y) + tol
+                        && xe * side >= -tol && past_cap(s, which, xy, tol)) {
+                        best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
+                    }
+                }
+            }
+        }
+        a = b;
+    }
+    // Revolved wedge walls: |w(t)| = |x_o| for y ≥ 0, on the side of x_o's sign.
+    for (var i = 0u; i < p.n_opening; i++) {
+        let iv = opening_interval(p, i);
+        for (var bound = 0u; bound < 2u; bound++) {
+            let xo = iv[bound];
+            if (xo == 0.0) {
+                continue;
+            }
+            let roots = quadratic_roots(aa, bw, cw - xo * xo);
+            for (var m = 0u; m < 2u; m++) {
+                let t = roots[m];
+                if (t > t_after && t < best.t + tol) {
+                    let xy = r.o.xy + r.d.xy * t;
+                    let side = sign_of(dot(xy - s.a, s.left));
+                    if (r.o.z + r.d.z * t >= -tol && xo * side > 0.0 && past_cap(s, which, xy, tol)) {
+                        best = earlier(best, Event(t, KIND_WEDGE, k, 0u), tol);
+                    }
+                }
+            }
+        }
+    }
+    // The seam: lateral offset 0 past the end.
+    let denom = dot(r.d.xy, s.left);
+    if (abs(denom) > 1e-12) {
+        let t = -dot(r.o.xy - s.a, s.left) / denom;
+        let xy = r.o.xy + r.d.xy * t;
+        let rho = length(xy - centre);
+        if (t > t_after && t < best.t + tol && past_cap(s, which, xy, tol)
+            && rho <= max(p.x_max, -p.x_min) + tol) {
+            best = earlier(best, Event(t, KIND_CLIP, k, 2u + which), tol);
         }
     }
     return best;
@@ -383,6 +546,27 @@ fn facing(n: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
     return select(n, -n, dot(n, d) > 0.0);
 }
 
+// The direction in which the section coordinate x grows at xy: `left` between the end lines,
+// sign·(radial direction) past a round cap.
+fn section_x_axis(s: Segment, xy: vec2<f32>) -> vec2<f32> {
+    let past_start = dot(s.start.xy, xy) < s.start.z;
+    let past_end = dot(s.end.xy, xy) < s.end.z;
+    var centre = s.a;
+    if (past_start && s.start.w == END_ROUND) {
+        centre = s.a;
+    } else if (past_end && s.end.w == END_ROUND) {
+        centre = segment_end(s);
+    } else {
+        return s.left;
+    }
+    let w = xy - centre;
+    let rho = length(w);
+    if (rho < 1e-20) {
+        return s.left;
+    }
+    return sign_of(dot(xy - s.a, s.left)) * w / rho;
+}
+
 // The surface named by event e, hit at t; `inside` is a point just past the hit (in solid).
 fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
                inside: vec3<f32>) -> Hit {
@@ -393,8 +577,10 @@ fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
             let s = load_segment(h, e.seg);
             let p = load_profile(s.profile);
             let edge = profile_point(p, e.part + 1u) - profile_point(p, e.part);
-            // Cross-section normal (−ey, ex) mapped to world: x along `left`, y along +z.
-            n = normalize(vec3<f32>(s.left * -edge.y, edge.x));
+            // Cross-section normal (−ey, ex) mapped to world: the section's x axis is `left`
+            // on the straight part and the signed radial direction on a round cap.
+            let x_axis = section_x_axis(s, ray_at(r, t).xy);
+            n = normalize(vec3<f32>(x_axis * -edge.y, edge.x));
             let facet = packed(p.facets_at, e.part);
             material = select(s.material, u32(facet), facet >= 0.0);
         }
@@ -402,7 +588,7 @@ fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
             // The wall a groove's wedge cuts through another feature's ridge has the cut
             // feature's material (DESIGN §3): the lowest-index segment adding material here.
             let s = load_segment(h, e.seg);
-            n = vec3<f32>(s.left, 0.0);
+            n = vec3<f32>(section_x_axis(s, ray_at(r, t).xy), 0.0);
             material = s.material;
             for (var j = 0u; j < count; j++) {
                 let c = load_segment(h, list_entry(list_at, j));
@@ -413,9 +599,10 @@ fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
             }
         }
         case KIND_CLIP: {
+            // An end wall (butt, mitre, T-clip: parts 0, 1) or a round cap's seam (2, 3).
             let s = load_segment(h, e.seg);
             let line = select(s.end, s.start, e.part == 0u);
-            n = vec3<f32>(line.xy, 0.0);
+            n = select(vec3<f32>(line.xy, 0.0), vec3<f32>(s.left, 0.0), e.part >= 2u);
             material = s.material;
         }
         default: {
@@ -524,7 +711,7 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32) -> Hit {
         t_out = max(t_out, t_in);
 
         let g = textureLoad(grid_tex, vec2<u32>(cell), 0);
-        let count = g.y;
+        let count = g.y & COUNT_MASK;
         let h_max = bitcast<f32>(g.z);
         let h_min = bitcast<f32>(g.w);
         // The part of [t_in, t_out] inside the cell's height slab [h_min, h_max]; below the

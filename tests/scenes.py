@@ -138,3 +138,106 @@ ALL = {
     "low_sun_shadows": low_sun_shadows,
     "ortho_oblique_mixed": ortho_oblique_mixed,
 }
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 3: joins, free ends and T-junctions (DESIGN §3 "Segments, joins, ends"). Each case is
+# seen from two views, one of them grazing.
+
+ONE_SIDED = {"points": [[0.0, 0], [0.0, -0.03], [0.05, -0.03], [0.05, 0]]}
+ASYMMETRIC = {"points": [[-0.02, 0], [-0.02, -0.04], [0.05, 0]]}
+
+
+def _views(target: list[float]) -> dict[str, dict[str, Any]]:
+    return {
+        "oblique": _persp([target[0] + 0.25, target[1] - 0.55, 0.6], target, fov=38.0),
+        "grazing": _persp([target[0] - 0.45, target[1] - 0.5, 0.13], target, fov=36.0),
+    }
+
+
+def _case(paths: list[dict[str, Any]], target: list[float], view: str,
+          profiles: dict[str, Any] | None = None) -> dict[str, Any]:
+    scene = _scene(_views(target)[view], paths)
+    if profiles:
+        scene["surface"]["profiles"].update(copy.deepcopy(profiles))
+    return scene
+
+
+def round_caps(view: str) -> dict[str, Any]:
+    """Scratches free at both ends with round caps: a V (cones) and a square (half-cylinders),
+    and an asymmetric profile (its cap has a seam)."""
+    return _case([
+        {"points": [[0.25, 0.3], [0.7, 0.4]], "profile": "v"},
+        {"points": [[0.3, 0.55], [0.75, 0.6]], "profile": "square", "cap": "round"},
+        {"points": [[0.25, 0.78], [0.65, 0.72]], "profile": "asym", "cap": "round"},
+    ], [0.5, 0.55, 0.0], view, {"asym": ASYMMETRIC})
+
+
+def butt_ends(view: str) -> dict[str, Any]:
+    """The same scratches with butt ends: a wall at each endpoint."""
+    return _case([
+        {"points": [[0.25, 0.3], [0.7, 0.4]], "profile": "v", "cap": "butt"},
+        {"points": [[0.3, 0.55], [0.75, 0.6]], "profile": "square", "cap": "butt"},
+    ], [0.5, 0.5, 0.0], view)
+
+
+def t_junction(view: str) -> dict[str, Any]:
+    """A groove ending on a through groove (and one ending just inside its strip off-centre)."""
+    return _case([
+        {"points": [[0.1, 0.5], [0.9, 0.55]], "profile": "square"},
+        {"points": [[0.35, 0.1], [0.38, 0.51]], "profile": "square"},
+        {"points": [[0.7, 0.9], [0.62, 0.555]], "profile": "v"},
+    ], [0.5, 0.5, 0.0], view)
+
+
+def joined_paths(view: str) -> dict[str, Any]:
+    """Two paths whose endpoints coincide make a mitred corner; one path closes on itself."""
+    return _case([
+        {"points": [[0.15, 0.2], [0.5, 0.35]], "profile": "v"},
+        {"points": [[0.5, 0.35], [0.45, 0.75]], "profile": "v"},
+        {"points": [[0.6, 0.6], [0.85, 0.65], [0.75, 0.85], [0.6, 0.6]], "profile": "v_shallow"},
+    ], [0.5, 0.5, 0.0], view)
+
+
+def mitre_limit(view: str) -> dict[str, Any]:
+    """A zig-zag whose sharp turn (interior angle ≈ 20°) exceeds the mitre limit: two free ends."""
+    return _case([
+        {"points": [[0.15, 0.35], [0.8, 0.5], [0.2, 0.62]], "profile": "v", "cap": "round"},
+    ], [0.5, 0.5, 0.0], view)
+
+
+def closed_one_sided(view: str) -> dict[str, Any]:
+    """A closed square path with a one-sided profile: a raised plateau's moat."""
+    return _case([
+        {"points": [[0.3, 0.3], [0.7, 0.3], [0.7, 0.7], [0.3, 0.7]], "profile": "one_sided",
+         "closed": True},
+    ], [0.5, 0.5, 0.0], view, {"one_sided": ONE_SIDED})
+
+
+def small_brick_wall(view: str) -> dict[str, Any]:
+    """Three courses of bricks: horizontal mortar joints, staggered vertical joints ending on
+    them (T-junctions), a square mortar profile whose top facets use the brick material."""
+    scene = _case([], [0.5, 0.5, 0.0], view, {
+        "mortar": {"points": [[-0.012, 0], [-0.012, -0.01], [0.012, -0.01], [0.012, 0]],
+                   "facet_materials": ["stone", "groove", "stone"]}})
+    paths = []
+    for j, y in enumerate([0.2, 0.4, 0.6, 0.8]):
+        paths.append({"points": [[0.0, y], [1.0, y]], "profile": "mortar", "material": "groove"})
+        if j < 3:
+            offset = 0.125 if j % 2 else 0.0
+            for x in [0.25 + offset, 0.5 + offset, 0.75 + offset]:
+                paths.append({"points": [[x, y], [x, y + 0.2]], "profile": "mortar", "material": "groove"})
+    scene["surface"]["paths"] = paths
+    return scene
+
+
+ISSUE3_CASES = {
+    "round_caps": round_caps,
+    "butt_ends": butt_ends,
+    "t_junction": t_junction,
+    "joined_paths": joined_paths,
+    "mitre_limit": mitre_limit,
+    "closed_one_sided": closed_one_sided,
+    "small_brick_wall": small_brick_wall,
+}
+VIEWS = ("oblique", "grazing")

@@ -5,7 +5,7 @@
 //! by ε on every side. Growing by ε makes a footprint that ends exactly on a cell line appear in
 //! both cells, so rounding in the shader's cell walk can never drop a wall that lies on it.
 
-use crate::geometry::segments::{ClipLine, clip_polygon};
+use crate::geometry::segments::{CapSector, ClipLine, Footprint, clip_polygon};
 use crate::scene::GridSpec;
 use glam::DVec2;
 use rayon::prelude::*;
@@ -110,6 +110,79 @@ impl GridLayout {
     }
 }
 
+impl GridLayout {
+    /// Every cell whose rectangle grown by `eps` overlaps the quarter disc `cap` (touching
+    /// counts), in row-major order: each cell of the disc's bounding box is clipped by the two
+    /// lines and kept when the centre is within the radius of what remains.
+    pub fn cells_touching_cap(&self, cap: &CapSector, eps: f64, out: &mut Vec<u32>) {
+        let lo = cap.centre - cap.radius;
+        let hi = cap.centre + cap.radius;
+        let col_lo = ((lo.x - eps) / self.cell.x - 1.0).ceil().max(0.0) as i64;
+        let col_hi = ((hi.x + eps) / self.cell.x)
+            .floor()
+            .min(self.nx as f64 - 1.0) as i64;
+        let row_lo = ((lo.y - eps) / self.cell.y - 1.0).ceil().max(0.0) as i64;
+        let row_hi = ((hi.y + eps) / self.cell.y)
+            .floor()
+            .min(self.ny as f64 - 1.0) as i64;
+        for j in row_lo..=row_hi {
+            for i in col_lo..=col_hi {
+                let (a, b) = self.cell_bounds(i as u32, j as u32, eps);
+                if sector_meets_rect(cap, a, b) {
+                    out.push(self.index(i as u32, j as u32) as u32);
+                }
+            }
+        }
+    }
+
+    /// Every cell a footprint touches, ascending and without repeats.
+    pub fn cells_touching_footprint(&self, footprint: &Footprint, eps: f64) -> Vec<u32> {
+        let mut cells = Vec::new();
+        self.cells_touching(&footprint.polygon, eps, &mut cells);
+        for cap in &footprint.caps {
+            self.cells_touching_cap(cap, eps, &mut cells);
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        cells
+    }
+}
+
+/// Whether the quarter disc `cap` and the closed rectangle [lo, hi] share a point.
+pub fn sector_meets_rect(cap: &CapSector, lo: DVec2, hi: DVec2) -> bool {
+    let rect = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    let part = clip_polygon(&clip_polygon(&rect, &cap.past_end), &cap.side);
+    !part.is_empty() && distance_to_convex(cap.centre, &part) <= cap.radius
+}
+
+/// Distance from `p` to a convex polygon (0 inside).
+fn distance_to_convex(p: DVec2, polygon: &[DVec2]) -> f64 {
+    let n = polygon.len();
+    let mut inside = n >= 3;
+    let mut best = f64::INFINITY;
+    let orientation = (0..n)
+        .map(|i| {
+            (polygon[(i + 1) % n] - polygon[i])
+                .perp_dot(polygon[(i + 2) % n] - polygon[(i + 1) % n])
+        })
+        .sum::<f64>()
+        .signum();
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        let ab = b - a;
+        let t = if ab.length_squared() > 0.0 {
+            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        best = best.min(p.distance(a + ab * t));
+        if ab.perp_dot(p - a) * orientation < 0.0 {
+            inside = false;
+        }
+    }
+    if inside { 0.0 } else { best }
+}
+
 /// Axis-aligned bounds of a point set.
 pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
     points
@@ -135,15 +208,11 @@ impl CellLists {
         &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize]
     }
 
-    /// Builds the lists from each item's footprint polygon (in parallel over items).
-    pub fn build(grid: &GridLayout, footprints: &[Vec<DVec2>], eps: f64) -> Self {
+    /// Builds the lists from each item's footprint (in parallel over items).
+    pub fn build(grid: &GridLayout, footprints: &[Footprint], eps: f64) -> Self {
         let per_item: Vec<Vec<u32>> = footprints
             .par_iter()
-            .map(|poly| {
-                let mut cells = Vec::new();
-                grid.cells_touching(poly, eps, &mut cells);
-                cells
-            })
+            .map(|f| grid.cells_touching_footprint(f, eps))
             .collect();
         // Counting sort by cell keeps each cell's items in ascending (segment) order.
         let mut counts = vec![0u32; grid.cell_count() + 1];
@@ -175,8 +244,10 @@ mod tests {
     use crate::scene::Cap;
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
-    /// Brute force: clip the footprint to each grown cell rectangle.
-    fn brute_force(grid: &GridLayout, poly: &[DVec2], eps: f64) -> Vec<u32> {
+    /// Brute force: clip the footprint's polygon to each grown cell rectangle, and test each
+    /// cap against each cell by dense sampling of the cell's boundary and interior.
+    fn brute_force(grid: &GridLayout, f: &Footprint, eps: f64) -> Vec<u32> {
+        let poly = &f.polygon;
         let mut out = Vec::new();
         for j in 0..grid.ny {
             for i in 0..grid.nx {
@@ -202,12 +273,47 @@ mod tests {
                 ] {
                     p = clip_polygon(&p, &line);
                 }
-                if !p.is_empty() {
+                let caps = f.caps.iter().any(|c| cap_meets_rect_by_sampling(c, lo, hi));
+                if !p.is_empty() || caps {
                     out.push(grid.index(i, j) as u32);
                 }
             }
         }
         out
+    }
+
+    /// Whether any of a dense lattice of points of [lo, hi], or the point of the rectangle
+    /// nearest the centre, lies in the sector (an independent check of `sector_meets_rect`).
+    fn cap_meets_rect_by_sampling(c: &CapSector, lo: DVec2, hi: DVec2) -> bool {
+        let inside = |p: DVec2| {
+            p.distance(c.centre) <= c.radius
+                && c.past_end.distance(p) >= 0.0
+                && c.side.distance(p) >= 0.0
+        };
+        if inside(c.centre.clamp(lo, hi)) {
+            return true;
+        }
+        let n = 64;
+        (0..=n).any(|a| {
+            (0..=n).any(|b| {
+                inside(lo + (hi - lo) * DVec2::new(a as f64 / n as f64, b as f64 / n as f64))
+            })
+        })
+    }
+
+    /// Whether a fine sampling of the rectangle's boundary comes within `hair` of the sector.
+    fn cap_near_rect_boundary(c: &CapSector, lo: DVec2, hi: DVec2, hair: f64) -> bool {
+        let corners = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+        let n = 4096;
+        (0..4).any(|e| {
+            let (a, b) = (corners[e], corners[(e + 1) % 4]);
+            (0..=n).any(|i| {
+                let p = a + (b - a) * (i as f64 / n as f64);
+                p.distance(c.centre) <= c.radius + hair
+                    && c.past_end.distance(p) >= -hair
+                    && c.side.distance(p) >= -hair
+            })
+        })
     }
 
     fn random_segment(rng: &mut StdRng) -> Segment {
@@ -257,7 +363,7 @@ mod tests {
         for (nx, ny) in [(1, 1), (7, 5), (23, 31)] {
             let grid = GridLayout::resolve(GridSpec::Fixed { nx, ny }, DVec2::ONE, None);
             let eps = 1e-6;
-            let footprints: Vec<Vec<DVec2>> = (0..300)
+            let footprints: Vec<Footprint> = (0..300)
                 .map(|_| {
                     let s = random_segment(&mut rng);
                     let half = rng.random_range(0.001..0.08);
@@ -267,11 +373,28 @@ mod tests {
             let lists = CellLists::build(&grid, &footprints, eps);
             for (k, poly) in footprints.iter().enumerate() {
                 let expected = brute_force(&grid, poly, eps);
+                if expected
+                    .iter()
+                    .any(|c| !lists.cell(*c as usize).contains(&(k as u32)))
+                {
+                    panic!("segment {k} missing from a cell it touches on a {nx}x{ny} grid");
+                }
                 let got: Vec<u32> = (0..grid.cell_count())
                     .filter(|&c| lists.cell(c).contains(&(k as u32)))
                     .map(|c| c as u32)
                     .collect();
-                assert_eq!(got, expected, "segment {k} on a {nx}x{ny} grid");
+                // Sampling can miss a sliver a cap grazes, never invent one: any cell the exact
+                // lists hold beyond it must come within a hair of the cap on a fine sampling.
+                for c in got.iter().filter(|c| !expected.contains(c)) {
+                    let (lo, hi) = grid.cell_bounds(c % nx, c / nx, eps);
+                    let hair = 1e-3 * grid.cell.max_element();
+                    assert!(
+                        poly.caps
+                            .iter()
+                            .any(|cap| cap_near_rect_boundary(cap, lo, hi, hair)),
+                        "segment {k}: cell {c} listed but not touched"
+                    );
+                }
             }
         }
     }

@@ -7,9 +7,8 @@ pub mod grid;
 pub mod pack;
 
 use crate::geometry::profile::ProfileShape;
-use crate::geometry::segments::{Segment, build_segments, footprint};
+use crate::geometry::segments::{Footprint, Segment, build_segments, footprint};
 use crate::scene::{Mesh, Surface};
-use glam::DVec2;
 use grid::{CellLists, GridLayout};
 use pack::{PackError, PackedTextures};
 use std::time::Instant;
@@ -51,6 +50,57 @@ pub struct BakeStats {
     pub seconds: f64,
 }
 
+/// Per cell, the flags of [`pack::cell_flags`]: SPECIAL where any segment's end zone touches the
+/// cell (the part of its footprint within the mitre reach of an end line, and its caps),
+/// CROSSING where the list holds segments of two or more paths.
+fn cell_flags(
+    grid: &GridLayout,
+    segments: &[Segment],
+    shapes: &[ProfileShape],
+    footprints: &[Footprint],
+    lists: &CellLists,
+    epsilon: f64,
+) -> Vec<u32> {
+    use crate::geometry::segments::{ClipLine, MITRE_LIMIT, clip_polygon};
+    let mut flags: Vec<u32> = (0..grid.cell_count())
+        .map(|c| {
+            let items = lists.cell(c);
+            let first = items.first().map(|&k| segments[k as usize].path);
+            let mixed = items
+                .iter()
+                .any(|&k| Some(segments[k as usize].path) != first);
+            if mixed { pack::cell_flags::CROSSING } else { 0 }
+        })
+        .collect();
+    let mut cells = Vec::new();
+    for (s, f) in segments.iter().zip(footprints) {
+        let shape = &shapes[s.profile];
+        let r = MITRE_LIMIT * shape.x_min.abs().max(shape.x_max.abs());
+        let near_start = ClipLine {
+            normal: -s.dir,
+            offset: -s.dir.dot(s.a) - r,
+        };
+        let near_end = ClipLine {
+            normal: s.dir,
+            offset: s.dir.dot(s.b) - r,
+        };
+        cells.clear();
+        for zone in [
+            clip_polygon(&f.polygon, &near_start),
+            clip_polygon(&f.polygon, &near_end),
+        ] {
+            grid.cells_touching(&zone, epsilon, &mut cells);
+        }
+        for cap in &f.caps {
+            grid.cells_touching_cap(cap, epsilon, &mut cells);
+        }
+        for &c in &cells {
+            flags[c as usize] |= pack::cell_flags::SPECIAL;
+        }
+    }
+    flags
+}
+
 impl BakedSurface {
     /// Bakes `surface` as applied to `mesh`.
     pub fn bake(surface: &Surface, mesh: &Mesh) -> Result<Self, PackError> {
@@ -71,8 +121,9 @@ impl BakedSurface {
                 / surface.paths.len() as f64
         });
         let grid = GridLayout::resolve(surface.grid, extent, mean_width);
-        let segments = build_segments(surface);
-        let footprints: Vec<Vec<DVec2>> = segments
+        let strips: Vec<(f64, f64)> = shapes.iter().map(|s| (s.x_min, s.x_max)).collect();
+        let segments = build_segments(surface, &strips, epsilon);
+        let footprints: Vec<Footprint> = segments
             .iter()
             .map(|s| {
                 let shape = &shapes[s.profile];
@@ -93,6 +144,7 @@ impl BakedSurface {
             let shape = &shapes[s.profile];
             (lo.min(shape.y_min), hi.max(shape.y_max))
         });
+        let flags = cell_flags(&grid, &segments, &shapes, &footprints, &lists, epsilon);
         let textures = pack::pack(
             surface,
             &grid,
@@ -100,6 +152,7 @@ impl BakedSurface {
             &shapes,
             &lists,
             &cell_heights,
+            &flags,
             slab,
             epsilon,
         )?;

@@ -7,7 +7,7 @@ use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::{Cap, Surface};
 
 /// Version of the packed layout; bump on any change to it.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Width in texels of the data texture (its height grows with the content).
 pub const DATA_TEXTURE_WIDTH: u32 = 4096;
@@ -29,13 +29,26 @@ pub mod end_kind {
     pub const ROUND: f32 = 1.0;
     /// A mitred join: the clip line is the bisector; no wall is ever seen there.
     pub const MITRE: f32 = 2.0;
+    /// An intersected end (T-junction): the clip line is the other segment's centreline.
+    pub const INTERSECTED: f32 = 3.0;
+}
+
+/// Flags in the top 8 bits of a grid texel's count channel.
+pub mod cell_flags {
+    /// The cell holds a special case (paper §4.4): a segment end of any kind — join, free end,
+    /// intersected end.
+    pub const SPECIAL: u32 = 1 << 24;
+    /// The cell lists segments of two or more paths (crossings, paper §4.3).
+    pub const CROSSING: u32 = 1 << 25;
+    /// Mask of the count below the flags.
+    pub const COUNT_MASK: u32 = (1 << 24) - 1;
 }
 
 /// The two textures and where things sit in the data texture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PackedTextures {
     /// Rgba32Uint, `grid.nx × grid.ny`, row-major from v = 0: per cell
-    /// `[list texel offset, count, bits(h_max), bits(h_min)]`.
+    /// `[list texel offset, count | flags, bits(h_max), bits(h_min)]`.
     pub grid_texels: Vec<[u32; 4]>,
     /// Rgba32Float, [`DATA_TEXTURE_WIDTH`] wide (less when the content is smaller).
     pub data_texels: Vec<[f32; 4]>,
@@ -61,6 +74,7 @@ pub fn pack(
     shapes: &[ProfileShape],
     lists: &CellLists,
     cell_heights: &[(f32, f32)],
+    cell_flag_bits: &[u32],
     slab: (f64, f64),
     epsilon: f64,
 ) -> Result<PackedTextures, PackError> {
@@ -129,6 +143,7 @@ pub fn pack(
                 EndKind::Free(Cap::Butt) => end_kind::BUTT,
                 EndKind::Free(Cap::Round) => end_kind::ROUND,
                 EndKind::Mitre => end_kind::MITRE,
+                EndKind::Intersected { .. } => end_kind::INTERSECTED,
             };
             data.push([
                 end.clip.normal.x as f32,
@@ -150,10 +165,12 @@ pub fn pack(
             data.len() as u32
         };
         push_packed(&mut data, items.iter().map(|&k| k as f32));
-        grid_texels.push([offset, items.len() as u32, h_max.to_bits(), h_min.to_bits()]);
+        let count = items.len() as u32 | cell_flag_bits[c];
+        grid_texels.push([offset, count, h_max.to_bits(), h_min.to_bits()]);
     }
 
-    if data.len() >= MAX_FLOAT_INDEX as usize {
+    if data.len() >= MAX_FLOAT_INDEX as usize || lists.items.len() > cell_flags::COUNT_MASK as usize
+    {
         return Err(PackError::TooLarge(data.len()));
     }
     data[0] = [

@@ -1,9 +1,9 @@
 //! Paths → segments with their ends decided (DESIGN §3 "Segments, joins, ends").
 //!
 //! Each segment covers the part of its strip between two clip lines. A mitred join gives both
-//! segments the bisector line through the shared vertex; a free end the line through the
-//! endpoint perpendicular to the segment. (Joins of two paths' endpoints and T-junctions are
-//! detected in a later version; until then such ends are free ends.)
+//! segments the bisector line through the shared vertex; an intersected end (T-junction) the
+//! centreline line of the segment it runs into; a free end the line through the endpoint
+//! perpendicular to the segment, with the path's cap beyond it (paper §4.4, Fig. 5).
 
 use crate::scene::{Cap, Surface};
 use glam::DVec2;
@@ -42,6 +42,11 @@ pub enum EndKind {
     Free(Cap),
     /// A mitred join with the neighbouring segment.
     Mitre,
+    /// An intersected end: the segment stops at the centreline line of segment `by`.
+    Intersected {
+        /// The segment ended against.
+        by: usize,
+    },
 }
 
 /// One end of a segment: its kind and the line that bounds the segment there.
@@ -79,6 +84,25 @@ pub struct Segment {
 }
 
 impl Segment {
+    /// The endpoint at `end` (0 start, 1 end).
+    pub fn endpoint(&self, end: usize) -> DVec2 {
+        if end == 0 { self.a } else { self.b }
+    }
+
+    /// The direction pointing into the endpoint `end` (travelling towards it).
+    pub fn into_end(&self, end: usize) -> DVec2 {
+        if end == 0 { -self.dir } else { self.dir }
+    }
+
+    /// The bound at `end` (0 start, 1 end).
+    pub fn end_mut(&mut self, end: usize) -> &mut End {
+        if end == 0 {
+            &mut self.start
+        } else {
+            &mut self.end
+        }
+    }
+
     /// Lateral offset x of a texture-space point (positive to the left).
     pub fn lateral(&self, p: DVec2) -> f64 {
         self.left.dot(p - self.a)
@@ -101,19 +125,24 @@ pub fn mitre_bisector(d1: DVec2, d2: DVec2) -> Option<DVec2> {
     Some((d1 + d2).normalize())
 }
 
-/// Splits every path of `surface` into segments and decides their ends.
-pub fn build_segments(surface: &Surface) -> Vec<Segment> {
-    let mut out = Vec::new();
+/// Splits every path of `surface` into segments and decides their ends in DESIGN §3's order:
+/// joins (interior vertices, closed paths, two coincident path endpoints), then intersected
+/// ends, then free ends. `epsilon` is DESIGN's ε; `strips[p]` the lateral extent
+/// (x_min, x_max) of profile p.
+pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) -> Vec<Segment> {
+    let mut segs = Vec::new();
+    // Per path: its segment index range.
+    let mut ranges = Vec::with_capacity(surface.paths.len());
     for (path_index, path) in surface.paths.iter().enumerate() {
         let n = path.points.len();
         let count = if path.closed { n } else { n - 1 };
-        let first = out.len();
+        let first = segs.len();
         for k in 0..count {
             let (a, b) = (path.points[k], path.points[(k + 1) % n]);
             let length = a.distance(b);
             let dir = (b - a) / length;
             let free = EndKind::Free(path.cap);
-            out.push(Segment {
+            segs.push(Segment {
                 path: path_index,
                 a,
                 b,
@@ -132,38 +161,313 @@ pub fn build_segments(surface: &Surface) -> Vec<Segment> {
                 material: path.material,
             });
         }
-        // Joins: each interior vertex, and every vertex of a closed path.
+        ranges.push(first..segs.len());
+    }
+    // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
+    // reach `pending` below.
+    // Per path, its free endpoints (T-junctions must lie farther than ε from them).
+    let mut free_points: Vec<Vec<DVec2>> = vec![Vec::new(); surface.paths.len()];
+
+    // Joins at interior vertices, and at every vertex of a closed path.
+    for (path, range) in surface.paths.iter().zip(&ranges) {
+        let count = range.len();
         let joins = if path.closed { count } else { count - 1 };
         for k in 0..joins {
-            let (i, o) = (first + k, first + (k + 1) % count);
-            if let Some(bisector) = mitre_bisector(out[i].dir, out[o].dir) {
-                let vertex = out[i].b;
-                out[i].end = End {
-                    kind: EndKind::Mitre,
-                    clip: ClipLine::through(vertex, -bisector),
-                };
-                out[o].start = End {
-                    kind: EndKind::Mitre,
-                    clip: ClipLine::through(vertex, bisector),
+            let (i, o) = (range.start + k, range.start + (k + 1) % count);
+            let vertex = segs[i].b;
+            if !join(&mut segs, (i, 1), (o, 0), vertex) {
+                free_points[segs[i].path].push(vertex);
+            }
+        }
+    }
+
+    // Joins where exactly two open-path endpoints coincide within ε.
+    let mut endpoints: Vec<(usize, usize)> = Vec::new();
+    for (path, range) in surface.paths.iter().zip(&ranges) {
+        if !path.closed {
+            endpoints.push((range.start, 0));
+            endpoints.push((range.end - 1, 1));
+        }
+    }
+    let neighbours = coincident(
+        &endpoints
+            .iter()
+            .map(|&(k, e)| segs[k].endpoint(e))
+            .collect::<Vec<_>>(),
+        epsilon,
+    );
+    let mut pending = Vec::new();
+    for (i, near) in neighbours.iter().enumerate() {
+        let (k, e) = endpoints[i];
+        if let [j] = near[..]
+            && neighbours[j] == [i]
+        {
+            if i < j {
+                let (kj, ej) = endpoints[j];
+                let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
+                if !join(&mut segs, (k, e), (kj, ej), p) {
+                    free_points[segs[k].path].push(p);
+                    free_points[segs[kj].path].push(p);
+                }
+            }
+            continue;
+        }
+        free_points[segs[k].path].push(segs[k].endpoint(e));
+        pending.push((k, e));
+    }
+
+    // Intersected ends (T-junctions): an endpoint within another path's strip.
+    let index = StripIndex::new(&segs, strips, epsilon);
+    for (k, e) in pending {
+        let end_point = segs[k].endpoint(e);
+        let mut best: Option<(usize, f64)> = None;
+        for o in index.candidates(end_point) {
+            let other = &segs[o];
+            if other.path == segs[k].path
+                || free_points[other.path]
+                    .iter()
+                    .any(|f| f.distance(end_point) <= epsilon)
+            {
+                continue;
+            }
+            let (s, x) = (other.along(end_point), other.lateral(end_point));
+            let (x_min, x_max) = strips[other.profile];
+            let within = s >= -epsilon
+                && s <= other.length + epsilon
+                && x >= x_min - epsilon
+                && x <= x_max + epsilon;
+            // Nearest by distance to the centreline; ties (within ε) keep the lower index.
+            if within && best.is_none_or(|(_, d)| x.abs() < d - epsilon) {
+                best = Some((o, x.abs()));
+            }
+        }
+        if let Some((o, _)) = best {
+            let across = segs[k].into_end(e).dot(segs[o].left);
+            // An ending segment parallel to that line gets a free end instead.
+            if across.abs() > 1e-6 {
+                let normal = -segs[o].left * across.signum();
+                let clip = ClipLine::through(segs[o].a, normal);
+                *segs[k].end_mut(e) = End {
+                    kind: EndKind::Intersected { by: o },
+                    clip,
                 };
             }
         }
     }
+    // Every other end stays free with the path's cap, as made above.
+    segs
+}
+
+/// Mitres the ends `a` and `b` (segment, end) meeting at `p`; false (both left free) when the
+/// mitre ratio exceeds [`MITRE_LIMIT`]. With e1, e2 the directions pointing into p, the
+/// incoming direction is d1 = e1 and the outgoing d2 = −e2 (DESIGN §3 "Join").
+fn join(segs: &mut [Segment], a: (usize, usize), b: (usize, usize), p: DVec2) -> bool {
+    let d1 = segs[a.0].into_end(a.1);
+    let d2 = -segs[b.0].into_end(b.1);
+    match mitre_bisector(d1, d2) {
+        Some(bisector) => {
+            *segs[a.0].end_mut(a.1) = End {
+                kind: EndKind::Mitre,
+                clip: ClipLine::through(p, -bisector),
+            };
+            *segs[b.0].end_mut(b.1) = End {
+                kind: EndKind::Mitre,
+                clip: ClipLine::through(p, bisector),
+            };
+            true
+        }
+        None => false,
+    }
+}
+
+/// For each point, the indices of the other points within `epsilon` of it.
+fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Vec<usize>> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&i, &j| points[i].x.total_cmp(&points[j].x));
+    let mut out = vec![Vec::new(); points.len()];
+    for (rank, &i) in order.iter().enumerate() {
+        for &j in &order[rank + 1..] {
+            if points[j].x - points[i].x > epsilon {
+                break;
+            }
+            if points[i].distance(points[j]) <= epsilon {
+                out[i].push(j);
+                out[j].push(i);
+            }
+        }
+    }
+    for v in &mut out {
+        v.sort_unstable();
+    }
     out
 }
 
-/// The footprint of a segment: the convex polygon of its strip [x_min, x_max] between its two
-/// clip lines, i.e. everything it can classify as other than NONE.
-pub fn footprint(segment: &Segment, x_min: f64, x_max: f64) -> Vec<DVec2> {
-    // Start from a strip rectangle long enough to hold any mitre (the clip lines meet each strip
-    // edge within |x|·cot of the half-angle ≤ MITRE_LIMIT·|x| of the vertex), then clip it.
-    let reach = MITRE_LIMIT * x_min.abs().max(x_max.abs()) + 1e-9;
-    let s0 = -reach;
-    let s1 = segment.length + reach;
+/// A coarse uniform grid over the segments' strip rectangles (s ∈ [0, L], x ∈ [x_min, x_max],
+/// grown by ε), to find the segments whose strip may hold a point without testing them all.
+struct StripIndex {
+    origin: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl StripIndex {
+    fn new(segs: &[Segment], strips: &[(f64, f64)], epsilon: f64) -> Self {
+        let rects: Vec<[DVec2; 4]> = segs
+            .iter()
+            .map(|s| {
+                let (x_min, x_max) = strips[s.profile];
+                let at = |t: f64, x: f64| s.a + s.dir * t + s.left * x;
+                let (lo, hi) = (-epsilon, s.length + epsilon);
+                [
+                    at(lo, x_min - epsilon),
+                    at(hi, x_min - epsilon),
+                    at(hi, x_max + epsilon),
+                    at(lo, x_max + epsilon),
+                ]
+            })
+            .collect();
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        let mut total = 0.0;
+        for r in &rects {
+            for p in r {
+                lo = lo.min(*p);
+                hi = hi.max(*p);
+            }
+            total += r[0].distance(r[2]);
+        }
+        if rects.is_empty() {
+            return Self {
+                origin: DVec2::ZERO,
+                cell: 1.0,
+                nx: 0,
+                ny: 0,
+                cells: Vec::new(),
+            };
+        }
+        let extent = (hi - lo).max(DVec2::splat(epsilon));
+        // Cells about the mean rectangle diagonal, at most ~1M of them.
+        let mean = (total / rects.len() as f64).max(extent.max_element() / 1024.0);
+        let nx = ((extent.x / mean).ceil() as usize).max(1);
+        let ny = ((extent.y / mean).ceil() as usize).max(1);
+        let mut cells = vec![Vec::new(); nx * ny];
+        for (k, r) in rects.iter().enumerate() {
+            let (rlo, rhi) = r
+                .iter()
+                .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), p| {
+                    (a.min(*p), b.max(*p))
+                });
+            let (i0, j0) = Self::cell_of(lo, mean, nx, ny, rlo);
+            let (i1, j1) = Self::cell_of(lo, mean, nx, ny, rhi);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    cells[j * nx + i].push(k);
+                }
+            }
+        }
+        Self {
+            origin: lo,
+            cell: mean,
+            nx,
+            ny,
+            cells,
+        }
+    }
+
+    fn cell_of(origin: DVec2, cell: f64, nx: usize, ny: usize, p: DVec2) -> (usize, usize) {
+        let q = ((p - origin) / cell).floor();
+        (
+            (q.x.max(0.0) as usize).min(nx - 1),
+            (q.y.max(0.0) as usize).min(ny - 1),
+        )
+    }
+
+    /// Segments whose strip rectangle may contain `p`, ascending.
+    fn candidates(&self, p: DVec2) -> impl Iterator<Item = usize> + '_ {
+        let inside = self.nx > 0
+            && p.x >= self.origin.x
+            && p.y >= self.origin.y
+            && p.x <= self.origin.x + self.cell * self.nx as f64
+            && p.y <= self.origin.y + self.cell * self.ny as f64;
+        let list: &[usize] = if inside {
+            let (i, j) = Self::cell_of(self.origin, self.cell, self.nx, self.ny, p);
+            &self.cells[j * self.nx + i]
+        } else {
+            &[]
+        };
+        list.iter().copied()
+    }
+}
+
+/// A quarter disc beyond a round cap: the points within `radius` of `centre` on the kept sides
+/// of both lines (past the end line, and on one side of the path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapSector {
+    /// The endpoint the profile is revolved about.
+    pub centre: DVec2,
+    /// The revolved half-profile's reach on this side.
+    pub radius: f64,
+    /// Keeps the points past the end.
+    pub past_end: ClipLine,
+    /// Keeps one side of the path.
+    pub side: ClipLine,
+}
+
+/// Everything a segment can classify as other than NONE: its strip [x_min, x_max] between its
+/// two end lines (a convex polygon), and beyond each round cap the two quarter discs the
+/// revolved half-profiles sweep (radius x_max on the left, −x_min on the right).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Footprint {
+    /// The strip between the end lines.
+    pub polygon: Vec<DVec2>,
+    /// Quarter discs beyond round caps.
+    pub caps: Vec<CapSector>,
+}
+
+/// The footprint of a segment whose profile spans x ∈ [x_min, x_max].
+pub fn footprint(segment: &Segment, x_min: f64, x_max: f64) -> Footprint {
+    // Start from a strip rectangle long enough to hold the whole region (each end line meets
+    // the strip's edges where computed below; a line nearly parallel to the segment, as a
+    // T-clip can be, reaches far), then clip it by both end lines.
+    let mut reach: f64 = 1e-9;
+    for end in [&segment.start, &segment.end] {
+        let along = end.clip.normal.dot(segment.dir);
+        if along.abs() > 1e-12 {
+            for x in [x_min, x_max] {
+                let s =
+                    (end.clip.offset - end.clip.normal.dot(segment.a + segment.left * x)) / along;
+                reach = reach.max(-s).max(s - segment.length);
+            }
+        }
+    }
+    let reach = reach + 1e-9;
     let at = |s: f64, x: f64| segment.a + segment.dir * s + segment.left * x;
-    let rect = vec![at(s0, x_min), at(s1, x_min), at(s1, x_max), at(s0, x_max)];
-    let clipped = clip_polygon(&rect, &segment.start.clip);
-    clip_polygon(&clipped, &segment.end.clip)
+    let rect = vec![
+        at(-reach, x_min),
+        at(segment.length + reach, x_min),
+        at(segment.length + reach, x_max),
+        at(-reach, x_max),
+    ];
+    let polygon = clip_polygon(&clip_polygon(&rect, &segment.start.clip), &segment.end.clip);
+    let mut caps = Vec::new();
+    for (end, e) in [(&segment.start, 0), (&segment.end, 1)] {
+        if end.kind == EndKind::Free(Cap::Round) {
+            let centre = segment.endpoint(e);
+            let past_end = ClipLine::through(centre, segment.into_end(e));
+            for (radius, side) in [(x_max, segment.left), (-x_min, -segment.left)] {
+                if radius > 0.0 {
+                    caps.push(CapSector {
+                        centre,
+                        radius,
+                        past_end,
+                        side: ClipLine::through(centre, side),
+                    });
+                }
+            }
+        }
+    }
+    Footprint { polygon, caps }
 }
 
 /// Sutherland–Hodgman clip of a convex polygon to the kept side of `line`.
@@ -221,7 +525,7 @@ mod tests {
             profile: 0,
             material: 0,
         };
-        let f = footprint(&s, -0.5, 0.25);
+        let f = footprint(&s, -0.5, 0.25).polygon;
         let (lo, hi) = f
             .iter()
             .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
