@@ -567,6 +567,19 @@ fn section_x_axis(s: Segment, xy: vec2<f32>) -> vec2<f32> {
     return sign_of(dot(xy - s.a, s.left)) * w / rho;
 }
 
+// A groove's wall (wedge, end plane, cap cylinder) that cuts through another feature's ridge
+// has the cut feature's material, and this rule comes first (DESIGN §3): the lowest-index
+// segment adding material just past the wall; else `own`, the wall's segment's material.
+fn cut_material(h: Header, list_at: u32, count: u32, inside: vec3<f32>, own: u32) -> u32 {
+    for (var j = 0u; j < count; j++) {
+        let c = load_segment(h, list_entry(list_at, j));
+        if (classify(c, inside) == CLASS_ADD) {
+            return c.material;
+        }
+    }
+    return own;
+}
+
 // The surface named by event e, hit at t; `inside` is a point just past the hit (in solid).
 fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
                inside: vec3<f32>) -> Hit {
@@ -585,25 +598,16 @@ fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
             material = select(s.material, u32(facet), facet >= 0.0);
         }
         case KIND_WEDGE: {
-            // The wall a groove's wedge cuts through another feature's ridge has the cut
-            // feature's material (DESIGN §3): the lowest-index segment adding material here.
             let s = load_segment(h, e.seg);
             n = vec3<f32>(section_x_axis(s, ray_at(r, t).xy), 0.0);
-            material = s.material;
-            for (var j = 0u; j < count; j++) {
-                let c = load_segment(h, list_entry(list_at, j));
-                if (classify(c, inside) == CLASS_ADD) {
-                    material = c.material;
-                    break;
-                }
-            }
+            material = cut_material(h, list_at, count, inside, s.material);
         }
         case KIND_CLIP: {
             // An end wall (butt, mitre, T-clip: parts 0, 1) or a round cap's seam (2, 3).
             let s = load_segment(h, e.seg);
             let line = select(s.end, s.start, e.part == 0u);
             n = select(vec3<f32>(line.xy, 0.0), vec3<f32>(s.left, 0.0), e.part >= 2u);
-            material = s.material;
+            material = cut_material(h, list_at, count, inside, s.material);
         }
         default: {
             // KIND_BASE, and KIND_NONE: a solid interval that opens exactly where the march
@@ -643,15 +647,21 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
 
 // Solid beyond the grid: no features there, so solid iff below the base (DESIGN §3 is silent;
 // docs/semantics.md). The first solid point of [t0, t1] outside the grid, if any.
-fn outside_hit(r: Ray, t0: f32, t1: f32, base_material: u32) -> Hit {
+fn outside_hit(h: Header, r: Ray, t0: f32, t1: f32) -> Hit {
+    let base_material = h.base_material;
     if (t1 < t0) {
         return no_hit();
     }
-    let z0 = r.o.z + r.d.z * t0;
-    if (z0 < 0.0) {
-        // Already below the base where the grid ends: the grid's side is a wall.
-        return Hit(true, t0, facing(vec3<f32>(-r.d.xy, 0.0) / max(length(r.d.xy), 1e-20), r.d),
-                   base_material);
+    let x0 = ray_at(r, t0);
+    if (x0.z < 0.0) {
+        // Already below the base where the grid ends: the rectangle's side is a wall of base
+        // material, facing along the axis of the side crossed.
+        let d = vec4<f32>(abs(x0.x), abs(x0.x - h.extent.x), abs(x0.y), abs(x0.y - h.extent.y));
+        var n = vec3<f32>(1.0, 0.0, 0.0);
+        if (min(d.z, d.w) < min(d.x, d.y)) {
+            n = vec3<f32>(0.0, 1.0, 0.0);
+        }
+        return Hit(true, t0, facing(n, r.d), base_material);
     }
     if (r.d.z < 0.0) {
         let tz = -r.o.z / r.d.z;
@@ -684,10 +694,10 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32) -> Hit {
         }
     }
     if (t_gin > t_gout) {
-        return outside_hit(r, t_start, t_end, h.base_material);
+        return outside_hit(h, r, t_start, t_end);
     }
     if (t_gin > t_start) {
-        let before = outside_hit(r, t_start, t_gin, h.base_material);
+        let before = outside_hit(h, r, t_start, t_gin);
         if (before.found) {
             return before;
         }
@@ -760,7 +770,7 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32) -> Hit {
         t_in = t_out;
     }
     if (t_gout < t_end) {
-        return outside_hit(r, t_gout, t_end, h.base_material);
+        return outside_hit(h, r, t_gout, t_end);
     }
     return no_hit();
 }

@@ -5,6 +5,10 @@ Tolerances (stated once, here): a pixel agrees in position when |Δu|, |Δv| and
 when every component is within 1e-3; in colour when every channel is within 2 of 255 (the shader
 computes in f32 and the GPU rounds its unorm target, the tracer in f64). Only pixels away from
 discontinuities count: the tracer's `discontinuity_mask` (radius 1), which includes shadow edges.
+
+Features are often a small part of an image, so agreement is also reported over the compared
+pixels where the tracer sees a feature (not the bare base: `surface_id` ≠ 0), where a wrong
+cap or join cannot hide among many correct base pixels.
 """
 
 from __future__ import annotations
@@ -27,10 +31,15 @@ class Agreement:
     material: float
     normal: float
     color: float
+    #: Compared pixels where the tracer sees a feature.
+    feature_pixels: int
+    #: Fraction of those that agree in position, material and normal at once.
+    feature: float
 
     def as_dict(self) -> dict[str, float]:
         return {"compared": self.compared, "position": self.position, "material": self.material,
-                "normal": self.normal, "color": self.color}
+                "normal": self.normal, "color": self.color, "feature_pixels": self.feature_pixels,
+                "feature": self.feature}
 
 
 def compare(render: dict[str, np.ndarray], truth: dict[str, np.ndarray]) -> Agreement:
@@ -46,10 +55,17 @@ def compare(render: dict[str, np.ndarray], truth: dict[str, np.ndarray]) -> Agre
     dnrm = np.abs(render["normal"][..., :3] - truth["normal"][..., :3]).max(axis=-1)
     dcol = np.abs(render["color"].astype(int) - truth["color"].astype(int)).max(axis=-1)
     frac = lambda ok: float((ok & keep).sum()) / max(n, 1)  # noqa: E731
+    pos_ok = same_hit & (dpos <= POSITION_TOL)
+    nrm_ok = same_hit & (dnrm <= NORMAL_TOL)
+    mat_ok = render["material"] == truth["material"]
+    feature = keep & hit_t & (truth["surface_id"] != 0)
+    nf = int(feature.sum())
     return Agreement(
         compared=n,
-        position=frac(same_hit & (dpos <= POSITION_TOL)),
-        material=frac(render["material"] == truth["material"]),
-        normal=frac(same_hit & (dnrm <= NORMAL_TOL)),
+        position=frac(pos_ok),
+        material=frac(mat_ok),
+        normal=frac(nrm_ok),
         color=frac(dcol <= COLOR_TOL),
+        feature_pixels=nf,
+        feature=float((feature & pos_ok & nrm_ok & mat_ok).sum()) / max(nf, 1),
     )

@@ -13,11 +13,15 @@ the surface seen (material, normal).  Shadow rays are sampled the same way.
 Accuracy argument (sample spacing `step`, see `_sample_step`): a ray can only be misjudged where
 its chord through some solid region in front of the true hit is shorter than `step`.  For the
 polyhedral (and revolved) solids of §3 that happens only within about `step` of an edge of a solid
-seen edge-on, i.e. at an occlusion or shadow boundary.  `step` is at most 1/8 of the smallest
-feature dimension (profile edge, strip and opening width, height extent, segment length) and at
-most 1/8 of the smallest pixel footprint on the surface, so such rays lie within a fraction of a
-pixel of a boundary, where `discontinuity_mask` (radius >= 1) excludes the pixels from comparisons.
-Everywhere else the hit is exact to the bisection tolerance and material/normal are exact.
+seen edge-on, i.e. at an occlusion or shadow boundary: a ray passing a convex edge at
+perpendicular distance rho, entering one face at grazing angle b, has a chord of about
+rho / (sin b cos b) >= 2 rho, so only rays with rho < step / 2 can be misjudged (a factor
+1 / tan(phi / 2) more for a solid wedge of interior angle phi).  `step` is at most 1/4 of the
+smallest pixel footprint on the surface, so those rays lie within 1/8 pixel of the boundary, where
+`discontinuity_mask` (radius >= 1) excludes the pixels from comparisons.  `step` is also at most
+1/8 of the smallest feature dimension (profile edge, strip and opening width, height extent,
+segment length), so that no feature, however much smaller than a pixel, is stepped over whole.
+Everywhere else the hit is exact to the bisection tolerance and material and normal are exact.
 
 Only plane meshes are supported.  Besides the AOVs of DESIGN §4, `trace` returns "lit" (whether
 each light reaches the hit) and "surface_id" (which primitive was hit, used by
@@ -36,13 +40,24 @@ __all__ = ["trace", "discontinuity_mask"]
 _MAX_SAMPLES_PER_CHUNK = 1_500_000
 
 # surface_id codes: base plane, and per segment k: 100 + 100*k + code, where code is the profile
-# edge index (< 50) or one of the wall codes below.
+# edge index (< 50) or one of the wall codes below (wedge walls: 50 + opening boundary index).
 _SID_BASE = 0
-_CODE_WEDGE, _CODE_START, _CODE_END, _CODE_SEAM, _CODE_RECT = 50, 60, 61, 62, 63
+_CODE_WEDGE, _CODE_START, _CODE_END, _CODE_SEAM, _CODE_RECT = 50, 90, 91, 92, 93
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _slab(o: np.ndarray, d: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Parameter interval [t0, t1] where o + t·d lies in [lo, hi] (empty: t0 > t1)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1, t2 = (lo - o) / d, (hi - o) / d
+    inside = (o >= lo) & (o <= hi)
+    par = d == 0
+    tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+    tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+    return tmin, tmax
 
 
 # --------------------------------------------------------------------------------------------
@@ -191,6 +206,16 @@ class _Segment:
                               / (self.d @ end.c))
         self.s_lo, self.s_hi = bounds
 
+    def ray_span(self, O: np.ndarray, D: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Parameter interval of rays O + t·D inside the box |x| <= r_max, s_lo <= s <= s_hi
+        outside which the segment is NONE."""
+        s0, x0 = self.local(O)
+        ds = D[:, 0] * self.d[0] + D[:, 1] * self.d[1]
+        dx = D[:, 1] * self.d[0] - D[:, 0] * self.d[1]
+        a0, b0 = _slab(s0, ds, self.s_lo, self.s_hi)
+        a1, b1 = _slab(x0, dx, -self.profile.r_max, self.profile.r_max)
+        return np.maximum(a0, a1), np.minimum(b0, b1)
+
     def local(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Along-path s and lateral x (left positive) of points X."""
         du = X[:, 0] - self.A[0]
@@ -267,7 +292,7 @@ class _Surface:
     """Texture-space geometry of a scene's surface (plane mesh only)."""
 
     def __init__(self, scene: dict):
-        mesh = scene.get("mesh", {"type": "plane", "size": [1, 1]})
+        mesh = scene["mesh"]
         if mesh.get("type") != "plane":
             raise NotImplementedError(f"groundtruth tracer: mesh type {mesh.get('type')!r}")
         self.sx, self.sy = (float(v) for v in mesh["size"])
@@ -494,13 +519,15 @@ class _Surface:
             nrm[m, :2] = normal2d[m] if normal2d.ndim == 2 else normal2d
             nrm[m, 2] = 0.0
 
-        # The plane rectangle's edge: treated like a butt plane of the segment (path material).
+        # The plane rectangle's edge, where a feature runs off the plane: DESIGN §3 is silent;
+        # docs/semantics.md makes it a wall of the bare base beyond (base material).
         rect = a["inrect"] != b["inrect"]
         if rect.any():
             dist = np.stack([np.abs(X[:, 0]), np.abs(X[:, 0] - self.sx),
                              np.abs(X[:, 1]), np.abs(X[:, 1] - self.sy)], axis=1)
             axis_n = np.array([[1.0, 0], [1, 0], [0, 1], [0, 1]])[dist.argmin(axis=1)]
             claim(rect, _CODE_RECT, axis_n)
+            mat[rect & (code == _CODE_RECT)] = self.base_material
         # "Any other wall (a mitre, T-clip or butt plane, or the seam where a round cap's two
         # halves meet) has its segment's path material."
         for e, c in ((0, _CODE_START), (1, _CODE_END)):
@@ -509,8 +536,12 @@ class _Surface:
         seam = (a["zone"] != 0) & (a["zone"] == b["zone"]) & (a["sign"] != b["sign"])
         claim(seam, _CODE_SEAM, seg.n)
         # The wedge's vertical wall over a boundary of the opening (its material is set by the
-        # wedge-cut rule in `identify`).
-        claim((a["opn"] != b["opn"]) & (a["ins"] == b["ins"]), _CODE_WEDGE, g)
+        # wedge-cut rule in `identify`); one surface id per boundary.
+        wedge = (a["opn"] != b["opn"]) & (a["ins"] == b["ins"]) & (code < 0)
+        claim(wedge, _CODE_WEDGE, g)
+        if wedge.any():
+            bounds = np.ravel(seg.profile.opening)
+            code[wedge] += np.abs(xs[wedge, None] - bounds).argmin(axis=1)
         # The rest: a profile edge, or that edge revolved in a round cap, "has that feature's
         # material, or the profile's facet_materials[k] for edge k when given".
         edge = code < 0
@@ -526,18 +557,9 @@ class _Surface:
 
     def rect_span(self, O, D):
         """Ray parameter interval over which (x, y) lies in the plane's rectangle."""
-        lo = np.full(len(O), -np.inf)
-        hi = np.full(len(O), np.inf)
-        for ax, size in ((0, self.sx), (1, self.sy)):
-            o, d = O[:, ax], D[:, ax]
-            par = d == 0
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t1, t2 = -o / d, (size - o) / d
-            inside = (o >= 0) & (o <= size)
-            tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
-            tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
-            lo, hi = np.maximum(lo, tmin), np.minimum(hi, tmax)
-        return lo, hi
+        lo0, hi0 = _slab(O[:, 0], D[:, 0], 0.0, self.sx)
+        lo1, hi1 = _slab(O[:, 1], D[:, 1], 0.0, self.sy)
+        return np.maximum(lo0, lo1), np.minimum(hi0, hi1)
 
     def slab_end(self, O, D, ta):
         """Where a ray leaves the slab [h_low, h_top] (just beyond it); for level rays, just
@@ -556,41 +578,45 @@ class _Surface:
     def march(self, O, D, ta, tb, step, first_hit):
         """Sample rays O + t·D on [ta, tb].
 
-        Samples are spaced at most `step` apart where the ray is over the rectangle, and
-        are added at ta, tb and just either side of the rectangle's edges and of h = 0, the only
-        places where the bare base beyond the rectangle can change state.  With first_hit,
-        returns (hit, t_air, t_solid) for the first air -> solid pair of samples; otherwise
-        whether any sample is solid.
+        Samples are spaced at most `step` apart wherever the ray passes over some segment's
+        bounding box (inside the rectangle), the only places where a segment can be other than
+        NONE, and are added at ta, tb and just either side of the rectangle's edges and of h = 0,
+        the only other places where the state can change.  With first_hit, returns (hit, t_air,
+        t_solid) for the first air -> solid pair of samples; otherwise whether any sample is
+        solid.
         """
-        n = len(O)
+        n, K = len(O), len(self.segments)
         eta = self.eps
         rin, rout = self.rect_span(O, D)
-        u0, u1 = np.maximum(ta, rin), np.minimum(tb, rout)
-        cnt = np.where(u1 > u0, np.ceil((u1 - u0) / step) + 1, 0).astype(np.int64)
+        lo, hi = np.maximum(ta, rin), np.minimum(tb, rout)
+        span0 = np.empty((n, K))
+        span1 = np.empty((n, K))
+        for k, seg in enumerate(self.segments):
+            a, b = seg.ray_span(O, D)
+            span0[:, k], span1[:, k] = np.maximum(a, lo), np.minimum(b, hi)
+        cnt = np.where(span1 > span0, np.ceil((span1 - span0) / step) + 1, 0).astype(np.int64)
+        dt = np.where(cnt > 1, (span1 - span0) / np.maximum(cnt - 1, 1), 0.0)
         with np.errstate(divide="ignore", invalid="ignore"):
             tz = np.where(D[:, 2] != 0, -O[:, 2] / D[:, 2], np.nan)
         keys = np.stack([ta, tb, rin - eta, rin + eta, rout - eta, rout + eta,
                          tz - eta, tz + eta], axis=1)
         with np.errstate(invalid="ignore"):
             kvalid = np.isfinite(keys) & (keys >= ta[:, None]) & (keys <= tb[:, None])
-        kvalid &= (ta <= tb)[:, None]
-        total = cnt + kvalid.sum(axis=1)
+        csum = np.cumsum(cnt.sum(axis=1) + kvalid.sum(axis=1))
 
         hit = np.zeros(n, dtype=bool)
         t_air = np.zeros(n)
         t_solid = np.zeros(n)
         r0 = 0
-        csum = np.cumsum(total)
         while r0 < n:
             base = csum[r0 - 1] if r0 else 0
             r1 = max(r0 + 1, int(np.searchsorted(csum, base + _MAX_SAMPLES_PER_CHUNK, "right")))
-            c = cnt[r0:r1]
-            ray = np.repeat(np.arange(r1 - r0), c)
-            k = np.arange(ray.size) - np.repeat(np.cumsum(c) - c, c)
-            dt = np.where(c > 1, (u1[r0:r1] - u0[r0:r1]) / np.maximum(c - 1, 1), 0.0)
-            t = u0[r0:r1][ray] + k * dt[ray]
+            c = cnt[r0:r1].ravel()
+            pair = np.repeat(np.arange(c.size), c)
+            j = np.arange(pair.size) - np.repeat(np.cumsum(c) - c, c)
+            t = span0[r0:r1].ravel()[pair] + j * dt[r0:r1].ravel()[pair]
             kr, kc = np.nonzero(kvalid[r0:r1])
-            ray = np.concatenate([ray, kr])
+            ray = np.concatenate([pair // max(K, 1), kr])
             t = np.concatenate([t, keys[r0:r1][kr, kc]])
             order = np.lexsort((t, ray))
             ray, t = ray[order], t[order]
@@ -630,7 +656,10 @@ def _camera_rays(cam: dict, W: int, H: int):
     """Ray origins and unit directions (H*W, 3), row-major from the top row (DESIGN §2)."""
     eye = np.asarray(cam["eye"], dtype=float)
     f = _unit(np.asarray(cam["target"], dtype=float) - eye)
-    right = _unit(np.cross(f, np.asarray(cam.get("up", [0, 0, 1]), dtype=float)))
+    right = np.cross(f, np.asarray(cam.get("up", [0, 0, 1]), dtype=float))
+    if np.linalg.norm(right) < 1e-12:
+        raise ValueError("camera.up: parallel to the view direction")
+    right = _unit(right)
     up = np.cross(right, f)
     ndc_x = 2 * (np.arange(W) + 0.5) / W - 1
     ndc_y = 1 - 2 * (np.arange(H) + 0.5) / H
@@ -658,9 +687,9 @@ def _pixel_footprint(cam: dict, H: int, dist: np.ndarray) -> float:
 
 
 def _sample_step(surf: _Surface, footprint: float) -> float:
-    """Sample spacing along rays: 1/8 of the smallest feature dimension and of the smallest
-    pixel footprint (module docstring), but no finer than 1e-5 x the surface size."""
-    return max(min(surf.feature_size, footprint) / 8, 1e-5 * surf.size)
+    """Sample spacing along rays: at most 1/8 of the smallest feature dimension and 1/4 of the
+    smallest pixel footprint (module docstring), but no finer than 1e-5 x the surface size."""
+    return max(min(surf.feature_size / 8, footprint / 4), 1e-5 * surf.size)
 
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:
@@ -722,7 +751,9 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
         ta = np.where(above, np.maximum(0.0, (surf.h_top + eta - oz) / dz), 0.0)[cand]
     Oc, Dc = O[cand], D[cand]
     tb = surf.slab_end(Oc, Dc, ta)
-    step = _sample_step(surf, _pixel_footprint(cam, H, ta))
+    # Distances to the proxy bound the pixel footprint from below; rays starting inside the slab
+    # use the feature size instead of their zero distance.
+    step = _sample_step(surf, _pixel_footprint(cam, H, np.maximum(ta, surf.feature_size)))
 
     hit, lo, hi = surf.march(Oc, Dc, ta, tb, step, first_hit=True)
     hits = cand[hit]

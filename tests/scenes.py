@@ -42,7 +42,7 @@ def _scene(camera: dict[str, Any], paths: list[dict[str, Any]], **extra: Any) ->
             "profiles": copy.deepcopy(PROFILES),
             "paths": paths,
         },
-        "render": {"width": 96, "height": 72, "shadows": True},
+        "render": {"width": 192, "height": 144, "shadows": True},
     }
     for key, value in extra.items():
         scene[key] = value
@@ -68,7 +68,7 @@ def oblique_crossing() -> dict[str, Any]:
 def grazing_square() -> dict[str, Any]:
     """A square groove and a bent one seen at a grazing angle: walls hide the floor."""
     return _scene(
-        _persp([0.5, -0.35, 0.12], [0.5, 0.6, 0.0], fov=35.0),
+        _persp([0.45, 0.15, 0.1], [0.55, 0.6, -0.02], fov=40.0),
         [
             _path([[0.05, 0.45], [0.95, 0.55]], "square"),
             _path([[0.2, 0.75], [0.5, 0.95], [0.85, 0.7]], "v"),
@@ -217,8 +217,8 @@ def closed_one_sided(view: str) -> dict[str, Any]:
 def small_brick_wall(view: str) -> dict[str, Any]:
     """Three courses of bricks: horizontal mortar joints, staggered vertical joints ending on
     them (T-junctions), a square mortar profile whose top facets use the brick material."""
-    scene = _case([], [0.5, 0.5, 0.0], view, {
-        "mortar": {"points": [[-0.012, 0], [-0.012, -0.01], [0.012, -0.01], [0.012, 0]],
+    scene = _case([], [0.45, 0.45, 0.0], view, {
+        "mortar": {"points": [[-0.02, 0], [-0.02, -0.015], [0.02, -0.015], [0.02, 0]],
                    "facet_materials": ["stone", "groove", "stone"]}})
     paths = []
     for j, y in enumerate([0.2, 0.4, 0.6, 0.8]):
@@ -231,7 +231,19 @@ def small_brick_wall(view: str) -> dict[str, Any]:
     return scene
 
 
+def ends_in_a_ridge(view: str) -> dict[str, Any]:
+    """A groove whose butt end and a groove whose round end lie inside a ridge (their end walls
+    cut the ridge: the ridge's material), and a groove running off the plane's edge."""
+    return _case([
+        {"points": [[0.1, 0.5], [0.9, 0.5]], "profile": "ridge", "material": "ridge"},
+        {"points": [[0.3, 0.2], [0.3, 0.5]], "profile": "v", "cap": "butt"},
+        {"points": [[0.6, 0.85], [0.62, 0.49]], "profile": "v", "cap": "round"},
+        {"points": [[0.5, 0.2], [1.2, 0.25]], "profile": "square"},
+    ], [0.6, 0.45, 0.0], view)
+
+
 ISSUE3_CASES = {
+    "ends_in_a_ridge": ends_in_a_ridge,
     "round_caps": round_caps,
     "butt_ends": butt_ends,
     "t_junction": t_junction,

@@ -27,7 +27,8 @@ def test_render_agrees_with_ground_truth(name: str) -> None:
     result = compare(render, truth)
     assert result.compared > 0.5 * frame.width * frame.height, "most of the image must be compared"
     assert (truth["material"] >= 0).mean() > 0.3, "the scene must show the surface"
-    for aov in ("position", "material", "normal", "color"):
+    assert result.feature_pixels >= 100, "the features must be seen"
+    for aov in ("position", "material", "normal", "color", "feature"):
         assert getattr(result, aov) >= 0.99, f"{name}: {aov} agrees in only {getattr(result, aov):.4f} ({result})"
 
 

@@ -31,7 +31,8 @@ def test_case_agrees_with_ground_truth(case: str, view: str) -> None:
     truth = groundtruth.trace(scene)
     result = compare({a: frame[a] for a in AOVS}, truth)
     assert result.compared > 0.5 * frame.width * frame.height
-    for aov in ("position", "material", "normal", "color"):
+    assert result.feature_pixels >= 100, "the features must be seen"
+    for aov in ("position", "material", "normal", "color", "feature"):
         assert getattr(result, aov) >= 0.99, f"{case}/{view}: {aov} {getattr(result, aov):.4f} ({result})"
 
 
@@ -126,6 +127,14 @@ def test_t_junction_keeps_the_far_wall_whole() -> None:
     assert across.size > 20
     assert across.min() < 0.445 and across.max() > 0.555
     assert np.diff(across).max() < 0.004
+    # And the ending groove is really there, open into the through groove: its floor is seen
+    # right up to the through groove's near wall (v = 0.46), and nothing of it lies beyond.
+    hit = p[:, 3] == 1
+    floor = hit & np.isclose(p[:, 2], -0.05, atol=1e-5)
+    ending = floor & (np.abs(p[:, 0] - 0.5) < 0.035) & (p[:, 1] > 0.4) & (p[:, 1] < 0.46)
+    assert ending.sum() > 20
+    assert p[ending, 1].max() > 0.455
+    assert not np.any(hit & (p[:, 1] > 0.545) & (p[:, 2] < -1e-4)), "no groove past the far wall"
 
 
 @pytest.mark.gpu

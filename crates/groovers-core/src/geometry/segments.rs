@@ -535,3 +535,137 @@ mod tests {
         assert!((hi - DVec2::new(2.0, 0.25)).length() < 1e-12);
     }
 }
+
+#[cfg(test)]
+mod end_tests {
+    use super::*;
+    use crate::scene::{GridSpec, Material, PathFeature, Profile, Surface};
+    use glam::DVec3;
+
+    const EPS: f64 = 1e-6;
+
+    fn surface(paths: Vec<(Vec<[f64; 2]>, bool, Cap)>) -> Surface {
+        let material = Material {
+            diffuse: DVec3::ONE,
+            specular: DVec3::ZERO,
+            shininess: 1.0,
+        };
+        Surface {
+            base_material: 0,
+            materials: vec![("m".into(), material)],
+            profiles: vec![(
+                "square".into(),
+                Profile {
+                    points: [[-0.04, 0.0], [-0.04, -0.05], [0.04, -0.05], [0.04, 0.0]]
+                        .map(DVec2::from)
+                        .to_vec(),
+                    facet_materials: vec![None; 3],
+                },
+            )],
+            paths: paths
+                .into_iter()
+                .map(|(points, closed, cap)| PathFeature {
+                    points: points.into_iter().map(DVec2::from).collect(),
+                    profile: 0,
+                    material: 0,
+                    closed,
+                    cap,
+                })
+                .collect(),
+            grid: GridSpec::Auto,
+        }
+    }
+
+    fn build(paths: Vec<(Vec<[f64; 2]>, bool, Cap)>) -> Vec<Segment> {
+        build_segments(&surface(paths), &[(-0.04, 0.04)], EPS)
+    }
+
+    #[test]
+    fn coincident_endpoints_of_two_paths_are_a_mitred_join() {
+        let s = build(vec![
+            (vec![[0.1, 0.1], [0.5, 0.1]], false, Cap::Round),
+            (vec![[0.5, 0.1 + 0.5e-6], [0.5, 0.6]], false, Cap::Round),
+        ]);
+        assert_eq!(s[0].end.kind, EndKind::Mitre);
+        assert_eq!(s[1].start.kind, EndKind::Mitre);
+        // The bisector of +u (in) and +v (out) through the midpoint of the two endpoints.
+        let b = DVec2::new(1.0, 1.0).normalize();
+        assert!((s[0].end.clip.normal + b).length() < 1e-12);
+        assert!((s[1].start.clip.normal - b).length() < 1e-12);
+        assert!((s[1].start.clip.offset - b.dot(DVec2::new(0.5, 0.1 + 0.25e-6))).abs() < 1e-12);
+        assert_eq!(s[0].start.kind, EndKind::Free(Cap::Round));
+    }
+
+    #[test]
+    fn the_two_ends_of_one_open_path_close_it() {
+        let s = build(vec![(
+            vec![[0.1, 0.1], [0.5, 0.1], [0.3, 0.4], [0.1, 0.1]],
+            false,
+            Cap::Butt,
+        )]);
+        assert_eq!(s[0].start.kind, EndKind::Mitre);
+        assert_eq!(s[2].end.kind, EndKind::Mitre);
+    }
+
+    #[test]
+    fn three_coincident_endpoints_are_no_join() {
+        let s = build(vec![
+            (vec![[0.1, 0.5], [0.5, 0.5]], false, Cap::Butt),
+            (vec![[0.5, 0.5], [0.9, 0.5]], false, Cap::Butt),
+            (vec![[0.5, 0.5], [0.5, 0.9]], false, Cap::Butt),
+        ]);
+        // Each is tested as a T-junction: the first path's end lies in the second's strip…
+        // but within ε of that path's own free endpoint, so it stays free.
+        assert_eq!(s[0].end.kind, EndKind::Free(Cap::Butt));
+        assert_eq!(s[2].start.kind, EndKind::Free(Cap::Butt));
+    }
+
+    #[test]
+    fn an_end_inside_another_strip_is_clipped_at_its_centreline() {
+        let s = build(vec![
+            (vec![[0.1, 0.5], [0.9, 0.5]], false, Cap::Round),
+            (vec![[0.4, 0.1], [0.42, 0.53]], false, Cap::Round),
+        ]);
+        assert_eq!(s[1].end.kind, EndKind::Intersected { by: 0 });
+        // Keeps the side it comes from (v < 0.5), up to the centreline v = 0.5.
+        assert!((s[1].end.clip.normal - DVec2::new(0.0, -1.0)).length() < 1e-12);
+        assert!((s[1].end.clip.offset + 0.5).abs() < 1e-12);
+        assert_eq!(s[1].start.kind, EndKind::Free(Cap::Round));
+        assert_eq!(s[0].start.kind, EndKind::Free(Cap::Round));
+    }
+
+    #[test]
+    fn the_nearest_centreline_wins_and_parallel_ends_stay_free() {
+        let s = build(vec![
+            (vec![[0.1, 0.5], [0.9, 0.5]], false, Cap::Butt),
+            (vec![[0.1, 0.55], [0.9, 0.55]], false, Cap::Butt),
+            (vec![[0.3, 0.1], [0.3, 0.53]], false, Cap::Butt),
+            (vec![[0.5, 0.5], [0.7, 0.51]], false, Cap::Butt),
+        ]);
+        // v = 0.53 lies in both strips; the second centreline (0.02 away) is nearer.
+        assert_eq!(s[2].end.kind, EndKind::Intersected { by: 1 });
+        // Nearly parallel to the through grooves (|across| ≈ 0.05 > 1e-6): still clipped, both
+        // ends against the first (its centreline is nearer to each).
+        assert_eq!(s[3].start.kind, EndKind::Intersected { by: 0 });
+        assert_eq!(s[3].end.kind, EndKind::Intersected { by: 0 });
+        let p = build(vec![
+            (vec![[0.1, 0.5], [0.9, 0.5]], false, Cap::Butt),
+            (vec![[0.2, 0.51], [0.6, 0.51]], false, Cap::Butt),
+        ]);
+        assert_eq!(
+            p[1].end.kind,
+            EndKind::Free(Cap::Butt),
+            "parallel to the line: a free end"
+        );
+    }
+
+    #[test]
+    fn a_too_sharp_join_is_two_free_ends_not_tested_for_t_junctions() {
+        let s = build(vec![
+            (vec![[0.1, 0.5], [0.8, 0.5], [0.1, 0.55]], false, Cap::Round),
+            (vec![[0.0, 0.5], [0.95, 0.5]], false, Cap::Round),
+        ]);
+        assert_eq!(s[0].end.kind, EndKind::Free(Cap::Round));
+        assert_eq!(s[1].start.kind, EndKind::Free(Cap::Round));
+    }
+}
