@@ -1,9 +1,11 @@
-//! Bake throughput (issue 2): segments per second for 1k, 10k and 100k random segments.
+//! Bake throughput (issue 2): segments per second for 1k, 10k and 100k random segments; and
+//! the bake time of a brick wall of 10,000 bricks (issue 3: every vertical joint ends in two
+//! T-junctions).
 //!
 //! `cargo bench -p groovers-benches --bench bake`; Criterion reports elements/s.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use groovers_benches::random_scratches;
+use groovers_benches::{brick_wall, random_scratches};
 use groovers_core::BakedSurface;
 use groovers_core::scene::Mesh;
 
@@ -23,5 +25,15 @@ fn bake_throughput(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bake_throughput);
+fn bake_brick_wall(c: &mut Criterion) {
+    let mesh = Mesh::Plane { size: glam::DVec2::ONE };
+    let wall = brick_wall(100, 100);
+    let mut group = c.benchmark_group("bake_brick_wall");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(10_000));
+    group.bench_function("10000_bricks", |b| b.iter(|| BakedSurface::bake(&wall, &mesh).expect("bakes")));
+    group.finish();
+}
+
+criterion_group!(benches, bake_throughput, bake_brick_wall);
 criterion_main!(benches);

@@ -55,3 +55,64 @@ pub fn random_scratches(segments: usize, seed: u64) -> Surface {
         grid: GridSpec::Auto,
     }
 }
+
+/// A running-bond brick wall of `courses × per_course` bricks on a surface of
+/// `per_course × brick_w` by `courses × brick_h` … scaled into the unit square: one path per
+/// horizontal mortar joint, one per vertical joint (each ending on the joints above and below:
+/// two T-junctions), a square mortar profile whose top facets use the brick material.
+pub fn brick_wall(courses: usize, per_course: usize) -> Surface {
+    let (w, h) = (1.0 / per_course as f64, 1.0 / courses as f64);
+    let half = 0.06 * h;
+    let mortar = Profile {
+        points: vec![DVec2::new(-half, 0.0), DVec2::new(-half, -half), DVec2::new(half, -half), DVec2::new(half, 0.0)],
+        facet_materials: vec![Some(0), None, Some(0)],
+    };
+    let mut paths = Vec::with_capacity(courses * (per_course + 1) + 1);
+    let line = |a: DVec2, b: DVec2| PathFeature { points: vec![a, b], profile: 0, material: 1, closed: false, cap: Cap::Butt };
+    for j in 0..=courses {
+        let y = j as f64 * h;
+        paths.push(line(DVec2::new(0.0, y), DVec2::new(1.0, y)));
+    }
+    for j in 0..courses {
+        let offset = if j % 2 == 1 { 0.5 * w } else { 0.0 };
+        for i in 0..per_course {
+            let x = offset + i as f64 * w;
+            if x > 0.0 && x < 1.0 {
+                paths.push(line(DVec2::new(x, j as f64 * h), DVec2::new(x, (j + 1) as f64 * h)));
+            }
+        }
+    }
+    let material = |r: f64, g: f64, b: f64| Material { diffuse: glam::DVec3::new(r, g, b), specular: glam::DVec3::ZERO, shininess: 1.0 };
+    Surface {
+        base_material: 0,
+        materials: vec![("brick".into(), material(0.55, 0.25, 0.18)), ("mortar".into(), material(0.7, 0.68, 0.62))],
+        profiles: vec![("mortar".into(), mortar)],
+        paths,
+        grid: GridSpec::Auto,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use groovers_core::BakedSurface;
+    use groovers_core::geometry::segments::EndKind;
+    use groovers_core::scene::Mesh;
+
+    #[test]
+    fn workloads_bake() {
+        let mesh = Mesh::Plane { size: DVec2::ONE };
+        let baked = BakedSurface::bake(&random_scratches(500, 1), &mesh).unwrap();
+        assert_eq!(baked.stats.segments, 500);
+        let wall = BakedSurface::bake(&brick_wall(4, 5), &mesh).unwrap();
+        // 5 horizontal joints, and 4 or 5 vertical joints per course (4 + 5 + 4 + 5).
+        assert_eq!(wall.stats.segments, 5 + 18);
+        let t_ends = wall
+            .segments
+            .iter()
+            .flat_map(|s| [s.start.kind, s.end.kind])
+            .filter(|k| matches!(k, EndKind::Intersected { .. }))
+            .count();
+        assert_eq!(t_ends, 2 * 18, "every vertical joint ends on the joints above and below");
+    }
+}
