@@ -268,17 +268,29 @@ fn classify(s: Segment, x: vec3<f32>) -> u32 {
     return CLASS_NONE;
 }
 
+// The state of a point: solid or air, and which segment first adds material there.
+struct Solidity {
+    solid: bool,
+    // Material of the lowest-index segment classifying the point ADD; NO_MATERIAL if none.
+    add_material: u32,
+};
+
+const NO_MATERIAL: u32 = 0xffffffffu;
+
 // CSG over a cell's list: any SUB → air; else any ADD → solid; else solid iff below the base.
-fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> bool {
-    var added = false;
+fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> Solidity {
+    var add_material = NO_MATERIAL;
     for (var j = 0u; j < count; j++) {
-        let c = classify(load_segment(h, list_entry(list_at, j)), x);
+        let s = load_segment(h, list_entry(list_at, j));
+        let c = classify(s, x);
         if (c == CLASS_SUB) {
-            return false;
+            return Solidity(false, NO_MATERIAL);
         }
-        added = added || c == CLASS_ADD;
+        if (c == CLASS_ADD && add_material == NO_MATERIAL) {
+            add_material = s.material;
+        }
     }
-    return added || x.z < 0.0;
+    return Solidity(add_material != NO_MATERIAL || x.z < 0.0, add_material);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,12 +391,12 @@ fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: E
         }
     }
 
-    // Round caps: the profile revolved about the endpoint (DESIGN §3 "Free end").
-    if (s.start.w == END_ROUND) {
-        best = cap_events(h, s, k, p, 0u, r, t_after, best);
-    }
-    if (s.end.w == END_ROUND) {
-        best = cap_events(h, s, k, p, 1u, r, t_after, best);
+    // Round caps: the profile revolved about the endpoint (DESIGN §3 "Free end"). One call
+    // site, so that the shader compiler inlines the cap code once.
+    for (var which = 0u; which < 2u; which++) {
+        if (select(s.end.w, s.start.w, which == 0u) == END_ROUND) {
+            best = cap_events(h, s, k, p, which, r, t_after, best);
+        }
     }
     return best;
 }
@@ -570,19 +582,12 @@ fn section_x_axis(s: Segment, xy: vec2<f32>) -> vec2<f32> {
 // A groove's wall (wedge, end plane, cap cylinder) that cuts through another feature's ridge
 // has the cut feature's material, and this rule comes first (DESIGN §3): the lowest-index
 // segment adding material just past the wall; else `own`, the wall's segment's material.
-fn cut_material(h: Header, list_at: u32, count: u32, inside: vec3<f32>, own: u32) -> u32 {
-    for (var j = 0u; j < count; j++) {
-        let c = load_segment(h, list_entry(list_at, j));
-        if (classify(c, inside) == CLASS_ADD) {
-            return c.material;
-        }
-    }
-    return own;
+fn cut_material(inside: Solidity, own: u32) -> u32 {
+    return select(own, inside.add_material, inside.add_material != NO_MATERIAL);
 }
 
-// The surface named by event e, hit at t; `inside` is a point just past the hit (in solid).
-fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
-               inside: vec3<f32>) -> Hit {
+// The surface named by event e, hit at t; `inside` is the state just past the hit (solid).
+fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
     var n = vec3<f32>(0.0, 0.0, 1.0);
     var material = h.base_material;
     switch e.kind {
@@ -600,14 +605,14 @@ fn surface_hit(h: Header, list_at: u32, count: u32, r: Ray, e: Event, t: f32,
         case KIND_WEDGE: {
             let s = load_segment(h, e.seg);
             n = vec3<f32>(section_x_axis(s, ray_at(r, t).xy), 0.0);
-            material = cut_material(h, list_at, count, inside, s.material);
+            material = cut_material(inside, s.material);
         }
         case KIND_CLIP: {
             // An end wall (butt, mitre, T-clip: parts 0, 1) or a round cap's seam (2, 3).
             let s = load_segment(h, e.seg);
             let line = select(s.end, s.start, e.part == 0u);
             n = select(vec3<f32>(line.xy, 0.0), vec3<f32>(s.left, 0.0), e.part >= 2u);
-            material = cut_material(h, list_at, count, inside, s.material);
+            material = cut_material(inside, s.material);
         }
         default: {
             // KIND_BASE, and KIND_NONE: a solid interval that opens exactly where the march
@@ -623,24 +628,32 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
     let tol = h.epsilon;
     var t_cur = ta;
     var e_cur = no_event();
-    // An event within tol of ta is the surface there (rounding may put it on either side).
-    let e0 = next_event(h, list_at, count, r, ta - tol);
-    if (e0.t <= ta + tol) {
-        e_cur = e0;
-        t_cur = max(ta, e0.t);
-    }
+    // The first search starts tol before ta: an event within tol of ta is the surface there
+    // (rounding may put it on either side). One call site, so it is inlined once.
+    var after = ta - tol;
+    var started = false;
     for (var step = 0u; step < MAX_MARCH_STEPS; step++) {
-        let e = next_event(h, list_at, count, r, t_cur);
+        let e = next_event(h, list_at, count, r, after);
+        if (!started) {
+            started = true;
+            if (e.t <= ta + tol) {
+                e_cur = e;
+                t_cur = max(ta, e.t);
+                after = t_cur;
+                continue;
+            }
+        }
         let t_next = min(e.t, tb);
-        let mid = ray_at(r, 0.5 * (t_cur + t_next));
-        if (solid_at(h, list_at, count, mid)) {
-            return surface_hit(h, list_at, count, r, e_cur, t_cur, mid);
+        let inside = solid_at(h, list_at, count, ray_at(r, 0.5 * (t_cur + t_next)));
+        if (inside.solid) {
+            return surface_hit(h, r, e_cur, t_cur, inside);
         }
         if (e.t >= tb) {
             break;
         }
         t_cur = e.t;
         e_cur = e;
+        after = e.t;
     }
     return no_hit();
 }
@@ -739,7 +752,8 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32) -> Hit {
         let z_in = r.o.z + r.d.z * t_in;
         if (z_in < h_min) {
             // Entered the cell below everything it holds: the wall is on the cell line.
-            return march_cell(h, g.x, count, r, t_in, t_in);
+            ta = t_in;
+            tb = t_in;
         }
         if (ta <= tb) {
             let hit = march_cell(h, g.x, count, r, ta, tb);
@@ -797,56 +811,47 @@ fn srgb_encode(c: vec3<f32>) -> vec3<f32> {
     return select(1.055 * pow(x, vec3<f32>(1.0 / 2.4)) - 0.055, 12.92 * x, x <= vec3<f32>(0.0031308));
 }
 
-// Whether anything solid lies between the surface point x (normal n) and the light.
-fn shadowed(h: Header, x: vec3<f32>, n: vec3<f32>, to_light: vec3<f32>, dist: f32) -> bool {
-    // Leave the surface by a hair along its normal, so the ray starts in air.
-    let offset = 10.0 * h.epsilon;
-    let r = Ray(x + n * offset, to_light);
-    // Trace until the ray leaves the feature slab upwards (or reaches the light); downwards it
-    // meets solid at the latest at h_min.
-    var t_end = dist;
-    if (to_light.z > 0.0) {
-        t_end = min(t_end, (h.h_max - r.o.z) / to_light.z + offset);
-    }
-    return trace(h, r, 0.0, t_end).found;
+// A material's Blinn-Phong parameters.
+struct Material {
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    shininess: f32,
+};
+
+fn load_material(h: Header, m: u32) -> Material {
+    let m0 = texel(h.materials_at + 2u * m);
+    let m1 = texel(h.materials_at + 2u * m + 1u);
+    return Material(m0.xyz, m1.xyz, m0.w);
 }
 
-fn shade(h: Header, r: Ray, x: vec3<f32>, n: vec3<f32>, material: u32) -> vec3<f32> {
-    let m0 = texel(h.materials_at + 2u * material);
-    let m1 = texel(h.materials_at + 2u * material + 1u);
-    let diffuse = m0.xyz;
-    let shininess = m0.w;
-    let specular = m1.xyz;
-    var color = frame.ambient.xyz * diffuse;
-    let v = -r.d;
-    for (var i = 0u; i < min(frame.flags.x, MAX_LIGHTS); i++) {
-        let light = frame.lights[i];
-        var l = light.vector.xyz;
-        var scale = 1.0;
-        var dist = INF;
-        if (light.kind.x == 1.0) {
-            let to = light.vector.xyz - x;
-            dist = length(to);
-            l = to / dist;
-            scale = 1.0 / (dist * dist);
-        }
-        let n_dot_l = dot(n, l);
-        if (n_dot_l <= 0.0) {
-            continue;
-        }
-        if (frame.flags.y != 0u && shadowed(h, x, n, l, dist)) {
-            continue;
-        }
-        let half_vec = normalize(l + v);
-        let n_dot_h = max(dot(n, half_vec), 0.0);
-        // 0^0 = 1 (DESIGN §2); WGSL's pow is undefined at 0.
-        var spec = 1.0;
-        if (shininess > 0.0) {
-            spec = select(0.0, pow(n_dot_h, shininess), n_dot_h > 0.0);
-        }
-        color += light.radiance.xyz * scale * (diffuse * n_dot_l + specular * spec);
+// Light i as seen from x: unit vector towards it, 1/d² scale (1 for directional lights) and
+// distance (INF for directional lights).
+struct LightSample {
+    l: vec3<f32>,
+    scale: f32,
+    dist: f32,
+};
+
+fn light_sample(i: u32, x: vec3<f32>) -> LightSample {
+    let light = frame.lights[i];
+    if (light.kind.x == 1.0) {
+        let to = light.vector.xyz - x;
+        let dist = length(to);
+        return LightSample(to / dist, 1.0 / (dist * dist), dist);
     }
-    return color;
+    return LightSample(light.vector.xyz, 1.0, INF);
+}
+
+// One light's Blinn-Phong term (DESIGN §3 "Shading"), for n·l > 0.
+fn light_term(m: Material, n: vec3<f32>, v: vec3<f32>, ls: LightSample, radiance: vec3<f32>) -> vec3<f32> {
+    let half_vec = normalize(ls.l + v);
+    let n_dot_h = max(dot(n, half_vec), 0.0);
+    // 0^0 = 1 (DESIGN §2); WGSL's pow is undefined at 0.
+    var spec = 1.0;
+    if (m.shininess > 0.0) {
+        spec = select(0.0, pow(n_dot_h, m.shininess), n_dot_h > 0.0);
+    }
+    return radiance * ls.scale * (m.diffuse * dot(n, ls.l) + m.specular * spec);
 }
 
 @vertex
@@ -879,12 +884,54 @@ fn fs_surface(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if (r.d.z < 0.0) {
         t_end = (h.h_min - r.o.z) / r.d.z + 2.0 * past_floor(h, r);
     }
-    let hit = trace(h, r, t0, t_end);
-    if (!hit.found) {
-        return frame.background;
+    // Ray 0 is the primary ray; ray i + 1 the shadow ray towards light i (§4.2). One call
+    // site of `trace`, so that the shader compiler inlines the tracer once, not once per ray
+    // kind: on a CPU rasteriser (lavapipe) the cost follows the code's size.
+    var surface = no_hit();
+    var x = vec3<f32>(0.0);
+    var m = Material(vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
+    var color = vec3<f32>(0.0);
+    var ray = r;
+    var t_start = t0;
+    var t_stop = t_end;
+    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    for (var ray_index = 0u; ray_index <= n_lights; ray_index++) {
+        var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
+        var traced = true;
+        if (ray_index > 0u) {
+            ls = light_sample(ray_index - 1u, x);
+            if (dot(surface.normal, ls.l) <= 0.0) {
+                continue;
+            }
+            traced = frame.flags.y != 0u;
+            // Leave the surface by a hair along its normal, so the shadow ray starts in air;
+            // it runs until it leaves the feature slab upwards (or reaches the light), and
+            // downwards it meets solid at the latest at h_min.
+            let offset = 10.0 * h.epsilon;
+            ray = Ray(x + surface.normal * offset, ls.l);
+            t_start = 0.0;
+            t_stop = ls.dist;
+            if (ls.l.z > 0.0) {
+                t_stop = min(t_stop, (h.h_max - ray.o.z) / ls.l.z + offset);
+            }
+        }
+        var hit = no_hit();
+        if (traced) {
+            hit = trace(h, ray, t_start, t_stop);
+        }
+        if (ray_index == 0u) {
+            if (!hit.found) {
+                return frame.background;
+            }
+            surface = hit;
+            x = ray_at(r, hit.t);
+            m = load_material(h, hit.material);
+            color = frame.ambient.xyz * m.diffuse;
+        } else if (!hit.found) {
+            color += light_term(m, surface.normal, -r.d, ls, frame.lights[ray_index - 1u].radiance.xyz);
+        }
     }
-    let x = ray_at(r, hit.t);
-    let color = shade(h, r, x, hit.normal, hit.material);
+    let hit = surface;
 
     let mask = frame.flags.z;
     if ((mask & AOV_POSITION) != 0u) {
