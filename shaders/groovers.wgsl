@@ -90,9 +90,14 @@ const MAX_CELL_STEPS: u32 = 32768u;
 // ---------------------------------------------------------------------------------------------
 // Data texture access
 
+// The data texture is always DATA_WIDTH = 2^DATA_WIDTH_LOG2 texels wide (docs/baked-format.md),
+// so a texel index becomes coordinates by mask and shift: integer division is slow on some
+// targets (lavapipe divides lane by lane).
+const DATA_WIDTH_LOG2: u32 = 12u;
+
 fn texel(i: u32) -> vec4<f32> {
-    let w = textureDimensions(data_tex).x;
-    return textureLoad(data_tex, vec2<u32>(i % w, i / w), 0);
+    let mask = (1u << DATA_WIDTH_LOG2) - 1u;
+    return textureLoad(data_tex, vec2<u32>(i & mask, i >> DATA_WIDTH_LOG2), 0);
 }
 
 // One float of a run of values packed four to a texel from texel `base`.

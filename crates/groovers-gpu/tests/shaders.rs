@@ -52,3 +52,18 @@ fn frame_uniform_matches_the_shader_layout() {
     assert_eq!(size_of("Frame"), std::mem::size_of::<FrameUniform>());
     assert_eq!(size_of("Light"), std::mem::size_of::<LightUniform>());
 }
+
+#[test]
+fn shader_data_width_matches_the_packer() {
+    let (module, _) = validate(groovers_gpu::SURFACE_SHADER).unwrap();
+    let (_, c) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some("DATA_WIDTH_LOG2"))
+        .expect("DATA_WIDTH_LOG2 in the shader");
+    let log2 = match module.global_expressions[c.init] {
+        naga::Expression::Literal(naga::Literal::U32(v)) => v,
+        ref other => panic!("DATA_WIDTH_LOG2 is {other:?}"),
+    };
+    assert_eq!(1u32 << log2, groovers_core::bake::pack::DATA_TEXTURE_WIDTH);
+}

@@ -9,7 +9,9 @@ use crate::scene::{Cap, Surface};
 /// Version of the packed layout; bump on any change to it.
 pub const FORMAT_VERSION: u32 = 2;
 
-/// Width in texels of the data texture (its height grows with the content).
+/// Width in texels of the data texture, always (its height grows with the content): a power of
+/// two, so the shader turns a texel index into coordinates with a mask and a shift instead of
+/// an integer division (which a CPU rasteriser such as lavapipe does lane by lane).
 pub const DATA_TEXTURE_WIDTH: u32 = 4096;
 
 /// Texels per segment record.
@@ -50,7 +52,7 @@ pub struct PackedTextures {
     /// Rgba32Uint, `grid.nx × grid.ny`, row-major from v = 0: per cell
     /// `[list texel offset, count | flags, bits(h_max), bits(h_min)]`.
     pub grid_texels: Vec<[u32; 4]>,
-    /// Rgba32Float, [`DATA_TEXTURE_WIDTH`] wide (less when the content is smaller).
+    /// Rgba32Float, [`DATA_TEXTURE_WIDTH`] wide.
     pub data_texels: Vec<[f32; 4]>,
     /// Width of the data texture.
     pub data_width: u32,
@@ -199,7 +201,7 @@ pub fn pack(
     ];
     data[4] = [surface.base_material as f32, epsilon as f32, 0.0, 0.0];
 
-    let data_width = DATA_TEXTURE_WIDTH.min(data.len() as u32);
+    let data_width = DATA_TEXTURE_WIDTH;
     let data_height = (data.len() as u32).div_ceil(data_width);
     data.resize((data_width * data_height) as usize, [0.0; 4]);
     Ok(PackedTextures {
