@@ -1,4 +1,5 @@
-//! Bake throughput (issue 2): segments per second for 1k, 10k and 100k random segments; and
+//! Bake throughput (issues 2 and 4): segments per second for 1k, 10k, 100k and 1M random
+//! segments; and
 //! the bake time of a brick wall of 10,000 bricks (issue 3: every vertical joint ends in two
 //! T-junctions).
 //!
@@ -15,7 +16,7 @@ fn bake_throughput(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("bake");
     group.sample_size(10);
-    for n in [1_000usize, 10_000, 100_000] {
+    for n in [1_000usize, 10_000, 100_000, 1_000_000] {
         let surface = random_scratches(n, 42);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &surface, |b, s| {
@@ -26,12 +27,16 @@ fn bake_throughput(c: &mut Criterion) {
 }
 
 fn bake_brick_wall(c: &mut Criterion) {
-    let mesh = Mesh::Plane { size: glam::DVec2::ONE };
+    let mesh = Mesh::Plane {
+        size: glam::DVec2::ONE,
+    };
     let wall = brick_wall(100, 100);
     let mut group = c.benchmark_group("bake_brick_wall");
     group.sample_size(10);
     group.throughput(Throughput::Elements(10_000));
-    group.bench_function("10000_bricks", |b| b.iter(|| BakedSurface::bake(&wall, &mesh).expect("bakes")));
+    group.bench_function("10000_bricks", |b| {
+        b.iter(|| BakedSurface::bake(&wall, &mesh).expect("bakes"))
+    });
     group.finish();
 }
 
