@@ -64,11 +64,22 @@ pub fn brick_wall(courses: usize, per_course: usize) -> Surface {
     let (w, h) = (1.0 / per_course as f64, 1.0 / courses as f64);
     let half = 0.06 * h;
     let mortar = Profile {
-        points: vec![DVec2::new(-half, 0.0), DVec2::new(-half, -half), DVec2::new(half, -half), DVec2::new(half, 0.0)],
+        points: vec![
+            DVec2::new(-half, 0.0),
+            DVec2::new(-half, -half),
+            DVec2::new(half, -half),
+            DVec2::new(half, 0.0),
+        ],
         facet_materials: vec![Some(0), None, Some(0)],
     };
     let mut paths = Vec::with_capacity(courses * (per_course + 1) + 1);
-    let line = |a: DVec2, b: DVec2| PathFeature { points: vec![a, b], profile: 0, material: 1, closed: false, cap: Cap::Butt };
+    let line = |a: DVec2, b: DVec2| PathFeature {
+        points: vec![a, b],
+        profile: 0,
+        material: 1,
+        closed: false,
+        cap: Cap::Butt,
+    };
     for j in 0..=courses {
         let y = j as f64 * h;
         paths.push(line(DVec2::new(0.0, y), DVec2::new(1.0, y)));
@@ -78,14 +89,24 @@ pub fn brick_wall(courses: usize, per_course: usize) -> Surface {
         for i in 0..per_course {
             let x = offset + i as f64 * w;
             if x > 0.0 && x < 1.0 {
-                paths.push(line(DVec2::new(x, j as f64 * h), DVec2::new(x, (j + 1) as f64 * h)));
+                paths.push(line(
+                    DVec2::new(x, j as f64 * h),
+                    DVec2::new(x, (j + 1) as f64 * h),
+                ));
             }
         }
     }
-    let material = |r: f64, g: f64, b: f64| Material { diffuse: glam::DVec3::new(r, g, b), specular: glam::DVec3::ZERO, shininess: 1.0 };
+    let material = |r: f64, g: f64, b: f64| Material {
+        diffuse: glam::DVec3::new(r, g, b),
+        specular: glam::DVec3::ZERO,
+        shininess: 1.0,
+    };
     Surface {
         base_material: 0,
-        materials: vec![("brick".into(), material(0.55, 0.25, 0.18)), ("mortar".into(), material(0.7, 0.68, 0.62))],
+        materials: vec![
+            ("brick".into(), material(0.55, 0.25, 0.18)),
+            ("mortar".into(), material(0.7, 0.68, 0.62)),
+        ],
         profiles: vec![("mortar".into(), mortar)],
         paths,
         grid: GridSpec::Auto,
@@ -113,6 +134,10 @@ mod tests {
             .flat_map(|s| [s.start.kind, s.end.kind])
             .filter(|k| matches!(k, EndKind::Intersected { .. }))
             .count();
-        assert_eq!(t_ends, 2 * 18, "every vertical joint ends on the joints above and below");
+        assert_eq!(
+            t_ends,
+            2 * 18,
+            "every vertical joint ends on the joints above and below"
+        );
     }
 }

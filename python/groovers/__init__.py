@@ -30,6 +30,7 @@ from groovers._native import BakedSurface, Renderer
 from groovers.errors import GrooversError, MissingAOVError, NoAdapterError, RenderError, SceneError
 from groovers.frame import AOVS, Frame
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
+from groovers.maps import Maps, bake_maps
 from groovers.scene import (
     SCENE_VERSION,
     Camera,
@@ -62,6 +63,7 @@ __all__ = [
     "Frame",
     "GrooversError",
     "Light",
+    "Maps",
     "Material",
     "Mesh",
     "MissingAOVError",
@@ -77,6 +79,7 @@ __all__ = [
     "SceneError",
     "Surface",
     "__version__",
+    "bake_maps",
     "info",
     "render",
 ]

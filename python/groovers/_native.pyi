@@ -28,16 +28,25 @@ __all__ = [
     "normalize_scene",
     "encode_png",
     "write_exr",
+    "write_png16",
+    "bake_maps",
+    "map_resolution",
     "BakedSurface",
     "Renderer",
+    "ReliefSurface",
+    "MeshSurface",
+    "TexturedPlane",
     "FORMAT_VERSION",
 ]
 
 #: Version of the baked texture layout (also in BakedSurface.info()["format_version"]).
 FORMAT_VERSION: int
 
-def normalize_scene(scene_json: str) -> str:
-    """Validate scene v1 JSON; return it canonical (defaults filled in, directions unit)."""
+def normalize_scene(scene_json: str, flatten: bool = False) -> str:
+    """Validate scene v1 JSON; return it canonical (defaults filled in, directions unit).
+
+    With `flatten`, every path is written as the polyline it is rendered as (SVG `d` curves
+    flattened within their tolerance)."""
 
 @type_check_only
 class _TextureInfo(TypedDict):
@@ -84,6 +93,24 @@ class BakedSurface:
         """Seconds the bake took."""
     def info(self) -> _SurfaceInfo: ...
 
+@type_check_only
+class _Maps(TypedDict):
+    height: npt.NDArray[np.float32]
+    normal: npt.NDArray[np.float32]
+    material: npt.NDArray[np.int32]
+    slab: tuple[float, float]
+    seconds: float
+
+def bake_maps(surface: BakedSurface, width: int, height: int) -> _Maps:
+    """Bake `width` x `height` maps of `surface` on the CPU (GIL released).
+
+    "height" (H, W) float32, "normal" (H, W, 3) float32 (tangent space, OpenGL convention:
+    +x = +u, +y = +v, green up), "material" (H, W) int32; "slab" (h_min, h_max) of the
+    surface and "seconds" the bake took. Row 0 is the top: v = sy - (j + 1/2) * sy / H."""
+
+def map_resolution(surface: BakedSurface, longest_side: int) -> tuple[int, int]:
+    """(width, height) with `longest_side` texels on the surface's longer side."""
+
 @final
 class Renderer:
     """A wgpu device with the render pipeline; uploads each surface once."""
@@ -115,9 +142,139 @@ class Renderer:
         count: int,
     ) -> list[float]:
         """Render `count` frames without readback; each one's GPU seconds (benchmarks)."""
+    # The comparison baselines (DESIGN.md §6): same view_json, AOVs and results as render /
+    # time_frames.
+    def render_relief(
+        self,
+        surface: ReliefSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        aovs: list[str],
+        linear_steps: int = 64,
+        binary_steps: int = 8,
+    ) -> dict[str, Any]:
+        """Relief mapping of `surface`: N linear steps through the height slab, then M binary
+        ones (hit within (h_max - h_min) / (N 2^(M+1)) of the bilinear height field)."""
+    def time_relief(
+        self,
+        surface: ReliefSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        count: int,
+        linear_steps: int = 64,
+        binary_steps: int = 8,
+    ) -> list[float]:
+        """Render `count` relief-mapping frames without readback; each one's GPU seconds."""
+    def render_mesh(
+        self,
+        surface: MeshSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        aovs: list[str],
+    ) -> dict[str, Any]:
+        """`surface` as real geometry: rasterised, a 2048^2 shadow map per directional light."""
+    def time_mesh(
+        self,
+        surface: MeshSurface,
+        view_json: str,
+        width: int,
+        height: int,
+        count: int,
+    ) -> list[float]:
+        """Render `count` real-geometry frames without readback; each one's GPU seconds."""
+    def render_plane(
+        self,
+        plane: TexturedPlane,
+        view_json: str,
+        width: int,
+        height: int,
+        aovs: list[str],
+    ) -> dict[str, Any]:
+        """The textured plane, unshaded (material 0, normal +z)."""
+    def time_plane(
+        self,
+        plane: TexturedPlane,
+        view_json: str,
+        width: int,
+        height: int,
+        count: int,
+    ) -> list[float]:
+        """Render `count` textured-plane frames without readback; each one's GPU seconds."""
+
+#: A material table: a BakedSurface's materials, or (M, 7) rows of
+#: [diffuse r, g, b, specular r, g, b, shininess]; None: grey for every index.
+_Materials = BakedSurface | npt.ArrayLike | None
+
+@final
+class ReliefSurface:
+    """Height, normal and material maps of a plane, for the relief-mapping baseline."""
+
+    def __new__(
+        cls,
+        height: npt.ArrayLike,
+        normal: npt.ArrayLike,
+        material: npt.ArrayLike,
+        size: tuple[float, float],
+        h_range: tuple[float, float] | None = None,
+        *,
+        materials: _Materials = None,
+    ) -> Self:
+        """Maps as bake_maps returns them ((H, W), (H, W, 3), (H, W); row 0 at v = sy), the
+        plane's (sx, sy), and the slab (h_min, h_max) to march (default: the heights' range)."""
+    @property
+    def bytes(self) -> int:
+        """GPU bytes: 22 per texel (height 4, normal 16, material 2), 32 per material."""
+    @property
+    def h_range(self) -> tuple[float, float]:
+        """The slab (h_min, h_max) the march spans."""
+
+@final
+class MeshSurface:
+    """A plane as an N x N vertex grid with its normal and material maps (real geometry)."""
+
+    def __new__(
+        cls,
+        height: npt.ArrayLike,
+        normal: npt.ArrayLike,
+        material: npt.ArrayLike,
+        size: tuple[float, float],
+        vertices_per_side: int,
+        *,
+        materials: _Materials = None,
+        vertex_heights: npt.ArrayLike | None = None,
+        base_material: int | None = None,
+    ) -> Self:
+        """Vertex (row j, column i) at u = i sx / (N - 1), v = sy - j sy / (N - 1), height
+        vertex_heights[j, i] ((N, N), exact) or, where None, `height` filtered bilinearly;
+        the plane's sides are walls of `base_material` (default: the BakedSurface's, else 0)."""
+    @staticmethod
+    def exact_vertex_heights(surface: BakedSurface, vertices_per_side: int) -> npt.NDArray[np.float32]:
+        """(N, N) float32 heights of `surface` exactly at the grid's vertices (GIL released)."""
+    @property
+    def bytes(self) -> int:
+        """GPU bytes: vertices, indices, maps (18 per texel), materials, shadow maps allocated."""
+    @property
+    def vertices_per_side(self) -> int:
+        """N."""
+
+@final
+class TexturedPlane:
+    """An RGBA8 texture on the plane, shown unshaded (the full-screen-pass baseline)."""
+
+    def __new__(cls, rgba: npt.NDArray[np.uint8], size: tuple[float, float]) -> Self:
+        """`rgba` (H, W, 4) uint8, row 0 at the top of the plane (v = sy)."""
+    @property
+    def bytes(self) -> int:
+        """GPU bytes: the texture, 4 per texel."""
 
 def encode_png(rgba: npt.NDArray[np.uint8]) -> bytes:
     """Encode an (H, W, 4) uint8 array as an RGBA PNG."""
 
 def write_exr(path: str | os.PathLike[str], array: npt.NDArray[np.float32]) -> None:
     """Write an (H, W) or (H, W, C) float32 array as OpenEXR, atomically."""
+
+def write_png16(path: str | os.PathLike[str], array: npt.NDArray[np.uint16]) -> None:
+    """Write an (H, W) uint16 array as 16-bit gray PNG, or (H, W, 3) as 16-bit RGB, atomically."""

@@ -5,10 +5,15 @@ Usage::
     groovers render SCENE.json -o out.png [--width W] [--height H]
                    [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B]
     groovers info SCENE.json [--json]
+    groovers bake-maps SCENE.json -o DIR [--resolution N]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
 written atomically.
+
+``bake-maps`` writes height and normal maps for engines without groovers' shader into DIR:
+height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL convention: green up),
+normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
 
 Exit status: 0 on success; 2 for a usage error, a scene file that cannot be read or is invalid,
 or no GPU adapter (the message, "groovers: error: ...", names the field path or says how to get
@@ -27,6 +32,7 @@ from typing import Any, NoReturn
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
+from groovers.maps import bake_maps
 from groovers.scene import Scene
 
 __all__ = ["main"]
@@ -107,6 +113,28 @@ def _parser() -> argparse.ArgumentParser:
     )
     i.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     i.add_argument("--json", action="store_true", help="print the statistics as JSON")
+
+    b = commands.add_parser(
+        "bake-maps",
+        help="bake height and normal maps (EXR and 16-bit PNG) for engines without the shader",
+        description="Bake SCENE.json's surface into height, normal and material maps seen from "
+        "above, and write height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL "
+        "convention: green up), normal.exr and maps.json into DIR.",
+    )
+    b.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    b.add_argument("-o", "--output", metavar="DIR", required=True,
+                   help="folder to write the maps into (created if missing)")
+    b.add_argument("--resolution", type=_image_size, default=2048, metavar="N",
+                   help="texels on the surface's longer side (default: 2048)")
+
+    bench = commands.add_parser(
+        "bench",
+        help="compare with relief mapping, real geometry and a textured plane (from a checkout)",
+        description="Run the comparison of benches/frame.py; `groovers bench --help` lists "
+        "its options.",
+        add_help=False,
+    )
+    bench.add_argument("bench_args", nargs=argparse.REMAINDER, help="options of the bench")
     return parser
 
 
@@ -201,6 +229,32 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bake_maps(args: argparse.Namespace) -> int:
+    scene = _load(args.scene)
+    try:
+        maps = bake_maps(scene, args.resolution)
+    except SceneError as e:
+        raise _Failure(f"{args.scene}: {e}", 2) from None
+    except GrooversError as e:
+        raise _Failure(f"baking maps failed: {e}", 1) from None
+    try:
+        paths = maps.save(args.output)
+    except (OSError, GrooversError) as e:
+        detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        raise _Failure(f"cannot write the maps to {args.output}: {detail}", 1) from None
+    rows, cols = maps.shape
+    seconds = f" in {maps.seconds:.3g} s" if maps.seconds is not None else ""
+    print(f"baked {cols}x{rows} maps of {args.scene}{seconds}")
+    for path in paths.values():
+        print(f"wrote {path}")
+    lo, hi = maps.h_range
+    print(f"height.png: h = {lo:.6g} + {hi - lo:.6g} * value / 65535 (h_min {lo:.6g} -> 0, "
+          f"h_max {hi:.6g} -> 65535)")
+    print("normal.png: tangent space, OpenGL convention (+x = +u, +y = +v: green up), "
+          "n = value / 65535 * 2 - 1")
+    return 0
+
+
 def _error(message: str) -> None:
     print(f"{_PROG}: error: {message}", file=sys.stderr)
 
@@ -216,6 +270,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     >>> main(["info", "no-such-scene.json"])
     2
     """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["bench"]:
+        # The bench has its own options; hand them over untouched.
+        from groovers.bench import main as bench_main
+
+        return bench_main(argv[1:])
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command == "render" and args.output is None and not args.aov:
@@ -223,6 +283,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "render":
             return _render(args)
+        if args.command == "bake-maps":
+            return _bake_maps(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))

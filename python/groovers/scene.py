@@ -244,56 +244,221 @@ class Profile:
         return d
 
 
+def _svg_number(value: object, what: str) -> str:
+    """`value` as an SVG path-data number: the repr of the float, which reads back exactly."""
+    return repr(_number(value, what))
+
+
+def _svg_point(value: object, what: str) -> str:
+    x, y = _vec2(value, what)
+    return f"{x!r} {y!r}"
+
+
+def _ends_in_z(d: str) -> bool:
+    return d.rstrip().endswith(("z", "Z"))
+
+
 @dataclasses.dataclass(frozen=True, init=False)
 class Path:
-    """A feature: a polyline in texture space swept with a named profile.
+    """A feature: a polyline or curve in texture space swept with a named profile.
+
+    A path is given either by `points` (a polyline) or by `d`, SVG path data such as Inkscape
+    writes (lines, cubic and quadratic Béziers, arcs; one subpath), which the core flattens
+    into a polyline within `tolerance` (docs/semantics.md, "Curves"). :meth:`from_svg`,
+    :meth:`cubic` and :meth:`arc` make curved paths.
 
     Parameters
     ----------
-    points : sequence of (u, v)
+    points : sequence of (u, v), or None
         The centreline. Consecutive duplicate points are dropped when the scene is loaded, as
         is a closed path's repeated first point; at least 2 distinct points must remain.
+        None when the path is given by `d`.
     profile : str
         Name of a profile in :attr:`Surface.profiles`.
     material : str, optional
         Name of a material in :attr:`Surface.materials`; default the surface's
         ``base_material``.
     closed : bool, default False
-        Join the last point back to the first.
+        Join the last point back to the first. A `d` that ends in ``Z`` closes the path too.
     cap : {"round", "butt"}, default "round"
         How free ends look: the profile revolved about the endpoint (as a rotating tool leaves
         it), or cut square.
+    d : str, optional
+        SVG path data (texture coordinates as they are: y is v, not flipped).
+    tolerance : float, optional
+        For `d`: the largest distance allowed between the curve and its polyline; default a
+        quarter of the width of the surface's narrowest profile.
 
     Examples
     --------
     >>> Path([(0.1, 0.2), (0.9, 0.8)], profile="v").to_dict(base_material="stone")
     {'points': [[0.1, 0.2], [0.9, 0.8]], 'profile': 'v', 'material': 'stone', 'closed': False, 'cap': 'round'}
+    >>> Path(None, "v", d="M 0.1 0.5 Q 0.5 0.9 0.9 0.5", tolerance=0.001).to_dict()
+    {'d': 'M 0.1 0.5 Q 0.5 0.9 0.9 0.5', 'tolerance': 0.001, 'profile': 'v', 'closed': False, 'cap': 'round'}
     """
 
-    points: tuple[Vec2, ...]
+    points: tuple[Vec2, ...] | None
     profile: str
     material: str | None
     closed: bool
     cap: Cap
+    d: str | None
+    tolerance: float | None
 
     def __init__(
         self,
-        points: Iterable[Sequence[float]],
+        points: Iterable[Sequence[float]] | None,
         profile: str,
         material: str | None = None,
         closed: bool = False,
         cap: Cap = "round",
+        *,
+        d: str | None = None,
+        tolerance: float | None = None,
     ) -> None:
-        object.__setattr__(self, "points", _points(points, "Path.points"))
+        object.__setattr__(
+            self, "points", None if points is None else _points(points, "Path.points")
+        )
         object.__setattr__(self, "profile", _string(profile, "Path.profile"))
         object.__setattr__(
             self, "material", None if material is None else _string(material, "Path.material")
         )
-        object.__setattr__(self, "closed", _boolean(closed, "Path.closed"))
+        closed = _boolean(closed, "Path.closed")
+        if d is not None:
+            d = _string(d, "Path.d")
+            closed = closed or _ends_in_z(d)
+        object.__setattr__(self, "closed", closed)
         object.__setattr__(self, "cap", cast(Cap, _string(cap, "Path.cap")))
+        object.__setattr__(self, "d", d)
+        object.__setattr__(
+            self, "tolerance", None if tolerance is None else _number(tolerance, "Path.tolerance")
+        )
+
+    @classmethod
+    def from_svg(
+        cls,
+        d: str,
+        profile: str,
+        material: str | None = None,
+        *,
+        cap: Cap = "round",
+        tolerance: float | None = None,
+    ) -> Path:
+        """A path from SVG path data (the ``d`` attribute of an SVG ``<path>``).
+
+        Commands M, L, H, V, C, S, Q, T, A and Z, absolute and relative, in one subpath; a
+        final ``Z`` closes the path. Coordinates are texture coordinates as they are (y is v;
+        nothing is flipped). Errors in `d` are reported when the scene is made, as
+        :class:`~groovers.SceneError` naming ``surface.paths[i].d`` and the character.
+
+        Examples
+        --------
+        >>> Path.from_svg("M 0.2 0.2 C 0.4 0.6 0.6 0.6 0.8 0.2 Z", "v").closed
+        True
+        """
+        return cls(None, profile, material, cap=cap, d=d, tolerance=tolerance)
+
+    @classmethod
+    def cubic(
+        cls,
+        start: Sequence[float],
+        segments: Iterable[tuple[Sequence[float], Sequence[float], Sequence[float]]],
+        profile: str,
+        material: str | None = None,
+        *,
+        cap: Cap = "round",
+        tolerance: float | None = None,
+        closed: bool = False,
+    ) -> Path:
+        """A chain of cubic Béziers from `start`, one per ``(c1, c2, end)`` of `segments`.
+
+        The path's `d` is ``M start C c1 c2 end C ...`` with every number written exactly
+        (its ``repr``); `closed` adds a final ``Z`` (a straight line back to `start` unless
+        the last `end` is `start`).
+
+        Examples
+        --------
+        >>> Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5))], "v").d
+        'M 0.1 0.5 C 0.3 0.9 0.7 0.1 0.9 0.5'
+        """
+        parts = [f"M {_svg_point(start, 'Path.cubic start')}"]
+        if isinstance(segments, (str, bytes)) or not isinstance(segments, Iterable):
+            raise TypeError(
+                f"Path.cubic segments: expected (c1, c2, end) triples, got {type(segments).__name__}"
+            )
+        for i, segment in enumerate(segments):
+            what = f"Path.cubic segments[{i}]"
+            if isinstance(segment, (str, bytes)) or not isinstance(segment, Iterable):
+                raise TypeError(f"{what}: expected (c1, c2, end), got {type(segment).__name__}")
+            triple = tuple(segment)
+            if len(triple) != 3:
+                raise ValueError(f"{what}: expected (c1, c2, end), got {len(triple)} items")
+            parts.append("C " + " ".join(_svg_point(p, what) for p in triple))
+        if len(parts) == 1:
+            raise ValueError("Path.cubic: needs at least one (c1, c2, end) segment")
+        if _boolean(closed, "Path.cubic closed"):
+            parts.append("Z")
+        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance)
+
+    @classmethod
+    def arc(
+        cls,
+        center: Sequence[float],
+        radius: float,
+        start_deg: float,
+        end_deg: float,
+        profile: str,
+        material: str | None = None,
+        *,
+        cap: Cap = "round",
+        tolerance: float | None = None,
+    ) -> Path:
+        """A circular arc about `center` from angle `start_deg` to `end_deg`.
+
+        Angles are in degrees from the +u axis towards +v, so the point at angle a is
+        ``center + radius * (cos a, sin a)``; the arc runs from `start_deg` to `end_deg` the
+        short or long way as their difference says (``end_deg < start_deg`` runs clockwise
+        when v points up). A difference of exactly ±360° gives a closed full circle; more than
+        that is an error. The path's `d` is ``M`` and one ``A`` per half turn at most, with
+        every number written exactly (its ``repr``).
+
+        Examples
+        --------
+        >>> Path.arc((0.5, 0.5), 0.25, 0, 90, "v").d
+        'M 0.75 0.5 A 0.25 0.25 0 0 1 0.5 0.75'
+        >>> Path.arc((0.5, 0.5), 0.25, 0, 360, "v").closed
+        True
+        """
+        cx, cy = _vec2(center, "Path.arc center")
+        r = _number(radius, "Path.arc radius")
+        a0 = _number(start_deg, "Path.arc start_deg")
+        a1 = _number(end_deg, "Path.arc end_deg")
+        if not (r > 0 and math.isfinite(r)):
+            raise ValueError(f"Path.arc radius: must be positive and finite, got {r!r}")
+        sweep = a1 - a0
+        if not math.isfinite(sweep) or abs(sweep) > 360:
+            raise ValueError(
+                f"Path.arc: the arc must span at most 360 degrees, got {a0!r} to {a1!r}"
+            )
+        full = abs(sweep) == 360
+
+        def at(angle: float) -> tuple[float, float]:
+            rad = math.radians(angle)
+            return (cx + r * math.cos(rad), cy + r * math.sin(rad))
+
+        pieces = 1 if abs(sweep) <= 180 else 2
+        start = at(a0)
+        parts = [f"M {start[0]!r} {start[1]!r}"]
+        flag = 1 if sweep > 0 else 0
+        for k in range(1, pieces + 1):
+            end = start if (full and k == pieces) else at(a0 + sweep * k / pieces)
+            parts.append(f"A {r!r} {r!r} 0 0 {flag} {end[0]!r} {end[1]!r}")
+        if full:
+            parts.append("Z")
+        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance)
 
     def to_dict(self, base_material: str | None = None) -> dict[str, Any]:
-        """The scene v1 form of this path.
+        """The scene v1 form of this path: ``points``, or ``d`` (and ``tolerance`` when given).
 
         Parameters
         ----------
@@ -301,7 +466,14 @@ class Path:
             Written as ``material`` when the path has none of its own (the default the core
             applies); without it the key is left out.
         """
-        d: dict[str, Any] = {"points": [_list(p) for p in self.points], "profile": self.profile}
+        d: dict[str, Any] = {}
+        if self.points is not None:
+            d["points"] = [_list(p) for p in self.points]
+        if self.d is not None:
+            d["d"] = self.d
+        if self.tolerance is not None:
+            d["tolerance"] = self.tolerance
+        d["profile"] = self.profile
         material = self.material if self.material is not None else base_material
         if material is not None:
             d["material"] = material
@@ -934,11 +1106,13 @@ class Scene:
             },
             paths=[
                 Path(
-                    p["points"],
+                    p.get("points"),
                     p["profile"],
                     p.get("material", base),
                     p.get("closed", False),
                     p.get("cap", "round"),
+                    d=p.get("d"),
+                    tolerance=p.get("tolerance"),
                 )
                 for p in s.get("paths", ())
             ],

@@ -62,6 +62,36 @@ pub fn encode_png_rgba8(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8
     Ok(out)
 }
 
+/// Encodes 16-bit pixels with 1 (grayscale) or 3 (RGB) channels, row 0 at the top, as PNG bytes
+/// (PNG stores them big-endian; `pixels` are plain `u16` values). Pillow cannot write 16-bit
+/// RGB, hence this.
+pub fn encode_png16(
+    pixels: &[u16],
+    width: u32,
+    height: u32,
+    channels: u32,
+) -> Result<Vec<u8>, ImageError> {
+    let kind = match channels {
+        1 => image::ExtendedColorType::L16,
+        3 => image::ExtendedColorType::Rgb16,
+        _ => {
+            return Err(ImageError::Shape {
+                expected: 0,
+                got: pixels.len(),
+                width,
+                height,
+                channels,
+            });
+        }
+    };
+    check_len(pixels.len(), width, height, channels)?;
+    let mut out = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut out);
+    // The encoder takes native-endian u16 bytes and swaps them to PNG's big-endian order.
+    image::ImageEncoder::write_image(encoder, bytemuck::cast_slice(pixels), width, height, kind)?;
+    Ok(out)
+}
+
 /// Encodes float pixels with 1, 3 or 4 channels (1 → luminance stored as RGB) as OpenEXR.
 pub fn encode_exr(
     pixels: &[f32],
@@ -151,6 +181,22 @@ mod tests {
             "no temporary file left behind"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn png16_round_trip() {
+        let gray: Vec<u16> = vec![0, 1, 256, 65535, 12345, 54321];
+        let png = encode_png16(&gray, 3, 2, 1).unwrap();
+        let decoded = image::load_from_memory(&png).unwrap();
+        assert_eq!(decoded.color(), image::ColorType::L16);
+        assert_eq!(decoded.to_luma16().as_raw(), &gray);
+        let rgb: Vec<u16> = (0..2 * 2 * 3).map(|v| (v * 5000) as u16).collect();
+        let png = encode_png16(&rgb, 2, 2, 3).unwrap();
+        let decoded = image::load_from_memory(&png).unwrap();
+        assert_eq!(decoded.color(), image::ColorType::Rgb16);
+        assert_eq!(decoded.to_rgb16().as_raw(), &rgb);
+        assert!(encode_png16(&rgb, 2, 2, 4).is_err());
+        assert!(encode_png16(&rgb, 3, 2, 3).is_err());
     }
 
     #[test]

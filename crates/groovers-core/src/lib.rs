@@ -3,13 +3,17 @@
 //!
 //! Scene loading and validation ([`scene`]), the texture-space geometry of features
 //! ([`geometry`]), baking into the grid and data textures ([`bake`]), the camera model shared
-//! with the GPU renderer ([`camera`]) and image output ([`image_io`]). No GPU and no Python here.
+//! with the GPU renderer ([`camera`]), the CPU counterparts of the shader's stages ([`cpu`]),
+//! height and normal map baking ([`maps`]) and image output ([`image_io`]). No GPU and no Python
+//! here.
 
 pub mod bake;
 pub mod camera;
+pub mod cpu;
 pub mod error;
 pub mod geometry;
 pub mod image_io;
+pub mod maps;
 pub mod scene;
 
 pub use bake::BakedSurface;

@@ -64,6 +64,8 @@ pub struct GpuContext {
     pub(crate) limits: wgpu::Limits,
     /// Errors wgpu reported outside any error scope (instead of wgpu's default: a panic).
     pub(crate) uncaptured: Arc<Mutex<Vec<String>>>,
+    /// The comparison baselines' pipelines (built on first use) and targets.
+    pub(crate) baselines: crate::baseline::Baselines,
     summary: AdapterSummary,
 }
 
@@ -131,6 +133,7 @@ impl GpuContext {
             pipeline,
             limits,
             uncaptured,
+            baselines: Default::default(),
             summary: AdapterSummary {
                 name: info.name,
                 backend: format!("{:?}", info.backend),

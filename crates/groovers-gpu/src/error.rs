@@ -15,6 +15,9 @@ pub enum GpuError {
     /// wgpu reported a validation or out-of-memory error.
     #[error("the GPU reported an error: {0}")]
     Wgpu(String),
+    /// Input data that cannot be rendered (maps of the wrong size, bad indices, …).
+    #[error("{0}")]
+    InvalidInput(String),
     /// The GPU did not finish in time.
     #[error("the GPU did not finish within {0} s")]
     Timeout(u64),

@@ -58,16 +58,16 @@ pub struct FrameImages {
     pub gpu_seconds: f64,
 }
 
-/// Output targets of one image size, kept between frames.
-struct Targets {
-    width: u32,
-    height: u32,
+/// Output targets of one image size, kept between frames (also the baselines' targets).
+pub(crate) struct Targets {
+    pub(crate) width: u32,
+    pub(crate) height: u32,
     color: wgpu::Texture,
-    color_view: wgpu::TextureView,
-    position: wgpu::Buffer,
-    normal: wgpu::Buffer,
-    depth: wgpu::Buffer,
-    material: wgpu::Buffer,
+    pub(crate) color_view: wgpu::TextureView,
+    pub(crate) position: wgpu::Buffer,
+    pub(crate) normal: wgpu::Buffer,
+    pub(crate) depth: wgpu::Buffer,
+    pub(crate) material: wgpu::Buffer,
 }
 
 /// The compiled pipeline of `shaders/groovers.wgsl` and its reusable buffers.
@@ -78,7 +78,7 @@ pub(crate) struct SurfacePipeline {
     targets: Mutex<Option<Targets>>,
 }
 
-const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 impl SurfacePipeline {
     pub(crate) fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
@@ -195,7 +195,7 @@ fn aov_buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
 }
 
 impl Targets {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+    pub(crate) fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
         let color = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("groovers colour"),
             size: wgpu::Extent3d {
@@ -376,7 +376,9 @@ impl GpuContext {
         })
     }
 
-    fn submit_and_read(
+    /// Submits `encoder` (the frame's passes), copies the AOVs `aovs` asks for out of `t` and
+    /// reads them back; `started` is when the frame's timing began.
+    pub(crate) fn submit_and_read(
         &self,
         mut encoder: wgpu::CommandEncoder,
         t: &Targets,

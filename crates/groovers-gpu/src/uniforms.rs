@@ -149,3 +149,32 @@ impl FrameUniform {
         }
     }
 }
+
+/// The relief-mapping parameters, byte for byte as `struct Relief` in `shaders/relief.wgsl`
+/// (`tests/shaders.rs` checks the size against naga's layout).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct ReliefUniform {
+    /// h_min, h_max (the proxy's height), the shadow ray's start offset along the normal, the
+    /// height tolerance of the shadow test (world units).
+    pub slab: [f32; 4],
+    /// Linear search steps N, binary refinement steps M, unused, unused.
+    pub steps: [u32; 4],
+}
+
+/// The mesh baseline's shadow maps and base material, byte for byte as `struct Mesh` in
+/// `shaders/mesh.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct MeshUniform {
+    /// World → light clip space of each shadow-map layer (an orthographic projection along the
+    /// light's direction; depth 0 nearest the light).
+    pub light_view_proj: [[[f32; 4]; 4]; MAX_LIGHTS],
+    /// Per light: x = its shadow-map layer, −1 for none (point lights, or shadows off).
+    pub layer_of: [[i32; 4]; MAX_LIGHTS],
+    /// Per layer: x: depth bias per unit of tan θ, y: constant depth bias (both in the
+    /// layer's depth units), z, w: unused.
+    pub bias: [[f32; 4]; MAX_LIGHTS],
+    /// x: the base material index (the rectangle's sides), y, z, w: unused.
+    pub base: [u32; 4],
+}

@@ -1,12 +1,30 @@
 //! Every WGSL file in `shaders/` parses and validates with naga, so a shader error fails
-//! `cargo test` even where no GPU adapter exists; and the host's uniform struct matches the
-//! shader's layout as naga computes it.
+//! `cargo test` even where no GPU adapter exists; and the host's uniform structs match the
+//! shaders' layouts as naga computes them.
+//!
+//! A shader whose first lines are `// #include "include/NAME.wgsl"` is validated after those
+//! snippets (in order), as the crate concatenates it; the snippets themselves are not shaders.
 
-use groovers_gpu::uniforms::{FrameUniform, LightUniform};
-use std::path::PathBuf;
+use groovers_gpu::uniforms::{FrameUniform, LightUniform, MeshUniform, ReliefUniform};
+use std::path::{Path, PathBuf};
 
 fn shader_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shaders")
+}
+
+/// The source of a shader file with its `// #include` lines resolved.
+fn assembled(path: &Path) -> String {
+    let source = std::fs::read_to_string(path).unwrap();
+    let mut out = String::new();
+    for line in source.lines() {
+        let Some(rest) = line.strip_prefix("// #include ") else {
+            break;
+        };
+        let name = rest.trim().trim_matches('"');
+        out += &std::fs::read_to_string(shader_dir().join(name))
+            .unwrap_or_else(|e| panic!("{} includes {name}: {e}", path.display()));
+    }
+    out + &source
 }
 
 fn validate(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
@@ -26,44 +44,125 @@ fn every_shader_validates() {
     for entry in std::fs::read_dir(shader_dir()).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "wgsl") {
-            let source = std::fs::read_to_string(&path).unwrap();
+            let source = assembled(&path);
             if let Err(e) = validate(&source) {
                 panic!("{} does not validate:\n{e}", path.display());
             }
             count += 1;
         }
     }
-    assert!(count >= 1, "no shaders found in {}", shader_dir().display());
+    assert!(
+        count >= 4,
+        "expected groovers, relief, mesh and plane in {}",
+        shader_dir().display()
+    );
+}
+
+#[test]
+fn the_crate_compiles_the_shaders_as_assembled_here() {
+    for (file, source) in [
+        ("groovers.wgsl", groovers_gpu::SURFACE_SHADER),
+        ("relief.wgsl", groovers_gpu::RELIEF_SHADER),
+        ("mesh.wgsl", groovers_gpu::MESH_SHADER),
+        ("plane.wgsl", groovers_gpu::PLANE_SHADER),
+    ] {
+        assert_eq!(assembled(&shader_dir().join(file)), source, "{file}");
+    }
+}
+
+/// The byte size naga lays struct `name` of `source` out with.
+fn struct_size(source: &str, name: &str) -> usize {
+    let (module, _) = validate(source).unwrap();
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let (handle, _) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("struct {name} not in the shader"));
+    layouter[handle].size as usize
 }
 
 #[test]
 fn frame_uniform_matches_the_shader_layout() {
-    let (module, _) = validate(groovers_gpu::SURFACE_SHADER).unwrap();
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).unwrap();
-    let size_of = |name: &str| {
-        let (handle, _) = module
-            .types
-            .iter()
-            .find(|(_, t)| t.name.as_deref() == Some(name))
-            .unwrap_or_else(|| panic!("struct {name} not in the shader"));
-        layouter[handle].size as usize
-    };
-    assert_eq!(size_of("Frame"), std::mem::size_of::<FrameUniform>());
-    assert_eq!(size_of("Light"), std::mem::size_of::<LightUniform>());
+    for source in [
+        groovers_gpu::SURFACE_SHADER,
+        groovers_gpu::RELIEF_SHADER,
+        groovers_gpu::MESH_SHADER,
+        groovers_gpu::PLANE_SHADER,
+    ] {
+        assert_eq!(
+            struct_size(source, "Frame"),
+            std::mem::size_of::<FrameUniform>()
+        );
+        assert_eq!(
+            struct_size(source, "Light"),
+            std::mem::size_of::<LightUniform>()
+        );
+    }
 }
 
 #[test]
-fn shader_data_width_matches_the_packer() {
-    let (module, _) = validate(groovers_gpu::SURFACE_SHADER).unwrap();
-    let (_, c) = module
-        .constants
-        .iter()
-        .find(|(_, c)| c.name.as_deref() == Some("DATA_WIDTH_LOG2"))
-        .expect("DATA_WIDTH_LOG2 in the shader");
-    let log2 = match module.global_expressions[c.init] {
-        naga::Expression::Literal(naga::Literal::U32(v)) => v,
-        ref other => panic!("DATA_WIDTH_LOG2 is {other:?}"),
+fn baseline_uniforms_match_the_shader_layouts() {
+    assert_eq!(
+        struct_size(groovers_gpu::RELIEF_SHADER, "Relief"),
+        std::mem::size_of::<ReliefUniform>()
+    );
+    assert_eq!(
+        struct_size(groovers_gpu::MESH_SHADER, "Mesh"),
+        std::mem::size_of::<MeshUniform>()
+    );
+    assert_eq!(struct_size(groovers_gpu::MESH_SHADER, "ShadowLayer"), 16);
+}
+
+/// The text of the top-level item `fn NAME(` or `struct NAME {` of `source`: from its first
+/// line to the first line that closes it at column 0.
+fn item(source: &str, kind: &str, name: &str) -> String {
+    let head = match kind {
+        "fn" => format!("fn {name}("),
+        _ => format!("struct {name} {{"),
     };
-    assert_eq!(1u32 << log2, groovers_core::bake::pack::DATA_TEXTURE_WIDTH);
+    let lines: Vec<&str> = source.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.starts_with(&head))
+        .unwrap_or_else(|| panic!("{kind} {name} not found"));
+    // A vertex entry point keeps its attribute line.
+    let start = if start > 0 && lines[start - 1].starts_with('@') {
+        start - 1
+    } else {
+        start
+    };
+    let end = start
+        + lines[start..]
+            .iter()
+            .position(|l| *l == "}" || *l == "};")
+            .unwrap_or_else(|| panic!("{kind} {name} not closed"));
+    lines[start..=end].join("\n")
+}
+
+#[test]
+fn baseline_snippets_match_groovers() {
+    let groovers = groovers_gpu::SURFACE_SHADER;
+    let frame = std::fs::read_to_string(shader_dir().join("include/frame.wgsl")).unwrap();
+    let shading = std::fs::read_to_string(shader_dir().join("include/shading.wgsl")).unwrap();
+    for (snippet, kind, name) in [
+        (&frame, "struct", "Light"),
+        (&frame, "struct", "Frame"),
+        (&frame, "struct", "Ray"),
+        (&frame, "fn", "ray_at"),
+        (&frame, "fn", "camera_ray"),
+        (&frame, "fn", "srgb_encode"),
+        (&frame, "fn", "vs_proxy"),
+        (&shading, "struct", "Material"),
+        (&shading, "struct", "LightSample"),
+        (&shading, "fn", "light_sample"),
+        (&shading, "fn", "light_term"),
+    ] {
+        assert_eq!(
+            item(snippet, kind, name),
+            item(groovers, kind, name),
+            "{kind} {name} differs from groovers.wgsl's"
+        );
+    }
 }

@@ -2,19 +2,26 @@
 //! converts its arguments, calls groovers-core or groovers-gpu with the GIL released where the
 //! work is heavy, and maps errors to the exception types of [`errors`].
 
+mod baselines;
 mod errors;
 mod images;
+mod maps;
 mod renderer;
 mod surface;
 
 use pyo3::prelude::*;
 
 /// Validates a scene v1 JSON text and returns it canonical: every default filled in, direction
-/// vectors normalised, consecutive duplicate path points dropped.
+/// vectors normalised, consecutive duplicate path points dropped. With `flatten`, every path is
+/// written as the polyline it is rendered as (curves given as SVG `d` flattened).
 #[pyfunction]
-fn normalize_scene(py: Python<'_>, scene_json: &str) -> PyResult<String> {
-    let scene =
+#[pyo3(signature = (scene_json, flatten = false))]
+fn normalize_scene(py: Python<'_>, scene_json: &str, flatten: bool) -> PyResult<String> {
+    let mut scene =
         groovers_core::parse_scene_json(scene_json).map_err(|e| errors::from_scene(py, &e))?;
+    if flatten {
+        scene.path_sources.clear();
+    }
     Ok(groovers_core::scene_to_json(&scene).to_string())
 }
 
@@ -24,8 +31,14 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(normalize_scene, m)?)?;
     m.add_function(wrap_pyfunction!(images::encode_png, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_exr, m)?)?;
+    m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
+    m.add_function(wrap_pyfunction!(maps::bake_maps, m)?)?;
+    m.add_function(wrap_pyfunction!(maps::map_resolution, m)?)?;
     m.add_class::<surface::BakedSurface>()?;
     m.add_class::<renderer::Renderer>()?;
+    m.add_class::<baselines::ReliefSurface>()?;
+    m.add_class::<baselines::MeshSurface>()?;
+    m.add_class::<baselines::TexturedPlane>()?;
     m.add("FORMAT_VERSION", groovers_core::bake::pack::FORMAT_VERSION)?;
     Ok(())
 }

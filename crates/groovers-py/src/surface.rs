@@ -12,6 +12,9 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 #[pyclass(frozen, module = "groovers._native")]
 pub struct BakedSurface {
     pub(crate) baked: Arc<groovers_core::BakedSurface>,
+    /// The scene's surface the bake was made from (materials, facet materials: map baking
+    /// needs them beside the textures).
+    pub(crate) surface: Arc<groovers_core::scene::Surface>,
     id: u64,
 }
 
@@ -34,6 +37,7 @@ impl BakedSurface {
             .map_err(|e| errors::groovers_error(py, e.to_string()))?;
         Ok(Self {
             baked: Arc::new(baked),
+            surface: Arc::new(scene.surface),
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         })
     }

@@ -1,6 +1,8 @@
-//! Texture-space geometry of features: profiles (cross-sections) and path segments with their
-//! ends (DESIGN §3).
+//! Texture-space geometry of features: profiles (cross-sections), path segments with their
+//! ends (DESIGN §3), and curved paths: SVG path data and its flattening into polylines.
 
+pub mod curves;
 pub mod polyline;
 pub mod profile;
 pub mod segments;
+pub mod svg;

@@ -34,6 +34,10 @@ pub struct Scene {
     pub surface: Surface,
     /// Default output settings.
     pub render: RenderSettings,
+    /// How each of `surface.paths` was written (same order): as `points`, or as SVG path data
+    /// that its points are the flattening of. Only [`scene_to_json`] needs it, to write the
+    /// `d` and `tolerance` back.
+    pub path_sources: Vec<PathSource>,
 }
 
 /// What a frame is rendered with besides the surface: the parts of a scene that may change
@@ -174,7 +178,8 @@ pub enum Cap {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathFeature {
     /// Polyline vertices in texture space, consecutive duplicates (and a closed path's repeated
-    /// first point) already dropped; at least 2 (3 when closed).
+    /// first point) already dropped; at least 2 (3 when closed). For a path given as `d`, the
+    /// flattened curve.
     pub points: Vec<DVec2>,
     /// Index into [`Surface::profiles`].
     pub profile: usize,
@@ -184,6 +189,20 @@ pub struct PathFeature {
     pub closed: bool,
     /// Shape of free ends.
     pub cap: Cap,
+}
+
+/// How a path was given in the scene file ([`Scene::path_sources`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PathSource {
+    /// As a polyline (`"points"`).
+    Points,
+    /// As SVG path data (`"d"`), flattened within `tolerance`.
+    Svg {
+        /// The path data, as written.
+        d: String,
+        /// The tolerance it was flattened with (the default filled in).
+        tolerance: f64,
+    },
 }
 
 /// Grid resolution request.

@@ -7,7 +7,9 @@
 use super::json_text::{NON_FINITE_MARKER, quote_non_finite_tokens};
 use super::*;
 use crate::error::{SceneError, SceneResult};
+use crate::geometry::curves::{FlattenError, Flattening, flatten_subpath};
 use crate::geometry::polyline::{segments_cross, strictly_collinear_reversal};
+use crate::geometry::svg::parse_subpath;
 use serde_json::{Map, Value};
 
 /// Largest image side and grid side accepted (lavapipe's texture limit).
@@ -38,9 +40,10 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
     ])?;
     check_version(&top)?;
     let mesh = parse_mesh(&top.required("mesh")?)?;
-    let surface = parse_surface(&top.required("surface")?, mesh.scale())?;
+    let (surface, path_sources) = parse_surface(&top.required("surface")?, mesh.scale())?;
     let view = parse_view(&top)?;
     Ok(Scene {
+        path_sources,
         camera: view.camera,
         lights: view.lights,
         ambient: view.ambient,
@@ -245,7 +248,7 @@ fn parse_mesh(node: &Node) -> SceneResult<Mesh> {
     }
 }
 
-fn parse_surface(node: &Node, scale: f64) -> SceneResult<Surface> {
+fn parse_surface(node: &Node, scale: f64) -> SceneResult<(Surface, Vec<PathSource>)> {
     let obj = node.object(&["base_material", "materials", "profiles", "paths", "grid"])?;
     let materials_node = obj.required("materials")?;
     let materials: Vec<(String, Material)> = materials_node
@@ -277,13 +280,15 @@ fn parse_surface(node: &Node, scale: f64) -> SceneResult<Surface> {
             .collect::<SceneResult<_>>()?,
         None => Vec::new(),
     };
-    let paths = match obj.optional("paths") {
+    let (paths, path_sources) = match obj.optional("paths") {
         Some(n) => n
             .array()?
             .iter()
             .map(|p| parse_path(&p, &profiles, &material_index, base_material, scale))
-            .collect::<SceneResult<_>>()?,
-        None => Vec::new(),
+            .collect::<SceneResult<Vec<_>>>()?
+            .into_iter()
+            .unzip(),
+        None => (Vec::new(), Vec::new()),
     };
     let grid = match obj.optional("grid") {
         None => GridSpec::Auto,
@@ -309,13 +314,16 @@ fn parse_surface(node: &Node, scale: f64) -> SceneResult<Surface> {
             }
         },
     };
-    Ok(Surface {
-        base_material,
-        materials,
-        profiles,
-        paths,
-        grid,
-    })
+    Ok((
+        Surface {
+            base_material,
+            materials,
+            profiles,
+            paths,
+            grid,
+        },
+        path_sources,
+    ))
 }
 
 fn names<T>(items: &[(String, T)]) -> String {
@@ -431,15 +439,38 @@ fn parse_profile(
     })
 }
 
+/// Most points a path given as `d` may flatten into.
+pub const MAX_FLATTENED_POINTS: usize = 100_000;
+
 fn parse_path(
     node: &Node,
     profiles: &[(String, Profile)],
     material_index: &dyn Fn(&Node) -> SceneResult<usize>,
     base_material: usize,
     scale: f64,
-) -> SceneResult<PathFeature> {
-    let obj = node.object(&["points", "profile", "material", "closed", "cap"])?;
-    let closed = obj.optional("closed").map_or(Ok(false), |n| n.boolean())?;
+) -> SceneResult<(PathFeature, PathSource)> {
+    let obj = node.object(&[
+        "points",
+        "d",
+        "tolerance",
+        "profile",
+        "material",
+        "closed",
+        "cap",
+    ])?;
+    let (points_node, d_node) = match (obj.optional("points"), obj.optional("d")) {
+        (Some(_), Some(_)) => {
+            return Err(node.error("give either \"points\" or \"d\", not both"));
+        }
+        (None, None) => {
+            return Err(node.error(
+                "needs \"points\" (a polyline) or \"d\" (SVG path data); neither is given",
+            ));
+        }
+        (p, d) => (p, d),
+    };
+    let closed_node = obj.optional("closed");
+    let closed = closed_node.as_ref().map_or(Ok(false), |n| n.boolean())?;
     let cap = match obj.optional("cap") {
         None => Cap::Round,
         Some(n) => match n.string()? {
@@ -466,15 +497,134 @@ fn parse_path(
     let material = obj
         .optional("material")
         .map_or(Ok(base_material), |n| material_index(&n))?;
+    let epsilon = 1e-6 * scale;
 
-    let points_node = obj.required("points")?;
-    let items = points_node.array()?;
-    // Keep each kept point's index in the file, so errors point at what the user wrote.
-    let mut kept: Vec<(usize, DVec2)> = Vec::with_capacity(items.len());
-    for (k, item) in items.iter().enumerate() {
-        let p = item.vec2()?;
-        if kept.last().is_none_or(|&(_, q)| q != p) {
-            kept.push((k, p));
+    let (kept, closed, source) = if let Some(points_node) = points_node {
+        obj.forbid(
+            "tolerance",
+            "only applies to paths given as \"d\" (a polyline is not flattened)",
+        )?;
+        let items = points_node.array()?;
+        // Keep each kept point's index in the file, so errors point at what the user wrote.
+        let mut kept: Vec<(usize, DVec2)> = Vec::with_capacity(items.len());
+        for (k, item) in items.iter().enumerate() {
+            let p = item.vec2()?;
+            if kept.last().is_none_or(|&(_, q)| q != p) {
+                kept.push((k, p));
+            }
+        }
+        if closed && kept.len() > 1 && kept[0].1 == kept[kept.len() - 1].1 {
+            kept.pop();
+        }
+        let needed = if closed { 3 } else { 2 };
+        if kept.len() < needed {
+            return Err(points_node.error(format!(
+                "a{} path needs at least {needed} distinct points, got {}",
+                if closed { " closed" } else { "n open" },
+                kept.len()
+            )));
+        }
+        check_segment_lengths(&kept, closed, epsilon, |_, k, message| {
+            items[k].error(message)
+        })?;
+        (
+            kept.into_iter().map(|(_, p)| p).collect(),
+            closed,
+            PathSource::Points,
+        )
+    } else {
+        let d_node = d_node.expect("one of points and d is given");
+        let (points, closed, source) = parse_svg_path(
+            &d_node,
+            obj.optional("tolerance"),
+            closed_node,
+            closed,
+            profiles,
+            epsilon,
+        )?;
+        (points, closed, source)
+    };
+    Ok((
+        PathFeature {
+            points: kept,
+            profile,
+            material,
+            closed,
+            cap,
+        },
+        source,
+    ))
+}
+
+/// The zero-length-segment check (DESIGN §3's ε): `error(j, k, message)` makes the error for
+/// the segment from the point kept with index `j` to the one kept with index `k`.
+fn check_segment_lengths(
+    kept: &[(usize, DVec2)],
+    closed: bool,
+    epsilon: f64,
+    error: impl Fn(usize, usize, String) -> SceneError,
+) -> SceneResult<()> {
+    let n = kept.len();
+    let segment_count = if closed { n } else { n - 1 };
+    for s in 0..segment_count {
+        let (j, a) = kept[s];
+        let (k, b) = kept[(s + 1) % n];
+        if a.distance(b) <= epsilon {
+            return Err(error(
+                j,
+                k,
+                format!(
+                    "makes a zero-length segment (length {:e} ≤ ε = {epsilon:e})",
+                    a.distance(b)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A path given as SVG path data: parsed, flattened within its tolerance, checked like a
+/// polyline. Returns its points, whether it is closed, and what to write back.
+fn parse_svg_path(
+    d_node: &Node,
+    tolerance_node: Option<Node>,
+    closed_node: Option<Node>,
+    closed: bool,
+    profiles: &[(String, Profile)],
+    epsilon: f64,
+) -> SceneResult<(Vec<DVec2>, bool, PathSource)> {
+    let tolerance = match &tolerance_node {
+        Some(n) => n.positive()?,
+        None => default_tolerance(profiles),
+    };
+    let d = d_node.string()?;
+    let subpath = parse_subpath(d).map_err(|e| d_node.error(e.to_string()))?;
+    if let Some(n) = closed_node.filter(|_| subpath.closed && !closed) {
+        return Err(n.error("is false, but \"d\" ends in Z (which closes the path)"));
+    }
+    let closed = closed || subpath.closed;
+    let flattening = Flattening {
+        tolerance,
+        min_length: MIN_FLATTENED_LENGTH * epsilon,
+        max_points: MAX_FLATTENED_POINTS,
+    };
+    let vertices = flatten_subpath(&subpath, &flattening).map_err(|e| match e {
+        FlattenError::TooManyPoints { limit } => match &tolerance_node {
+            Some(n) => n.error(format!(
+                "too small for this curve: flattening it within {tolerance} needs more than \
+                 {limit} points"
+            )),
+            None => d_node.error(format!(
+                "flattening this curve within the default tolerance {tolerance} needs more \
+                 than {limit} points; give a larger \"tolerance\""
+            )),
+        },
+    })?;
+    // As for "points": consecutive duplicates dropped, then a closed path's repeated start.
+    let mut kept: Vec<(usize, DVec2)> = Vec::with_capacity(vertices.len());
+    for (k, v) in vertices.iter().enumerate() {
+        if kept.last().is_none_or(|&(_, q)| q != v.point) {
+            kept.push((k, v.point));
         }
     }
     if closed && kept.len() > 1 && kept[0].1 == kept[kept.len() - 1].1 {
@@ -482,32 +632,50 @@ fn parse_path(
     }
     let needed = if closed { 3 } else { 2 };
     if kept.len() < needed {
-        return Err(points_node.error(format!(
+        return Err(d_node.error(format!(
             "a{} path needs at least {needed} distinct points, got {}",
             if closed { " closed" } else { "n open" },
             kept.len()
         )));
     }
-    let epsilon = 1e-6 * scale;
-    let n = kept.len();
-    let segment_count = if closed { n } else { n - 1 };
-    for s in 0..segment_count {
-        let (_, a) = kept[s];
-        let (k, b) = kept[(s + 1) % n];
-        if a.distance(b) <= epsilon {
-            return Err(items[k].error(format!(
-                "makes a zero-length segment (length {:e} ≤ ε = {epsilon:e})",
-                a.distance(b)
-            )));
+    check_segment_lengths(&kept, closed, epsilon, |j, k, message| {
+        let (a, v) = (vertices[j], vertices[k]);
+        if v.generated || a.generated {
+            // Only a tolerance far below ε can do this.
+            tolerance_node.as_ref().unwrap_or(d_node).error(format!(
+                "{message}: the tolerance {tolerance} is too small for the command at \
+                 character {}",
+                v.offset + 1
+            ))
+        } else if k == kept[0].0 {
+            d_node.error(format!("closing the path {message}"))
+        } else {
+            d_node.error(format!("{message} at character {}", v.offset + 1))
         }
-    }
-    Ok(PathFeature {
-        points: kept.into_iter().map(|(_, p)| p).collect(),
-        profile,
-        material,
+    })?;
+    Ok((
+        kept.into_iter().map(|(_, p)| p).collect(),
         closed,
-        cap,
-    })
+        PathSource::Svg {
+            d: d.to_string(),
+            tolerance,
+        },
+    ))
+}
+
+/// Flattening keeps its own segments at least this many ε long (curves::Flattening).
+const MIN_FLATTENED_LENGTH: f64 = 8.0;
+
+/// A quarter of the width (x_max − x_min) of the surface's narrowest profile.
+fn default_tolerance(profiles: &[(String, Profile)]) -> f64 {
+    let width = |p: &Profile| {
+        let xs = p.points.iter().map(|q| q.x);
+        xs.clone().fold(f64::NEG_INFINITY, f64::max) - xs.fold(f64::INFINITY, f64::min)
+    };
+    0.25 * profiles
+        .iter()
+        .map(|(_, p)| width(p))
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
@@ -772,5 +940,266 @@ impl<'a> Obj<'a> {
                 },
             )
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::to_json::scene_to_json;
+    use serde_json::json;
+
+    /// A unit plane with profiles "v" (width 0.04) and "wide" (width 0.2) and the given paths.
+    fn scene(paths: Value) -> Value {
+        json!({
+            "groovers_scene": 1,
+            "camera": {"eye": [0.5, -0.6, 0.8], "target": [0.5, 0.5, 0.0],
+                       "projection": "perspective", "fov_y_deg": 40},
+            "mesh": {"type": "plane"},
+            "surface": {
+                "base_material": "stone",
+                "materials": {"stone": {"diffuse": [0.6, 0.55, 0.5]}},
+                "profiles": {
+                    "wide": {"points": [[-0.1, 0], [0, -0.05], [0.1, 0]]},
+                    "v": {"points": [[-0.02, 0], [0, -0.015], [0.02, 0]]}
+                },
+                "paths": paths
+            }
+        })
+    }
+
+    fn path(extra: Value) -> Value {
+        let mut p = json!({"profile": "v"});
+        for (k, v) in extra.as_object().unwrap() {
+            p[k] = v.clone();
+        }
+        p
+    }
+
+    fn one_with_source(extra: Value) -> SceneResult<(PathFeature, PathSource)> {
+        parse_scene_value(&scene(json!([path(extra)])))
+            .map(|s| (s.surface.paths[0].clone(), s.path_sources[0].clone()))
+    }
+
+    fn one(extra: Value) -> SceneResult<PathFeature> {
+        one_with_source(extra).map(|(f, _)| f)
+    }
+
+    fn error(extra: Value) -> String {
+        match one(extra) {
+            Ok(p) => panic!("parsed: {p:?}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    fn p(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn straight_path_data_gives_the_polyline() {
+        let (from_points, source) = one_with_source(
+            json!({"points": [[0.125, 0.25], [0.5, 0.25], [0.5, 0.75], [0.875, 0.875]]}),
+        )
+        .unwrap();
+        for d in [
+            "M 0.125 0.25 L 0.5 0.25 L 0.5 0.75 L 0.875 0.875",
+            "M0.125,0.25 H0.5 V0.75 L0.875,0.875",
+            "m .125 .25 .375 0 v .5 l .375 .125",
+            "M 0.125 0.25 L 0.125 0.25 L 0.5 0.25 H 0.5 V 0.75 0.75 L 0.875 0.875",
+            "M 0.125 0.25 L 0.5 0.25 A 0 1 0 0 0 0.5 0.75 L 0.875 0.875",
+        ] {
+            let (from_d, source) = one_with_source(json!({"d": d})).unwrap();
+            assert_eq!(from_d.points, from_points.points, "{d}");
+            assert_eq!((from_d.closed, from_d.cap), (false, Cap::Round));
+            assert_eq!(
+                source,
+                PathSource::Svg {
+                    d: d.into(),
+                    tolerance: 0.01
+                }
+            );
+        }
+        assert_eq!(source, PathSource::Points);
+    }
+
+    #[test]
+    fn z_closes_the_path() {
+        let want = vec![p(0.2, 0.2), p(0.8, 0.2), p(0.5, 0.7)];
+        for (extra, closed) in [
+            (json!({"d": "M .2 .2 L .8 .2 L .5 .7 Z"}), true),
+            (json!({"d": "M .2 .2 L .8 .2 L .5 .7 L .2 .2 z"}), true),
+            (
+                json!({"d": "M .2 .2 L .8 .2 L .5 .7 Z", "closed": true}),
+                true,
+            ),
+            (
+                json!({"d": "M .2 .2 L .8 .2 L .5 .7", "closed": true}),
+                true,
+            ),
+            (
+                json!({"d": "M .2 .2 L .8 .2 L .5 .7 L .2 .2", "closed": true}),
+                true,
+            ),
+            (
+                json!({"d": "M .2 .2 L .8 .2 L .5 .7", "closed": false}),
+                false,
+            ),
+        ] {
+            let f = one(extra.clone()).unwrap();
+            assert_eq!(f.closed, closed, "{extra}");
+            if closed {
+                assert_eq!(f.points, want, "{extra}");
+            }
+        }
+        assert_eq!(
+            error(json!({"d": "M .2 .2 L .8 .2 L .5 .7 Z", "closed": false})),
+            "surface.paths[0].closed: is false, but \"d\" ends in Z (which closes the path)"
+        );
+        assert!(
+            error(json!({"d": "M .2 .2 L .8 .2 Z"}))
+                .starts_with("surface.paths[0].d: a closed path needs at least 3 distinct points")
+        );
+    }
+
+    #[test]
+    fn curves_are_flattened_within_the_tolerance() {
+        let arc = "M 0.2 0.5 A 0.3 0.3 0 0 1 0.8 0.5";
+        let counts: Vec<usize> = [0.05, 0.01, 1e-3, 1e-4, 1e-5]
+            .iter()
+            .map(|t| one(json!({"d": arc, "tolerance": t})).unwrap().points.len())
+            .collect();
+        // 5° steps until the tolerance asks for more.
+        assert_eq!(counts[0], 37);
+        assert!(
+            counts.windows(2).all(|w| w[0] <= w[1]) && counts[4] > 100,
+            "{counts:?}"
+        );
+        let f = one(json!({"d": arc, "tolerance": 1e-4})).unwrap();
+        assert_eq!(f.points[0], p(0.2, 0.5));
+        assert_eq!(*f.points.last().unwrap(), p(0.8, 0.5));
+        // A full circle, closed: the repeated start is dropped.
+        let circle =
+            one(json!({"d": "M 0.2 0.5 A 0.3 0.3 0 0 1 0.8 0.5 A 0.3 0.3 0 0 1 0.2 0.5 Z"}))
+                .unwrap();
+        assert!(circle.closed);
+        assert_eq!(circle.points.len(), 72);
+    }
+
+    #[test]
+    fn the_default_tolerance_is_a_quarter_of_the_narrowest_profile() {
+        let (f, source) =
+            one_with_source(json!({"d": "M 0 0 C 0 1 1 1 1 0", "profile": "wide"})).unwrap();
+        let PathSource::Svg { tolerance, .. } = source else {
+            panic!()
+        };
+        assert!((tolerance - 0.01).abs() < 1e-15, "{tolerance}");
+        let explicit = one(json!({"d": "M 0 0 C 0 1 1 1 1 0", "tolerance": tolerance})).unwrap();
+        assert_eq!(explicit.points, f.points);
+    }
+
+    #[test]
+    fn the_canonical_form_writes_d_and_tolerance_back() {
+        let doc = scene(json!([
+            path(json!({"d": "M 0.1 0.1 Q 0.5 0.9 0.9 0.1", "cap": "butt"})),
+            path(json!({"points": [[0.1, 0.5], [0.9, 0.5]]})),
+            path(json!({"d": "M .2 .2 C .4 .3 .6 .3 .8 .2 L .5 .7 z", "tolerance": 0.002})),
+        ]));
+        let s = parse_scene_value(&doc).unwrap();
+        let canonical = scene_to_json(&s);
+        let paths = &canonical["surface"]["paths"];
+        assert_eq!(
+            paths[0],
+            json!({"d": "M 0.1 0.1 Q 0.5 0.9 0.9 0.1", "tolerance": 0.01, "profile": "v",
+                   "material": "stone", "closed": false, "cap": "butt"})
+        );
+        assert_eq!(paths[1]["points"], json!([[0.1, 0.5], [0.9, 0.5]]));
+        assert!(paths[1].get("d").is_none() && paths[1].get("tolerance").is_none());
+        assert_eq!(paths[2]["tolerance"], json!(0.002));
+        assert_eq!(paths[2]["closed"], json!(true));
+        let again = parse_scene_value(&canonical).unwrap();
+        assert_eq!(again, s);
+        assert_eq!(scene_to_json(&again), canonical);
+    }
+
+    #[test]
+    fn path_errors_name_the_field() {
+        assert_eq!(
+            error(json!({"points": [[0, 0], [1, 1]], "d": "M 0 0 L 1 1"})),
+            "surface.paths[0]: give either \"points\" or \"d\", not both"
+        );
+        assert!(error(json!({})).starts_with("surface.paths[0]: needs \"points\""));
+        assert!(
+            error(json!({"d": "M 0 0 L 1 1 X 2 3"}))
+                .starts_with("surface.paths[0].d: unknown command 'X' at character 13 (")
+        );
+        assert!(error(json!({"d": ""})).starts_with("surface.paths[0].d: empty path data"));
+        assert!(
+            error(json!({"d": "M 0 0 L 1"})).starts_with("surface.paths[0].d: missing numbers")
+        );
+        assert!(
+            error(json!({"d": "M 0 0 L NaN 1"}))
+                .starts_with("surface.paths[0].d: not a finite number: 'NaN'")
+        );
+        assert_eq!(
+            error(json!({"d": "M 0 0 L 1 1 M 2 2 L 3 3"})),
+            "surface.paths[0].d: several subpaths; give each its own path (a second move-to) \
+             at character 13"
+        );
+        assert_eq!(
+            error(json!({"d": 3})),
+            "surface.paths[0].d: expected a string, got a number (3)"
+        );
+        assert_eq!(
+            error(json!({"d": "M 0 0 L 1 1", "tolerance": 0})),
+            "surface.paths[0].tolerance: must be positive, got 0"
+        );
+        assert_eq!(
+            error(json!({"d": "M 0 0 L 1 1", "tolerance": -0.5})),
+            "surface.paths[0].tolerance: must be positive, got -0.5"
+        );
+        assert!(
+            error(json!({"d": "M 0 0 L 1 1", "tolerance": "fine"}))
+                .starts_with("surface.paths[0].tolerance: expected a number")
+        );
+        assert!(
+            error(json!({"points": [[0, 0], [1, 1]], "tolerance": 0.1}))
+                .starts_with("surface.paths[0].tolerance: only applies to paths given as \"d\"")
+        );
+        assert!(
+            error(json!({"d": "M 0 0 A 1 1 0 0 1 1 1", "tolerance": 1e-13}))
+                .starts_with("surface.paths[0].tolerance: too small for this curve")
+        );
+        assert!(error(json!({"d": "M 0.5 0.5"})).starts_with(
+            "surface.paths[0].d: an open path needs at least 2 distinct points, got 1"
+        ));
+        let e = error(json!({"d": "M 0.2 0.9 l 1e-9 0 L 0.8 0.9"}));
+        assert!(
+            e.starts_with("surface.paths[0].d: makes a zero-length segment (length 9.9")
+                && e.ends_with("≤ ε = 1e-6) at character 11"),
+            "{e}"
+        );
+        assert!(
+            error(json!({"d": "M 0.2 0.9 L 0.5 0.8 L 0.8 0.9 L 0.2 0.9000000001 Z"}))
+                .starts_with("surface.paths[0].d: closing the path makes a zero-length segment")
+        );
+        // Unknown profile is reported before anything about the curve.
+        assert!(
+            error(json!({"d": "M 0 0 L 1", "profile": "w"}))
+                .starts_with("surface.paths[0].profile: unknown profile")
+        );
+    }
+
+    #[test]
+    fn non_finite_tolerance_is_named() {
+        let text = serde_json::to_string(&scene(json!([path(
+            json!({"d": "M 0 0 L 1 1", "tolerance": 1})
+        )])))
+        .unwrap()
+        .replace("\"tolerance\":1", "\"tolerance\":NaN");
+        assert_eq!(
+            parse_scene_json(&text).unwrap_err().to_string(),
+            "surface.paths[0].tolerance: expected a finite number, got NaN"
+        );
     }
 }

@@ -74,14 +74,32 @@ pub fn scene_to_json(scene: &Scene) -> Value {
     let paths: Vec<Value> = s
         .paths
         .iter()
-        .map(|p| {
-            json!({
-                "points": p.points.iter().map(|&q| v2(q)).collect::<Vec<_>>(),
-                "profile": s.profiles[p.profile].0,
-                "material": s.materials[p.material].0,
-                "closed": p.closed,
-                "cap": match p.cap { Cap::Round => "round", Cap::Butt => "butt" },
-            })
+        .enumerate()
+        .map(|(i, p)| {
+            let mut obj = Map::new();
+            match scene.path_sources.get(i).unwrap_or(&PathSource::Points) {
+                PathSource::Points => {
+                    obj.insert(
+                        "points".into(),
+                        Value::Array(p.points.iter().map(|&q| v2(q)).collect()),
+                    );
+                }
+                PathSource::Svg { d, tolerance } => {
+                    obj.insert("d".into(), json!(d));
+                    obj.insert("tolerance".into(), json!(tolerance));
+                }
+            }
+            obj.insert("profile".into(), json!(s.profiles[p.profile].0));
+            obj.insert("material".into(), json!(s.materials[p.material].0));
+            obj.insert("closed".into(), json!(p.closed));
+            obj.insert(
+                "cap".into(),
+                json!(match p.cap {
+                    Cap::Round => "round",
+                    Cap::Butt => "butt",
+                }),
+            );
+            Value::Object(obj)
         })
         .collect();
     let grid = match s.grid {

@@ -1,0 +1,515 @@
+//! The comparison baselines of DESIGN §6: `ReliefSurface`, `MeshSurface` and `TexturedPlane`
+//! (numpy maps in, uploaded to a renderer's device on first use), and what the `Renderer`
+//! methods `render_relief`, `time_relief`, `render_mesh`, … (declared in renderer.rs) do.
+
+use crate::errors;
+use crate::renderer::{images_to_dict, parse_aovs};
+use crate::surface::BakedSurface;
+use glam::{DVec2, DVec3};
+use groovers_core::scene::Material;
+use groovers_gpu::{
+    Aovs, FrameRequest, GpuContext, GpuError, MapsRef, ReliefSteps, SHADOW_MAP_LAYER_BYTES,
+};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArrayLike2, PyArrayLike3, PyArrayMethods, PyReadonlyArray3,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::{Arc, Mutex, Weak};
+
+/// A GPU error as a Python exception: bad input is a ValueError, the rest as `Renderer.render`.
+fn gpu_error(py: Python<'_>, e: &GpuError) -> PyErr {
+    match e {
+        GpuError::InvalidInput(m) => PyValueError::new_err(m.clone()),
+        other => errors::from_gpu(py, other),
+    }
+}
+
+/// The maps, copied out of numpy.
+struct MapsData {
+    width: u32,
+    height: u32,
+    heights: Vec<f32>,
+    normals: Vec<[f32; 3]>,
+    materials: Vec<i32>,
+}
+
+impl MapsData {
+    fn new(
+        height: PyArrayLike2<'_, f32, AllowTypeChange>,
+        normal: PyArrayLike3<'_, f32, AllowTypeChange>,
+        material: PyArrayLike2<'_, i32, AllowTypeChange>,
+    ) -> PyResult<Self> {
+        let shape = height.shape().to_vec();
+        let (h, w) = (shape[0], shape[1]);
+        if normal.shape() != [h, w, 3] {
+            return Err(PyValueError::new_err(format!(
+                "normal: expected shape ({h}, {w}, 3) to match height, got {:?}",
+                normal.shape()
+            )));
+        }
+        if material.shape() != [h, w] {
+            return Err(PyValueError::new_err(format!(
+                "material: expected shape ({h}, {w}) to match height, got {:?}",
+                material.shape()
+            )));
+        }
+        let too_big =
+            |n: usize| u32::try_from(n).map_err(|_| PyValueError::new_err("maps too large"));
+        let flat: Vec<f32> = normal.as_array().iter().copied().collect();
+        Ok(Self {
+            width: too_big(w)?,
+            height: too_big(h)?,
+            heights: height.as_array().iter().copied().collect(),
+            normals: flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            materials: material.as_array().iter().copied().collect(),
+        })
+    }
+
+    fn view(&self) -> MapsRef<'_> {
+        MapsRef {
+            width: self.width,
+            height: self.height,
+            heights: &self.heights,
+            normals: &self.normals,
+            materials: &self.materials,
+        }
+    }
+}
+
+/// The material table and the base material: a BakedSurface's, an (M, 7) array of rows
+/// [diffuse r, g, b, specular r, g, b, shininess] and material 0, or (None) a neutral grey
+/// for every index the map uses and material 0.
+fn materials_of(obj: Option<&Bound<'_, PyAny>>, maps: &MapsData) -> PyResult<(Vec<Material>, u32)> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        let count = maps.materials.iter().copied().max().unwrap_or(0).max(0) as usize + 1;
+        let grey = Material {
+            diffuse: DVec3::splat(0.5),
+            specular: DVec3::ZERO,
+            shininess: 1.0,
+        };
+        return Ok((vec![grey; count], 0));
+    };
+    if let Ok(baked) = obj.cast::<BakedSurface>() {
+        let surface = &baked.get().surface;
+        let table = surface.materials.iter().map(|(_, m)| m.clone()).collect();
+        return Ok((table, surface.base_material as u32));
+    }
+    let table: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        PyValueError::new_err(
+            "materials: expected a BakedSurface or an (M, 7) array of [diffuse rgb, specular \
+             rgb, shininess] rows",
+        )
+    })?;
+    if table.shape()[1] != 7 {
+        return Err(PyValueError::new_err(format!(
+            "materials: expected an (M, 7) array, got shape {:?}",
+            table.shape()
+        )));
+    }
+    let rows = table
+        .as_array()
+        .rows()
+        .into_iter()
+        .map(|r| Material {
+            diffuse: DVec3::new(r[0], r[1], r[2]),
+            specular: DVec3::new(r[3], r[4], r[5]),
+            shininess: r[6],
+        })
+        .collect();
+    Ok((rows, 0))
+}
+
+/// A surface's upload to one renderer's device: the last renderer's is kept.
+struct Upload<T> {
+    slot: Mutex<Option<(Weak<GpuContext>, Arc<T>)>>,
+}
+
+impl<T> Default for Upload<T> {
+    fn default() -> Self {
+        Self {
+            slot: Mutex::new(None),
+        }
+    }
+}
+
+impl<T> Upload<T> {
+    fn get(
+        &self,
+        ctx: &Arc<GpuContext>,
+        make: impl FnOnce() -> Result<T, GpuError>,
+    ) -> Result<Arc<T>, GpuError> {
+        let mut slot = self
+            .slot
+            .lock()
+            .map_err(|_| GpuError::Wgpu("a previous upload failed mid-way".into()))?;
+        if let Some((owner, uploaded)) = slot.as_ref()
+            && std::ptr::eq(owner.as_ptr(), Arc::as_ptr(ctx))
+            && owner.strong_count() > 0
+        {
+            return Ok(uploaded.clone());
+        }
+        let uploaded = Arc::new(make()?);
+        *slot = Some((Arc::downgrade(ctx), uploaded.clone()));
+        Ok(uploaded)
+    }
+
+    fn current(&self) -> Option<Arc<T>> {
+        self.slot.lock().ok()?.as_ref().map(|(_, u)| u.clone())
+    }
+}
+
+fn size_of(size: (f64, f64)) -> DVec2 {
+    DVec2::new(size.0, size.1)
+}
+
+/// A surface's height, normal and material maps, for relief mapping.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct ReliefSurface {
+    maps: MapsData,
+    materials: Vec<Material>,
+    size: DVec2,
+    h_range: (f64, f64),
+    upload: Upload<groovers_gpu::ReliefSurface>,
+}
+
+#[pymethods]
+impl ReliefSurface {
+    /// Maps as `groovers.bake_maps` returns them: `height` (H, W), `normal` (H, W, 3),
+    /// `material` (H, W), row 0 at the top (v = sy); `size` the plane's (sx, sy); `h_range`
+    /// the slab (h_min, h_max) the march spans (default: the height map's range).
+    #[new]
+    #[pyo3(signature = (height, normal, material, size, h_range = None, *, materials = None))]
+    fn new(
+        height: PyArrayLike2<'_, f32, AllowTypeChange>,
+        normal: PyArrayLike3<'_, f32, AllowTypeChange>,
+        material: PyArrayLike2<'_, i32, AllowTypeChange>,
+        size: (f64, f64),
+        h_range: Option<(f64, f64)>,
+        materials: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let maps = MapsData::new(height, normal, material)?;
+        let (materials, _) = materials_of(materials, &maps)?;
+        maps.view()
+            .validate(materials.len())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let h_range = groovers_gpu::ReliefSurface::fit_h_range(&maps.view(), h_range)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self {
+            maps,
+            materials,
+            size: size_of(size),
+            h_range,
+            upload: Upload::default(),
+        })
+    }
+
+    /// Bytes on the GPU: height (4), normal (16) and material (2) per texel, 32 per material.
+    #[getter]
+    fn bytes(&self) -> usize {
+        groovers_gpu::ReliefSurface::bytes_for(
+            self.maps.width,
+            self.maps.height,
+            self.materials.len(),
+        )
+    }
+
+    /// The slab (h_min, h_max) the relief march spans.
+    #[getter]
+    fn h_range(&self) -> (f64, f64) {
+        self.h_range
+    }
+}
+
+impl ReliefSurface {
+    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::ReliefSurface>, GpuError> {
+        self.upload.get(ctx, || {
+            groovers_gpu::ReliefSurface::upload(
+                ctx,
+                &self.maps.view(),
+                &self.materials,
+                self.size,
+                Some(self.h_range),
+            )
+        })
+    }
+}
+
+/// A surface as a triangle mesh: an N × N vertex grid, with its normal and material maps.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct MeshSurface {
+    maps: MapsData,
+    materials: Vec<Material>,
+    vertex_heights: Vec<f32>,
+    n: u32,
+    base_material: u32,
+    size: DVec2,
+    upload: Upload<groovers_gpu::MeshSurface>,
+}
+
+#[pymethods]
+impl MeshSurface {
+    /// Maps as for `ReliefSurface`; the mesh is a `vertices_per_side`² grid whose vertex
+    /// (row j, column i) is at u = i·sx/(N − 1), v = sy − j·sy/(N − 1) with the height
+    /// `vertex_heights[j, i]` (an (N, N) array: exact heights, e.g. from
+    /// `MeshSurface.exact_vertex_heights`), or, where None, `height` filtered bilinearly there.
+    /// The rectangle's sides are walls of `base_material` (default: the BakedSurface's given as
+    /// `materials`, else 0).
+    #[new]
+    #[pyo3(signature = (height, normal, material, size, vertices_per_side, *, materials = None,
+                        vertex_heights = None, base_material = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        height: PyArrayLike2<'_, f32, AllowTypeChange>,
+        normal: PyArrayLike3<'_, f32, AllowTypeChange>,
+        material: PyArrayLike2<'_, i32, AllowTypeChange>,
+        size: (f64, f64),
+        vertices_per_side: u32,
+        materials: Option<&Bound<'_, PyAny>>,
+        vertex_heights: Option<PyArrayLike2<'_, f32, AllowTypeChange>>,
+        base_material: Option<u32>,
+    ) -> PyResult<Self> {
+        let maps = MapsData::new(height, normal, material)?;
+        let (materials, base) = materials_of(materials, &maps)?;
+        maps.view()
+            .validate(materials.len())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let base_material = base_material.unwrap_or(base);
+        if base_material as usize >= materials.len() {
+            return Err(PyValueError::new_err(format!(
+                "base_material {base_material}, but there are {} materials",
+                materials.len()
+            )));
+        }
+        let n = vertices_per_side;
+        if n < 2 {
+            return Err(PyValueError::new_err(format!(
+                "vertices_per_side must be at least 2, got {n}"
+            )));
+        }
+        let size = size_of(size);
+        let vertex_heights = match vertex_heights {
+            Some(v) => {
+                if v.shape() != [n as usize, n as usize] {
+                    return Err(PyValueError::new_err(format!(
+                        "vertex_heights: expected shape ({n}, {n}), got {:?}",
+                        v.shape()
+                    )));
+                }
+                v.as_array().iter().copied().collect()
+            }
+            None => groovers_gpu::resample_vertex_heights(&maps.view(), n, size),
+        };
+        Ok(Self {
+            maps,
+            materials,
+            vertex_heights,
+            n,
+            base_material,
+            size,
+            upload: Upload::default(),
+        })
+    }
+
+    /// The exact heights at the vertices of a `vertices_per_side`² grid over `surface`'s plane
+    /// (what a vertical ray from above meets there), as an (N, N) float32 array, row 0 at the
+    /// top. Releases the GIL.
+    #[staticmethod]
+    fn exact_vertex_heights<'py>(
+        py: Python<'py>,
+        surface: &BakedSurface,
+        vertices_per_side: u32,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = vertices_per_side;
+        if !(2..=8193).contains(&n) {
+            return Err(PyValueError::new_err(format!(
+                "vertices_per_side must be 2 to 8193, got {n}"
+            )));
+        }
+        let (baked, scene_surface) = (surface.baked.clone(), surface.surface.clone());
+        let heights = py.detach(|| groovers_gpu::exact_vertex_heights(&baked, &scene_surface, n));
+        Ok(heights
+            .into_pyarray(py)
+            .reshape([n as usize, n as usize])?
+            .into_any())
+    }
+
+    /// Bytes on the GPU: vertices (12 each; N² + 4N + 8 with the sides and the base ring),
+    /// indices (6 of 4 bytes per quad; (N − 1)² + 4(N − 1) + 4 quads), normal and material maps
+    /// (18 per texel), 32 per material,
+    /// and the shadow maps the last renderer
+    /// allocated (2048² × 4 bytes per shadowed directional light; none before a render).
+    #[getter]
+    fn bytes(&self) -> usize {
+        let layers = self.upload.current().map_or(0, |m| m.shadow_map_layers());
+        groovers_gpu::MeshSurface::fixed_bytes_for(
+            self.n,
+            self.maps.width,
+            self.maps.height,
+            self.materials.len(),
+        ) + layers as usize * SHADOW_MAP_LAYER_BYTES
+    }
+
+    /// Vertices per side of the grid.
+    #[getter]
+    fn vertices_per_side(&self) -> u32 {
+        self.n
+    }
+}
+
+impl MeshSurface {
+    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::MeshSurface>, GpuError> {
+        self.upload.get(ctx, || {
+            groovers_gpu::MeshSurface::upload(
+                ctx,
+                &self.maps.view(),
+                &self.vertex_heights,
+                self.n,
+                &self.materials,
+                self.base_material,
+                self.size,
+            )
+        })
+    }
+}
+
+/// An RGBA8 texture on the plane, shown unshaded: a full-screen pass's cost.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct TexturedPlane {
+    rgba: Vec<u8>,
+    width: u32,
+    height: u32,
+    size: DVec2,
+    upload: Upload<groovers_gpu::TexturedPlane>,
+}
+
+#[pymethods]
+impl TexturedPlane {
+    /// `rgba` an (H, W, 4) uint8 array, row 0 at the top of the plane (v = sy), shown as it
+    /// is; `size` the plane's (sx, sy).
+    #[new]
+    fn new(rgba: PyReadonlyArray3<'_, u8>, size: (f64, f64)) -> PyResult<Self> {
+        let shape = rgba.shape();
+        if shape[2] != 4 || shape[0] == 0 || shape[1] == 0 {
+            return Err(PyValueError::new_err(format!(
+                "rgba: expected an (H, W, 4) uint8 array, got shape {shape:?}"
+            )));
+        }
+        let (h, w) = (shape[0], shape[1]);
+        let side = |n: usize| u32::try_from(n).map_err(|_| PyValueError::new_err("rgba too large"));
+        Ok(Self {
+            width: side(w)?,
+            height: side(h)?,
+            rgba: rgba.as_array().iter().copied().collect(),
+            size: size_of(size),
+            upload: Upload::default(),
+        })
+    }
+
+    /// Bytes on the GPU: the texture, 4 per texel.
+    #[getter]
+    fn bytes(&self) -> usize {
+        self.rgba.len()
+    }
+}
+
+impl TexturedPlane {
+    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::TexturedPlane>, GpuError> {
+        self.upload.get(ctx, || {
+            groovers_gpu::TexturedPlane::upload(ctx, &self.rgba, self.width, self.height, self.size)
+        })
+    }
+}
+
+/// Which baseline a `Renderer` method renders.
+pub(crate) enum Baseline<'a> {
+    /// Relief mapping with these steps.
+    Relief(&'a ReliefSurface, ReliefSteps),
+    /// Real geometry.
+    Mesh(&'a MeshSurface),
+    /// The textured plane.
+    Plane(&'a TexturedPlane),
+}
+
+/// Uploads (once per renderer) and renders `count` frames of `which`; with `aovs`, one frame
+/// read back.
+fn frames(
+    ctx: &Arc<GpuContext>,
+    which: &Baseline<'_>,
+    request: &FrameRequest,
+    count: usize,
+    readback: bool,
+) -> Result<Vec<groovers_gpu::FrameImages>, GpuError> {
+    if readback {
+        let f = match which {
+            Baseline::Relief(s, steps) => ctx.render_relief(&*s.gpu(ctx)?, request, *steps),
+            Baseline::Mesh(s) => ctx.render_mesh(&*s.gpu(ctx)?, request),
+            Baseline::Plane(s) => ctx.render_plane(&*s.gpu(ctx)?, request),
+        }?;
+        return Ok(vec![f]);
+    }
+    let times = match which {
+        Baseline::Relief(s, steps) => ctx.time_relief(&*s.gpu(ctx)?, request, *steps, count),
+        Baseline::Mesh(s) => ctx.time_mesh(&*s.gpu(ctx)?, request, count),
+        Baseline::Plane(s) => ctx.time_plane(&*s.gpu(ctx)?, request, count),
+    }?;
+    Ok(times
+        .into_iter()
+        .map(|gpu_seconds| groovers_gpu::FrameImages {
+            gpu_seconds,
+            ..Default::default()
+        })
+        .collect())
+}
+
+/// `Renderer.render_relief` / `render_mesh` / `render_plane`: as `Renderer.render`.
+pub(crate) fn render<'py>(
+    py: Python<'py>,
+    ctx: &Arc<GpuContext>,
+    which: Baseline<'_>,
+    view_json: &str,
+    size: (u32, u32),
+    aovs: &[String],
+) -> PyResult<Bound<'py, PyDict>> {
+    let aovs = parse_aovs(aovs)?;
+    let view =
+        groovers_core::scene::parse_view_json(view_json).map_err(|e| errors::from_scene(py, &e))?;
+    let request = FrameRequest {
+        view: &view,
+        width: size.0,
+        height: size.1,
+        aovs,
+    };
+    let mut images = py
+        .detach(|| frames(ctx, &which, &request, 1, true))
+        .map_err(|e| gpu_error(py, &e))?;
+    images_to_dict(py, images.remove(0))
+}
+
+/// `Renderer.time_relief` / `time_mesh` / `time_plane`: as `Renderer.time_frames`.
+pub(crate) fn time(
+    py: Python<'_>,
+    ctx: &Arc<GpuContext>,
+    which: Baseline<'_>,
+    view_json: &str,
+    size: (u32, u32),
+    count: usize,
+) -> PyResult<Vec<f64>> {
+    let view =
+        groovers_core::scene::parse_view_json(view_json).map_err(|e| errors::from_scene(py, &e))?;
+    let request = FrameRequest {
+        view: &view,
+        width: size.0,
+        height: size.1,
+        aovs: Aovs {
+            color: true,
+            ..Default::default()
+        },
+    };
+    let frames = py
+        .detach(|| frames(ctx, &which, &request, count, false))
+        .map_err(|e| gpu_error(py, &e))?;
+    Ok(frames.into_iter().map(|f| f.gpu_seconds).collect())
+}

@@ -1,0 +1,35 @@
+"""The comparison bench's own code (issue 4): every method renders and gets its error figures,
+at tiny sizes. No timing is asserted."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from groovers import bench
+
+
+@pytest.mark.gpu
+def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
+    results = bench.run(quick=True, frames=1, warmup=1, size=32, error_size=24, out=tmp_path,
+                        log=lambda _: None)
+    methods = {r.method for r in results}
+    assert {"groovers", "textured plane"} <= methods
+    assert any(m.startswith("relief") for m in methods) and any(m.startswith("geometry") for m in methods)
+    assert len({(r.scene, r.distance) for r in results}) == 6, "three scenes × two distances"
+    for r in results:
+        assert r.frame_ms > 0 and r.bytes > 0
+        assert r.color_psnr_db is not None
+        if r.method != "textured plane":
+            assert r.position_agreement is not None and 0 <= r.position_agreement <= 1
+        assert r.ratios["frame_ms"] > 0
+    groovers_rows = [r for r in results if r.method == "groovers"]
+    assert all(r.ratios["frame_ms"] == 1 for r in groovers_rows)
+    # groovers is what the tracer defines, so it agrees best on position.
+    assert all(r.position_agreement is not None and r.position_agreement >= 0.99 for r in groovers_rows)
+    data = json.loads((tmp_path / "results.json").read_text())
+    assert len(data["results"]) == len(results) and data["meta"]["adapter"]["name"]
+    table = (tmp_path / "results.md").read_text()
+    assert table.count("\n| ") == len(results) + 1

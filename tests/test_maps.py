@@ -1,0 +1,316 @@
+"""Height and normal map baking (issue 4, item 1): API, files, CLI, and agreement with the
+ground-truth tracer seen from straight above.
+
+The tracer (tests/groundtruth.py), given an orthographic camera looking straight down with
+ortho_height = sy and as many pixels as the map has texels, traces a vertical ray through each
+texel centre: its hit is the exact top surface of DESIGN §3. Heights must agree within 1e-4 and
+normals within 1e-3 (each component), and materials exactly, on at least 99 % of the pixels away
+from the tracer's discontinuity_mask (and of the feature pixels among them). The scenes are those
+the render tests use, their profiles scaled up so that features span many texels of a 128² map.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import os
+import struct
+import zlib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import groovers
+import groundtruth
+import scenes
+from groovers import _native
+from groovers.cli import main
+
+HEIGHT_TOL = 1e-4
+NORMAL_TOL = 1e-3
+EXR_MAGIC = b"\x76\x2f\x31\x01"
+
+
+def _surface_scene(paths: list[dict[str, Any]], size: tuple[float, float] = (1.0, 1.0)) -> dict[str, Any]:
+    scene = scenes._scene(scenes._persp([0.5, -0.5, 0.9], [0.5, 0.5, 0.0]), paths)
+    scene["mesh"] = {"type": "plane", "size": list(size)}
+    return scene
+
+
+def _v_groove_scene() -> dict[str, Any]:
+    return _surface_scene([scenes._path([[0.1, 0.8], [0.9, 0.8]], "v")])
+
+
+def _top_down(scene: dict[str, Any]) -> dict[str, Any]:
+    """`scene` seen from straight above by the orthographic camera that images the plane's
+    rectangle exactly: pixel (i, j) of a W x H image (sx / W = sy / H) looks at the texel
+    centre of the maps."""
+    sx, sy = scene["mesh"]["size"]
+    s = copy.deepcopy(scene)
+    s["camera"] = {"eye": [sx / 2, sy / 2, 1.0], "target": [sx / 2, sy / 2, 0.0], "up": [0, 1, 0],
+                   "projection": "orthographic", "ortho_height": sy}
+    s["lights"] = []
+    return s
+
+
+def _scaled(scene: dict[str, Any], k: float) -> dict[str, Any]:
+    """`scene` with every profile scaled by `k` (widths and heights), so that its features span
+    enough texels of a small map to be compared away from their edges."""
+    s = copy.deepcopy(scene)
+    for profile in s["surface"]["profiles"].values():
+        profile["points"] = [[k * x, k * y] for x, y in profile["points"]]
+    return s
+
+
+def _read_png16(path: str | os.PathLike[str]) -> np.ndarray:
+    """Decode a non-interlaced 16-bit gray or RGB PNG with zlib alone: (H, W) or (H, W, 3)."""
+    data = Path(path).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat = 8, b""
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+        if kind == b"IHDR":
+            width, height, depth, color_type, _, _, interlace = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        elif kind == b"IEND":
+            break
+    assert depth == 16 and interlace == 0, (depth, interlace)
+    channels = {0: 1, 2: 3}[color_type]
+    bpp = 2 * channels
+    stride = width * bpp
+    raw = zlib.decompress(idat)
+    rows = np.zeros((height, stride), np.uint8)
+    prev = [0] * stride
+    for j in range(height):
+        f = raw[j * (stride + 1)]
+        line = raw[j * (stride + 1) + 1:(j + 1) * (stride + 1)]
+        cur = [0] * stride
+        for k in range(stride):
+            a = cur[k - bpp] if k >= bpp else 0
+            b = prev[k]
+            c = prev[k - bpp] if k >= bpp else 0
+            if f == 0:
+                pred = 0
+            elif f == 1:
+                pred = a
+            elif f == 2:
+                pred = b
+            elif f == 3:
+                pred = (a + b) // 2
+            else:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            cur[k] = (line[k] + pred) & 0xFF
+        rows[j] = cur
+        prev = cur
+    values = rows.view(">u2").astype(np.uint16)
+    return values.reshape(height, width) if channels == 1 else values.reshape(height, width, 3)
+
+
+# ---------------------------------------------------------------------------------------------
+# API
+
+
+def test_shapes_dtypes_and_conventions() -> None:
+    maps = groovers.bake_maps(_v_groove_scene(), 48)
+    assert isinstance(maps, groovers.Maps)
+    assert maps.shape == (48, 48)
+    assert maps.height.shape == (48, 48) and maps.height.dtype == np.float32
+    assert maps.normal.shape == (48, 48, 3) and maps.normal.dtype == np.float32
+    assert maps.material.shape == (48, 48) and maps.material.dtype == np.int32
+    assert maps.h_range == (-0.04, 0.0)
+    assert maps.seconds is not None and maps.seconds >= 0
+    np.testing.assert_allclose(np.linalg.norm(maps.normal, axis=-1), 1.0, atol=1e-6)
+    # The groove runs along v = 0.8: row 0 is the top (v = 1), so it lies in the upper rows.
+    v = 1.0 - (np.arange(48) + 0.5) / 48
+    rows_in_groove = np.flatnonzero(maps.height[:, 24] < 0)
+    assert np.all(np.abs(v[rows_in_groove] - 0.8) < 0.05)
+    expected = np.where(np.abs(v - 0.8) < 0.05, -0.04 + 0.8 * np.abs(v - 0.8), 0.0)
+    np.testing.assert_allclose(maps.height[:, 24], expected, atol=1e-6)
+    # Green up: just below the centreline (smaller v, larger row) the facet faces +v.
+    below, above = rows_in_groove[v[rows_in_groove] < 0.8], rows_in_groove[v[rows_in_groove] > 0.8]
+    assert np.all(maps.normal[below, 24, 1] > 0) and np.all(maps.normal[above, 24, 1] < 0)
+    groove = list(scenes.MATERIALS).index("groove")
+    assert set(np.unique(maps.material[rows_in_groove, 24])) == {groove}
+    assert np.all(maps.material[maps.height == 0] == 0)
+
+
+def test_resolution_follows_the_extent() -> None:
+    scene = _surface_scene([scenes._path([[0.2, 0.5], [1.8, 0.5]], "v")], size=(2.0, 1.0))
+    assert groovers.bake_maps(scene, 64).shape == (32, 64)
+    assert groovers.bake_maps(scene, (10, 7)).shape == (7, 10)
+    tall = _surface_scene([], size=(1.0, 3.0))
+    assert groovers.bake_maps(tall, 30).shape == (30, 10)
+    for bad in (0, 16385, (0, 4), (4, 5, 6)):
+        with pytest.raises(ValueError):
+            groovers.bake_maps(scene, bad)  # type: ignore[arg-type]
+    for bad in (2.5, "64", True):
+        with pytest.raises(TypeError):
+            groovers.bake_maps(scene, bad)  # type: ignore[arg-type]
+
+
+def test_a_baked_surface_is_taken_as_is() -> None:
+    scene = _v_groove_scene()
+    baked = groovers.BakedSurface(json.dumps(scene))
+    a = groovers.bake_maps(baked, (20, 16))
+    b = groovers.bake_maps(scene, (20, 16))
+    np.testing.assert_array_equal(a.height, b.height)
+    np.testing.assert_array_equal(a.normal, b.normal)
+    raw = _native.bake_maps(baked, 20, 16)
+    assert raw["height"].shape == (16, 20) and raw["normal"].shape == (16, 20, 3)
+    assert raw["material"].dtype == np.int32 and tuple(raw["slab"]) == (-0.04, 0.0)
+    with pytest.raises(ValueError):
+        _native.bake_maps(baked, 0, 16)
+
+
+def test_a_bare_surface_is_flat() -> None:
+    maps = groovers.bake_maps(_surface_scene([]), 8)
+    assert np.all(maps.height == 0) and np.all(maps.material == 0)
+    assert np.all(maps.normal == np.float32([0, 0, 1]))
+    assert maps.h_range == (0.0, 0.0)
+    assert np.all(maps.height_png16() == 0)
+
+
+def test_an_undercut_shows_its_top_surface() -> None:
+    """Over a dovetail's overhang the base is seen, the floor only under the mouth."""
+    maps = groovers.bake_maps(_surface_scene([scenes._path([[0.05, 0.5], [0.95, 0.5]], "dovetail")]), 200)
+    v = 1.0 - (np.arange(200) + 0.5) / 200
+    x = np.abs(v - 0.5)
+    column = maps.height[:, 100]
+    assert np.all(column[x < 0.03] == np.float32(-0.05))
+    assert np.all(column[x > 0.03] == 0.0)
+    assert (x > 0.03).sum() > (x > 0.06).sum(), "some rows lie over the overhang"
+
+
+# ---------------------------------------------------------------------------------------------
+# Files
+
+
+def test_save_writes_exr_and_16_bit_png(tmp_path: Path) -> None:
+    maps = groovers.bake_maps(_surface_scene([
+        scenes._path([[0.1, 0.3], [0.9, 0.35]], "ridge", "ridge"),
+        scenes._path([[0.2, 0.9], [0.7, 0.1]], "v", cap="round"),
+    ]), 40)
+    out = tmp_path / "maps"
+    paths = maps.save(out)
+    assert list(paths) == list(groovers.maps.MAP_FILES)
+    assert sorted(os.listdir(out)) == sorted(groovers.maps.MAP_FILES), "no temporary files"
+    lo, hi = maps.h_range
+    assert (lo, hi) == (-0.04, 0.04)
+
+    height16 = _read_png16(out / "height.png")
+    np.testing.assert_array_equal(height16, maps.height_png16())
+    decoded = lo + (hi - lo) * height16.astype(np.float64) / 65535
+    assert np.abs(decoded - maps.height).max() <= 0.5 * (hi - lo) / 65535 + 1e-9
+    assert np.all(height16[maps.height == 0] == 32768), "the base: (0 - h_min) / (h_max - h_min) = 1/2"
+
+    normal16 = _read_png16(out / "normal.png")
+    assert normal16.shape == (40, 40, 3)
+    np.testing.assert_array_equal(normal16, maps.normal_png16())
+    assert np.abs(normal16 / 65535 * 2 - 1 - maps.normal).max() <= 1.0 / 65535 + 1e-6
+
+    from PIL import Image  # reads 16-bit gray as mode "I;16" (16-bit RGB it cannot keep)
+
+    with Image.open(out / "height.png") as im:
+        assert im.mode == "I;16" and im.size == (40, 40)
+        np.testing.assert_array_equal(np.asarray(im, dtype=np.uint16), height16)
+
+    for name in ("height.exr", "normal.exr"):
+        assert (out / name).read_bytes()[:4] == EXR_MAGIC
+    meta = json.loads((out / "maps.json").read_text())
+    assert (meta["h_min"], meta["h_max"], meta["width"], meta["height"]) == (lo, hi, 40, 40)
+    assert "green up" in meta["normal_png"]
+
+
+def test_write_png16_checks_its_input(tmp_path: Path) -> None:
+    gray = np.arange(12, dtype=np.uint16).reshape(3, 4) * 5000
+    _native.write_png16(tmp_path / "g.png", gray)
+    np.testing.assert_array_equal(_read_png16(tmp_path / "g.png"), gray)
+    rgb = (np.arange(2 * 3 * 3, dtype=np.uint16) * 3000).reshape(2, 3, 3)
+    _native.write_png16(str(tmp_path / "c.png"), rgb[:, ::-1])  # not contiguous
+    np.testing.assert_array_equal(_read_png16(tmp_path / "c.png"), rgb[:, ::-1])
+    with pytest.raises(ValueError):
+        _native.write_png16(tmp_path / "f.png", gray.astype(np.float32))  # type: ignore[arg-type]
+    with pytest.raises(ValueError):
+        _native.write_png16(tmp_path / "four.png", np.zeros((2, 2, 4), np.uint16))
+    with pytest.raises(OSError):
+        _native.write_png16(tmp_path / "missing" / "x.png", gray)
+    assert sorted(os.listdir(tmp_path)) == ["c.png", "g.png"]
+
+
+def test_cli_bake_maps(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(_v_groove_scene()))
+    out = tmp_path / "out"
+    assert main(["bake-maps", str(path), "-o", str(out), "--resolution", "32"]) == 0
+    text = capsys.readouterr().out
+    assert "32x32" in text and "-0.04" in text and "green up" in text
+    for name in groovers.maps.MAP_FILES:
+        assert (out / name).is_file(), name
+    assert _read_png16(out / "height.png").shape == (32, 32)
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({**_v_groove_scene(), "groovers_scene": 7}))
+    assert main(["bake-maps", str(bad), "-o", str(out)]) == 2
+    assert "groovers_scene" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["bake-maps", str(path)])  # -o is required
+
+
+# ---------------------------------------------------------------------------------------------
+# Agreement with the ground-truth tracer
+
+CASES = {
+    "oblique_crossing": scenes.oblique_crossing,  # two V grooves crossing
+    "ridge_cut_by_groove": scenes.ridge_cut_by_groove,
+    "dovetail_grazing": scenes.dovetail_grazing,  # crossing undercuts
+    "ortho_oblique_mixed": scenes.ortho_oblique_mixed,  # grooves, a ridge, a mitred dovetail
+    "ortho_top_down": scenes.ortho_top_down,  # mitres, a closed path, butt ends
+    **{name: (lambda f=scenes.ISSUE3_CASES[name]: f("oblique"))
+       for name in ("round_caps", "t_junction", "small_brick_wall", "ends_in_a_ridge",
+                    "joined_paths", "mitre_limit", "closed_one_sided")},
+    "round_capped_dovetail": lambda: _surface_scene([
+        {"points": [[0.2, 0.3], [0.75, 0.4]], "profile": "dovetail", "cap": "round"},
+        {"points": [[0.25, 0.7], [0.7, 0.65]], "profile": "ridge", "material": "ridge", "cap": "round"},
+    ]),
+    "wide_plane": lambda: _surface_scene([
+        scenes._path([[0.2, 0.5], [1.8, 0.6]], "v", cap="round"),
+        scenes._path([[1.0, 0.1], [1.05, 0.53]], "square"),
+        scenes._path([[0.3, 0.2], [0.7, 0.85]], "ridge", "ridge"),
+    ], size=(2.0, 1.0)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_maps_agree_with_ground_truth(name: str) -> None:
+    scene = _top_down(_scaled(CASES[name](), 2.0))
+    sx, sy = scene["mesh"]["size"]
+    width, height = (128, 128) if sx == sy else (128, 64)
+    maps = groovers.bake_maps(scene, (width, height))
+    truth = groundtruth.trace(scene, width, height)
+    assert np.all(truth["material"] >= 0), "the camera sees exactly the plane"
+    # The tracer's pixel centres are the texel centres.
+    i, j = np.meshgrid(np.arange(width), np.arange(height))
+    np.testing.assert_allclose(truth["position"][..., 0], (i + 0.5) * sx / width, atol=1e-6)
+    np.testing.assert_allclose(truth["position"][..., 1], sy - (j + 0.5) * sy / height, atol=1e-6)
+
+    keep = ~groundtruth.discontinuity_mask(truth, radius=1)
+    n = keep.sum()
+    assert n > 0.5 * width * height
+    features = keep & (truth["surface_id"] != 0)
+    assert features.sum() >= 100, "the features are seen"
+    height_ok = np.abs(maps.height - truth["position"][..., 2]) <= HEIGHT_TOL
+    normal_ok = np.abs(maps.normal - truth["normal"][..., :3]).max(axis=-1) <= NORMAL_TOL
+    material_ok = maps.material == truth["material"]
+    for what, ok in (("height", height_ok), ("normal", normal_ok), ("material", material_ok)):
+        frac = (ok & keep).sum() / n
+        assert frac >= 0.99, f"{name}: {what} agrees on only {frac:.4f} of {n} pixels"
+        feature_frac = (ok & features).sum() / features.sum()
+        assert feature_frac >= 0.99, f"{name}: {what} agrees on only {feature_frac:.4f} of the feature pixels"
+        # Even at the discontinuities (where the tracer itself may step over a sliver).
+        assert ok.mean() >= 0.99, f"{name}: {what} agrees on only {ok.mean():.4f} of all pixels"
