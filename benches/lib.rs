@@ -7,6 +7,17 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 /// A unit-square surface of `segments` random straight scratches (one segment each), with
 /// three profiles of widths 0.004 to 0.02, reproducible from `seed`.
 pub fn random_scratches(segments: usize, seed: u64) -> Surface {
+    random_scratches_on(segments, seed, 1.0)
+}
+
+/// The side of the square [`random_scratches_on`] spreads `segments` over to keep the density
+/// of the 10k case (10,000 scratches per unit square): 1 up to 10k, then growing as √n.
+pub fn side_for(segments: usize) -> f64 {
+    (segments as f64 / 10_000.0).sqrt().max(1.0)
+}
+
+/// As [`random_scratches`], on the square [0, side]².
+pub fn random_scratches_on(segments: usize, seed: u64, side: f64) -> Surface {
     let mut rng = StdRng::seed_from_u64(seed);
     let profile = |half: f64, depth: f64| Profile {
         points: vec![
@@ -18,9 +29,9 @@ pub fn random_scratches(segments: usize, seed: u64) -> Surface {
     };
     let paths = (0..segments)
         .map(|_| {
-            let a = DVec2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+            let a = DVec2::new(rng.random_range(0.0..side), rng.random_range(0.0..side));
             let dir = DVec2::from_angle(rng.random_range(0.0..std::f64::consts::TAU));
-            let b = (a + dir * rng.random_range(0.01..0.1)).clamp(DVec2::ZERO, DVec2::ONE);
+            let b = (a + dir * rng.random_range(0.01..0.1)).clamp(DVec2::ZERO, DVec2::splat(side));
             let b = if b.distance(a) < 1e-3 {
                 a + DVec2::new(0.01, 0.0)
             } else {

@@ -205,7 +205,8 @@ def _errors(frame: dict[str, np.ndarray], truth: dict[str, np.ndarray], mask: np
         ok = (hit_f == hit_t) & (dpos <= 1e-3)
         agreement = float((keep & ok).sum() / max(int(keep.sum()), 1))
         feature = keep & hit_t & (truth["surface_id"] != 0)
-        feature_agreement = float((feature & ok).sum() / max(int(feature.sum()), 1))
+        # None where no feature pixel survives the mask (sub-pixel features at this size).
+        feature_agreement = float((feature & ok).sum() / feature.sum()) if feature.any() else None
         both = hit_f & hit_t
         mean_error = float(dpos[both].mean()) if both.any() else None
     diff = frame["color"][..., :3].astype(float) - truth["color"][..., :3].astype(float)

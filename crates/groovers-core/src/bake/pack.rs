@@ -171,8 +171,11 @@ pub fn pack(
         grid_texels.push([offset, count, h_max.to_bits(), h_min.to_bits()]);
     }
 
-    if data.len() >= MAX_FLOAT_INDEX as usize || lists.items.len() > cell_flags::COUNT_MASK as usize
-    {
+    let longest = (0..grid.cell_count())
+        .map(|c| lists.cell(c).len())
+        .max()
+        .unwrap_or(0);
+    if data.len() >= MAX_FLOAT_INDEX as usize || longest > cell_flags::COUNT_MASK as usize {
         return Err(PackError::TooLarge(data.len()));
     }
     data[0] = [

@@ -302,18 +302,20 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Vec<usize>> {
     out
 }
 
-/// A coarse uniform grid over the segments' strip rectangles (s ∈ [0, L], x ∈ [x_min, x_max],
-/// grown by ε), to find the segments whose strip may hold a point without testing them all.
+/// The segments whose strip rectangle (s ∈ [0, L], x ∈ [x_min, x_max], grown by ε) may hold a
+/// point, found without testing them all: the rectangles rasterised exactly into a uniform grid
+/// over their bounding box (cells about the mean strip width, as the render grid's), so a
+/// point's candidates are its cell's list.
 struct StripIndex {
     origin: DVec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    cells: Vec<Vec<usize>>,
+    grid: crate::bake::grid::GridLayout,
+    lists: crate::bake::grid::CellLists,
 }
 
 impl StripIndex {
     fn new(segs: &[Segment], strips: &[(f64, f64)], epsilon: f64) -> Self {
+        use crate::bake::grid::{CellLists, GridLayout, MAX_AUTO_CELLS};
+        use crate::scene::GridSpec;
         let rects: Vec<[DVec2; 4]> = segs
             .iter()
             .map(|s| {
@@ -329,74 +331,51 @@ impl StripIndex {
             })
             .collect();
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        let mut total = 0.0;
-        for r in &rects {
+        let mut width = 0.0;
+        for (s, r) in segs.iter().zip(&rects) {
             for p in r {
                 lo = lo.min(*p);
                 hi = hi.max(*p);
             }
-            total += r[0].distance(r[2]);
+            let (x_min, x_max) = strips[s.profile];
+            width += x_max - x_min;
         }
         if rects.is_empty() {
-            return Self {
-                origin: DVec2::ZERO,
-                cell: 1.0,
-                nx: 0,
-                ny: 0,
-                cells: Vec::new(),
-            };
+            lo = DVec2::ZERO;
+            hi = DVec2::ONE;
         }
         let extent = (hi - lo).max(DVec2::splat(epsilon));
-        // Cells about the mean rectangle diagonal, at most ~1M of them.
-        let mean = (total / rects.len() as f64).max(extent.max_element() / 1024.0);
-        let nx = ((extent.x / mean).ceil() as usize).max(1);
-        let ny = ((extent.y / mean).ceil() as usize).max(1);
-        let mut cells = vec![Vec::new(); nx * ny];
-        for (k, r) in rects.iter().enumerate() {
-            let (rlo, rhi) = r
-                .iter()
-                .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), p| {
-                    (a.min(*p), b.max(*p))
-                });
-            let (i0, j0) = Self::cell_of(lo, mean, nx, ny, rlo);
-            let (i1, j1) = Self::cell_of(lo, mean, nx, ny, rhi);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    cells[j * nx + i].push(k);
-                }
-            }
-        }
+        let mean_width =
+            (width / rects.len().max(1) as f64).max(extent.max_element() / MAX_AUTO_CELLS as f64);
+        let grid = GridLayout::resolve(GridSpec::Auto, extent, Some(mean_width));
+        let footprints: Vec<Footprint> = rects
+            .iter()
+            .map(|r| Footprint {
+                polygon: r.iter().map(|p| *p - lo).collect(),
+                caps: Vec::new(),
+            })
+            .collect();
+        let lists = CellLists::build(&grid, &footprints, 0.0);
         Self {
             origin: lo,
-            cell: mean,
-            nx,
-            ny,
-            cells,
+            grid,
+            lists,
         }
-    }
-
-    fn cell_of(origin: DVec2, cell: f64, nx: usize, ny: usize, p: DVec2) -> (usize, usize) {
-        let q = ((p - origin) / cell).floor();
-        (
-            (q.x.max(0.0) as usize).min(nx - 1),
-            (q.y.max(0.0) as usize).min(ny - 1),
-        )
     }
 
     /// Segments whose strip rectangle may contain `p`, ascending.
     fn candidates(&self, p: DVec2) -> impl Iterator<Item = usize> + '_ {
-        let inside = self.nx > 0
-            && p.x >= self.origin.x
-            && p.y >= self.origin.y
-            && p.x <= self.origin.x + self.cell * self.nx as f64
-            && p.y <= self.origin.y + self.cell * self.ny as f64;
-        let list: &[usize] = if inside {
-            let (i, j) = Self::cell_of(self.origin, self.cell, self.nx, self.ny, p);
-            &self.cells[j * self.nx + i]
+        let q = (p - self.origin) / self.grid.cell;
+        let inside =
+            q.x >= 0.0 && q.y >= 0.0 && q.x <= self.grid.nx as f64 && q.y <= self.grid.ny as f64;
+        let list: &[u32] = if inside {
+            let i = (q.x as u32).min(self.grid.nx - 1);
+            let j = (q.y as u32).min(self.grid.ny - 1);
+            self.lists.cell(self.grid.index(i, j))
         } else {
             &[]
         };
-        list.iter().copied()
+        list.iter().map(|&k| k as usize)
     }
 }
 
