@@ -36,7 +36,7 @@ struct Frame {
     proxy: vec4<f32>,
     // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: unused.
     flags: vec4<u32>,
-    lights: array<Light, 8>,
+    lights: array<Light, MAX_LIGHTS>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

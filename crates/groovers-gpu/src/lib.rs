@@ -1,7 +1,7 @@
 //! groovers-gpu: renders baked path features with wgpu.
 //!
 //! [`GpuContext`] owns the adapter, device and the compiled pipeline of
-//! `shaders/groovers.wgsl`; [`GpuSurface`] is a baked surface uploaded once and reused by every
+//! the surface shaders ([`shaders`]); [`GpuSurface`] is a baked surface uploaded once and reused by every
 //! frame; [`GpuContext::render`] draws the proxy geometry, lets the fragment shader ray-trace the
 //! features per pixel (paper §4) and reads the requested AOVs back.
 //!
@@ -19,6 +19,7 @@ mod plane;
 mod readback;
 mod relief;
 mod render;
+pub mod shaders;
 mod surface;
 pub mod uniforms;
 
@@ -32,10 +33,7 @@ pub use mesh::{
 pub use plane::TexturedPlane;
 pub use relief::{ReliefSteps, ReliefSurface};
 pub use render::{Aovs, FrameImages, FrameRequest};
-pub use surface::GpuSurface;
-
-/// The WGSL source of the surface shader (paper §4.1–§4.3).
-pub const SURFACE_SHADER: &str = include_str!("../../../shaders/groovers.wgsl");
+pub use surface::{GpuSurface, Passes, TWO_PASS_MAX_OCCUPANCY};
 
 /// The relief-mapping baseline: `shaders/relief.wgsl` after the snippets its `// #include`
 /// lines name (`shaders/include/`), in that order.

@@ -3,7 +3,8 @@
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::readback::{padded_row_bytes, read_buffers, staging_buffer, wait_idle};
-use crate::surface::GpuSurface;
+use crate::shaders;
+use crate::surface::{GpuSurface, Passes};
 use crate::uniforms::{FrameUniform, aov_bits};
 use groovers_core::scene::View;
 use std::sync::Mutex;
@@ -68,39 +69,140 @@ pub(crate) struct Targets {
     pub(crate) normal: wgpu::Buffer,
     pub(crate) depth: wgpu::Buffer,
     pub(crate) material: wgpu::Buffer,
+    /// The pixels the first pass leaves to the trace pass: one index each.
+    queue: wgpu::Buffer,
+    /// [0]: the queue's length (counted by the first pass); [1]: invocations per dispatch row.
+    queue_info: wgpu::Buffer,
+    /// The trace pass's indirect dispatch arguments.
+    dispatch: wgpu::Buffer,
 }
 
-/// The compiled pipeline of `shaders/groovers.wgsl` and its reusable buffers.
+/// The compiled pipelines of the surface renderer (`shaders/surface/`, see [`crate::shaders`])
+/// and their reusable buffers.
+///
+/// A frame is one pass or two ([`Passes`], chosen per surface). Two: the first rasterises the proxy and finishes every pixel whose ray
+/// certainly sees bare base, queueing the others; the second traces the queued pixels, one
+/// compute invocation each, after a one-invocation pass that sizes its dispatch from the queue.
 pub(crate) struct SurfacePipeline {
+    /// Group 0 of both passes: frame uniform, grid and data textures, AOV buffers.
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
+    /// Group 1 of the first pass: the queue and its length.
+    first_layout: wgpu::BindGroupLayout,
+    /// The sizing pass's only group: the queue's length and the dispatch arguments.
+    prepare_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the trace pass: the queue, its length and the colour target.
+    trace_layout: wgpu::BindGroupLayout,
+    first: wgpu::RenderPipeline,
+    /// The one-pass renderer (see [`Passes`]).
+    full: wgpu::RenderPipeline,
+    prepare: wgpu::ComputePipeline,
+    trace: wgpu::ComputePipeline,
     uniform: wgpu::Buffer,
     targets: Mutex<Option<Targets>>,
 }
 
 pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
+fn storage_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    read_only: bool,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+fn shader_module(device: &wgpu::Device, label: &str, source: String) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
+fn compute_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layouts: &[&wgpu::BindGroupLayout],
+    module: &wgpu::ShaderModule,
+    entry_point: &str,
+) -> wgpu::ComputePipeline {
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().map(|l| Some(*l)).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &layouts,
+        immediate_size: 0,
+    });
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        module,
+        entry_point: Some(entry_point),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}
+
+/// A render pipeline that rasterises the proxy (`vs_proxy`) and runs `fragment_entry` on it.
+fn proxy_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layouts: &[&wgpu::BindGroupLayout],
+    module: &wgpu::ShaderModule,
+    fragment_entry: &str,
+) -> wgpu::RenderPipeline {
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().map(|l| Some(*l)).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &layouts,
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_proxy"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        // The proxy may be seen from either side; never cull it.
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fragment_entry),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl SurfacePipeline {
     pub(crate) fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("groovers.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::SURFACE_SHADER.into()),
-        });
-        let fragment = wgpu::ShaderStages::FRAGMENT;
-        let storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: fragment,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: false },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
+        let compute = wgpu::ShaderStages::COMPUTE;
         let texture = |binding, sample_type| wgpu::BindGroupLayoutEntry {
             binding,
-            visibility: fragment,
+            visibility: shaded,
             ty: wgpu::BindingType::Texture {
                 sample_type,
                 view_dimension: wgpu::TextureViewDimension::D2,
@@ -113,7 +215,7 @@ impl SurfacePipeline {
             entries: &[
                 wgpu::BindGroupLayoutEntry {
                     binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX | fragment,
+                    visibility: wgpu::ShaderStages::VERTEX | shaded,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
@@ -123,46 +225,87 @@ impl SurfacePipeline {
                 },
                 texture(1, wgpu::TextureSampleType::Uint),
                 texture(2, wgpu::TextureSampleType::Float { filterable: false }),
-                storage(3),
-                storage(4),
-                storage(5),
-                storage(6),
+                storage_entry(3, shaded, false),
+                storage_entry(4, shaded, false),
+                storage_entry(5, shaded, false),
+                storage_entry(6, shaded, false),
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("groovers surface"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
+        let fragment = wgpu::ShaderStages::FRAGMENT;
+        let first_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("groovers first pass"),
+            entries: &[
+                storage_entry(0, fragment, false),
+                storage_entry(1, fragment, false),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: fragment,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Uint,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("groovers surface"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_proxy"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            // The proxy may be seen from either side; never cull it.
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_surface"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
+        let prepare_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("groovers prepare"),
+            entries: &[
+                storage_entry(0, compute, false),
+                storage_entry(1, compute, false),
+            ],
         });
+        let trace_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("groovers trace pass"),
+            entries: &[
+                storage_entry(0, compute, true),
+                storage_entry(1, compute, true),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: compute,
+                    ty: wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: COLOR_FORMAT,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    count: None,
+                },
+            ],
+        });
+
+        let first_module = shader_module(device, "groovers first pass", shaders::first_pass());
+        let first = proxy_pipeline(
+            device,
+            "groovers first pass",
+            &[&layout, &first_layout],
+            &first_module,
+            "fs_first",
+        );
+        let full_module = shader_module(device, "groovers one pass", shaders::full_pass());
+        let full = proxy_pipeline(
+            device,
+            "groovers one pass",
+            &[&layout],
+            &full_module,
+            "fs_full",
+        );
+        let prepare_module = shader_module(device, "groovers prepare", shaders::prepare());
+        let prepare = compute_pipeline(
+            device,
+            "groovers prepare",
+            &[&prepare_layout],
+            &prepare_module,
+            "cs_prepare",
+        );
+        let trace_module = shader_module(device, "groovers trace pass", shaders::trace_pass());
+        let trace = compute_pipeline(
+            device,
+            "groovers trace pass",
+            &[&layout, &trace_layout],
+            &trace_module,
+            "cs_trace",
+        );
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("groovers frame"),
             size: std::mem::size_of::<FrameUniform>() as u64,
@@ -176,7 +319,13 @@ impl SurfacePipeline {
         }
         Ok(Self {
             layout,
-            pipeline,
+            first_layout,
+            prepare_layout,
+            trace_layout,
+            first,
+            full,
+            prepare,
+            trace,
             uniform,
             targets: Mutex::new(None),
         })
@@ -207,7 +356,10 @@ impl Targets {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            // Written by the first pass as its attachment and by the trace pass as storage.
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
         let pixels = width as u64 * height as u64;
@@ -220,6 +372,14 @@ impl Targets {
             normal: aov_buffer(device, "groovers normal", pixels * 16),
             depth: aov_buffer(device, "groovers depth", pixels * 4),
             material: aov_buffer(device, "groovers material", pixels * 4),
+            queue: aov_buffer(device, "groovers queue", pixels * 4),
+            queue_info: aov_buffer(device, "groovers queue info", 8),
+            dispatch: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("groovers trace dispatch"),
+                size: 12,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+                mapped_at_creation: false,
+            }),
         }
     }
 }
@@ -316,6 +476,44 @@ impl GpuContext {
                     },
                 ],
             });
+            let group = |layout: &wgpu::BindGroupLayout, resources: &[wgpu::BindingResource]| {
+                let entries: Vec<wgpu::BindGroupEntry> = resources
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| wgpu::BindGroupEntry {
+                        binding: i as u32,
+                        resource: r.clone(),
+                    })
+                    .collect();
+                self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("groovers surface pass"),
+                    layout,
+                    entries: &entries,
+                })
+            };
+            let first_group = group(
+                &p.first_layout,
+                &[
+                    targets.queue.as_entire_binding(),
+                    targets.queue_info.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&surface.occupancy_view),
+                ],
+            );
+            let prepare_group = group(
+                &p.prepare_layout,
+                &[
+                    targets.queue_info.as_entire_binding(),
+                    targets.dispatch.as_entire_binding(),
+                ],
+            );
+            let trace_group = group(
+                &p.trace_layout,
+                &[
+                    targets.queue.as_entire_binding(),
+                    targets.queue_info.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&targets.color_view),
+                ],
+            );
             let bg = uniform.background;
             let mut frames = Vec::with_capacity(count);
             for _ in 0..count {
@@ -327,6 +525,7 @@ impl GpuContext {
                     (aovs.normal, &targets.normal),
                     (aovs.depth, &targets.depth),
                     (true, &targets.material),
+                    (true, &targets.queue_info),
                 ] {
                     if wanted {
                         encoder.clear_buffer(buffer, 0, None);
@@ -354,9 +553,26 @@ impl GpuContext {
                         occlusion_query_set: None,
                         multiview_mask: None,
                     });
-                    pass.set_pipeline(&p.pipeline);
+                    let two = surface.passes == Passes::Two;
+                    pass.set_pipeline(if two { &p.first } else { &p.full });
                     pass.set_bind_group(0, &bind_group, &[]);
+                    if two {
+                        pass.set_bind_group(1, &first_group, &[]);
+                    }
                     pass.draw(0..6, 0..1);
+                }
+                if surface.passes == Passes::Two {
+                    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some("groovers trace"),
+                        timestamp_writes: None,
+                    });
+                    pass.set_pipeline(&p.prepare);
+                    pass.set_bind_group(0, &prepare_group, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&p.trace);
+                    pass.set_bind_group(0, &bind_group, &[]);
+                    pass.set_bind_group(1, &trace_group, &[]);
+                    pass.dispatch_workgroups_indirect(&targets.dispatch, 0);
                 }
                 let started = Instant::now();
                 if !readback {

@@ -4,14 +4,52 @@ use crate::baseline::upload_texture;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use groovers_core::BakedSurface;
+use groovers_core::bake::occupancy::occupancy;
 
-/// The two textures of a baked surface on one device, and what the frame uniform needs of it.
+/// How a surface's frames are rendered (docs/performance.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Passes {
+    /// Every pixel of the proxy traced whole in the fragment stage.
+    One,
+    /// A cheap first pass finishes the pixels that see bare base and queues the rest for a
+    /// compute pass running the whole tracer.
+    Two,
+}
+
+/// The largest share of occupied sub-cells for which [`Passes::Two`] is chosen: denser surfaces
+/// would queue nearly every pixel, and there the one-pass renderer is faster.
+pub const TWO_PASS_MAX_OCCUPANCY: f64 = 0.5;
+
+impl Passes {
+    /// The renderer for a surface of `h_top` whose sub-cells are `occupied` (a share, 0 to 1):
+    /// two passes where the first can finish pixels (grooves only, so the proxy is the base)
+    /// and features leave most of the surface bare. `GROOVERS_PASSES=one|two` in the
+    /// environment overrides the choice, for tests and benches.
+    pub fn choose(h_top: f64, occupied: f64) -> Self {
+        match std::env::var("GROOVERS_PASSES").as_deref() {
+            Ok("one") => return Passes::One,
+            Ok("two") => return Passes::Two,
+            _ => {}
+        }
+        if h_top == 0.0 && occupied <= TWO_PASS_MAX_OCCUPANCY {
+            Passes::Two
+        } else {
+            Passes::One
+        }
+    }
+}
+
+/// The textures of a baked surface on one device, and what the frame uniform needs of it.
 pub struct GpuSurface {
     pub(crate) grid_view: wgpu::TextureView,
     pub(crate) data_view: wgpu::TextureView,
+    /// Per cell, its 8 × 8 sub-cell occupancy bits (the first pass's bare-base test).
+    pub(crate) occupancy_view: wgpu::TextureView,
     /// Height of the proxy geometry: the highest protrusion (DESIGN §3 "The mesh's extent").
     pub h_top: f64,
-    /// Bytes uploaded (both textures).
+    /// One pass or two.
+    pub passes: Passes,
+    /// Bytes uploaded (all textures).
     pub bytes: usize,
     /// The texture-space rectangle the surface covers (the plane's size).
     pub extent: glam::DVec2,
@@ -49,11 +87,27 @@ impl GpuSurface {
                 wgpu::TextureFormat::Rgba32Float,
                 bytemuck::cast_slice(&t.data_texels),
             );
+            let occupancy_bits = occupancy(baked);
+            let occupancy = upload_texture(
+                ctx,
+                "groovers occupancy",
+                baked.grid.nx,
+                baked.grid.ny,
+                wgpu::TextureFormat::Rg32Uint,
+                bytemuck::cast_slice(&occupancy_bits),
+            );
+            let set: u32 = occupancy_bits
+                .iter()
+                .map(|b| b[0].count_ones() + b[1].count_ones())
+                .sum();
+            let sub_cells = occupancy_bits.len() as f64 * 64.0;
             Ok(Self {
+                passes: Passes::choose(baked.slab.1, set as f64 / sub_cells.max(1.0)),
                 grid_view: grid.create_view(&Default::default()),
+                occupancy_view: occupancy.create_view(&Default::default()),
                 data_view: data.create_view(&Default::default()),
                 h_top: baked.slab.1,
-                bytes: baked.grid_bytes() + baked.data_bytes(),
+                bytes: baked.grid_bytes() + baked.data_bytes() + occupancy_bits.len() * 8,
                 extent: baked.grid.extent,
             })
         })

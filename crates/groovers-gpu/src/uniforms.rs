@@ -8,7 +8,7 @@ use groovers_core::camera::{CameraFrame, view_projection};
 use groovers_core::scene::{Light, Projection, View};
 
 /// Most lights one frame shades with (`MAX_LIGHTS` in the shader).
-pub const MAX_LIGHTS: usize = 8;
+pub const MAX_LIGHTS: usize = groovers_core::scene::MAX_LIGHTS;
 
 /// One light as the shader sees it.
 #[repr(C)]

@@ -52,16 +52,24 @@ fn every_shader_validates() {
         }
     }
     assert!(
-        count >= 4,
-        "expected groovers, relief, mesh and plane in {}",
+        count >= 3,
+        "expected relief, mesh and plane in {}",
         shader_dir().display()
     );
 }
 
 #[test]
+fn every_surface_module_validates() {
+    for (name, source) in groovers_gpu::shaders::all() {
+        if let Err(e) = validate(&source) {
+            panic!("the surface module {name} does not validate:\n{e}");
+        }
+    }
+}
+
+#[test]
 fn the_crate_compiles_the_shaders_as_assembled_here() {
     for (file, source) in [
-        ("groovers.wgsl", groovers_gpu::SURFACE_SHADER),
         ("relief.wgsl", groovers_gpu::RELIEF_SHADER),
         ("mesh.wgsl", groovers_gpu::MESH_SHADER),
         ("plane.wgsl", groovers_gpu::PLANE_SHADER),
@@ -86,7 +94,8 @@ fn struct_size(source: &str, name: &str) -> usize {
 #[test]
 fn frame_uniform_matches_the_shader_layout() {
     for source in [
-        groovers_gpu::SURFACE_SHADER,
+        &groovers_gpu::shaders::first_pass(),
+        &groovers_gpu::shaders::trace_pass(),
         groovers_gpu::RELIEF_SHADER,
         groovers_gpu::MESH_SHADER,
         groovers_gpu::PLANE_SHADER,
@@ -143,7 +152,8 @@ fn item(source: &str, kind: &str, name: &str) -> String {
 
 #[test]
 fn baseline_snippets_match_groovers() {
-    let groovers = groovers_gpu::SURFACE_SHADER;
+    // The trace pass holds every shared item but the proxy's vertex stage (first pass).
+    let groovers = groovers_gpu::shaders::trace_pass() + &groovers_gpu::shaders::first_pass();
     let frame = std::fs::read_to_string(shader_dir().join("include/frame.wgsl")).unwrap();
     let shading = std::fs::read_to_string(shader_dir().join("include/shading.wgsl")).unwrap();
     for (snippet, kind, name) in [
@@ -161,8 +171,8 @@ fn baseline_snippets_match_groovers() {
     ] {
         assert_eq!(
             item(snippet, kind, name),
-            item(groovers, kind, name),
-            "{kind} {name} differs from groovers.wgsl's"
+            item(&groovers, kind, name),
+            "{kind} {name} differs from the surface shader's"
         );
     }
 }

@@ -4,6 +4,7 @@
 //! exactly into the grid (see [`grid`]), and everything is packed (see [`pack`]).
 
 pub mod grid;
+pub mod occupancy;
 pub mod pack;
 
 use crate::geometry::profile::ProfileShape;

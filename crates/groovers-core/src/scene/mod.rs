@@ -9,7 +9,7 @@ mod json_text;
 mod parse;
 mod to_json;
 
-pub use parse::{parse_scene_json, parse_scene_value, parse_view_json};
+pub use parse::{MAX_LIGHTS, parse_scene_json, parse_scene_value, parse_view_json};
 pub use to_json::scene_to_json;
 
 use glam::{DVec2, DVec3};

@@ -1,0 +1,178 @@
+// common.wgsl — what every stage of the surface tracer shares: the frame uniform, the baked
+// textures (paper §3.1: a grid of cells pointing into a data texture), the AOV buffers, the
+// packed records' loaders and the ray.
+//
+// Spaces: on a plane mesh texture space (u, v, h) *is* world space (x, y, z), so every vector
+// here is in both at once. A later mesh type adds the tangent-frame change around `trace`.
+//
+// The packed layout read here is documented in docs/baked-format.md and written by
+// crates/groovers-core/src/bake/pack.rs; the `Frame` uniform mirrors
+// crates/groovers-gpu/src/uniforms.rs. Keep the three in sync. `MAX_LIGHTS` and
+// `DATA_WIDTH_LOG2` come from Rust (the prelude the gpu crate writes before this file).
+
+// ---------------------------------------------------------------------------------------------
+// Bindings
+
+struct Light {
+    // x: 0 directional, 1 point.
+    kind: vec4<f32>,
+    // Directional: unit vector towards the light. Point: world position.
+    vector: vec4<f32>,
+    // Linear RGB colour × intensity.
+    radiance: vec4<f32>,
+};
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    forward: vec4<f32>,
+    right: vec4<f32>,
+    up: vec4<f32>,
+    // Linear RGB ambient light.
+    ambient: vec4<f32>,
+    // Linear RGBA background (already sRGB-encoded in xyz for the colour target).
+    background: vec4<f32>,
+    // x: width, y: height, z: tan(fov/2) (perspective) or ortho_height/2, w: 0 persp, 1 ortho.
+    view: vec4<f32>,
+    // Proxy plane: x: size u, y: size v, z: h_top (the proxy's height), w: unused.
+    proxy: vec4<f32>,
+    // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: unused.
+    flags: vec4<u32>,
+    lights: array<Light, MAX_LIGHTS>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+// Per cell: [list texel offset, count | flags << 24, bits(h_max), bits(h_min)].
+@group(0) @binding(1) var grid_tex: texture_2d<u32>;
+// Header, profiles, materials, segments and cell lists (docs/baked-format.md).
+@group(0) @binding(2) var data_tex: texture_2d<f32>;
+@group(0) @binding(3) var<storage, read_write> out_position: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> out_normal: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> out_depth: array<f32>;
+// Material index + 1 (0 = miss, so a cleared buffer reads as all misses).
+@group(0) @binding(6) var<storage, read_write> out_material: array<i32>;
+
+const AOV_POSITION: u32 = 1u;
+const AOV_NORMAL: u32 = 2u;
+const AOV_DEPTH: u32 = 4u;
+
+// Texels per segment record, and where the header keeps things (docs/baked-format.md).
+const SEGMENT_TEXELS: u32 = 4u;
+// End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
+const END_ROUND: f32 = 1.0;
+// The count channel of a grid texel carries flags above bit 24.
+const COUNT_MASK: u32 = 0xffffffu;
+
+// Event kinds, in the order that wins ties between coincident surfaces (DESIGN §3 "Which
+// surface is seen": the wedge-cut wall first, then profile edges, the base, other walls).
+const KIND_WEDGE: u32 = 0u;
+const KIND_EDGE: u32 = 1u;
+const KIND_BASE: u32 = 2u;
+const KIND_CLIP: u32 = 3u;
+const KIND_NONE: u32 = 4u;
+
+const INF: f32 = 3.4e38;
+
+// ---------------------------------------------------------------------------------------------
+// Data texture access
+
+// The data texture is always DATA_WIDTH = 2^DATA_WIDTH_LOG2 texels wide (docs/baked-format.md),
+// so a texel index becomes coordinates by mask and shift: integer division is slow on some
+// targets (lavapipe divides lane by lane).
+fn texel(i: u32) -> vec4<f32> {
+    let mask = (1u << DATA_WIDTH_LOG2) - 1u;
+    return textureLoad(data_tex, vec2<u32>(i & mask, i >> DATA_WIDTH_LOG2), 0);
+}
+
+// One float of a run of values packed four to a texel from texel `base`.
+fn packed(base: u32, i: u32) -> f32 {
+    return texel(base + i / 4u)[i % 4u];
+}
+
+struct Header {
+    segments_at: u32,
+    materials_at: u32,
+    nx: u32,
+    ny: u32,
+    cell: vec2<f32>,
+    extent: vec2<f32>,
+    h_min: f32,
+    h_max: f32,
+    base_material: u32,
+    // ε of DESIGN §3 (1e-6 × surface size): the tie tolerance between events, in world units.
+    epsilon: f32,
+};
+
+fn load_header() -> Header {
+    let t1 = texel(1u);
+    let t2 = texel(2u);
+    let t3 = texel(3u);
+    let t4 = texel(4u);
+    return Header(u32(t1.x), u32(t1.z), u32(t2.x), u32(t2.y), t2.zw, t3.xy, t3.z, t3.w,
+                  u32(t4.x), t4.y);
+}
+
+struct Segment {
+    a: vec2<f32>,
+    dir: vec2<f32>,
+    length: f32,
+    // Unit normal to the left of dir: the profile's +x.
+    left: vec2<f32>,
+    profile: u32,
+    material: u32,
+    // Clip lines: the segment keeps dot(xy, X) ≥ z; w is the end kind.
+    start: vec4<f32>,
+    end: vec4<f32>,
+};
+
+fn load_segment(h: Header, k: u32) -> Segment {
+    let base = h.segments_at + k * SEGMENT_TEXELS;
+    let t0 = texel(base);
+    let t1 = texel(base + 1u);
+    return Segment(t0.xy, t0.zw, t1.x, vec2<f32>(-t0.w, t0.z), u32(t1.y), u32(t1.z),
+                   texel(base + 2u), texel(base + 3u));
+}
+
+struct Profile {
+    n_points: u32,
+    n_opening: u32,
+    x_min: f32,
+    x_max: f32,
+    points_at: u32,
+    opening_at: u32,
+    facets_at: u32,
+};
+
+fn load_profile(at: u32) -> Profile {
+    let t0 = texel(at);
+    let n = u32(t0.x);
+    let n_open = u32(t0.y);
+    let points_at = at + 2u;
+    let opening_at = points_at + (n + 1u) / 2u;
+    let facets_at = opening_at + (n_open + 1u) / 2u;
+    return Profile(n, n_open, t0.z, t0.w, points_at, opening_at, facets_at);
+}
+
+fn profile_point(p: Profile, i: u32) -> vec2<f32> {
+    let t = texel(p.points_at + i / 2u);
+    return select(t.zw, t.xy, (i & 1u) == 0u);
+}
+
+// Opening interval i as (lo, hi).
+fn opening_interval(p: Profile, i: u32) -> vec2<f32> {
+    let t = texel(p.opening_at + i / 2u);
+    return select(t.zw, t.xy, (i & 1u) == 0u);
+}
+
+// Segment index j of a cell list starting at texel `at`.
+fn list_entry(at: u32, j: u32) -> u32 {
+    return u32(packed(at, j));
+}
+struct Ray {
+    o: vec3<f32>,
+    d: vec3<f32>,
+};
+
+fn ray_at(r: Ray, t: f32) -> vec3<f32> {
+    return r.o + r.d * t;
+}

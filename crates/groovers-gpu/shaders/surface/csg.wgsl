@@ -1,0 +1,176 @@
+// csg.wgsl — several features in one cell combined exactly (paper §4.3).
+//
+// The CSG rule (docs/semantics.md): any SUB → air; else any ADD → solid; else solid iff below the
+// base. Along a ray, the classification of every listed segment is constant between "events"
+// (feature.wgsl, ends.wgsl, and the base plane). The march steps from event to event in t
+// order and classifies the midpoint of each interval; the first solid interval starts at the
+// hit, and the event that opened it names the surface hit.
+
+// Bounds on every loop, so no pixel can spin: events per cell march, cells per ray.
+const MAX_MARCH_STEPS: u32 = 512u;
+// The state of a point: solid or air, and which segment first adds material there.
+struct Solidity {
+    solid: bool,
+    // Material of the lowest-index segment classifying the point ADD; NO_MATERIAL if none.
+    add_material: u32,
+};
+
+const NO_MATERIAL: u32 = 0xffffffffu;
+
+// CSG over a cell's list: any SUB → air; else any ADD → solid; else solid iff below the base.
+fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> Solidity {
+    var add_material = NO_MATERIAL;
+    for (var j = 0u; j < count; j++) {
+        let s = load_segment(h, list_entry(list_at, j));
+        let c = classify(s, x);
+        if (c == CLASS_SUB) {
+            return Solidity(false, NO_MATERIAL);
+        }
+        if (c == CLASS_ADD && add_material == NO_MATERIAL) {
+            add_material = s.material;
+        }
+    }
+    return Solidity(add_material != NO_MATERIAL || x.z < 0.0, add_material);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events along a ray
+
+struct Event {
+    t: f32,
+    kind: u32,
+    // Global segment index (for KIND_BASE: unused).
+    seg: u32,
+    // KIND_EDGE: the profile edge; KIND_CLIP: 0 start, 1 end; KIND_WEDGE: unused.
+    part: u32,
+};
+
+fn no_event() -> Event {
+    return Event(INF, KIND_NONE, 0u, 0u);
+}
+
+// Keeps the earlier of two events; within `tol` of each other they are one surface, and the
+// kind (then the lower segment index, which came first) decides which one it is.
+fn earlier(best: Event, e: Event, tol: f32) -> Event {
+    if (e.t < best.t - tol) {
+        return e;
+    }
+    if (abs(e.t - best.t) <= tol && e.kind < best.kind) {
+        return e;
+    }
+    return best;
+}
+
+// The earliest event of the cell's segments and the base plane strictly after t_after.
+fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32) -> Event {
+    var best = no_event();
+    if (r.d.z != 0.0) {
+        let tz = -r.o.z / r.d.z;
+        if (tz > t_after) {
+            best = Event(tz, KIND_BASE, 0u, 0u);
+        }
+    }
+    for (var j = 0u; j < count; j++) {
+        let k = list_entry(list_at, j);
+        best = segment_event(h, load_segment(h, k), k, r, t_after, best);
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hits
+
+struct Hit {
+    found: bool,
+    t: f32,
+    // Unit normal of the surface hit, facing the ray.
+    normal: vec3<f32>,
+    material: u32,
+};
+
+fn no_hit() -> Hit {
+    return Hit(false, INF, vec3<f32>(0.0, 0.0, 1.0), 0u);
+}
+
+fn facing(n: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
+    return select(n, -n, dot(n, d) > 0.0);
+}
+
+// A groove's wall (wedge, end plane, cap cylinder) that cuts through another feature's ridge
+// has the cut feature's material, and this rule comes first (DESIGN §3): the lowest-index
+// segment adding material just past the wall; else `own`, the wall's segment's material.
+fn cut_material(inside: Solidity, own: u32) -> u32 {
+    return select(own, inside.add_material, inside.add_material != NO_MATERIAL);
+}
+
+// The surface named by event e, hit at t; `inside` is the state just past the hit (solid).
+fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
+    var n = vec3<f32>(0.0, 0.0, 1.0);
+    var material = h.base_material;
+    switch e.kind {
+        case KIND_EDGE: {
+            let s = load_segment(h, e.seg);
+            let p = load_profile(s.profile);
+            let edge = profile_point(p, e.part + 1u) - profile_point(p, e.part);
+            // Cross-section normal (−ey, ex) mapped to world: the section's x axis is `left`
+            // on the straight part and the signed radial direction on a round cap.
+            let x_axis = section_x_axis(s, ray_at(r, t).xy);
+            n = normalize(vec3<f32>(x_axis * -edge.y, edge.x));
+            let facet = packed(p.facets_at, e.part);
+            material = select(s.material, u32(facet), facet >= 0.0);
+        }
+        case KIND_WEDGE: {
+            let s = load_segment(h, e.seg);
+            n = vec3<f32>(section_x_axis(s, ray_at(r, t).xy), 0.0);
+            material = cut_material(inside, s.material);
+        }
+        case KIND_CLIP: {
+            // An end wall (butt, mitre, T-clip: parts 0, 1) or a round cap's seam (2, 3).
+            let s = load_segment(h, e.seg);
+            let line = select(s.end, s.start, e.part == 0u);
+            n = select(vec3<f32>(line.xy, 0.0), vec3<f32>(s.left, 0.0), e.part >= 2u);
+            material = cut_material(inside, s.material);
+        }
+        default: {
+            // KIND_BASE, and KIND_NONE: a solid interval that opens exactly where the march
+            // began (the ray crossed into solid on a cell line through rounding); the base is the
+            // only surface every cell shares.
+        }
+    }
+    return Hit(true, t, facing(n, r.d), material);
+}
+
+// March one cell's interval [ta, tb] event by event; the first solid interval is the hit.
+fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> Hit {
+    let tol = h.epsilon;
+    var t_cur = ta;
+    var e_cur = no_event();
+    // The first search starts tol before ta: an event within tol of ta is the surface there
+    // (rounding may put it on either side). One call site, so it is inlined once.
+    var after = ta - tol;
+    var started = false;
+    for (var step = 0u; step < MAX_MARCH_STEPS; step++) {
+        let e = next_event(h, list_at, count, r, after);
+        if (!started) {
+            started = true;
+            if (e.t <= ta + tol) {
+                e_cur = e;
+                t_cur = max(ta, e.t);
+                after = t_cur;
+                continue;
+            }
+        }
+        let t_next = min(e.t, tb);
+        let inside = solid_at(h, list_at, count, ray_at(r, 0.5 * (t_cur + t_next)));
+        if (inside.solid) {
+            return surface_hit(h, r, e_cur, t_cur, inside);
+        }
+        if (e.t >= tb) {
+            break;
+        }
+        t_cur = e.t;
+        e_cur = e;
+        after = e.t;
+    }
+    return no_hit();
+}

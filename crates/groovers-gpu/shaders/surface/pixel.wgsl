@@ -1,0 +1,89 @@
+// pixel.wgsl — one pixel, whole: the primary ray traced through the grid (grid_walk.wgsl), a
+// shadow ray towards each light (§4.2's hard shadows, through the same data), Blinn-Phong
+// shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
+// (full_pass.wgsl) both call `shade_pixel`, each from one call site.
+
+// The whole tracer for the pixel whose centre is `centre` (pixel units) and whose AOVs sit at
+// `index`: its colour, sRGB-encoded, and its AOVs written.
+fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
+    let h = load_header();
+    let r = camera_ray(centre);
+
+    // Enter at the proxy (the plane lifted to h_top); an eye inside the slab starts at itself.
+    var t0 = 0.0;
+    if (r.o.z > frame.proxy.z) {
+        if (r.d.z >= 0.0) {
+            return frame.background;
+        }
+        t0 = (frame.proxy.z - r.o.z) / r.d.z;
+    }
+    // Below h_min everything is solid, so the hit comes at the latest there.
+    var t_end = INF;
+    if (r.d.z < 0.0) {
+        t_end = (h.h_min - r.o.z) / r.d.z + 2.0 * past_floor(h, r);
+    }
+    // Ray 0 is the primary ray; ray i + 1 the shadow ray towards light i (§4.2). One call
+    // site of `trace`, so that the shader compiler inlines the tracer once, not once per ray
+    // kind: on a CPU rasteriser (lavapipe) the cost follows the code's size.
+    var surface = no_hit();
+    var x = vec3<f32>(0.0);
+    var m = Material(vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
+    var color = vec3<f32>(0.0);
+    var ray = r;
+    var t_start = t0;
+    var t_stop = t_end;
+    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    for (var ray_index = 0u; ray_index <= n_lights; ray_index++) {
+        var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
+        var traced = true;
+        if (ray_index > 0u) {
+            ls = light_sample(ray_index - 1u, x);
+            if (dot(surface.normal, ls.l) <= 0.0) {
+                continue;
+            }
+            // Leave the surface by a hair along its normal, so the shadow ray starts in air;
+            // it runs until it leaves the feature slab upwards (or reaches the light), and
+            // downwards it meets solid at the latest at h_min.
+            let offset = 10.0 * h.epsilon;
+            ray = Ray(x + surface.normal * offset, ls.l);
+            t_start = 0.0;
+            t_stop = ls.dist;
+            if (ls.l.z > 0.0) {
+                t_stop = min(t_stop, (h.h_max - ray.o.z) / ls.l.z + offset);
+            }
+            // A shadow ray that starts at or above the slab's top has nothing to cross (a hit
+            // on the base of a surface with nothing above it, the commonest hit of all): it is
+            // not traced, which is what tracing it would find.
+            traced = frame.flags.y != 0u && t_stop > t_start;
+        }
+        var hit = no_hit();
+        if (traced) {
+            hit = trace(h, ray, t_start, t_stop);
+        }
+        if (ray_index == 0u) {
+            if (!hit.found) {
+                return frame.background;
+            }
+            surface = hit;
+            x = ray_at(r, hit.t);
+            m = load_material(h, hit.material);
+            color = frame.ambient.xyz * m.diffuse;
+        } else if (!hit.found) {
+            color += light_term(m, surface.normal, -r.d, ls, frame.lights[ray_index - 1u].radiance.xyz);
+        }
+    }
+    let hit = surface;
+
+    let mask = frame.flags.z;
+    if ((mask & AOV_POSITION) != 0u) {
+        out_position[index] = vec4<f32>(x, 1.0);
+    }
+    if ((mask & AOV_NORMAL) != 0u) {
+        out_normal[index] = vec4<f32>(hit.normal, 1.0);
+    }
+    if ((mask & AOV_DEPTH) != 0u) {
+        out_depth[index] = hit.t;
+    }
+    out_material[index] = i32(hit.material) + 1;
+    return vec4<f32>(srgb_encode(color), 1.0);
+}

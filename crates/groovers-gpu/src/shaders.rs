@@ -1,0 +1,101 @@
+//! The WGSL of the surface renderer, assembled from the stage files in `shaders/surface/`.
+//!
+//! Each module is a prelude of the constants the shaders share with Rust (written here from the
+//! Rust values, so the two cannot drift) followed by the stage files it needs, in order:
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `common.wgsl` | bindings, packed-record loaders, the ray (paper §3.1) |
+//! | `shading.wgsl` | the camera ray and Blinn-Phong shading |
+//! | `feature.wgsl` | one feature in its cross-section: classes and events (§4.2) |
+//! | `ends.wgsl` | round caps and the other ends (§4.4) |
+//! | `csg.wgsl` | several features in a cell, exactly (§4.3) |
+//! | `grid_walk.wgsl` | the cells under the ray (§4.1) |
+//! | `pixel.wgsl` | one pixel whole: primary ray, shadow rays, shading, AOVs |
+//! | `proxy.wgsl` | the proxy geometry the render passes rasterise |
+//! | `first_pass.wgsl` | two passes, 1: bare-base pixels finished, the rest queued |
+//! | `prepare.wgsl` | two passes: the trace pass's dispatch size from the queue |
+//! | `trace_pass.wgsl` | two passes, 2: the whole tracer over the queued pixels |
+//! | `full_pass.wgsl` | one pass: every pixel traced whole in the fragment stage |
+
+use crate::uniforms::MAX_LIGHTS;
+use groovers_core::bake::occupancy::SUB_CELLS;
+use groovers_core::bake::pack::DATA_TEXTURE_WIDTH;
+
+/// Invocations per workgroup of the trace pass.
+pub const TRACE_GROUP_SIZE: u32 = 64;
+/// Workgroups per row of the trace pass's dispatch (within WebGPU's default limit of 65535).
+pub const MAX_GROUPS_X: u32 = 32768;
+
+const COMMON: &str = include_str!("../shaders/surface/common.wgsl");
+const SHADING: &str = include_str!("../shaders/surface/shading.wgsl");
+const FEATURE: &str = include_str!("../shaders/surface/feature.wgsl");
+const ENDS: &str = include_str!("../shaders/surface/ends.wgsl");
+const CSG: &str = include_str!("../shaders/surface/csg.wgsl");
+const GRID_WALK: &str = include_str!("../shaders/surface/grid_walk.wgsl");
+const PIXEL: &str = include_str!("../shaders/surface/pixel.wgsl");
+const PROXY: &str = include_str!("../shaders/surface/proxy.wgsl");
+const FULL_PASS: &str = include_str!("../shaders/surface/full_pass.wgsl");
+const FIRST_PASS: &str = include_str!("../shaders/surface/first_pass.wgsl");
+const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
+const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
+
+/// The constants every module starts with.
+fn prelude() -> String {
+    assert!(DATA_TEXTURE_WIDTH.is_power_of_two());
+    format!(
+        "// Written by crates/groovers-gpu/src/shaders.rs from the Rust values.\n\
+         const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\n\
+         const DATA_WIDTH_LOG2: u32 = {}u;\n\
+         const TRACE_GROUP_SIZE: u32 = {TRACE_GROUP_SIZE}u;\n\
+         const MAX_GROUPS_X: u32 = {MAX_GROUPS_X}u;\n\
+         const SUB_CELLS: u32 = {SUB_CELLS}u;\n\n",
+        DATA_TEXTURE_WIDTH.trailing_zeros()
+    )
+}
+
+fn assemble(files: &[&str]) -> String {
+    let mut source = prelude();
+    for file in files {
+        source += file;
+        source.push('\n');
+    }
+    source
+}
+
+/// Pass 1: `vs_proxy` and `fs_first`.
+pub fn first_pass() -> String {
+    assemble(&[COMMON, SHADING, PROXY, FIRST_PASS])
+}
+
+/// Between the passes: `cs_prepare`.
+pub fn prepare() -> String {
+    assemble(&[PREPARE])
+}
+
+/// The tracer's stages, in order.
+const TRACER: [&str; 7] = [COMMON, SHADING, FEATURE, ENDS, CSG, GRID_WALK, PIXEL];
+
+/// Pass 2: `cs_trace`, the whole tracer over the queued pixels.
+pub fn trace_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.push(TRACE_PASS);
+    assemble(&files)
+}
+
+/// The one-pass renderer: `vs_proxy` and `fs_full`.
+pub fn full_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.extend([PROXY, FULL_PASS]);
+    assemble(&files)
+}
+
+/// Every module of the surface renderer, named (for validation in the tests).
+pub fn all() -> Vec<(&'static str, String)> {
+    vec![
+        ("first_pass", first_pass()),
+        ("prepare", prepare()),
+        ("trace_pass", trace_pass()),
+        ("full_pass", full_pass()),
+    ]
+}
