@@ -1,7 +1,8 @@
 //! Packing of the baked surface into the two textures (paper §3.1). The layout is documented
 //! in `docs/baked-format.md`; `shaders/groovers.wgsl` reads it. Keep all three in sync.
 
-use super::grid::{CellLists, GridLayout};
+use crate::geometry::cell_lists::CellLists;
+use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
 use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::{Cap, Surface};

@@ -5,35 +5,15 @@
 //! centreline line of the segment it runs into; a free end the line through the endpoint
 //! perpendicular to the segment, with the path's cap beyond it (paper §4.4, Fig. 5).
 
+use super::clip::{CapSector, ClipLine, Polygon, clip_polygon};
+use super::strip_index::{Strip, StripIndex};
 use crate::scene::{Cap, Surface};
 use glam::DVec2;
+use rayon::prelude::*;
+use smallvec::SmallVec;
 
 /// A mitre whose ratio 1/sin(θ/2) exceeds this becomes two free ends (the SVG default).
 pub const MITRE_LIMIT: f64 = 4.0;
-
-/// A half-plane `normal · X ≥ offset` in texture space: the side a segment keeps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ClipLine {
-    /// Unit normal pointing into the kept side.
-    pub normal: DVec2,
-    /// `normal · X` on the line.
-    pub offset: f64,
-}
-
-impl ClipLine {
-    /// The line through `point` keeping the side `normal` points to.
-    pub fn through(point: DVec2, normal: DVec2) -> Self {
-        Self {
-            normal,
-            offset: normal.dot(point),
-        }
-    }
-
-    /// Signed distance of `p` into the kept side.
-    pub fn distance(&self, p: DVec2) -> f64 {
-        self.normal.dot(p) - self.offset
-    }
-}
 
 /// What bounds a segment at one end.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,7 +146,7 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
     // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
     // reach `pending` below.
     // Per path, its free endpoints (T-junctions must lie farther than ε from them).
-    let mut free_points: Vec<Vec<DVec2>> = vec![Vec::new(); surface.paths.len()];
+    let mut free_points: Vec<(usize, DVec2)> = Vec::new();
 
     // Joins at interior vertices, and at every vertex of a closed path.
     for (path, range) in surface.paths.iter().zip(&ranges) {
@@ -176,7 +156,7 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
             let (i, o) = (range.start + k, range.start + (k + 1) % count);
             let vertex = segs[i].b;
             if !join(&mut segs, (i, 1), (o, 0), vertex) {
-                free_points[segs[i].path].push(vertex);
+                free_points.push((segs[i].path, vertex));
             }
         }
     }
@@ -197,65 +177,141 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         epsilon,
     );
     let mut pending = Vec::new();
-    for (i, near) in neighbours.iter().enumerate() {
+    for (i, &near) in neighbours.iter().enumerate() {
         let (k, e) = endpoints[i];
-        if let [j] = near[..]
-            && neighbours[j] == [i]
+        if let Near::One(j) = near
+            && neighbours[j as usize] == Near::One(i as u32)
         {
+            let j = j as usize;
             if i < j {
                 let (kj, ej) = endpoints[j];
                 let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
                 if !join(&mut segs, (k, e), (kj, ej), p) {
-                    free_points[segs[k].path].push(p);
-                    free_points[segs[kj].path].push(p);
+                    free_points.push((segs[k].path, p));
+                    free_points.push((segs[kj].path, p));
                 }
             }
             continue;
         }
-        free_points[segs[k].path].push(segs[k].endpoint(e));
+        free_points.push((segs[k].path, segs[k].endpoint(e)));
         pending.push((k, e));
     }
+    let free_points = FreePoints::new(surface.paths.len(), &free_points);
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
-    let index = StripIndex::new(&segs, strips, epsilon);
-    for (k, e) in pending {
-        let end_point = segs[k].endpoint(e);
-        let mut best: Option<(usize, f64)> = None;
-        for o in index.candidates(end_point) {
-            let other = &segs[o];
-            if other.path == segs[k].path
-                || free_points[other.path]
-                    .iter()
-                    .any(|f| f.distance(end_point) <= epsilon)
-            {
-                continue;
-            }
-            let (s, x) = (other.along(end_point), other.lateral(end_point));
-            let (x_min, x_max) = strips[other.profile];
-            let within = s >= -epsilon
-                && s <= other.length + epsilon
-                && x >= x_min - epsilon
-                && x <= x_max + epsilon;
-            // Nearest by distance to the centreline; ties (within ε) keep the lower index.
-            if within && best.is_none_or(|(_, d)| x.abs() < d - epsilon) {
-                best = Some((o, x.abs()));
-            }
-        }
-        if let Some((o, _)) = best {
-            let across = segs[k].into_end(e).dot(segs[o].left);
-            // An ending segment parallel to that line gets a free end instead.
-            if across.abs() > 1e-6 {
-                let normal = -segs[o].left * across.signum();
-                let clip = ClipLine::through(segs[o].a, normal);
-                *segs[k].end_mut(e) = End {
-                    kind: EndKind::Intersected { by: o },
-                    clip,
-                };
-            }
+    for (q, o) in t_junctions(&segs, &pending, strips, &free_points, epsilon) {
+        let (k, e) = pending[q];
+        let across = segs[k].into_end(e).dot(segs[o].left);
+        // An ending segment parallel to that line gets a free end instead.
+        if across.abs() > 1e-6 {
+            let normal = -segs[o].left * across.signum();
+            let clip = ClipLine::through(segs[o].a, normal);
+            *segs[k].end_mut(e) = End {
+                kind: EndKind::Intersected { by: o },
+                clip,
+            };
         }
     }
     // Every other end stays free with the path's cap, as made above.
     segs
+}
+
+/// For each end in `pending` (segment, end) that lies within another path's strip, the segment
+/// it ends against: (index into `pending`, segment). Nearest by distance to the centreline;
+/// ties (within ε) keep the lower index. Ends within ε of one of the other path's free points
+/// are not T-junctions with it.
+fn t_junctions(
+    segs: &[Segment],
+    pending: &[(usize, usize)],
+    strips: &[(f64, f64)],
+    free_points: &FreePoints,
+    epsilon: f64,
+) -> Vec<(usize, usize)> {
+    let records: Vec<Strip> = segs
+        .par_iter()
+        .map(|s| {
+            let (x_min, x_max) = strips[s.profile];
+            Strip {
+                a: s.a,
+                dir: s.dir,
+                left: s.left,
+                length: s.length,
+                x_min,
+                x_max,
+                path: s.path as u32,
+            }
+        })
+        .collect();
+    let index = StripIndex::new(&records, epsilon);
+    // Each end with what the search reads of it, grouped by the cell it falls in, so that
+    // consecutive ends read the same strips.
+    let mut queries: Vec<(u32, u32, u32, DVec2)> = pending
+        .par_iter()
+        .enumerate()
+        .filter_map(|(q, &(k, e))| {
+            let p = segs[k].endpoint(e);
+            let cell = index.cell_of(p)?;
+            Some((cell as u32, q as u32, segs[k].path as u32, p))
+        })
+        .collect();
+    queries.par_sort_unstable_by_key(|&(cell, q, _, _)| (cell, q));
+    queries
+        .par_iter()
+        .filter_map(|&(cell, q, path, end_point)| {
+            let mut best: Option<(u32, f64)> = None;
+            // Ascending, as the tie rule needs.
+            for &o in index.candidates(cell as usize) {
+                let other = &records[o as usize];
+                let Some(x) = other.lateral_within(end_point, epsilon) else {
+                    continue;
+                };
+                // A candidate that would not replace the best is skipped whether or not it is
+                // excluded, so the (scattered) exclusion tests run only for those that would.
+                if best.is_some_and(|(_, d)| x.abs() >= d - epsilon) {
+                    continue;
+                }
+                if other.path == path || free_points.near(other.path as usize, end_point, epsilon) {
+                    continue;
+                }
+                best = Some((o, x.abs()));
+            }
+            best.map(|(o, _)| (q as usize, o as usize))
+        })
+        .collect()
+}
+
+/// Per path, its free endpoints, in compressed-row form.
+struct FreePoints {
+    /// `paths + 1` offsets into `points`.
+    offsets: Vec<u32>,
+    points: Vec<DVec2>,
+}
+
+impl FreePoints {
+    /// From (path, point) pairs.
+    fn new(paths: usize, pairs: &[(usize, DVec2)]) -> Self {
+        let mut offsets = vec![0u32; paths + 1];
+        for &(p, _) in pairs {
+            offsets[p + 1] += 1;
+        }
+        for p in 1..offsets.len() {
+            offsets[p] += offsets[p - 1];
+        }
+        let mut cursor = offsets.clone();
+        let mut points = vec![DVec2::ZERO; pairs.len()];
+        for &(p, point) in pairs {
+            points[cursor[p] as usize] = point;
+            cursor[p] += 1;
+        }
+        Self { offsets, points }
+    }
+
+    /// Whether `p` lies within `epsilon` of a free endpoint of `path`.
+    fn near(&self, path: usize, p: DVec2, epsilon: f64) -> bool {
+        self.points[self.offsets[path] as usize..self.offsets[path + 1] as usize]
+            .iter()
+            .any(|f| f.distance(p) <= epsilon)
+    }
 }
 
 /// Mitres the ends `a` and `b` (segment, end) meeting at `p`; false (both left free) when the
@@ -280,117 +336,47 @@ fn join(segs: &mut [Segment], a: (usize, usize), b: (usize, usize), p: DVec2) ->
     }
 }
 
-/// For each point, the indices of the other points within `epsilon` of it.
-fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Vec<usize>> {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&i, &j| points[i].x.total_cmp(&points[j].x));
-    let mut out = vec![Vec::new(); points.len()];
-    for (rank, &i) in order.iter().enumerate() {
-        for &j in &order[rank + 1..] {
-            if points[j].x - points[i].x > epsilon {
+/// What lies within ε of an endpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Near {
+    /// No other endpoint.
+    Nothing,
+    /// Exactly one, by index.
+    One(u32),
+    /// Two or more.
+    Several,
+}
+
+/// For each point, what other points lie within `epsilon` of it.
+fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
+    // Sorted by x with the points beside their indices, so the scan reads them in order. Any
+    // order of equal x finds the same pairs: every pair closer than ε in x is tested.
+    let mut order: Vec<(f64, u32, DVec2)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (p.x, i as u32, p))
+        .collect();
+    order.par_sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = vec![Near::Nothing; points.len()];
+    let mut add = |i: u32, j: u32| {
+        let n = &mut out[i as usize];
+        *n = match *n {
+            Near::Nothing => Near::One(j),
+            _ => Near::Several,
+        };
+    };
+    for (rank, &(_, i, pi)) in order.iter().enumerate() {
+        for &(_, j, pj) in &order[rank + 1..] {
+            if pj.x - pi.x > epsilon {
                 break;
             }
-            if points[i].distance(points[j]) <= epsilon {
-                out[i].push(j);
-                out[j].push(i);
+            if pi.distance(pj) <= epsilon {
+                add(i, j);
+                add(j, i);
             }
         }
-    }
-    for v in &mut out {
-        v.sort_unstable();
     }
     out
-}
-
-/// The segments whose strip rectangle (s ∈ [0, L], x ∈ [x_min, x_max], grown by ε) may hold a
-/// point, found without testing them all: the rectangles rasterised exactly into a uniform grid
-/// over their bounding box (cells about the mean strip width, as the render grid's), so a
-/// point's candidates are its cell's list.
-struct StripIndex {
-    origin: DVec2,
-    grid: crate::bake::grid::GridLayout,
-    lists: crate::bake::grid::CellLists,
-}
-
-impl StripIndex {
-    fn new(segs: &[Segment], strips: &[(f64, f64)], epsilon: f64) -> Self {
-        use crate::bake::grid::{CellLists, GridLayout, MAX_AUTO_CELLS};
-        use crate::scene::GridSpec;
-        let rects: Vec<[DVec2; 4]> = segs
-            .iter()
-            .map(|s| {
-                let (x_min, x_max) = strips[s.profile];
-                let at = |t: f64, x: f64| s.a + s.dir * t + s.left * x;
-                let (lo, hi) = (-epsilon, s.length + epsilon);
-                [
-                    at(lo, x_min - epsilon),
-                    at(hi, x_min - epsilon),
-                    at(hi, x_max + epsilon),
-                    at(lo, x_max + epsilon),
-                ]
-            })
-            .collect();
-        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        let mut width = 0.0;
-        for (s, r) in segs.iter().zip(&rects) {
-            for p in r {
-                lo = lo.min(*p);
-                hi = hi.max(*p);
-            }
-            let (x_min, x_max) = strips[s.profile];
-            width += x_max - x_min;
-        }
-        if rects.is_empty() {
-            lo = DVec2::ZERO;
-            hi = DVec2::ONE;
-        }
-        let extent = (hi - lo).max(DVec2::splat(epsilon));
-        let mean_width =
-            (width / rects.len().max(1) as f64).max(extent.max_element() / MAX_AUTO_CELLS as f64);
-        let grid = GridLayout::resolve(GridSpec::Auto, extent, Some(mean_width));
-        let footprints: Vec<Footprint> = rects
-            .iter()
-            .map(|r| Footprint {
-                polygon: r.iter().map(|p| *p - lo).collect(),
-                caps: Vec::new(),
-            })
-            .collect();
-        let lists = CellLists::build(&grid, &footprints, 0.0);
-        Self {
-            origin: lo,
-            grid,
-            lists,
-        }
-    }
-
-    /// Segments whose strip rectangle may contain `p`, ascending.
-    fn candidates(&self, p: DVec2) -> impl Iterator<Item = usize> + '_ {
-        let q = (p - self.origin) / self.grid.cell;
-        let inside =
-            q.x >= 0.0 && q.y >= 0.0 && q.x <= self.grid.nx as f64 && q.y <= self.grid.ny as f64;
-        let list: &[u32] = if inside {
-            let i = (q.x as u32).min(self.grid.nx - 1);
-            let j = (q.y as u32).min(self.grid.ny - 1);
-            self.lists.cell(self.grid.index(i, j))
-        } else {
-            &[]
-        };
-        list.iter().map(|&k| k as usize)
-    }
-}
-
-/// A quarter disc beyond a round cap: the points within `radius` of `centre` on the kept sides
-/// of both lines (past the end line, and on one side of the path).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CapSector {
-    /// The endpoint the profile is revolved about.
-    pub centre: DVec2,
-    /// The revolved half-profile's reach on this side.
-    pub radius: f64,
-    /// Keeps the points past the end.
-    pub past_end: ClipLine,
-    /// Keeps one side of the path.
-    pub side: ClipLine,
 }
 
 /// Everything a segment can classify as other than NONE: its strip [x_min, x_max] between its
@@ -399,9 +385,9 @@ pub struct CapSector {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Footprint {
     /// The strip between the end lines.
-    pub polygon: Vec<DVec2>,
-    /// Quarter discs beyond round caps.
-    pub caps: Vec<CapSector>,
+    pub polygon: Polygon,
+    /// Quarter discs beyond round caps (at most two an end).
+    pub caps: SmallVec<[CapSector; 4]>,
 }
 
 /// The footprint of a segment whose profile spans x ∈ [x_min, x_max].
@@ -422,14 +408,14 @@ pub fn footprint(segment: &Segment, x_min: f64, x_max: f64) -> Footprint {
     }
     let reach = reach + 1e-9;
     let at = |s: f64, x: f64| segment.a + segment.dir * s + segment.left * x;
-    let rect = vec![
+    let rect = [
         at(-reach, x_min),
         at(segment.length + reach, x_min),
         at(segment.length + reach, x_max),
         at(-reach, x_max),
     ];
     let polygon = clip_polygon(&clip_polygon(&rect, &segment.start.clip), &segment.end.clip);
-    let mut caps = Vec::new();
+    let mut caps = SmallVec::new();
     for (end, e) in [(&segment.start, 0), (&segment.end, 1)] {
         if end.kind == EndKind::Free(Cap::Round) {
             let centre = segment.endpoint(e);
@@ -447,22 +433,6 @@ pub fn footprint(segment: &Segment, x_min: f64, x_max: f64) -> Footprint {
         }
     }
     Footprint { polygon, caps }
-}
-
-/// Sutherland–Hodgman clip of a convex polygon to the kept side of `line`.
-pub fn clip_polygon(polygon: &[DVec2], line: &ClipLine) -> Vec<DVec2> {
-    let mut out = Vec::with_capacity(polygon.len() + 1);
-    for i in 0..polygon.len() {
-        let (p, q) = (polygon[i], polygon[(i + 1) % polygon.len()]);
-        let (dp, dq) = (line.distance(p), line.distance(q));
-        if dp >= 0.0 {
-            out.push(p);
-        }
-        if (dp >= 0.0) != (dq >= 0.0) {
-            out.push(p + (q - p) * (dp / (dp - dq)));
-        }
-    }
-    out
 }
 
 #[cfg(test)]
@@ -646,5 +616,67 @@ mod end_tests {
         ]);
         assert_eq!(s[0].end.kind, EndKind::Free(Cap::Round));
         assert_eq!(s[1].start.kind, EndKind::Free(Cap::Round));
+    }
+
+    /// The T-junction search tested against every segment, in index order, by DESIGN §3's
+    /// rule as written: on random crossing lines, with every end asking and random free points.
+    #[test]
+    fn t_junction_search_matches_testing_every_segment() {
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(11);
+        let mut paths = Vec::new();
+        for _ in 0..2000 {
+            let a = [rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)];
+            let d = DVec2::from_angle(rng.random_range(0.0..std::f64::consts::TAU))
+                * rng.random_range(0.01..0.1);
+            paths.push((vec![a, [a[0] + d.x, a[1] + d.y]], false, Cap::Butt));
+        }
+        // Several parallel tracks: equal distances to centrelines, so that ties happen.
+        for k in 0..20 {
+            let v = 0.3 + 0.01 * k as f64;
+            paths.push((vec![[0.05, v], [0.95, v]], false, Cap::Butt));
+        }
+        let surface = surface(paths);
+        let strips = [(-0.04, 0.04)];
+        let segs = build_segments(&surface, &strips, EPS);
+        let pending: Vec<(usize, usize)> = (0..segs.len()).flat_map(|k| [(k, 0), (k, 1)]).collect();
+        let pairs: Vec<(usize, DVec2)> = pending
+            .iter()
+            .filter(|_| rng.random_bool(0.3))
+            .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e)))
+            .collect();
+        let free = FreePoints::new(surface.paths.len(), &pairs);
+        let mut got = t_junctions(&segs, &pending, &strips, &free, EPS);
+        got.sort_unstable();
+        let mut expected = Vec::new();
+        for (q, &(k, e)) in pending.iter().enumerate() {
+            let p = segs[k].endpoint(e);
+            let mut best: Option<(usize, f64)> = None;
+            for (o, other) in segs.iter().enumerate() {
+                if other.path == segs[k].path
+                    || pairs
+                        .iter()
+                        .any(|&(path, f)| path == other.path && f.distance(p) <= EPS)
+                {
+                    continue;
+                }
+                let (s, x) = (other.along(p), other.lateral(p));
+                let within = s >= -EPS
+                    && s <= other.length + EPS
+                    && x >= strips[0].0 - EPS
+                    && x <= strips[0].1 + EPS;
+                if within && best.is_none_or(|(_, d)| x.abs() < d - EPS) {
+                    best = Some((o, x.abs()));
+                }
+            }
+            if let Some((o, _)) = best {
+                expected.push((q, o));
+            }
+        }
+        assert!(
+            expected.len() > 500,
+            "the lines end inside each other often"
+        );
+        assert_eq!(got, expected);
     }
 }

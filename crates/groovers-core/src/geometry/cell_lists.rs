@@ -1,0 +1,147 @@
+//! Per-cell lists of items built from the items' rasterised row spans, in parallel and without
+//! a vector per item or per cell.
+//!
+//! The items are rasterised in chunks of consecutive items, each chunk keeping its spans by
+//! row; each row is then filled on its own by a counting sort over its cells, reading the chunks
+//! in order, so every list comes out ascending.
+
+use super::grid::GridLayout;
+use rayon::prelude::*;
+
+/// Per-cell lists of item indices in compressed-row form: cell c lists
+/// `items[offsets[c]..offsets[c + 1]]`, ascending.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CellLists {
+    /// `cell_count + 1` offsets into `items`.
+    pub offsets: Vec<u32>,
+    /// Item indices, grouped by cell.
+    pub items: Vec<u32>,
+}
+
+impl CellLists {
+    /// The items cell `c` lists.
+    pub fn cell(&self, c: usize) -> &[u32] {
+        &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize]
+    }
+}
+
+/// Columns `lo..=hi` of one row, listing or marked by `item`.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    item: u32,
+    lo: u32,
+    hi: u32,
+}
+
+/// What a chunk of items reported, by row.
+pub struct RowSpans {
+    /// Per row, the spans of cells that list an item, in item order.
+    list: Vec<Vec<Span>>,
+    /// Per row, the spans of cells an item marks: (first column, last column).
+    mark: Vec<Vec<(u32, u32)>>,
+}
+
+impl RowSpans {
+    fn new(rows: u32) -> Self {
+        Self {
+            list: vec![Vec::new(); rows as usize],
+            mark: vec![Vec::new(); rows as usize],
+        }
+    }
+
+    /// Lists `item` in columns `lo..=hi` of `row`. An item's spans must not overlap (each cell
+    /// lists an item once), and items must report in ascending order.
+    pub fn list(&mut self, item: usize, row: u32, lo: u32, hi: u32) {
+        self.list[row as usize].push(Span {
+            item: item as u32,
+            lo,
+            hi,
+        });
+    }
+
+    /// Marks columns `lo..=hi` of `row` (overlaps allowed).
+    pub fn mark(&mut self, row: u32, lo: u32, hi: u32) {
+        self.mark[row as usize].push((lo, hi));
+    }
+}
+
+/// Items per chunk: large enough that the per-row vectors of a chunk are few beside its spans.
+const CHUNK: usize = 8192;
+
+/// The lists of `count` items over `grid`, and per cell whether any item marked it.
+/// `rasterise(k, spans)` reports item k's spans; it is called once per item, from several
+/// threads.
+pub fn build(
+    grid: &GridLayout,
+    count: usize,
+    rasterise: impl Fn(usize, &mut RowSpans) + Sync,
+) -> (CellLists, Vec<bool>) {
+    let chunks: Vec<RowSpans> = (0..count.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut spans = RowSpans::new(grid.ny);
+            for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
+                rasterise(k, &mut spans);
+            }
+            spans
+        })
+        .collect();
+
+    let nx = grid.nx as usize;
+    let row_totals: Vec<usize> = (0..grid.ny as usize)
+        .into_par_iter()
+        .map(|j| {
+            chunks
+                .iter()
+                .flat_map(|c| &c.list[j])
+                .map(|s| (s.hi - s.lo + 1) as usize)
+                .sum()
+        })
+        .collect();
+    let total: usize = row_totals.iter().sum();
+
+    // Disjoint per-row pieces of the outputs, so that rows fill in parallel.
+    let mut items = vec![0u32; total];
+    let mut offsets = vec![0u32; grid.cell_count() + 1];
+    let mut marks = vec![false; grid.cell_count()];
+    let mut rows = Vec::with_capacity(grid.ny as usize);
+    {
+        let (mut items_rest, mut ends_rest, mut marks_rest) =
+            (&mut items[..], &mut offsets[1..], &mut marks[..]);
+        let mut base = 0usize;
+        for (j, &n) in row_totals.iter().enumerate() {
+            let (row_items, i_rest) = items_rest.split_at_mut(n);
+            let (row_ends, e_rest) = ends_rest.split_at_mut(nx);
+            let (row_marks, m_rest) = marks_rest.split_at_mut(nx);
+            rows.push((j, base, row_items, row_ends, row_marks));
+            (items_rest, ends_rest, marks_rest) = (i_rest, e_rest, m_rest);
+            base += n;
+        }
+    }
+    rows.into_par_iter()
+        .for_each(|(j, base, row_items, row_ends, row_marks)| {
+            let mut cursor = vec![0u32; nx];
+            for s in chunks.iter().flat_map(|c| &c.list[j]) {
+                for i in s.lo..=s.hi {
+                    cursor[i as usize] += 1;
+                }
+            }
+            let mut start = 0u32;
+            for (i, c) in cursor.iter_mut().enumerate() {
+                let n = *c;
+                *c = start;
+                start += n;
+                row_ends[i] = (base as u32) + start;
+            }
+            for s in chunks.iter().flat_map(|c| &c.list[j]) {
+                for i in s.lo..=s.hi {
+                    row_items[cursor[i as usize] as usize] = s.item;
+                    cursor[i as usize] += 1;
+                }
+            }
+            for &(lo, hi) in chunks.iter().flat_map(|c| &c.mark[j]) {
+                row_marks[lo as usize..=hi as usize].fill(true);
+            }
+        });
+    (CellLists { offsets, items }, marks)
+}
