@@ -9,7 +9,7 @@
 //! feature, with room for the shader's f32 rounding of which sub-cell a point is in.
 
 use super::BakedSurface;
-use super::grid::GridLayout;
+use crate::geometry::grid::GridLayout;
 use crate::geometry::segments::footprint;
 
 /// Sub-cells per cell side.
@@ -33,11 +33,18 @@ pub fn occupancy(baked: &BakedSurface) -> Vec<[u32; 2]> {
     for s in &baked.segments {
         let shape = &baked.shapes[s.profile];
         let f = footprint(s, shape.x_min, shape.x_max);
-        for c in fine.cells_touching_footprint(&f, pad) {
-            let (fi, fj) = (c % fine.nx, c / fine.nx);
+        let mut set = |fj: u32, fi: u32| {
             let cell = grid.index(fi / SUB_CELLS, fj / SUB_CELLS);
             let bit = (fj % SUB_CELLS) * SUB_CELLS + fi % SUB_CELLS;
             bits[cell][(bit / 32) as usize] |= 1 << (bit % 32);
+        };
+        fine.polygon_spans(&f.polygon, pad, |fj, first, last| {
+            for fi in first..=last {
+                set(fj, fi);
+            }
+        });
+        for cap in &f.caps {
+            fine.cap_cells(cap, pad, &mut set);
         }
     }
     bits
@@ -50,7 +57,7 @@ mod tests {
 
     fn baked(paths: &str) -> BakedSurface {
         let json = format!(
-            r#"{{"groovers_scene": 1, "camera": {{"eye": [0.5, 0.5, 2], "target": [0.5, 0.5, 0]}},
+            r#"{{"groovers_scene": 1, "camera": {{"eye": [0.5, -0.5, 2], "target": [0.5, 0.5, 0], "projection": "perspective", "fov_y_deg": 40}},
                "mesh": {{"type": "plane", "size": [1, 1]}},
                "surface": {{"base_material": "m", "materials": {{"m": {{"diffuse": [1, 1, 1]}}}},
                  "profiles": {{"v": {{"points": [[-0.01, 0], [0, -0.01], [0.01, 0]]}}}},
