@@ -872,17 +872,25 @@ fn vs_proxy(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
 @fragment
 fn fs_surface(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let h = load_header();
-    let r = camera_ray(frag.xy);
+    let eye_ray = camera_ray(frag.xy);
     let pixel = vec2<u32>(frag.xy);
     let index = pixel.y * u32(frame.view.x) + pixel.x;
 
     // Enter at the proxy (the plane lifted to h_top); an eye inside the slab starts at itself.
     var t0 = 0.0;
-    if (r.o.z > frame.proxy.z) {
-        if (r.d.z >= 0.0) {
+    var r = eye_ray;
+    if (eye_ray.o.z > frame.proxy.z) {
+        if (eye_ray.d.z >= 0.0) {
             return frame.background;
         }
-        t0 = (frame.proxy.z - r.o.z) / r.d.z;
+        t0 = (frame.proxy.z - eye_ray.o.z) / eye_ray.d.z;
+        // Trace from the entry point, not from the eye: in f32, z = o.z + d.z·t near the slab
+        // keeps only ulp(o.z) of precision, and with the eye far above the slab (2 units over
+        // a 0.8-unit plane: ulp 2.4e-7) that swallows the ε-sized step past the floor that
+        // makes the base plane a hit (`past_floor`), so the last interval's midpoint read
+        // h = 0, "air", and the pixel missed (pin-holes along arcs). From the entry point,
+        // whose z is h_top exactly, z is exact to ulp(h_top − h_min), far below ε.
+        r = Ray(vec3<f32>(ray_at(eye_ray, t0).xy, frame.proxy.z), eye_ray.d);
     }
     // Below h_min everything is solid, so the hit comes at the latest there.
     var t_end = INF;
@@ -897,7 +905,7 @@ fn fs_surface(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     var m = Material(vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
     var color = vec3<f32>(0.0);
     var ray = r;
-    var t_start = t0;
+    var t_start = 0.0;
     var t_stop = t_end;
     let n_lights = min(frame.flags.x, MAX_LIGHTS);
     for (var ray_index = 0u; ray_index <= n_lights; ray_index++) {
@@ -946,7 +954,8 @@ fn fs_surface(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         out_normal[index] = vec4<f32>(hit.normal, 1.0);
     }
     if ((mask & AOV_DEPTH) != 0u) {
-        out_depth[index] = hit.t;
+        // From the eye (or the image plane), as DESIGN §4 defines depth.
+        out_depth[index] = t0 + hit.t;
     }
     out_material[index] = i32(hit.material) + 1;
     return vec4<f32>(srgb_encode(color), 1.0);
