@@ -27,9 +27,16 @@ from __future__ import annotations
 from importlib import metadata as _metadata
 
 from groovers._native import BakedSurface, Renderer
-from groovers.errors import GrooversError, MissingAOVError, NoAdapterError, RenderError, SceneError
+from groovers.errors import (
+    AdapterWarning,
+    GrooversError,
+    MissingAOVError,
+    NoAdapterError,
+    RenderError,
+    SceneError,
+)
 from groovers.frame import AOVS, Frame
-from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
+from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.maps import Maps, bake_maps
 from groovers.scene import (
     SCENE_VERSION,
@@ -54,6 +61,7 @@ except _metadata.PackageNotFoundError:  # pragma: no cover - running from a bare
 
 __all__ = [
     "AOVS",
+    "AdapterWarning",
     "BACKENDS",
     "MAX_IMAGE_SIZE",
     "SCENE_VERSION",
@@ -79,6 +87,7 @@ __all__ = [
     "SceneError",
     "Surface",
     "__version__",
+    "adapter",
     "bake_maps",
     "info",
     "render",

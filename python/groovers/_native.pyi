@@ -120,6 +120,11 @@ class Renderer:
     @property
     def uploads(self) -> int:
         """How many surfaces this renderer has uploaded."""
+    @property
+    def lost(self) -> str | None:
+        """Why the GPU device was lost, or None while it works."""
+    def _lose_device(self) -> None:
+        """Destroy the device, as a driver reset would (for tests of recovery)."""
     def adapter_info(self) -> _AdapterInfo: ...
     def render(
         self,

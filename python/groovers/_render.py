@@ -19,16 +19,18 @@ import json
 import operator
 import os
 import threading
+import warnings
 from collections import OrderedDict
 from collections.abc import Iterable, Mapping
-from typing import Any, Final
+from concurrent.futures import Future
+from typing import Any, Final, cast
 
 from groovers._native import BakedSurface, Renderer
-from groovers.errors import RenderError
+from groovers.errors import AdapterWarning, RenderError
 from groovers.frame import AOVS, Frame
 from groovers.scene import Scene
 
-__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_SIZE", "info", "render"]
+__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_SIZE", "adapter", "info", "render"]
 
 #: The backends :func:`render` accepts ("auto" lets wgpu choose).
 BACKENDS: Final = ("auto", "vulkan", "metal", "dx12", "gl")
@@ -41,6 +43,8 @@ _SURFACE_CACHE_SIZE: Final = 8
 
 _lock = threading.Lock()
 _surfaces: OrderedDict[str, BakedSurface] = OrderedDict()
+# Bakes under way, by key: other threads wanting the same surface wait for these.
+_baking: dict[str, Future[BakedSurface]] = {}
 _renderers: dict[str, Renderer] = {}
 
 SceneLike = Scene | Mapping[str, Any] | str | os.PathLike[str]
@@ -99,7 +103,12 @@ def _baked(
     scene: Scene, d: Mapping[str, Any] | None = None, scene_json: str | None = None
 ) -> BakedSurface:
     """The cached bake of `scene`'s surface and mesh, baking it on a miss (`d` and
-    `scene_json`, when given, are the scene's dict and JSON, to save making them again)."""
+    `scene_json`, when given, are the scene's dict and JSON, to save making them again).
+
+    The lock guards the cache only: a bake runs outside it (with the GIL released), so
+    renders of warm surfaces never wait for another thread's bake. A thread that wants a
+    surface another thread is baking waits for that bake instead of baking it twice.
+    """
     if d is None:
         d = scene.to_dict()
     key = _surface_key(d)
@@ -108,14 +117,28 @@ def _baked(
         if baked is not None:
             _surfaces.move_to_end(key)
             return baked
-        # Baked under the lock so that two threads never bake the same surface twice.
+        pending = _baking.get(key)
+        mine = pending is None
+        if pending is None:
+            pending = _baking[key] = Future()
+    if not mine:
+        return cast(BakedSurface, pending.result())
+    try:
         if scene_json is None:
             scene_json = json.dumps(d, allow_nan=False, ensure_ascii=False)
         baked = BakedSurface(scene_json)
+    except BaseException as e:
+        with _lock:
+            del _baking[key]
+        pending.set_exception(e)
+        raise
+    with _lock:
+        del _baking[key]
         _surfaces[key] = baked
         while len(_surfaces) > _SURFACE_CACHE_SIZE:
             _surfaces.popitem(last=False)
-        return baked
+    pending.set_result(baked)
+    return baked
 
 
 def _view_json(d: Mapping[str, Any]) -> str:
@@ -127,13 +150,47 @@ def _view_json(d: Mapping[str, Any]) -> str:
 
 def _renderer(backend: str = "auto") -> Renderer:
     """The shared Renderer of `backend` (NoAdapterError is raised, and nothing kept, when
-    there is no adapter)."""
+    there is no adapter). One whose device was lost is replaced by a new one.
+
+    "auto" that lands on OpenGL (no Vulkan, Metal or DX12 adapter) says so with an
+    :class:`AdapterWarning`, once per renderer.
+    """
     with _lock:
         r = _renderers.get(backend)
-        if r is None:
-            r = Renderer(backend)
-            _renderers[backend] = r
-        return r
+        if r is not None and r.lost is None:
+            return r
+        r = Renderer(backend)
+        _renderers[backend] = r
+    if backend == "auto" and r.adapter_info().get("backend") == "Gl":
+        a = r.adapter_info()
+        warnings.warn(
+            f"groovers: no Vulkan, Metal or DX12 adapter found; rendering with OpenGL on "
+            f"{a.get('name')!r} (ask for backend='gl' to choose it and silence this)",
+            AdapterWarning,
+            stacklevel=3,
+        )
+    return r
+
+
+def _forget_lost(backend: str, renderer: Renderer) -> None:
+    """Drop `renderer` if its device was lost, so that the next render opens a new one."""
+    if renderer.lost is None:
+        return
+    with _lock:
+        if _renderers.get(backend) is renderer:
+            del _renderers[backend]
+
+
+def adapter(backend: str = "auto") -> dict[str, Any]:
+    """The adapter :func:`render` uses for `backend`: ``name``, ``backend`` (Vulkan, Metal,
+    Dx12 or Gl), ``driver``, ``device_type`` and ``max_texture_side``.
+
+    Raises
+    ------
+    NoAdapterError
+        If wgpu finds no adapter for `backend`.
+    """
+    return dict(_renderer(_backend(backend)).adapter_info())
 
 
 def _clear_caches() -> None:
@@ -208,7 +265,11 @@ def render(
     d = s.to_dict()
     baked = _baked(s, d)
     renderer = _renderer(backend)
-    result = renderer.render(baked, _view_json(d), w, h, list(names))
+    try:
+        result = renderer.render(baked, _view_json(d), w, h, list(names))
+    except RenderError:
+        _forget_lost(backend, renderer)
+        raise
     arrays = {name: result[name] for name in names if name in result}
     if len(arrays) != len(names):
         missing = [name for name in names if name not in result]

@@ -12,6 +12,8 @@ MissingAOVError    KeyError                    a frame is asked for an AOV it wa
                                                with
 =================  ==========================  ==============================================
 
+:class:`AdapterWarning` (a ``RuntimeWarning``) says that ``backend="auto"`` fell back to OpenGL.
+
 The first four come from the native module (``groovers._native``), so that errors raised in Rust
 and in Python are the same classes.
 
@@ -29,7 +31,19 @@ from __future__ import annotations
 
 from groovers._native import GrooversError, NoAdapterError, RenderError, SceneError
 
-__all__ = ["GrooversError", "MissingAOVError", "NoAdapterError", "RenderError", "SceneError"]
+__all__ = [
+    "AdapterWarning",
+    "GrooversError",
+    "MissingAOVError",
+    "NoAdapterError",
+    "RenderError",
+    "SceneError",
+]
+
+
+class AdapterWarning(RuntimeWarning):
+    """``backend="auto"`` found no Vulkan, Metal or DX12 adapter and renders with OpenGL
+    (slower, and more often a software rasteriser); the message names the adapter."""
 
 
 class MissingAOVError(GrooversError, KeyError):

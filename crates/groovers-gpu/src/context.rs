@@ -64,6 +64,8 @@ pub struct GpuContext {
     pub(crate) limits: wgpu::Limits,
     /// Errors wgpu reported outside any error scope (instead of wgpu's default: a panic).
     pub(crate) uncaptured: Arc<Mutex<Vec<String>>>,
+    /// Why the device was lost, once wgpu's device-lost callback has said so.
+    lost: Arc<Mutex<Option<String>>>,
     /// The comparison baselines' pipelines (built on first use) and targets.
     pub(crate) baselines: crate::baseline::Baselines,
     summary: AdapterSummary,
@@ -126,8 +128,16 @@ impl GpuContext {
                 v.push(e.to_string());
             }
         }));
+        let lost = Arc::new(Mutex::new(None));
+        let lost_sink = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut slot) = lost_sink.lock() {
+                *slot = Some(format!("{reason:?}: {message}"));
+            }
+        });
         let pipeline = SurfacePipeline::new(&device)?;
         Ok(Self {
+            lost,
             device,
             queue,
             pipeline,
@@ -155,17 +165,36 @@ impl GpuContext {
         self.limits.max_texture_dimension_2d
     }
 
+    /// Why the device was lost (wgpu's reason and message), or None while it works.
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|slot| slot.clone())
+    }
+
+    /// Destroys the device, as a driver reset would lose it: every later use fails with
+    /// [`GpuError::DeviceLost`] (for tests of recovery).
+    pub fn lose_device(&self) {
+        self.device.destroy();
+    }
+
     /// Runs `f` inside validation and out-of-memory error scopes and turns what they caught
-    /// (or what arrived uncaptured meanwhile) into an error.
+    /// (or what arrived uncaptured meanwhile) into an error; on a lost device, into
+    /// [`GpuError::DeviceLost`], before and after `f` (what a lost device reports meanwhile
+    /// is a consequence, not the cause).
     pub(crate) fn checked<T>(
         &self,
         f: impl FnOnce() -> Result<T, GpuError>,
     ) -> Result<T, GpuError> {
+        if let Some(why) = self.lost() {
+            return Err(GpuError::DeviceLost(why));
+        }
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = f();
         let validation = pollster::block_on(validation.pop());
         let oom = pollster::block_on(oom.pop());
+        if let Some(why) = self.lost() {
+            return Err(GpuError::DeviceLost(why));
+        }
         if let Some(e) = validation.or(oom) {
             return Err(GpuError::Wgpu(e.to_string()));
         }

@@ -18,6 +18,9 @@ pub enum GpuError {
     /// Input data that cannot be rendered (maps of the wrong size, bad indices, …).
     #[error("{0}")]
     InvalidInput(String),
+    /// The device was lost (driver reset, GPU removed, or destroyed); it cannot be used again.
+    #[error("the GPU device was lost ({0}); open a new one (groovers.render does so itself)")]
+    DeviceLost(String),
     /// The GPU did not finish in time.
     #[error("the GPU did not finish within {0} s")]
     Timeout(u64),

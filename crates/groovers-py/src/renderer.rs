@@ -49,22 +49,37 @@ pub(crate) fn parse_aovs(names: &[String]) -> PyResult<Aovs> {
 }
 
 impl Renderer {
+    /// The upload of `surface` to this renderer's device, uploading it on first use.
+    ///
+    /// The cache's lock is only ever held for a few lines of bookkeeping, never across
+    /// `detach` (which hands the GIL back): a thread holding the GIL may block on this lock,
+    /// so a holder that waited for the GIL in turn would deadlock with it (issue 14: four
+    /// threads rendering cold surfaces hung). Two threads may thus upload one surface at the
+    /// same time; the first upload to finish is kept and the other dropped.
     fn gpu_surface(&self, py: Python<'_>, surface: &BakedSurface) -> PyResult<Arc<GpuSurface>> {
-        let mut cache = self
-            .surfaces
-            .lock()
-            .map_err(|_| errors::groovers_error(py, "renderer state poisoned"))?;
-        cache.clock += 1;
-        let now = cache.clock;
-        if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
-            *used = now;
-            return Ok(s.clone());
+        let poisoned = |py| errors::groovers_error(py, "renderer state poisoned");
+        {
+            let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
+            cache.clock += 1;
+            let now = cache.clock;
+            if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+                *used = now;
+                return Ok(s.clone());
+            }
         }
         let ctx = self.ctx.clone();
         let baked = surface.baked.clone();
         let uploaded = py
             .detach(|| GpuSurface::upload(&ctx, &baked))
             .map_err(|e| errors::from_gpu(py, &e))?;
+        let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
+        cache.clock += 1;
+        let now = cache.clock;
+        if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+            // Another thread's upload finished first.
+            *used = now;
+            return Ok(s.clone());
+        }
         let uploaded = Arc::new(uploaded);
         if cache.by_id.len() >= SURFACE_CACHE
             && let Some(oldest) = cache
@@ -111,6 +126,18 @@ impl Renderer {
         d.set_item("device_type", &a.device_type)?;
         d.set_item("max_texture_side", self.ctx.max_texture_side())?;
         Ok(d)
+    }
+
+    /// Why the GPU device was lost, or None while it works. A lost renderer fails every
+    /// render; `groovers.render` then opens a new one.
+    #[getter]
+    fn lost(&self) -> Option<String> {
+        self.ctx.lost()
+    }
+
+    /// Destroys the GPU device, as a driver reset would lose it (for tests of recovery).
+    fn _lose_device(&self) {
+        self.ctx.lose_device();
     }
 
     /// How many surfaces this renderer has uploaded so far.
