@@ -4,7 +4,8 @@ Usage::
 
     groovers render SCENE.json -o out.png [--width W] [--height H]
                    [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B]
-    groovers info SCENE.json [--json]
+    groovers info SCENE.json [--json] [--adapter]
+    groovers info --adapter
     groovers bake-maps SCENE.json -o DIR [--resolution N]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
@@ -31,7 +32,7 @@ from typing import Any, NoReturn
 
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
-from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
+from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.maps import bake_maps
 from groovers.scene import Scene
 
@@ -111,8 +112,10 @@ def _parser() -> argparse.ArgumentParser:
         description="Bake SCENE.json's surface and print the grid size, segment counts and "
         "texture sizes.",
     )
-    i.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    i.add_argument("scene", metavar="SCENE.json", nargs="?", help="scene file (version 1)")
     i.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    i.add_argument("--adapter", action="store_true",
+                   help="show the GPU adapter that rendering with --backend auto uses")
 
     b = commands.add_parser(
         "bake-maps",
@@ -195,7 +198,25 @@ def _texture(t: Any) -> str:
     return f"{t['width']} x {t['height']} {t['format']}, {_bytes(int(t['bytes']))}"
 
 
+def _adapter_info(as_json: bool) -> None:
+    try:
+        a = adapter("auto")
+    except NoAdapterError as e:
+        raise _Failure(str(e), 2) from None
+    if as_json:
+        print(json.dumps({"adapter": a}, indent=2))
+        return
+    print(f"adapter  {a['name']} ({a['backend']}, {a['device_type']}; driver {a['driver']}; "
+          f"textures up to {a['max_texture_side']} texels a side)")
+
+
 def _info(args: argparse.Namespace) -> int:
+    if args.adapter:
+        _adapter_info(args.json)
+        if args.scene is None:
+            return 0
+    elif args.scene is None:
+        raise _Failure("info: give SCENE.json, or --adapter", 2)
     scene = _load(args.scene)
     try:
         stats = info(scene)
