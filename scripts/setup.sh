@@ -32,7 +32,7 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust
 
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10" "pillow>=10"
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10" "pillow>=10" "hypothesis>=6.100"
 # In place (the extension lands in python/groovers/), so the tests run against this checkout.
 .venv/bin/maturin develop --release --quiet
 echo "setup: done; groovers is installed in .venv (try: .venv/bin/groovers --help)"

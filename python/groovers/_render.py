@@ -30,13 +30,17 @@ from groovers.errors import AdapterWarning, RenderError
 from groovers.frame import AOVS, Frame
 from groovers.scene import Scene
 
-__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_SIZE", "adapter", "info", "render"]
+__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_PIXELS", "MAX_IMAGE_SIZE", "adapter", "info", "render"]
 
 #: The backends :func:`render` accepts ("auto" lets wgpu choose).
 BACKENDS: Final = ("auto", "vulkan", "metal", "dx12", "gl")
 
 #: The largest width or height :func:`render` accepts, in pixels (lavapipe's texture limit).
 MAX_IMAGE_SIZE: Final = 16384
+
+#: The most pixels (width x height) :func:`render` accepts: 2**26, an 8192 x 8192 image. The
+#: GPU holds 44 bytes a pixel for the AOV targets, so this keeps a frame within 3 GiB.
+MAX_IMAGE_PIXELS: Final = 1 << 26
 
 #: How many baked surfaces are kept (least recently used ones are dropped first).
 _SURFACE_CACHE_SIZE: Final = 8
@@ -214,7 +218,8 @@ def render(
     scene : Scene, dict, or str or path-like
         A :class:`~groovers.Scene`, a scene v1 dict, or the path of a scene file.
     width, height : int, optional
-        Image size in pixels, 1 to 16384; default the scene's ``render`` settings.
+        Image size in pixels, 1 to 16384 each and at most :data:`MAX_IMAGE_PIXELS` (8192 x
+        8192) together; default the scene's ``render`` settings.
     aovs : str or iterable of str, default ("color",)
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
         (DESIGN.md §4). Rendering fewer is faster.
@@ -261,6 +266,11 @@ def render(
     s = _scene(scene)
     w = _size(s.render.width, "width") if w is None else w
     h = _size(s.render.height, "height") if h is None else h
+    if w * h > MAX_IMAGE_PIXELS:
+        raise ValueError(
+            f"width x height must be at most {MAX_IMAGE_PIXELS} pixels (8192 x 8192), got "
+            f"{w} x {h} = {w * h}"
+        )
 
     d = s.to_dict()
     baked = _baked(s, d)

@@ -24,8 +24,10 @@ an adapter); 1 when rendering or writing an output fails.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import secrets
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
@@ -33,7 +35,7 @@ from typing import Any, NoReturn
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
-from groovers.maps import bake_maps
+from groovers.maps import MAX_MAP_SIZE, bake_maps
 from groovers.scene import Scene
 
 __all__ = ["main"]
@@ -57,6 +59,20 @@ def _image_size(text: str) -> int:
     if not 1 <= n <= MAX_IMAGE_SIZE:
         raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_IMAGE_SIZE}, got {n}")
     return n
+
+
+def _map_size(text: str) -> int:
+    n = _image_size(text)
+    if n > MAX_MAP_SIZE:
+        raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_MAP_SIZE}, got {n}")
+    return n
+
+
+def _color_output(text: str) -> str:
+    ext = os.path.splitext(text)[1].lower()
+    if ext not in (".png", ".npy", ".exr"):
+        raise argparse.ArgumentTypeError(f"{text!r}: write the colour image to .png, .npy or .exr")
+    return text
 
 
 def _aov_output(text: str) -> tuple[str, str]:
@@ -93,7 +109,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Render SCENE.json; -o writes the colour image, --aov NAME=PATH the others.",
     )
     r.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
-    r.add_argument("-o", "--output", metavar="OUT.png", help="where to write the colour image")
+    r.add_argument("-o", "--output", metavar="OUT.png", type=_color_output,
+                   help="where to write the colour image (.png, .npy or .exr)")
     r.add_argument("--width", type=_image_size, metavar="W", help="image width (default: the scene's)")
     r.add_argument("--height", type=_image_size, metavar="H", help="image height (default: the scene's)")
     r.add_argument(
@@ -127,8 +144,8 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     b.add_argument("-o", "--output", metavar="DIR", required=True,
                    help="folder to write the maps into (created if missing)")
-    b.add_argument("--resolution", type=_image_size, default=2048, metavar="N",
-                   help="texels on the surface's longer side (default: 2048)")
+    b.add_argument("--resolution", type=_map_size, default=2048, metavar="N",
+                   help=f"texels on the surface's longer side, 1 to {MAX_MAP_SIZE} (default: 2048)")
 
     bench = commands.add_parser(
         "bench",
@@ -158,11 +175,53 @@ def _load(path: str) -> Scene:
         raise _Failure(f"{path}: {e}", 2) from None
 
 
+def _check_output(path: str) -> None:
+    """Refuse, before any work, an output that cannot be written: a folder that does not
+    exist or is not writable, or a path that is a folder."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise _Failure(f"cannot write {path}: it is a folder", 2)
+    if not os.path.isdir(folder):
+        raise _Failure(f"cannot write {path}: no such folder {folder}", 2)
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot write {path}: the folder {folder} is not writable", 2)
+
+
+def _write_all(frame: Any, outputs: list[tuple[str, str]]) -> None:
+    """Write every output or none: each goes to a temporary file beside it first, and only
+    when all are written are they moved into place (a failure removes the temporary files)."""
+    staged: list[tuple[str, str]] = []
+    try:
+        for name, path in outputs:
+            folder, base = os.path.split(os.path.abspath(path))
+            ext = os.path.splitext(base)[1]
+            tmp = os.path.join(folder, f".{base}.{secrets.token_hex(6)}.partial{ext}")
+            staged.append((tmp, path))
+            try:
+                frame.save(tmp, name)
+            except (OSError, GrooversError) as e:
+                detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+                raise _Failure(f"cannot write {path}: {detail}", 1) from None
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
 def _render(args: argparse.Namespace) -> int:
     outputs: list[tuple[str, str]] = []
     if args.output is not None:
         outputs.append(("color", args.output))
     outputs.extend(args.aov)
+    seen: set[str] = set()
+    for _, path in outputs:
+        key = os.path.normcase(os.path.abspath(path))
+        if key in seen:
+            raise _Failure(f"{path} is given as more than one output", 2)
+        seen.add(key)
+        _check_output(path)
     scene = _load(args.scene)
     aovs = tuple(dict.fromkeys(name for name, _ in outputs))
     try:
@@ -175,12 +234,8 @@ def _render(args: argparse.Namespace) -> int:
         raise _Failure(f"rendering failed: {e}", 1) from None
     except ValueError as e:  # e.g. the scene's own render size is out of range
         raise _Failure(f"{args.scene}: {e}", 2) from None
+    _write_all(frame, outputs)
     for name, path in outputs:
-        try:
-            frame.save(path, name)
-        except (OSError, GrooversError) as e:
-            detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-            raise _Failure(f"cannot write {path}: {detail}", 1) from None
         print(f"wrote {path} ({name}, {frame.width}x{frame.height})")
     return 0
 
@@ -251,10 +306,18 @@ def _info(args: argparse.Namespace) -> int:
 
 
 def _bake_maps(args: argparse.Namespace) -> int:
+    out = os.path.abspath(args.output)
+    existing = out
+    while not os.path.exists(existing):
+        existing = os.path.dirname(existing)
+    if not os.path.isdir(existing):
+        raise _Failure(f"cannot write the maps to {args.output}: {existing} is not a folder", 2)
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot write the maps to {args.output}: {existing} is not writable", 2)
     scene = _load(args.scene)
     try:
         maps = bake_maps(scene, args.resolution)
-    except SceneError as e:
+    except (SceneError, ValueError) as e:
         raise _Failure(f"{args.scene}: {e}", 2) from None
     except GrooversError as e:
         raise _Failure(f"baking maps failed: {e}", 1) from None

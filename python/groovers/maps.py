@@ -18,10 +18,10 @@ import numpy.typing as npt
 
 from groovers import _native
 from groovers._native import BakedSurface
-from groovers._render import MAX_IMAGE_SIZE, SceneLike, _baked, _scene
+from groovers._render import SceneLike, _baked, _scene
 from groovers.frame import _atomic_write
 
-__all__ = ["MAP_FILES", "Maps", "bake_maps"]
+__all__ = ["MAP_FILES", "MAX_MAP_SIZE", "Maps", "bake_maps"]
 
 #: The files :meth:`Maps.save` writes, in order.
 MAP_FILES: Final = ("height.exr", "height.png", "normal.png", "normal.exr", "maps.json")
@@ -190,23 +190,37 @@ class Maps:
         return paths
 
 
-def _resolution(surface: BakedSurface, resolution: int | Sequence[int]) -> tuple[int, int]:
-    def size(value: object, name: str) -> int:
-        if isinstance(value, bool):
-            raise TypeError(f"{name} must be an integer, got bool")
-        try:
-            n = operator.index(value)  # type: ignore[arg-type]
-        except TypeError:
-            raise TypeError(f"{name} must be an integer, got {type(value).__name__}") from None
-        if not 1 <= n <= MAX_IMAGE_SIZE:
-            raise ValueError(f"{name} must be between 1 and {MAX_IMAGE_SIZE} texels, got {n}")
-        return n
+#: The largest width or height of a map: 8192 texels, so that a bake's arrays (32 bytes a
+#: texel with the normal map's copy) stay within 2 GiB.
+MAX_MAP_SIZE: Final = 8192
 
+
+def _map_size(value: object, name: str) -> int:
+    if isinstance(value, bool):
+        raise TypeError(f"{name} must be an integer, got bool")
+    try:
+        n = operator.index(value)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}") from None
+    if not 1 <= n <= MAX_MAP_SIZE:
+        raise ValueError(f"{name} must be between 1 and {MAX_MAP_SIZE} texels, got {n}")
+    return n
+
+
+def _check_resolution(resolution: object) -> tuple[int, ...]:
+    """The resolution's numbers, checked (before anything is baked)."""
     if isinstance(resolution, Sequence) and not isinstance(resolution, (str, bytes)):
         if len(resolution) != 2:
             raise ValueError(f"resolution: expected an int or (width, height), got {resolution!r}")
-        return size(resolution[0], "width"), size(resolution[1], "height")
-    w, h = _native.map_resolution(surface, size(resolution, "resolution"))
+        return _map_size(resolution[0], "width"), _map_size(resolution[1], "height")
+    return (_map_size(resolution, "resolution"),)
+
+
+def _resolution(surface: BakedSurface, resolution: int | Sequence[int]) -> tuple[int, int]:
+    sizes = _check_resolution(resolution)
+    if len(sizes) == 2:
+        return sizes[0], sizes[1]
+    w, h = _native.map_resolution(surface, sizes[0])
     return int(w), int(h)
 
 
@@ -225,7 +239,7 @@ def bake_maps(scene: SceneLike | BakedSurface, resolution: int | Sequence[int] =
         a surface already baked.
     resolution : int or (int, int), default 1024
         Texels on the longer side of the surface (the other side in proportion, at least 1),
-        or ``(width, height)``; at most 16384 each.
+        or ``(width, height)``; at most :data:`MAX_MAP_SIZE` (8192) each.
 
     Returns
     -------
@@ -257,6 +271,7 @@ def bake_maps(scene: SceneLike | BakedSurface, resolution: int | Sequence[int] =
     >>> maps.height.shape, maps.normal.shape, round(float(maps.height.min()), 6)
     ((65, 65), (65, 65, 3), -0.015)
     """
+    _check_resolution(resolution)
     surface = scene if isinstance(scene, BakedSurface) else _baked(_scene(scene))
     w, h = _resolution(surface, resolution)
     result = _native.bake_maps(surface, w, h)

@@ -316,6 +316,8 @@ class Path:
         d: str | None = None,
         tolerance: float | None = None,
     ) -> None:
+        if points is None and d is None:
+            raise TypeError("Path: expected points (a polyline) or d (SVG path data), got neither")
         object.__setattr__(
             self, "points", None if points is None else _points(points, "Path.points")
         )
@@ -356,7 +358,8 @@ class Path:
         >>> Path.from_svg("M 0.2 0.2 C 0.4 0.6 0.6 0.6 0.8 0.2 Z", "v").closed
         True
         """
-        return cls(None, profile, material, cap=cap, d=d, tolerance=tolerance)
+        return cls(None, profile, material, cap=cap, d=_string(d, "Path.from_svg d"),
+                   tolerance=tolerance)
 
     @classmethod
     def cubic(
@@ -1164,11 +1167,33 @@ def _pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return d
 
 
+#: Digits an integer in scene JSON may have before it is reported as out of range (Python's
+#: int() refuses more than 4300 by default, with a ValueError that names no field).
+_MAX_INT_DIGITS = 400
+
+#: How deeply scene data may nest (the schema itself needs 5 levels; a little room for
+#: newer keys): deeper data is reported instead of exhausting Python's recursion limit.
+MAX_NESTING = 32
+
+
+class _HugeInt(str):
+    """An integer literal of more than `_MAX_INT_DIGITS` digits, kept as text so that
+    :func:`_plain` can report it with its field path."""
+
+
+def _parse_int(text: str) -> int | _HugeInt:
+    return _HugeInt(text) if len(text.lstrip("-")) > _MAX_INT_DIGITS else int(text)
+
+
 def _loads(text: str) -> Any:
     try:
-        return json.loads(text, object_pairs_hook=_pairs)
+        return json.loads(text, object_pairs_hook=_pairs, parse_int=_parse_int)
     except json.JSONDecodeError as e:
         raise SceneError(f"not valid JSON: {e.msg} at line {e.lineno} column {e.colno}") from None
+    except RecursionError:
+        raise SceneError(
+            f"not valid scene JSON: nested too deeply (scenes nest at most {MAX_NESTING} levels)"
+        ) from None
 
 
 def _join(path: str, key: str) -> str:
@@ -1192,16 +1217,33 @@ def _nonfinite(x: float) -> str:
     return "NaN" if math.isnan(x) else ("Infinity" if x > 0 else "-Infinity")
 
 
-def _plain(value: Any, path: str) -> Any:
+def _plain(value: Any, path: str, depth: int = 0, active: frozenset[int] = frozenset()) -> Any:
     """`value` as plain JSON data (dict, list, str, int, float, bool, None), checked.
 
     Errors name the exact element, as the core's do: a NaN in a path's second point's y is
-    ``surface.paths[0].points[1][1]: expected a finite number, got NaN``.
+    ``surface.paths[0].points[1][1]: expected a finite number, got NaN``. Also caught here,
+    each with its field path: integers too large for a float, lone surrogates in strings
+    (which cannot become UTF-8), data nested deeper than :data:`MAX_NESTING` and containers
+    that contain themselves (`active` holds the ids of the containers being walked).
     """
-    if value is None or isinstance(value, (bool, str)):
+    if isinstance(value, _HugeInt):
+        raise _error(path, f"number out of range (an integer of {len(value.lstrip('-'))} digits)")
+    if value is None or isinstance(value, bool):
+        return value
+    if isinstance(value, str):
+        _check_text(value, path)
         return value
     if isinstance(value, numbers.Integral):
-        return int(value)
+        n = int(value)
+        if -(2**63) <= n < 2**64:
+            return n
+        # Beyond 64 bits the core reads a number as a float anyway; one too large even for
+        # that is an error here, where its field is known.
+        try:
+            return float(n)
+        except OverflowError:
+            digits = int(n.bit_length() * math.log10(2)) + 1
+            raise _error(path, f"number out of range (an integer of about {digits} digits)") from None
     if isinstance(value, numbers.Real):
         x = float(value)
         if not math.isfinite(x):
@@ -1209,6 +1251,15 @@ def _plain(value: Any, path: str) -> Any:
         return x
     if type(value).__name__ == "bool_":  # numpy.bool_
         return bool(value)
+    container = isinstance(value, (Mapping, list, tuple)) or (
+        hasattr(value, "tolist") and hasattr(value, "ndim")
+    )
+    if container:
+        if id(value) in active:
+            raise _error(path, "contains itself (a cycle); scene data must be a tree")
+        if depth >= MAX_NESTING:
+            raise _error(path, f"nested too deeply (scenes nest at most {MAX_NESTING} levels)")
+        active = active | {id(value)}
     if isinstance(value, Mapping):
         dups = getattr(value, "duplicates", ())
         if dups:
@@ -1217,16 +1268,30 @@ def _plain(value: Any, path: str) -> Any:
         for k, v in value.items():
             if not isinstance(k, str):
                 raise _error(path, f"keys must be strings, got {type(k).__name__} {k!r}")
-            out[k] = _plain(v, _join(path, k))
+            _check_text(k, path, key=True)
+            out[k] = _plain(v, _join(path, k), depth + 1, active)
         return out
     if hasattr(value, "tolist") and hasattr(value, "ndim"):  # numpy arrays
-        return _plain(value.tolist(), path)
+        return _plain(value.tolist(), path, depth, active)
     if isinstance(value, (list, tuple)):
-        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+        return [_plain(v, f"{path}[{i}]", depth + 1, active) for i, v in enumerate(value)]
     raise _error(
         path,
         f"expected JSON data (dict, list, str, number, bool or None), got {type(value).__name__}",
     )
+
+
+def _check_text(text: str, path: str, key: bool = False) -> None:
+    """Raise naming `path` if `text` cannot be UTF-8 (a lone surrogate such as ``"\\ud800"``)."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as e:
+        what = f"the key {text!r}" if key else "the string"
+        raise _error(
+            path,
+            f"{what} is not valid Unicode: a lone surrogate U+{ord(text[e.start]):04X} at "
+            f"index {e.start}",
+        ) from None
 
 
 def _normalize(d: Mapping[str, Any]) -> dict[str, Any]:

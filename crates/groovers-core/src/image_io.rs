@@ -140,13 +140,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
             "the path names no file",
         ))
     })?;
+    // Unique per write, not only per process: threads saving to one path at once must not
+    // share a temporary file (issue 14). create_new refuses a leftover of a killed process.
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let serial = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let tmp = dir.join(format!(
-        ".{}.{}.tmp",
+        ".{}.{}-{serial}.tmp",
         name.to_string_lossy(),
         std::process::id()
     ));
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = std::fs::File::create_new(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)

@@ -4,7 +4,8 @@
 //! Scene loading and validation ([`scene`]), the texture-space geometry of features
 //! ([`geometry`]), baking into the grid and data textures ([`bake`]), the camera model shared
 //! with the GPU renderer ([`camera`]), the CPU counterparts of the shader's stages ([`cpu`]),
-//! height and normal map baking ([`maps`]) and image output ([`image_io`]). No GPU and no Python
+//! height and normal map baking ([`maps`]), image output ([`image_io`]) and the resource
+//! limits checked before a bake ([`limits`]). No GPU and no Python
 //! here.
 
 pub mod bake;
@@ -13,6 +14,7 @@ pub mod cpu;
 pub mod error;
 pub mod geometry;
 pub mod image_io;
+pub mod limits;
 pub mod maps;
 pub mod scene;
 

@@ -6,8 +6,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::time::Instant;
 
-/// The largest width or height of a map (as for renders).
-const MAX_MAP_SIZE: u32 = 16384;
+/// The largest width or height of a map (groovers.maps.MAX_MAP_SIZE: 2 GiB of arrays).
+const MAX_MAP_SIZE: u32 = 8192;
 
 fn check_size(name: &str, n: u32) -> PyResult<()> {
     if !(1..=MAX_MAP_SIZE).contains(&n) {

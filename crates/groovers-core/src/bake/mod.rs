@@ -101,26 +101,31 @@ fn cell_flags(
     flags
 }
 
+/// The grid a bake of `surface` on `mesh` uses: `surface.grid` as given, or for "auto" cells
+/// about the mean feature width (shared with [`crate::limits`], which checks it first).
+pub fn layout_for(surface: &Surface, mesh: &Mesh) -> GridLayout {
+    let mean_width = (!surface.paths.is_empty()).then(|| {
+        surface
+            .paths
+            .iter()
+            .map(|p| ProfileShape::new(&surface.profiles[p.profile].1).width())
+            .sum::<f64>()
+            / surface.paths.len() as f64
+    });
+    GridLayout::resolve(surface.grid, mesh.uv_extent(), mean_width)
+}
+
 impl BakedSurface {
     /// Bakes `surface` as applied to `mesh`.
     pub fn bake(surface: &Surface, mesh: &Mesh) -> Result<Self, PackError> {
         let started = Instant::now();
-        let extent = mesh.uv_extent();
         let epsilon = 1e-6 * mesh.scale();
         let shapes: Vec<ProfileShape> = surface
             .profiles
             .iter()
             .map(|(_, p)| ProfileShape::new(p))
             .collect();
-        let mean_width = (!surface.paths.is_empty()).then(|| {
-            surface
-                .paths
-                .iter()
-                .map(|p| shapes[p.profile].width())
-                .sum::<f64>()
-                / surface.paths.len() as f64
-        });
-        let grid = GridLayout::resolve(surface.grid, extent, mean_width);
+        let grid = layout_for(surface, mesh);
         let strips: Vec<(f64, f64)> = shapes.iter().map(|s| (s.x_min, s.x_max)).collect();
         let segments = build_segments(surface, &strips, epsilon);
         let footprints: Vec<Footprint> = segments

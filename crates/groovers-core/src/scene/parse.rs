@@ -15,6 +15,13 @@ use serde_json::{Map, Value};
 /// Largest image side and grid side accepted (lavapipe's texture limit).
 pub const MAX_DIMENSION: u64 = 16384;
 
+/// Largest world coordinate (camera and light positions) and plane size accepted: far inside
+/// f32's range, so that the GPU's products of coordinates stay finite.
+pub const MAX_COORDINATE: f64 = 1e18;
+
+/// Smallest plane size accepted (ε = 1e-6 of it stays a normal f32).
+pub const MIN_SIZE: f64 = 1e-18;
+
 /// Most lights a scene may have (the shader's fixed light array).
 pub const MAX_LIGHTS: usize = 8;
 
@@ -41,6 +48,7 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
     check_version(&top)?;
     let mesh = parse_mesh(&top.required("mesh")?)?;
     let (surface, path_sources) = parse_surface(&top.required("surface")?, mesh.scale())?;
+    crate::limits::check_bake(&surface, &mesh)?;
     let view = parse_view(&top)?;
     Ok(Scene {
         path_sources,
@@ -127,9 +135,9 @@ fn parse_camera(node: &Node) -> SceneResult<Camera> {
         "fov_y_deg",
         "ortho_height",
     ])?;
-    let eye = obj.required("eye")?.vec3()?;
+    let eye = obj.required("eye")?.position()?;
     let target_node = obj.required("target")?;
-    let target = target_node.vec3()?;
+    let target = target_node.position()?;
     let forward = target - eye;
     if forward.length() == 0.0 {
         return Err(target_node.error("must differ from camera.eye (the view direction is zero)"));
@@ -203,7 +211,7 @@ fn parse_light(node: &Node) -> SceneResult<Light> {
         "point" => {
             let obj = node.object(&["type", "position", "color", "intensity"])?;
             Ok(Light::Point {
-                position: obj.required("position")?.vec3()?,
+                position: obj.required("position")?.position()?,
                 color: obj
                     .optional("color")
                     .map_or(Ok(DVec3::ONE), |n| n.color3())?,
@@ -230,6 +238,13 @@ fn parse_mesh(node: &Node) -> SceneResult<Mesh> {
                     if !(size.x > 0.0 && size.y > 0.0) {
                         return Err(n.error(format!(
                             "must be positive in both directions, got [{}, {}]",
+                            size.x, size.y
+                        )));
+                    }
+                    if size.max_element() > MAX_COORDINATE || size.min_element() < MIN_SIZE {
+                        return Err(n.error(format!(
+                            "must lie between {MIN_SIZE:e} and {MAX_COORDINATE:e} in both \
+                             directions (the GPU computes in f32), got [{:e}, {:e}]",
                             size.x, size.y
                         )));
                     }
@@ -871,10 +886,25 @@ impl<'a> Node<'a> {
         self.numbers::<3>("[x, y, z]").map(DVec3::from)
     }
 
+    /// A point in world space, each coordinate within ±[`MAX_COORDINATE`].
+    fn position(&self) -> SceneResult<DVec3> {
+        let v = self.vec3()?;
+        if v.abs().max_element() > MAX_COORDINATE {
+            return Err(self.error(format!(
+                "coordinates must lie within ±{MAX_COORDINATE:e} (the GPU computes in f32), got \
+                 [{:e}, {:e}, {:e}]",
+                v.x, v.y, v.z
+            )));
+        }
+        Ok(v)
+    }
+
+    /// A direction: any non-zero vector, scaled so that normalising it cannot overflow.
     fn nonzero_vec3(&self) -> SceneResult<DVec3> {
         let v = self.vec3()?;
-        if v.length() > 0.0 {
-            Ok(v)
+        let largest = v.abs().max_element();
+        if largest > 0.0 {
+            Ok(v / largest)
         } else {
             Err(self.error("must not be the zero vector"))
         }
