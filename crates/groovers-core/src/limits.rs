@@ -96,7 +96,17 @@ pub fn check_bake(surface: &Surface, mesh: &Mesh) -> SceneResult<BakeSize> {
         exact: false,
     };
     if !size.fits() {
-        let (entries, list_texels) = exact_lists(surface, &shapes, &grid, epsilon);
+        let base = fixed + segment_texels;
+        let over = |entries: u64, texels: u64| {
+            let partial = BakeSize {
+                cells,
+                entries,
+                texels: base + texels,
+                exact: true,
+            };
+            !partial.fits()
+        };
+        let (entries, list_texels) = exact_lists(surface, &shapes, &grid, epsilon, over);
         size = BakeSize {
             cells,
             entries,
@@ -169,24 +179,33 @@ fn entry_bound(
 }
 
 /// (cell-list entries, list texels), counted exactly as the bake will rasterise the
-/// footprints, one segment at a time (memory: a count per cell, at most 64 MiB).
+/// footprints, one segment at a time (memory: a count per cell, at most 64 MiB). Stops early,
+/// with the counts so far, once `over(entries, texels)` says the bake cannot fit anyway.
 fn exact_lists(
     surface: &Surface,
     shapes: &[ProfileShape],
     grid: &GridLayout,
     eps: f64,
+    over: impl Fn(u64, u64) -> bool,
 ) -> (u64, u64) {
     let strips: Vec<(f64, f64)> = shapes.iter().map(|s| (s.x_min, s.x_max)).collect();
     let mut counts = vec![0u32; grid.cell_count()];
-    let mut entries = 0u64;
+    let (mut entries, mut texels) = (0u64, 0u64);
     for s in build_segments(surface, &strips, eps) {
         let shape = &shapes[s.profile];
         for c in grid.cells_touching_footprint(&footprint(&s, shape.x_min, shape.x_max), eps) {
-            counts[c as usize] += 1;
+            let n = &mut counts[c as usize];
+            // A list of n entries takes ceil(n / 4) texels: one more at 1, 5, 9, ...
+            if *n % 4 == 0 {
+                texels += 1;
+            }
+            *n += 1;
             entries += 1;
         }
+        if over(entries, texels) {
+            break;
+        }
     }
-    let texels = counts.iter().map(|&n| n.div_ceil(4) as u64).sum();
     (entries, texels)
 }
 
@@ -247,7 +266,9 @@ mod tests {
             .iter()
             .map(|(_, p)| ProfileShape::new(p))
             .collect();
-        let exact = exact_lists(&s.surface, &shapes, &baked.grid, baked.epsilon);
+        let exact = exact_lists(&s.surface, &shapes, &baked.grid, baked.epsilon, |_, _| {
+            false
+        });
         assert_eq!(exact.0, baked.lists.items.len() as u64);
     }
 }
