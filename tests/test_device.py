@@ -52,8 +52,10 @@ def test_cli_info_adapter(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_cli_info_needs_a_scene_or_adapter(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["info"]) == 2
-    assert capsys.readouterr().err.strip() == "groovers: error: info: give SCENE.json, or --adapter"
+    with pytest.raises(SystemExit) as e:
+        main(["info"])
+    assert e.value.code == 2
+    assert capsys.readouterr().err.strip().endswith("error: info: give SCENE.json, or --adapter")
 
 
 class _GlOnly:

@@ -17,8 +17,9 @@ height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL convention: gree
 normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
 
 Exit status: 0 on success; 2 for a usage error, a scene file that cannot be read or is invalid,
-or no GPU adapter (the message, "groovers: error: ...", names the field path or says how to get
-an adapter); 1 when rendering or writing an output fails.
+an output that cannot be written (every output's folder is checked before any work), or no GPU
+adapter (the message, one line "groovers: error: ...", names the field path or says how to get
+an adapter); 1 when rendering or writing an output fails. Outputs are written all or none.
 """
 
 from __future__ import annotations
@@ -270,8 +271,6 @@ def _info(args: argparse.Namespace) -> int:
         _adapter_info(args.json)
         if args.scene is None:
             return 0
-    elif args.scene is None:
-        raise _Failure("info: give SCENE.json, or --adapter", 2)
     scene = _load(args.scene)
     try:
         stats = info(scene)
@@ -364,6 +363,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "render" and args.output is None and not args.aov:
         parser.error("render: nothing to write; give -o OUT.png and/or --aov NAME=PATH")
+    if args.command == "info" and args.scene is None and not args.adapter:
+        parser.error("info: give SCENE.json, or --adapter")
     try:
         if args.command == "render":
             return _render(args)

@@ -235,20 +235,24 @@ mod tests {
         assert!(parse_scene_json(&scene("[4096, 4096]", "", 0.02)).is_ok());
     }
 
+    // Refusing features that cover too many cells takes at least 2^24 cell visits (a debug
+    // build spends minutes on that): tests/test_limits.py does it in a release build.
+
     #[test]
-    fn features_covering_too_many_cells_are_refused_naming_the_paths() {
-        // Five plane-wide features on a 4096² grid: about 5 × 2^24 list entries.
-        let paths = (0..5)
-            .map(|k| {
-                format!(
-                    r#"{{"points": [[0, {y}], [1, {y}]], "profile": "v"}}"#,
-                    y = 0.1 + 0.2 * k as f64
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(",");
-        let e = parse_scene_json(&scene("[4096, 4096]", &paths, 2.0)).unwrap_err();
-        assert_eq!(e.path, "surface.paths", "{e}");
+    fn the_exact_count_stops_once_over() {
+        let paths = r#"{"points": [[0.1, 0.5], [0.9, 0.5]], "profile": "v"},
+                       {"points": [[0.5, 0.1], [0.5, 0.9]], "profile": "v"}"#;
+        let s = parse_scene_json(&scene("[32, 32]", paths, 0.05)).unwrap();
+        let shapes: Vec<ProfileShape> = s
+            .surface
+            .profiles
+            .iter()
+            .map(|(_, p)| ProfileShape::new(p))
+            .collect();
+        let grid = layout_for(&s.surface, &s.mesh);
+        let all = exact_lists(&s.surface, &shapes, &grid, 1e-6, |_, _| false);
+        let first = exact_lists(&s.surface, &shapes, &grid, 1e-6, |entries, _| entries > 0);
+        assert!(0 < first.0 && first.0 < all.0, "{first:?} {all:?}");
     }
 
     #[test]
@@ -259,7 +263,8 @@ mod tests {
         let size = check_bake(&s.surface, &s.mesh).unwrap();
         let baked = crate::BakedSurface::bake(&s.surface, &s.mesh).unwrap();
         assert!(size.entries >= baked.lists.items.len() as u64);
-        assert!(size.texels >= baked.textures.data_texels.len() as u64);
+        let width = u64::from(crate::bake::pack::DATA_TEXTURE_WIDTH);
+        assert!(size.texels.div_ceil(width) * width >= baked.textures.data_texels.len() as u64);
         let shapes: Vec<ProfileShape> = s
             .surface
             .profiles
