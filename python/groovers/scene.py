@@ -1173,7 +1173,7 @@ _MAX_INT_DIGITS = 400
 
 #: How deeply scene data may nest (the schema itself needs 5 levels; a little room for
 #: newer keys): deeper data is reported instead of exhausting Python's recursion limit.
-MAX_NESTING = 32
+_MAX_NESTING = 32
 
 
 class _HugeInt(str):
@@ -1192,7 +1192,7 @@ def _loads(text: str) -> Any:
         raise SceneError(f"not valid JSON: {e.msg} at line {e.lineno} column {e.colno}") from None
     except RecursionError:
         raise SceneError(
-            f"not valid scene JSON: nested too deeply (scenes nest at most {MAX_NESTING} levels)"
+            f"not valid scene JSON: nested too deeply (scenes nest at most {_MAX_NESTING} levels)"
         ) from None
 
 
@@ -1223,7 +1223,7 @@ def _plain(value: Any, path: str, depth: int = 0, active: frozenset[int] = froze
     Errors name the exact element, as the core's do: a NaN in a path's second point's y is
     ``surface.paths[0].points[1][1]: expected a finite number, got NaN``. Also caught here,
     each with its field path: integers too large for a float, lone surrogates in strings
-    (which cannot become UTF-8), data nested deeper than :data:`MAX_NESTING` and containers
+    (which cannot become UTF-8), data nested deeper than :data:`_MAX_NESTING` and containers
     that contain themselves (`active` holds the ids of the containers being walked).
     """
     if isinstance(value, _HugeInt):
@@ -1257,8 +1257,8 @@ def _plain(value: Any, path: str, depth: int = 0, active: frozenset[int] = froze
     if container:
         if id(value) in active:
             raise _error(path, "contains itself (a cycle); scene data must be a tree")
-        if depth >= MAX_NESTING:
-            raise _error(path, f"nested too deeply (scenes nest at most {MAX_NESTING} levels)")
+        if depth >= _MAX_NESTING:
+            raise _error(path, f"nested too deeply (scenes nest at most {_MAX_NESTING} levels)")
         active = active | {id(value)}
     if isinstance(value, Mapping):
         dups = getattr(value, "duplicates", ())
