@@ -1,6 +1,7 @@
 """Resource limits are checked before work (issue 14): refused inputs name the field and the
-limit, and the peak memory of a process refusing them stays under 256 MiB (measured with
-getrusage in a fresh subprocess each)."""
+limit, and the peak memory of a process refusing them stays under 256 MiB (measured in a fresh
+subprocess each: its VmHWM on Linux, since getrusage's ru_maxrss survives exec and would count
+the pytest process it was forked from; getrusage elsewhere)."""
 
 from __future__ import annotations
 
@@ -47,7 +48,12 @@ def _peak(call: str) -> tuple[float, str]:
             print("accepted")
         except (groovers.SceneError, ValueError) as e:
             print(f"{{type(e).__name__}}: {{e}}")
-        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+        try:
+            with open("/proc/self/status") as f:
+                hwm = [line for line in f if line.startswith("VmHWM:")][0]
+            print(int(hwm.split()[1]) / 1024)
+        except OSError:
+            print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
     """)
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                           timeout=120, check=True)
