@@ -4,7 +4,8 @@ Usage::
 
     groovers render SCENE.json -o out.png [--width W] [--height H]
                    [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B]
-    groovers info SCENE.json [--json]
+    groovers info SCENE.json [--json] [--adapter]
+    groovers info --adapter
     groovers bake-maps SCENE.json -o DIR [--resolution N]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
@@ -16,23 +17,26 @@ height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL convention: gree
 normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
 
 Exit status: 0 on success; 2 for a usage error, a scene file that cannot be read or is invalid,
-or no GPU adapter (the message, "groovers: error: ...", names the field path or says how to get
-an adapter); 1 when rendering or writing an output fails.
+an output that cannot be written (every output's folder is checked before any work), or no GPU
+adapter (the message, one line "groovers: error: ...", names the field path or says how to get
+an adapter); 1 when rendering or writing an output fails. Outputs are written all or none.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import secrets
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
-from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
-from groovers.maps import bake_maps
+from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
+from groovers.maps import MAX_MAP_SIZE, bake_maps
 from groovers.scene import Scene
 
 __all__ = ["main"]
@@ -56,6 +60,20 @@ def _image_size(text: str) -> int:
     if not 1 <= n <= MAX_IMAGE_SIZE:
         raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_IMAGE_SIZE}, got {n}")
     return n
+
+
+def _map_size(text: str) -> int:
+    n = _image_size(text)
+    if n > MAX_MAP_SIZE:
+        raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_MAP_SIZE}, got {n}")
+    return n
+
+
+def _color_output(text: str) -> str:
+    ext = os.path.splitext(text)[1].lower()
+    if ext not in (".png", ".npy", ".exr"):
+        raise argparse.ArgumentTypeError(f"{text!r}: write the colour image to .png, .npy or .exr")
+    return text
 
 
 def _aov_output(text: str) -> tuple[str, str]:
@@ -92,7 +110,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Render SCENE.json; -o writes the colour image, --aov NAME=PATH the others.",
     )
     r.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
-    r.add_argument("-o", "--output", metavar="OUT.png", help="where to write the colour image")
+    r.add_argument("-o", "--output", metavar="OUT.png", type=_color_output,
+                   help="where to write the colour image (.png, .npy or .exr)")
     r.add_argument("--width", type=_image_size, metavar="W", help="image width (default: the scene's)")
     r.add_argument("--height", type=_image_size, metavar="H", help="image height (default: the scene's)")
     r.add_argument(
@@ -111,8 +130,10 @@ def _parser() -> argparse.ArgumentParser:
         description="Bake SCENE.json's surface and print the grid size, segment counts and "
         "texture sizes.",
     )
-    i.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    i.add_argument("scene", metavar="SCENE.json", nargs="?", help="scene file (version 1)")
     i.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    i.add_argument("--adapter", action="store_true",
+                   help="show the GPU adapter that rendering with --backend auto uses")
 
     b = commands.add_parser(
         "bake-maps",
@@ -124,8 +145,8 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     b.add_argument("-o", "--output", metavar="DIR", required=True,
                    help="folder to write the maps into (created if missing)")
-    b.add_argument("--resolution", type=_image_size, default=2048, metavar="N",
-                   help="texels on the surface's longer side (default: 2048)")
+    b.add_argument("--resolution", type=_map_size, default=2048, metavar="N",
+                   help=f"texels on the surface's longer side, 1 to {MAX_MAP_SIZE} (default: 2048)")
 
     bench = commands.add_parser(
         "bench",
@@ -155,11 +176,53 @@ def _load(path: str) -> Scene:
         raise _Failure(f"{path}: {e}", 2) from None
 
 
+def _check_output(path: str) -> None:
+    """Refuse, before any work, an output that cannot be written: a folder that does not
+    exist or is not writable, or a path that is a folder."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise _Failure(f"cannot write {path}: it is a folder", 2)
+    if not os.path.isdir(folder):
+        raise _Failure(f"cannot write {path}: no such folder {folder}", 2)
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot write {path}: the folder {folder} is not writable", 2)
+
+
+def _write_all(frame: Any, outputs: list[tuple[str, str]]) -> None:
+    """Write every output or none: each goes to a temporary file beside it first, and only
+    when all are written are they moved into place (a failure removes the temporary files)."""
+    staged: list[tuple[str, str]] = []
+    try:
+        for name, path in outputs:
+            folder, base = os.path.split(os.path.abspath(path))
+            ext = os.path.splitext(base)[1]
+            tmp = os.path.join(folder, f".{base}.{secrets.token_hex(6)}.partial{ext}")
+            staged.append((tmp, path))
+            try:
+                frame.save(tmp, name)
+            except (OSError, GrooversError) as e:
+                detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+                raise _Failure(f"cannot write {path}: {detail}", 1) from None
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
 def _render(args: argparse.Namespace) -> int:
     outputs: list[tuple[str, str]] = []
     if args.output is not None:
         outputs.append(("color", args.output))
     outputs.extend(args.aov)
+    seen: set[str] = set()
+    for _, path in outputs:
+        key = os.path.normcase(os.path.abspath(path))
+        if key in seen:
+            raise _Failure(f"{path} is given as more than one output", 2)
+        seen.add(key)
+        _check_output(path)
     scene = _load(args.scene)
     aovs = tuple(dict.fromkeys(name for name, _ in outputs))
     try:
@@ -172,12 +235,8 @@ def _render(args: argparse.Namespace) -> int:
         raise _Failure(f"rendering failed: {e}", 1) from None
     except ValueError as e:  # e.g. the scene's own render size is out of range
         raise _Failure(f"{args.scene}: {e}", 2) from None
+    _write_all(frame, outputs)
     for name, path in outputs:
-        try:
-            frame.save(path, name)
-        except (OSError, GrooversError) as e:
-            detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-            raise _Failure(f"cannot write {path}: {detail}", 1) from None
         print(f"wrote {path} ({name}, {frame.width}x{frame.height})")
     return 0
 
@@ -195,7 +254,23 @@ def _texture(t: Any) -> str:
     return f"{t['width']} x {t['height']} {t['format']}, {_bytes(int(t['bytes']))}"
 
 
+def _adapter_info(as_json: bool) -> None:
+    try:
+        a = adapter("auto")
+    except NoAdapterError as e:
+        raise _Failure(str(e), 2) from None
+    if as_json:
+        print(json.dumps({"adapter": a}, indent=2))
+        return
+    print(f"adapter  {a['name']} ({a['backend']}, {a['device_type']}; driver {a['driver']}; "
+          f"textures up to {a['max_texture_side']} texels a side)")
+
+
 def _info(args: argparse.Namespace) -> int:
+    if args.adapter:
+        _adapter_info(args.json)
+        if args.scene is None:
+            return 0
     scene = _load(args.scene)
     try:
         stats = info(scene)
@@ -230,10 +305,18 @@ def _info(args: argparse.Namespace) -> int:
 
 
 def _bake_maps(args: argparse.Namespace) -> int:
+    out = os.path.abspath(args.output)
+    existing = out
+    while not os.path.exists(existing):
+        existing = os.path.dirname(existing)
+    if not os.path.isdir(existing):
+        raise _Failure(f"cannot write the maps to {args.output}: {existing} is not a folder", 2)
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot write the maps to {args.output}: {existing} is not writable", 2)
     scene = _load(args.scene)
     try:
         maps = bake_maps(scene, args.resolution)
-    except SceneError as e:
+    except (SceneError, ValueError) as e:
         raise _Failure(f"{args.scene}: {e}", 2) from None
     except GrooversError as e:
         raise _Failure(f"baking maps failed: {e}", 1) from None
@@ -280,6 +363,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "render" and args.output is None and not args.aov:
         parser.error("render: nothing to write; give -o OUT.png and/or --aov NAME=PATH")
+    if args.command == "info" and args.scene is None and not args.adapter:
+        parser.error("info: give SCENE.json, or --adapter")
     try:
         if args.command == "render":
             return _render(args)

@@ -57,7 +57,8 @@ fn fs_first(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         // The trace pass writes this pixel's colour.
         return vec4<f32>(0.0);
     }
-    let x = ray_at(r, t0);
+    // Exactly the point the tracer finds (pixel.wgsl restarts the ray at the proxy, h = 0).
+    let x = vec3<f32>(ray_at(r, t0).xy, frame.proxy.z);
     let n = vec3<f32>(0.0, 0.0, 1.0);
     let m = load_material(h, h.base_material);
     var color = frame.ambient.xyz * m.diffuse;
