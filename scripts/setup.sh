@@ -32,7 +32,11 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust
 
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10" "pillow>=10"
+# The runtime dependencies and the test extra of pyproject.toml (tests/test_packaging.py checks
+# that this list keeps up with it).
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "svgelements>=1.9" "tqdm>=4.66" \
+    "pytest>=8" "mypy>=1.10" "pillow>=10" "OpenEXR>=3.2" "ipykernel>=6.29" "nbformat>=5.10" \
+    "nbclient>=0.10"
 # In place (the extension lands in python/groovers/), so the tests run against this checkout.
 .venv/bin/maturin develop --release --quiet
 echo "setup: done; groovers is installed in .venv (try: .venv/bin/groovers --help)"

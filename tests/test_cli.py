@@ -101,9 +101,10 @@ def test_render_into_a_missing_folder_fails_cleanly(
 ) -> None:
     scene = write_scene(tmp_path, grooved(width=8, height=6))
     code = main(["render", str(scene), "-o", str(tmp_path / "missing" / "out.png")])
-    assert code == 1
+    assert code == 2  # bad input, found before rendering
     err = capsys.readouterr().err
     assert err.startswith("groovers: error: cannot write ") and "Traceback" not in err
+    assert "no such folder" in err
     assert not (tmp_path / "missing").exists()
 
 

@@ -26,6 +26,12 @@ from __future__ import annotations
 
 from importlib import metadata as _metadata
 
+# Before the native module is loaded: the Vulkan loader's window-system code must find an
+# XDG_RUNTIME_DIR, or it prints an error on stderr whenever a Renderer is made.
+from groovers._runtime_dir import ensure_runtime_dir as _ensure_runtime_dir
+
+_ensure_runtime_dir()
+
 from groovers._native import BakedSurface, Renderer
 from groovers.errors import GrooversError, MissingAOVError, NoAdapterError, RenderError, SceneError
 from groovers.frame import AOVS, Frame

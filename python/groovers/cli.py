@@ -3,9 +3,11 @@
 Usage::
 
     groovers render SCENE.json -o out.png [--width W] [--height H]
-                   [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B]
+                   [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B] [--quiet]
     groovers info SCENE.json [--json]
-    groovers bake-maps SCENE.json -o DIR [--resolution N]
+    groovers bake-maps SCENE.json -o DIR [--resolution N] [--quiet]
+    groovers import-svg DRAWING.svg -o SCENE.json [--size SX [SY]] [--profile POINTS]
+                   [--profiles TABLE.json] [--no-fit] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -15,9 +17,16 @@ written atomically.
 height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL convention: green up),
 normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
 
-Exit status: 0 on success; 2 for a usage error, a scene file that cannot be read or is invalid,
-or no GPU adapter (the message, "groovers: error: ...", names the field path or says how to get
-an adapter); 1 when rendering or writing an output fails.
+``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
+:meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
+stroke as drawn and half as deep.
+
+Every output path is checked before any work starts (a known extension, an existing writable
+folder). Successful commands print what they wrote on stdout and nothing on stderr; ``--quiet``
+prints nothing. Work that takes longer than about a second shows a progress bar on stderr when
+stderr is a terminal (never with ``--quiet``).
+
+Exit status (also in ``groovers --help``): see :data:`EXIT_STATUS`.
 """
 
 from __future__ import annotations
@@ -27,17 +36,42 @@ import json
 import os
 import sys
 from collections.abc import Sequence
-from typing import Any, NoReturn
+from typing import Any, Final, NoReturn
 
+from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, info, render
-from groovers.maps import bake_maps
-from groovers.scene import Scene
+from groovers.maps import MAP_FILES, bake_maps
+from groovers.scene import (
+    Camera,
+    DirectionalLight,
+    Plane,
+    Profile,
+    RenderSettings,
+    Scene,
+    Surface,
+)
 
-__all__ = ["main"]
+__all__ = ["EXIT_STATUS", "main"]
 
 _PROG = "groovers"
+
+#: What the exit codes mean; printed at the end of every command's ``--help``.
+EXIT_STATUS: Final = """\
+exit status:
+  0  success
+  1  the work itself failed (rendering on the GPU, or writing a file that had been checked)
+  2  bad input: a usage error, a scene or SVG file that cannot be read or is invalid (the
+     message names the field), an output path that cannot be written (checked before any
+     work), or no GPU adapter (the message says how to get one)"""
+
+#: Seconds of work before the progress bar appears.
+_PROGRESS_DELAY = 1.0
+
+#: The profile `import-svg` sweeps each stroke with by default: a V-groove across the unit
+#: strip, half as deep as wide (scaled to each stroke's width unless --no-fit).
+_DEFAULT_SVG_PROFILE: Final = ((-0.5, 0.0), (0.0, -0.5), (0.5, 0.0))
 
 
 class _Failure(Exception):
@@ -76,23 +110,78 @@ def _aov_output(text: str) -> tuple[str, str]:
     return name, path
 
 
+def _color_output(path: str) -> str:
+    """``render -o``: the colour image's file, checked like an ``--aov`` (by its extension)."""
+    return _aov_output(f"color={path}")[1]
+
+
+def _scene_output(path: str) -> str:
+    """``import-svg -o``: a scene file, which must be named ``.json``."""
+    if os.path.splitext(path)[1].lower() != ".json":
+        raise argparse.ArgumentTypeError(f"{path!r}: write the scene to a .json file")
+    return path
+
+
+def _svg_size(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (x > 0 and x < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be positive and finite, got {text!r}")
+    return x
+
+
+def _profile_points(text: str) -> Profile:
+    """``--profile "-0.5,0 0,-0.5 0.5,0"``: the points of a profile, x,y pairs."""
+    points = []
+    for pair in text.split():
+        x, sep, y = pair.partition(",")
+        try:
+            points.append((float(x), float(y)))
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise argparse.ArgumentTypeError(
+                f"expected x,y pairs separated by spaces, e.g. '-0.5,0 0,-0.5 0.5,0', got {text!r}"
+            )
+    if len(points) < 2:
+        raise argparse.ArgumentTypeError(f"a profile needs at least 2 points, got {text!r}")
+    return Profile(points)
+
+
+def _epilog(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """`parser` with the exit codes at the end of its --help, laid out as written."""
+    parser.epilog = EXIT_STATUS
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    return parser
+
+
+def _quiet(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "-q", "--quiet", action="store_true",
+        help="print nothing but errors (no list of files written, no progress bar)",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     from groovers import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _epilog(argparse.ArgumentParser(
         prog=_PROG,
         description="Render path-based surface detail (Bosch & Patow) from scene v1 files.",
-    )
+    ))
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    r = commands.add_parser(
+    r = _epilog(commands.add_parser(
         "render",
         help="render a scene to PNG (and other AOVs to .npy / .exr)",
         description="Render SCENE.json; -o writes the colour image, --aov NAME=PATH the others.",
-    )
+    ))
     r.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
-    r.add_argument("-o", "--output", metavar="OUT.png", help="where to write the colour image")
+    r.add_argument("-o", "--output", type=_color_output, metavar="OUT.png",
+                   help="where to write the colour image (.png, or .npy / .exr)")
     r.add_argument("--width", type=_image_size, metavar="W", help="image width (default: the scene's)")
     r.add_argument("--height", type=_image_size, metavar="H", help="image height (default: the scene's)")
     r.add_argument(
@@ -104,28 +193,32 @@ def _parser() -> argparse.ArgumentParser:
         help=f"also write AOV NAME ({', '.join(AOVS)}) to PATH (.npy or .exr); repeatable",
     )
     r.add_argument("--backend", choices=BACKENDS, default="auto", help="wgpu backend (default: auto)")
+    _quiet(r)
 
-    i = commands.add_parser(
+    i = _epilog(commands.add_parser(
         "info",
         help="bake a scene and show its grid and texture statistics",
         description="Bake SCENE.json's surface and print the grid size, segment counts and "
         "texture sizes.",
-    )
+    ))
     i.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     i.add_argument("--json", action="store_true", help="print the statistics as JSON")
 
-    b = commands.add_parser(
+    b = _epilog(commands.add_parser(
         "bake-maps",
         help="bake height and normal maps (EXR and 16-bit PNG) for engines without the shader",
         description="Bake SCENE.json's surface into height, normal and material maps seen from "
         "above, and write height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL "
         "convention: green up), normal.exr and maps.json into DIR.",
-    )
+    ))
     b.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     b.add_argument("-o", "--output", metavar="DIR", required=True,
                    help="folder to write the maps into (created if missing)")
     b.add_argument("--resolution", type=_image_size, default=2048, metavar="N",
                    help="texels on the surface's longer side (default: 2048)")
+    _quiet(b)
+
+    _import_svg_parser(commands)
 
     bench = commands.add_parser(
         "bench",
@@ -136,6 +229,91 @@ def _parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("bench_args", nargs=argparse.REMAINDER, help="options of the bench")
     return parser
+
+
+def _import_svg_parser(commands: Any) -> None:
+    """The ``import-svg`` subcommand's arguments."""
+    points = " ".join(f"{x:g},{y:g}" for x, y in _DEFAULT_SVG_PROFILE)
+    s = _epilog(commands.add_parser(
+        "import-svg",
+        help="make a scene file from the stroked shapes of an SVG drawing (e.g. Inkscape's)",
+        description="Read DRAWING.svg (units, viewBox, transforms, groups; path, line, "
+        "polyline, polygon, rect, circle and ellipse) and write a scene whose features are its "
+        "stroked shapes, y flipped so that it appears as drawn, seen from above. By default "
+        "every stroke is a V-groove exactly as wide as the stroke as drawn.",
+    ))
+    s.add_argument("svg", metavar="DRAWING.svg", help="the SVG file")
+    s.add_argument("-o", "--output", type=_scene_output, metavar="SCENE.json", required=True,
+                   help="the scene file to write")
+    s.add_argument("--size", type=_svg_size, nargs="+", metavar="S",
+                   help="the plane's size: SX SY, or one number for the longer side "
+                   "(default: 1 on the longer side, the page's proportions)")
+    s.add_argument("--profile", type=_profile_points, metavar="POINTS",
+                   help=f"the profile of every stroke as x,y pairs (default: '{points}', a "
+                   "V-groove across the unit strip)")
+    s.add_argument("--profiles", metavar="TABLE.json",
+                   help='profiles by element: a JSON object of "#id", ".class" or "*" to '
+                   '{"points": [[x, y], ...]} (an id or class of the element or of a group '
+                   "around it; see Surface.from_svg_file)")
+    s.add_argument("--no-fit", dest="fit", action="store_false",
+                   help="use the profiles as given (texture units) instead of scaling each to "
+                   "its stroke's width")
+    _quiet(s)
+
+
+def _check_file_output(path: str) -> None:
+    """Raise a _Failure (exit 2) unless `path` can be written: its folder exists and is
+    writable, and it is not itself a folder."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise _Failure(f"cannot write {path}: it is a folder", 2)
+    if not os.path.isdir(folder):
+        raise _Failure(f"cannot write {path}: no such folder {folder}", 2)
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot write {path}: the folder {folder} is not writable", 2)
+
+
+def _check_outputs(paths: Sequence[str]) -> None:
+    """Check every output file before any work starts; two outputs may not share a file."""
+    seen: dict[str, str] = {}
+    for path in paths:
+        real = os.path.realpath(path)
+        if real in seen:
+            raise _Failure(f"{path} is given twice as an output (also as {seen[real]})", 2)
+        seen[real] = path
+        _check_file_output(path)
+
+
+def _check_output_folder(folder: str) -> None:
+    """A folder to write into: an existing writable one, or one that can be created (its
+    nearest existing parent is a writable folder)."""
+    if os.path.exists(folder):
+        if not os.path.isdir(folder):
+            raise _Failure(f"cannot write into {folder}: it is not a folder", 2)
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise _Failure(f"cannot write into {folder}: it is not writable", 2)
+        for name in MAP_FILES:
+            if os.path.isdir(os.path.join(folder, name)):
+                raise _Failure(f"cannot write {os.path.join(folder, name)}: it is a folder", 2)
+        return
+    parent = os.path.dirname(os.path.abspath(folder))
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot create {folder}: {parent} is not a writable folder", 2)
+
+
+def _progress(args: argparse.Namespace, stages: int) -> Progress:
+    """The progress bar of a command: on stderr, only where stderr is a terminal, never with
+    --quiet."""
+    enabled = not getattr(args, "quiet", False) and sys.stderr.isatty()
+    return Progress(stages, enabled=enabled, file=sys.stderr, delay=_PROGRESS_DELAY)
+
+
+def _say(args: argparse.Namespace, line: str) -> None:
+    """Print a line of a command's report on stdout, unless --quiet."""
+    if not getattr(args, "quiet", False):
+        print(line)
 
 
 def _load(path: str) -> Scene:
@@ -160,10 +338,22 @@ def _render(args: argparse.Namespace) -> int:
     if args.output is not None:
         outputs.append(("color", args.output))
     outputs.extend(args.aov)
-    scene = _load(args.scene)
-    aovs = tuple(dict.fromkeys(name for name, _ in outputs))
+    _check_outputs([path for _, path in outputs])
+    with _progress(args, 3) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("baking and rendering"):
+            frame = _render_frame(args, scene, tuple(dict.fromkeys(n for n, _ in outputs)))
+        with progress.stage("writing"):
+            _save(frame, outputs)
+    for name, path in outputs:
+        _say(args, f"wrote {path} ({name}, {frame.width}x{frame.height})")
+    return 0
+
+
+def _render_frame(args: argparse.Namespace, scene: Scene, aovs: tuple[str, ...]) -> Any:
     try:
-        frame = render(scene, args.width, args.height, aovs=aovs, backend=args.backend)
+        return render(scene, args.width, args.height, aovs=aovs, backend=args.backend)
     except NoAdapterError as e:
         raise _Failure(str(e), 2) from None
     except SceneError as e:
@@ -172,14 +362,15 @@ def _render(args: argparse.Namespace) -> int:
         raise _Failure(f"rendering failed: {e}", 1) from None
     except ValueError as e:  # e.g. the scene's own render size is out of range
         raise _Failure(f"{args.scene}: {e}", 2) from None
+
+
+def _save(frame: Any, outputs: Sequence[tuple[str, str]]) -> None:
     for name, path in outputs:
         try:
             frame.save(path, name)
         except (OSError, GrooversError) as e:
             detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
             raise _Failure(f"cannot write {path}: {detail}", 1) from None
-        print(f"wrote {path} ({name}, {frame.width}x{frame.height})")
-    return 0
 
 
 def _bytes(n: int) -> str:
@@ -196,11 +387,14 @@ def _texture(t: Any) -> str:
 
 
 def _info(args: argparse.Namespace) -> int:
-    scene = _load(args.scene)
-    try:
-        stats = info(scene)
-    except SceneError as e:
-        raise _Failure(f"{args.scene}: {e}", 2) from None
+    with _progress(args, 2) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("baking"):
+            try:
+                stats = info(scene)
+            except SceneError as e:
+                raise _Failure(f"{args.scene}: {e}", 2) from None
     if args.json:
         print(json.dumps(stats, indent=2))
         return 0
@@ -230,28 +424,116 @@ def _info(args: argparse.Namespace) -> int:
 
 
 def _bake_maps(args: argparse.Namespace) -> int:
-    scene = _load(args.scene)
-    try:
-        maps = bake_maps(scene, args.resolution)
-    except SceneError as e:
-        raise _Failure(f"{args.scene}: {e}", 2) from None
-    except GrooversError as e:
-        raise _Failure(f"baking maps failed: {e}", 1) from None
-    try:
-        paths = maps.save(args.output)
-    except (OSError, GrooversError) as e:
-        detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        raise _Failure(f"cannot write the maps to {args.output}: {detail}", 1) from None
+    _check_output_folder(args.output)
+    with _progress(args, 3) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("baking maps"):
+            try:
+                maps = bake_maps(scene, args.resolution)
+            except SceneError as e:
+                raise _Failure(f"{args.scene}: {e}", 2) from None
+            except GrooversError as e:
+                raise _Failure(f"baking maps failed: {e}", 1) from None
+        with progress.stage("writing"):
+            try:
+                paths = maps.save(args.output)
+            except (OSError, GrooversError) as e:
+                detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+                raise _Failure(f"cannot write the maps to {args.output}: {detail}", 1) from None
     rows, cols = maps.shape
     seconds = f" in {maps.seconds:.3g} s" if maps.seconds is not None else ""
-    print(f"baked {cols}x{rows} maps of {args.scene}{seconds}")
+    _say(args, f"baked {cols}x{rows} maps of {args.scene}{seconds}")
     for path in paths.values():
-        print(f"wrote {path}")
+        _say(args, f"wrote {path}")
     lo, hi = maps.h_range
-    print(f"height.png: h = {lo:.6g} + {hi - lo:.6g} * value / 65535 (h_min {lo:.6g} -> 0, "
-          f"h_max {hi:.6g} -> 65535)")
-    print("normal.png: tangent space, OpenGL convention (+x = +u, +y = +v: green up), "
-          "n = value / 65535 * 2 - 1")
+    _say(args, f"height.png: h = {lo:.6g} + {hi - lo:.6g} * value / 65535 (h_min {lo:.6g} -> "
+         f"0, h_max {hi:.6g} -> 65535)")
+    _say(args, "normal.png: tangent space, OpenGL convention (+x = +u, +y = +v: green up), "
+         "n = value / 65535 * 2 - 1")
+    return 0
+
+
+def _svg_profiles(args: argparse.Namespace) -> Profile | dict[str, Profile]:
+    """The profile (or table) that --profile / --profiles give, or the default V-groove."""
+    if args.profiles is None:
+        return args.profile if args.profile is not None else Profile(_DEFAULT_SVG_PROFILE)
+    if args.profile is not None:
+        raise _Failure("give --profile or --profiles, not both", 2)
+    try:
+        with open(args.profiles, encoding="utf-8") as f:
+            table = json.load(f)
+    except OSError as e:
+        raise _Failure(f"cannot read {args.profiles}: {e.strerror or e}", 2) from None
+    except ValueError as e:  # JSONDecodeError and UnicodeDecodeError
+        raise _Failure(f"{args.profiles}: not a JSON file ({e})", 2) from None
+    if not isinstance(table, dict) or not table:
+        raise _Failure(f'{args.profiles}: expected an object of "#id", ".class" or "*" to '
+                       'profiles', 2)
+    out: dict[str, Profile] = {}
+    for key, value in table.items():
+        if not isinstance(value, dict) or set(value) - {"points", "facet_materials"} \
+                or "points" not in value:
+            raise _Failure(f'{args.profiles}: {key}: expected {{"points": [[x, y], ...]}}', 2)
+        try:
+            out[key] = Profile(value["points"], value.get("facet_materials"))
+        except (TypeError, ValueError) as e:
+            raise _Failure(f"{args.profiles}: {key}: {e}", 2) from None
+    return out
+
+
+def _svg_scene(surface: Surface, size: tuple[float, float]) -> Scene:
+    """The surface on a plane of `size`, seen from straight above with v up the image (so the
+    drawing appears as drawn) and lit from the upper left, 800 pixels on the longer side."""
+    sx, sy = size
+    longer = max(sx, sy)
+    width, height = (800, max(1, round(800 * sy / sx))) if sx >= sy else (
+        max(1, round(800 * sx / sy)), 800)
+    return Scene(
+        camera=Camera(eye=(sx / 2, sy / 2, 2 * longer), target=(sx / 2, sy / 2, 0.0),
+                      up=(0.0, 1.0, 0.0), projection="orthographic",
+                      ortho_height=1.05 * sy),
+        surface=surface,
+        lights=[DirectionalLight((-0.4, 0.5, 0.75))],
+        ambient=(0.15, 0.15, 0.15),
+        mesh=Plane(size),
+        render=RenderSettings(width, height),
+    )
+
+
+def _import_svg(args: argparse.Namespace) -> int:
+    from groovers.svg import read_svg
+
+    _check_outputs([args.output])
+    if args.size is not None and len(args.size) > 2:
+        raise _Failure("--size: give SX SY, or one number for the longer side", 2)
+    size = None if args.size is None else (args.size[0] if len(args.size) == 1 else args.size)
+    profiles = _svg_profiles(args)
+    with _progress(args, 2) as progress:
+        with progress.stage(f"reading {args.svg}"):
+            try:
+                drawing = read_svg(args.svg, size)
+                surface = Surface._from_drawing(
+                    drawing, args.svg, profiles, fit_stroke_width=args.fit, materials=None,
+                    base_material=None, material=None, cap="round", tolerance=None)
+            except OSError as e:
+                raise _Failure(f"cannot read {args.svg}: {e.strerror or e}", 2) from None
+            except ValueError as e:  # not SVG, no page size, a stroke no profile matches
+                raise _Failure(str(e), 2) from None
+            if not surface.paths:
+                raise _Failure(f"{args.svg}: no stroked shapes to make features of", 2)
+            try:
+                scene = _svg_scene(surface, drawing.size)
+            except SceneError as e:  # e.g. a profile that crosses itself
+                raise _Failure(f"{args.svg}: {e}", 2) from None
+        with progress.stage("writing"):
+            try:
+                scene.to_json(args.output)
+            except OSError as e:
+                raise _Failure(f"cannot write {args.output}: {e.strerror or e}", 1) from None
+    sx, sy = drawing.size
+    _say(args, f"wrote {args.output} ({len(surface.paths)} paths from {args.svg} on a "
+         f"{sx:.6g} x {sy:.6g} plane)")
     return 0
 
 
@@ -285,6 +567,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _render(args)
         if args.command == "bake-maps":
             return _bake_maps(args)
+        if args.command == "import-svg":
+            return _import_svg(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))

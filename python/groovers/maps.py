@@ -8,6 +8,7 @@ and :meth:`Maps.save` writes the maps as EXR and 16-bit PNG files.
 from __future__ import annotations
 
 import json
+import math
 import operator
 import os
 from collections.abc import Sequence
@@ -27,6 +28,12 @@ __all__ = ["MAP_FILES", "Maps", "bake_maps"]
 MAP_FILES: Final = ("height.exr", "height.png", "normal.png", "normal.exr", "maps.json")
 
 _U16_MAX: Final = 65535
+
+#: The longer side, in texels, of each map in the preview a Maps shows in Jupyter.
+_PREVIEW_SIDE: Final = 256
+
+#: Transparent pixels between the height and the normal map in that preview.
+_PREVIEW_GAP: Final = 4
 
 
 class Maps:
@@ -143,6 +150,41 @@ class Maps:
         """The normals as 16-bit RGB: ``round((n + 1) / 2 * 65535)`` per component."""
         q = np.rint((self._normal.astype(np.float64) + 1.0) * 0.5 * _U16_MAX)
         return np.clip(q, 0, _U16_MAX).astype(np.uint16)
+
+    def preview(self) -> npt.NDArray[np.uint8]:
+        """An RGBA8 picture of the maps: the height (black at h_min, white at h_max; mid grey
+        for a flat surface) beside the normals as colours (RGB = (n + 1) / 2 * 255, OpenGL
+        convention), each at most 256 texels on its longer side (every k-th texel).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from groovers import Maps
+        >>> m = Maps(np.zeros((600, 300), np.float32), np.tile(np.float32([0, 0, 1]), (600, 300, 1)),
+        ...          np.zeros((600, 300), np.int32), (-0.1, 0.0))
+        >>> m.preview().shape, m.preview()[0, 0].tolist(), m.preview()[0, -1].tolist()
+        ((200, 204, 4), [255, 255, 255, 255], [128, 128, 255, 255])
+        """
+        rows, cols = self.shape
+        step = max(1, math.ceil(max(rows, cols) / _PREVIEW_SIDE))
+        pick = (slice(step // 2, None, step), slice(step // 2, None, step))
+        h = self._height[pick].astype(np.float64)
+        lo, hi = self._h_range
+        gray = (h - lo) / (hi - lo) if hi > lo else np.full(h.shape, 0.5)
+        normal = (self._normal[pick].astype(np.float64) + 1.0) * 0.5
+
+        def to8(a: npt.NDArray[np.float64]) -> npt.NDArray[np.uint8]:
+            return np.clip(np.rint(a * 255.0), 0, 255).astype(np.uint8)
+
+        opaque = np.full((*h.shape, 1), 255, np.uint8)
+        left = np.concatenate([np.repeat(to8(gray)[..., None], 3, axis=-1), opaque], axis=-1)
+        right = np.concatenate([to8(normal), opaque], axis=-1)
+        gap = np.zeros((h.shape[0], _PREVIEW_GAP, 4), np.uint8)
+        return np.ascontiguousarray(np.concatenate([left, gap, right], axis=1))
+
+    def _repr_png_(self) -> bytes:
+        """PNG of :meth:`preview`, for Jupyter."""
+        return _native.encode_png(self.preview())
 
     def save(self, directory: str | os.PathLike[str]) -> dict[str, str]:
         """Write the maps into `directory` (created if missing), each file atomically.

@@ -68,6 +68,9 @@ __all__ = [
 #: The scene file version this package reads and writes (the ``groovers_scene`` key).
 SCENE_VERSION = 1
 
+#: The longer side, in pixels, of the preview render a Scene shows in Jupyter.
+PREVIEW_SIZE = 320
+
 Vec2: TypeAlias = tuple[float, float]
 Vec3: TypeAlias = tuple[float, float, float]
 Vec4: TypeAlias = tuple[float, float, float, float]
@@ -573,6 +576,141 @@ class Surface:
             f"profiles={dict(self.profiles)!r}, paths={list(self.paths)!r}, grid={self.grid!r})"
         )
 
+    @classmethod
+    def from_svg_file(
+        cls,
+        path: str | os.PathLike[str],
+        profile: Profile | Mapping[str, Profile],
+        size: float | Sequence[float] | None = None,
+        *,
+        fit_stroke_width: bool = False,
+        materials: Mapping[str, Material] | None = None,
+        base_material: str | None = None,
+        material: str | None = None,
+        cap: Cap = "round",
+        tolerance: float | None = None,
+    ) -> Surface:
+        """A surface whose features are the stroked shapes of an SVG file (e.g. Inkscape's).
+
+        Units, the ``viewBox`` and every transform are applied; ``<path>`` (several subpaths
+        each become a path), ``<line>``, ``<polyline>``, ``<polygon>``, ``<rect>``,
+        ``<circle>`` and ``<ellipse>`` are read; shapes without a stroke are left out. The
+        page maps onto ``[0, sx] x [0, sy]`` with the y axis flipped, so that the drawing
+        appears as drawn on a ``Plane((sx, sy))`` seen with v up (:mod:`groovers.svg`).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The SVG file.
+        profile : Profile or mapping of str to Profile
+            One profile for every stroke, or a table: keys ``"#id"`` (an element's or an
+            enclosing group's id, e.g. an Inkscape layer's), ``".class"`` (one of its classes),
+            and ``"*"`` for any other stroke. A stroke takes the entry of its own id, else of
+            its classes, else of the nearest group's id or classes, else ``"*"``; a stroke that
+            matches nothing is an error. Profiles are named by their keys (one profile:
+            ``"svg"``).
+        size : float or (sx, sy), optional
+            The texture rectangle of the page: ``(sx, sy)``, or the longer side (the other in
+            proportion). Default: the longer side is 1 (``groovers.svg.read_svg(path).size``
+            says what the other is).
+        fit_stroke_width : bool, default False
+            Scale each stroke's profile (both ways, about its origin) so that the profile's
+            strip is exactly as wide as the stroke as drawn: wider lines, wider grooves. The
+            widths are rounded to 6 significant digits, and each width gets one profile,
+            named ``"NAME@WIDTH"``. Otherwise the profiles are used as they are.
+        materials : mapping of str to Material, optional
+            Default ``{"stone": Material((0.6, 0.55, 0.5))}``.
+        base_material : str, optional
+            Default: the first of `materials`.
+        material, cap, tolerance
+            As for :class:`Path`, for every feature.
+
+        Raises
+        ------
+        OSError
+            If the file cannot be read.
+        ValueError
+            If it is not SVG, has no page size, or a stroke matches no entry of the table
+            (the message names the element and what it could be matched by).
+
+        Examples
+        --------
+        A cross of two grooves, drawn 8 px square, y down:
+
+        >>> import os, tempfile
+        >>> from groovers import Profile, Surface
+        >>> svg = ('<svg xmlns="http://www.w3.org/2000/svg" width="8" height="8">'
+        ...        '<g transform="translate(1 1)">'
+        ...        '<path d="M 0 6 H 6 M 3 0 V 6" stroke="#000" stroke-width="0.5"/></g></svg>')
+        >>> with tempfile.TemporaryDirectory() as folder:
+        ...     name = os.path.join(folder, "cross.svg")
+        ...     with open(name, "w") as f:
+        ...         _ = f.write(svg)
+        ...     surface = Surface.from_svg_file(
+        ...         name, Profile([(-0.5, 0), (0, -0.4), (0.5, 0)]), fit_stroke_width=True)
+        >>> [p.d for p in surface.paths]
+        ['M 0.125 0.125 L 0.875 0.125', 'M 0.5 0.875 L 0.5 0.125']
+        >>> surface.profiles["svg@0.0625"].points
+        ((-0.03125, 0.0), (0.0, -0.025), (0.03125, 0.0))
+        """
+        # Here, not at the top: svgelements takes a tenth of a second to import, and only SVG
+        # users need it (groovers.svg imports nothing of groovers, so there is no cycle).
+        from groovers.svg import read_svg
+
+        return cls._from_drawing(
+            read_svg(path, size), os.fspath(path), profile, fit_stroke_width=fit_stroke_width,
+            materials=materials, base_material=base_material, material=material, cap=cap,
+            tolerance=tolerance,
+        )
+
+    @classmethod
+    def _from_drawing(
+        cls,
+        drawing: Any,
+        name: str,
+        profile: Profile | Mapping[str, Profile],
+        *,
+        fit_stroke_width: bool,
+        materials: Mapping[str, Material] | None,
+        base_material: str | None,
+        material: str | None,
+        cap: Cap,
+        tolerance: float | None,
+    ) -> Surface:
+        """:meth:`from_svg_file` of a :class:`groovers.svg.Drawing` read already (file `name`)."""
+        table: Mapping[str, Profile]
+        if isinstance(profile, Profile):
+            table = {"*": profile}
+            named = {"*": "svg"}
+        elif isinstance(profile, Mapping):
+            table = _named(profile, Profile, "Surface.from_svg_file profile")
+            named = {k: k for k in table}
+        else:
+            raise TypeError(
+                "Surface.from_svg_file profile: expected a Profile or a mapping of '#id', "
+                f"'.class' or '*' to Profile, got {type(profile).__name__}"
+            )
+        if materials is None:
+            materials = {"stone": Material((0.6, 0.55, 0.5))}
+        if base_material is None:
+            base_material = next(iter(materials), "stone")
+        profiles: dict[str, Profile] = {}
+        paths: list[Path] = []
+        for stroke in drawing.strokes:
+            key = next((k for k in (*stroke.keys, "*") if k in table), None)
+            if key is None:
+                could = ", ".join(repr(k) for k in stroke.keys) or "nothing (no id or class)"
+                raise ValueError(
+                    f"{name}: {stroke.element} matches no profile of the table; it "
+                    f"could be matched by {could}, or '*'"
+                )
+            prof, prof_name = table[key], named[key]
+            if fit_stroke_width:
+                prof, prof_name = _fit_profile(prof, prof_name, stroke.width, stroke.element)
+            profiles.setdefault(prof_name, prof)
+            paths.append(Path(None, prof_name, material, cap=cap, d=stroke.d, tolerance=tolerance))
+        return cls(base_material, materials, profiles, paths)
+
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this surface (paths' default material written out)."""
         return {
@@ -582,6 +720,22 @@ class Surface:
             "paths": [p.to_dict(self.base_material) for p in self.paths],
             "grid": self.grid if self.grid == "auto" else list(self.grid),
         }
+
+
+def _fit_profile(profile: Profile, name: str, width: float, element: str) -> tuple[Profile, str]:
+    """`profile` scaled about its origin so that its strip is `width` wide (6 significant
+    digits), and its name ``NAME@WIDTH``."""
+    xs = [x for x, _ in profile.points]
+    strip = max(xs) - min(xs) if xs else 0.0
+    rounded = float(f"{width:.6g}")
+    if not (strip > 0 and rounded > 0 and math.isfinite(rounded)):
+        raise ValueError(
+            f"{element}: cannot fit profile {name!r} (strip width {strip:g}) to a stroke "
+            f"{width:g} wide"
+        )
+    k = rounded / strip
+    scaled = Profile([(k * x, k * y) for x, y in profile.points], profile.facet_materials)
+    return scaled, f"{name}@{rounded:.6g}"
 
 
 def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
@@ -936,6 +1090,25 @@ class Scene:
         object.__setattr__(self, "background", _vec4(background, "Scene.background"))
         object.__setattr__(self, "mesh", mesh)
         object.__setattr__(self, "render", render)
+
+    # -- notebooks ----------------------------------------------------------------------------
+
+    def _repr_png_(self) -> bytes | None:
+        """A small preview render for Jupyter: the colour image at most
+        :data:`PREVIEW_SIZE` pixels on its longer side, in the proportions of the scene's
+        ``render`` size. None where it cannot be rendered (no GPU adapter), so that Jupyter
+        shows the repr instead."""
+        # Here, not at the top: groovers._render imports this module.
+        from groovers._render import render
+        from groovers.errors import GrooversError
+
+        w, h = self.render.width, self.render.height
+        scale = min(1.0, PREVIEW_SIZE / max(w, h, 1))
+        try:
+            frame = render(self, max(1, round(w * scale)), max(1, round(h * scale)))
+        except (GrooversError, ValueError):
+            return None
+        return frame.to_png()
 
     # -- conversions --------------------------------------------------------------------------
 

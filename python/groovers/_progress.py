@@ -1,0 +1,104 @@
+"""The command line's progress bar: the stages of a command, drawn by tqdm on stderr.
+
+Baking and rendering are single native calls, so what can be shown is which stage a command is
+in and for how long. :class:`Progress` shows nothing for a command that is done within `delay`
+seconds (1 by default), nothing at all when it is disabled (``--quiet``, or stderr is not a
+terminal), and erases its line when it closes. A background thread redraws the bar a few times
+a second so that the elapsed time moves while a native call runs (they release the GIL).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import threading
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Final, TextIO
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
+__all__ = ["Progress"]
+
+#: How often the bar is redrawn while a stage runs, in seconds.
+_REDRAW: Final = 0.2
+
+
+class Progress:
+    """A bar of `stages` steps on `file`, shown once the work has run `delay` seconds.
+
+    Use it as a context manager, and :meth:`stage` around each step.
+
+    Parameters
+    ----------
+    stages : int
+        How many steps the command has.
+    enabled : bool
+        False draws nothing (and does not import tqdm).
+    file : text stream
+        Where to draw (the CLI gives ``sys.stderr``).
+    delay : float, default 1.0
+        Seconds before the bar first appears.
+
+    Examples
+    --------
+    >>> import io
+    >>> with Progress(2, enabled=False, file=io.StringIO()) as progress:
+    ...     with progress.stage("reading"):
+    ...         pass
+    """
+
+    def __init__(self, stages: int, *, enabled: bool, file: TextIO, delay: float = 1.0) -> None:
+        self._bar: tqdm[None] | None = None
+        self._delay = delay
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        if not enabled:
+            return
+        from tqdm import tqdm  # only where a bar can be drawn
+
+        self._bar = tqdm(
+            total=stages,
+            file=file,
+            delay=delay,
+            leave=False,  # erase the line at the end: the command's own output follows
+            dynamic_ncols=True,
+            bar_format="groovers: {desc} |{bar}| {n_fmt}/{total_fmt} [{elapsed}]",
+        )
+        self._thread = threading.Thread(target=self._redraw, name="groovers-progress", daemon=True)
+        self._thread.start()
+
+    def _redraw(self) -> None:
+        bar = self._bar
+        assert bar is not None
+        while not self._stop.wait(_REDRAW):
+            # tqdm draws on update() only; refresh() here keeps the elapsed time moving.
+            if self._shown():
+                bar.refresh()
+
+    def _shown(self) -> bool:
+        return self._bar is not None and self._bar.format_dict["elapsed"] >= self._delay
+
+    @contextlib.contextmanager
+    def stage(self, description: str) -> Iterator[None]:
+        """Show `description` while the block runs; count the step when it ends."""
+        if self._bar is None:
+            yield
+            return
+        # Redrawn at once only once the bar shows (before that, tqdm's delay rules).
+        self._bar.set_description_str(description, refresh=self._shown())
+        yield
+        self._bar.update(1)
+
+    def close(self) -> None:
+        """Stop redrawing and erase the bar."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join()
+        if self._bar is not None:
+            self._bar.close()
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
