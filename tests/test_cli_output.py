@@ -173,7 +173,8 @@ def test_a_terminal_gets_a_progress_bar_unless_quiet(
     monkeypatch.setattr(sys, "stderr", terminal)
     assert main(["render", str(scene), "-o", str(tmp_path / "a.png")]) == 0
     drawn = terminal.getvalue()
-    assert f"groovers: reading {scene}" in drawn and "0/3" in drawn
+    # (The bar is cut to the terminal's width: the path may not show whole.)
+    assert "groovers: reading /" in drawn and "0/3" in drawn
     assert drawn.endswith("\r")  # the bar erases itself: the report follows on stdout
     assert capsys.readouterr().out == f"wrote {tmp_path / 'a.png'} (color, 16x12)\n"
 
@@ -205,3 +206,38 @@ def test_python_dash_m_groovers(tmp_path: pathlib.Path) -> None:
     result = run("info", "missing.json", cwd=tmp_path)
     assert result.returncode == 2
     assert result.stderr.startswith("groovers: error: cannot read missing.json")
+
+
+@pytest.mark.gpu
+@pytest.mark.skipif(sys.platform == "win32", reason="pseudo-terminals are POSIX")
+def test_the_bar_reaches_a_real_terminal(tmp_path: pathlib.Path) -> None:
+    # A pseudo-terminal nobody sized (0 x 0, as under CI or `script`), and no delay.
+    import pty
+
+    scene = write_scene(tmp_path, grooved(width=16, height=12))
+    code = ("import sys; from groovers import cli; cli._PROGRESS_DELAY = 0.0; "
+            "sys.exit(cli.main(sys.argv[1:]))")
+    leader, follower = pty.openpty()
+    process = subprocess.Popen(
+        [sys.executable, "-c", code, "render", str(scene), "-o", str(tmp_path / "a.png")],
+        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=follower, cwd=tmp_path,
+    )
+    os.close(follower)
+    drawn = b""
+    while True:
+        try:
+            chunk = os.read(leader, 4096)
+        except OSError:  # EIO once the process has closed its end
+            break
+        if not chunk:
+            break
+        drawn += chunk
+    os.close(leader)
+    assert process.wait(timeout=300) == 0
+    assert process.stdout is not None
+    with process.stdout:
+        assert process.stdout.read().startswith(b"wrote ")
+    text = drawn.decode("utf-8")
+    assert "groovers: reading" in text and "| 0/3 [" in text
+    assert "groovers: writing" in text
+    assert text.endswith("\r") and text.split("\r")[-2].strip() == ""  # erased at the end

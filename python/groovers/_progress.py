@@ -10,12 +10,13 @@ a second so that the elapsed time moves while a native call runs (they release t
 from __future__ import annotations
 
 import contextlib
+import shutil
 import threading
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Final, TextIO
 
 if TYPE_CHECKING:
-    from tqdm import tqdm
+    from tqdm import tqdm  # type: ignore[import-untyped]
 
 __all__ = ["Progress"]
 
@@ -56,12 +57,17 @@ class Progress:
             return
         from tqdm import tqdm  # only where a bar can be drawn
 
+        size = shutil.get_terminal_size((80, 24))
+
         self._bar = tqdm(
             total=stages,
             file=file,
             delay=delay,
             leave=False,  # erase the line at the end: the command's own output follows
-            dynamic_ncols=True,
+            # The terminal's size when it tells one, else 80 x 24: a pseudo-terminal nobody
+            # sized says 0 x 0, where tqdm would draw nothing at all.
+            ncols=size.columns,
+            nrows=size.lines,
             bar_format="groovers: {desc} |{bar}| {n_fmt}/{total_fmt} [{elapsed}]",
         )
         self._thread = threading.Thread(target=self._redraw, name="groovers-progress", daemon=True)

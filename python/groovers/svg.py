@@ -31,7 +31,7 @@ import xml.etree.ElementTree as ElementTree
 from collections.abc import Iterator, Sequence
 from typing import Any, Final
 
-import svgelements as se
+import svgelements as se  # type: ignore[import-untyped]  # no stubs, no py.typed
 
 __all__ = ["Drawing", "Stroke", "read_svg"]
 
