@@ -238,6 +238,20 @@ def test_import_svg_writes_a_scene_that_reads_back(
     scene = groovers.Scene.from_json(out)
     assert scene.mesh.size == (2.0, 1.0)
     assert [p.profile for p in scene.surface.paths] == [".crack", ".crack", "*", "*", "*", "*"]
+    # One profile given on the command line, fitted to the strokes.
+    assert main(["import-svg", str(svg), "-o", str(out), "--profile=-1,0 0,-0.25 1,0", "-q"]) == 0
+    scene = groovers.Scene.from_json(out)
+    assert scene.surface.profiles["svg@0.01"].points == ((-0.005, 0.0), (0.0, -0.00125), (0.005, 0.0))
+
+
+@pytest.mark.parametrize("value", ["", "1,2", "a,b c,d", "0,0 1"])
+def test_import_svg_bad_profile_is_a_usage_error(
+    tmp_path: pathlib.Path, capsys: pytest.CaptureFixture[str], value: str
+) -> None:
+    svg = write(tmp_path, INKSCAPE)
+    with pytest.raises(SystemExit) as e:
+        main(["import-svg", str(svg), "-o", str(tmp_path / "s.json"), f"--profile={value}"])
+    assert e.value.code == 2 and "usage: groovers import-svg" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

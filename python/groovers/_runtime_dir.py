@@ -30,13 +30,7 @@ def ensure_runtime_dir() -> str | None:
 
     Returns the folder made, or None when the environment already had a usable value (or on
     Windows and macOS, whose drivers do not read it). The folder is removed at exit.
-
-    Examples
-    --------
-    >>> import os
-    >>> from groovers._runtime_dir import ensure_runtime_dir
-    >>> ensure_runtime_dir() is None or os.environ["XDG_RUNTIME_DIR"] is not None
-    True
+    (tests/test_cli_output.py checks the folder's mode and that it goes with the process.)
     """
     if sys.platform in ("win32", "darwin"):
         return None

@@ -133,7 +133,8 @@ def _svg_size(text: str) -> float:
 
 
 def _profile_points(text: str) -> Profile:
-    """``--profile "-0.5,0 0,-0.5 0.5,0"``: the points of a profile, x,y pairs."""
+    """``--profile="-0.5,0 0,-0.5 0.5,0"``: the points of a profile, x,y pairs (with ``=``,
+    as the value starts with a minus sign)."""
     points = []
     for pair in text.split():
         x, sep, y = pair.partition(",")
@@ -150,10 +151,19 @@ def _profile_points(text: str) -> Profile:
     return Profile(points)
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """Wraps descriptions as usual, but prints the exit codes as they are laid out."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if text == EXIT_STATUS:
+            return text
+        return super()._fill_text(text, width, indent)
+
+
 def _epilog(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """`parser` with the exit codes at the end of its --help, laid out as written."""
+    """`parser` with the exit codes at the end of its --help."""
     parser.epilog = EXIT_STATUS
-    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.formatter_class = _HelpFormatter
     return parser
 
 
@@ -249,8 +259,8 @@ def _import_svg_parser(commands: Any) -> None:
                    help="the plane's size: SX SY, or one number for the longer side "
                    "(default: 1 on the longer side, the page's proportions)")
     s.add_argument("--profile", type=_profile_points, metavar="POINTS",
-                   help=f"the profile of every stroke as x,y pairs (default: '{points}', a "
-                   "V-groove across the unit strip)")
+                   help=f"the profile of every stroke as x,y pairs, e.g. --profile='{points}' "
+                   "(the default: a V-groove across the unit strip)")
     s.add_argument("--profiles", metavar="TABLE.json",
                    help='profiles by element: a JSON object of "#id", ".class" or "*" to '
                    '{"points": [[x, y], ...]} (an id or class of the element or of a group '
