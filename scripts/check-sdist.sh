@@ -18,8 +18,7 @@ cd "$work"
 unset PYTHONPATH VIRTUAL_ENV CARGO_TARGET_DIR XDG_RUNTIME_DIR
 
 echo "check-sdist: building the sdist"
-"$root/.venv/bin/maturin" sdist --manifest-path "$root/crates/groovers-py/Cargo.toml" \
-    --out "$work/dist" 2>&1 | tail -n 1
+(cd "$root" && .venv/bin/maturin sdist --out "$work/dist" 2>&1 | tail -n 1)
 sdist=$(echo "$work"/dist/groovers-*.tar.gz)
 [ -f "$sdist" ] || { echo "check-sdist: no sdist was built" >&2; exit 1; }
 
