@@ -4,5 +4,13 @@
 # first. Set GROOVERS_REQUIRE_GPU=1 to make render tests fail, not skip, without a GPU adapter.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The Rust GPU tests make wgpu instances with no Python around them to give the Vulkan loader a
+# runtime folder (python/groovers/_runtime_dir.py), so without one the loader's window-system
+# code complains on stderr: give them a private one (mktemp -d: mode 0700).
+if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
+    XDG_RUNTIME_DIR=$(mktemp -d "${TMPDIR:-/tmp}/groovers-runtime-XXXXXX")
+    export XDG_RUNTIME_DIR
+    trap 'rm -rf "$XDG_RUNTIME_DIR"' EXIT
+fi
 cargo test --quiet
 .venv/bin/python -m pytest -q "$@"
