@@ -10,10 +10,10 @@
 //! The cell lists' size is bounded cheaply first (each segment's footprint box in cells); only
 //! when that bound is over a limit are the footprints counted exactly, one segment at a time.
 
-use crate::bake::grid::GridLayout;
 use crate::bake::layout_for;
 use crate::bake::pack::{HEADER_TEXELS, MAX_FLOAT_INDEX, SEGMENT_TEXELS};
 use crate::error::{SceneError, SceneResult};
+use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
 use crate::geometry::segments::{MITRE_LIMIT, build_segments, footprint};
 use crate::scene::{GridSpec, Mesh, Surface};
@@ -193,7 +193,15 @@ fn exact_lists(
     let (mut entries, mut texels) = (0u64, 0u64);
     for s in build_segments(surface, &strips, eps) {
         let shape = &shapes[s.profile];
-        for c in grid.cells_touching_footprint(&footprint(&s, shape.x_min, shape.x_max), eps) {
+        let f = footprint(&s, shape.x_min, shape.x_max);
+        let mut cells = Vec::new();
+        grid.cells_touching(&f.polygon, eps, &mut cells);
+        for cap in &f.caps {
+            grid.cells_touching_cap(cap, eps, &mut cells);
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        for c in cells {
             let n = &mut counts[c as usize];
             // A list of n entries takes ceil(n / 4) texels: one more at 1, 5, 9, ...
             if *n % 4 == 0 {
