@@ -28,7 +28,7 @@ def scene_file(tmp_path: Path) -> Path:
     [
         (["--aov", "position=missing/p.npy"], "no such folder"),
         (["--aov", "depth=out.png"], "'depth'"),
-        (["--aov", "depth=d.npy", "--aov", "position=d.npy"], "more than one output"),
+        (["--aov", "depth=d.npy", "--aov", "position=d.npy"], "given twice as an output"),
         (["--aov", "depth=."], ""),
     ],
 )

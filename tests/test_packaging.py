@@ -57,7 +57,7 @@ def test_the_sdist_holds_what_the_build_includes(tmp_path: pathlib.Path) -> None
     if maturin is None:
         pytest.skip("maturin (scripts/setup.sh installs it) builds the sdist")
     included = _included_by_the_crates()
-    assert "shaders/groovers.wgsl" in included
+    assert "shaders/relief.wgsl" in included
     subprocess.run([maturin, "sdist", "--out", str(tmp_path)], cwd=ROOT, check=True,
                    capture_output=True)
     (sdist,) = tmp_path.glob("groovers-*.tar.gz")

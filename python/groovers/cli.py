@@ -121,8 +121,10 @@ def _aov_output(text: str) -> tuple[str, str]:
 
 
 def _color_output(path: str) -> str:
-    """``render -o``: the colour image's file, checked like an ``--aov`` (by its extension)."""
-    return _aov_output(f"color={path}")[1]
+    """``render -o``: the colour image's file, checked by its extension."""
+    if os.path.splitext(path)[1].lower() not in (".png", ".npy", ".exr"):
+        raise argparse.ArgumentTypeError(f"{path!r}: write the colour image to .png, .npy or .exr")
+    return path
 
 
 def _scene_output(path: str) -> str:

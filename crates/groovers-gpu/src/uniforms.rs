@@ -1,4 +1,4 @@
-//! The `Frame` uniform, byte for byte as `struct Frame` in `shaders/groovers.wgsl` (keep the
+//! The `Frame` uniform, byte for byte as `struct Frame` in `shaders/surface/common.wgsl` (keep the
 //! two in sync; `tests/shaders.rs` checks the size against naga's layout).
 
 use bytemuck::{Pod, Zeroable};

@@ -1,5 +1,5 @@
 //! Packing of the baked surface into the two textures (paper §3.1). The layout is documented
-//! in `docs/baked-format.md`; `shaders/groovers.wgsl` reads it. Keep all three in sync.
+//! in `docs/baked-format.md`; the surface shaders (`crates/groovers-gpu/shaders/surface/common.wgsl`) read it. Keep all three in sync.
 
 use crate::geometry::cell_lists::CellLists;
 use crate::geometry::grid::GridLayout;

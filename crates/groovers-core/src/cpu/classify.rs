@@ -3,7 +3,7 @@
 //! NONE), and the CSG over a cell's list (any SUB → air; else any ADD → solid; else solid iff
 //! h < 0).
 //!
-//! Mirrors these functions of `shaders/groovers.wgsl`, loop for loop, in f64:
+//! Mirrors these functions of the surface shaders (`crates/groovers-gpu/shaders/surface/`), loop for loop, in f64:
 //!
 //! | here                 | WGSL               |
 //! |----------------------|--------------------|
