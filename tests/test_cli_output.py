@@ -97,7 +97,7 @@ def test_an_unknown_output_format_is_a_usage_error(
         main(["render", str(scene), "-o", str(tmp_path / output)])
     assert e.value.code == 2
     err = capsys.readouterr().err
-    assert "usage: groovers" in err and "write AOVs to .npy or .exr files" in err
+    assert "usage: groovers" in err and "write the colour image to .png, .npy or .exr" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.json"]
 
 
