@@ -147,7 +147,7 @@ class Renderer:
         count: int,
     ) -> list[float]:
         """Render `count` frames without readback; each one's GPU seconds (benchmarks)."""
-    # The comparison baselines (DESIGN.md §6): same view_json, AOVs and results as render /
+    # The comparison baselines (docs/baselines.md): same view_json, AOVs and results as render /
     # time_frames.
     def render_relief(
         self,

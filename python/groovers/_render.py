@@ -222,7 +222,7 @@ def render(
         8192) together; default the scene's ``render`` settings.
     aovs : str or iterable of str, default ("color",)
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
-        (DESIGN.md §4). Rendering fewer is faster.
+        (the README's AOV list). Rendering fewer is faster.
     backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
 
     Returns
