@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 import groovers
+from groovers import _render as render_module
 from conftest import MINIMAL
 
 HERE = Path(__file__).resolve().parent
@@ -78,3 +79,18 @@ def test_the_largest_grid_is_accepted() -> None:
     d["surface"]["grid"] = [16384, 1025]
     with pytest.raises(groovers.SceneError, match=r"^surface.grid: .*2\^24"):
         groovers.Scene.from_dict(d)
+
+
+def test_an_image_beyond_the_adapters_buffers_is_refused_before_work() -> None:
+    """The adapter's largest buffer bounds a frame (16 bytes a pixel for position and normal);
+    asking for one pixel more is a ValueError naming the bound, not a GPU validation error."""
+    a = groovers.adapter()
+    most = int(a["max_image_pixels"])
+    assert 0 < most <= render_module.MAX_IMAGE_PIXELS
+    if most == render_module.MAX_IMAGE_PIXELS:
+        pytest.skip("this adapter's buffers hold MAX_IMAGE_PIXELS")
+    w = min(int(a["max_texture_side"]), groovers.MAX_IMAGE_SIZE)
+    h = most // w + 1
+    assert w * h <= render_module.MAX_IMAGE_PIXELS
+    with pytest.raises(ValueError, match=rf"at most {most} pixels on this adapter"):
+        groovers.render(MINIMAL, w, h)

@@ -76,6 +76,7 @@ class _AdapterInfo(TypedDict):
     driver: str
     device_type: str
     max_texture_side: int
+    max_image_pixels: int
 
 _Backend = Literal["auto", "vulkan", "metal", "dx12", "gl"]
 

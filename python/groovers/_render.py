@@ -39,7 +39,9 @@ BACKENDS: Final = ("auto", "vulkan", "metal", "dx12", "gl")
 MAX_IMAGE_SIZE: Final = 16384
 
 #: The most pixels (width x height) :func:`render` accepts: 2**26, an 8192 x 8192 image. The
-#: GPU holds 44 bytes a pixel for the AOV targets, so this keeps a frame within 3 GiB.
+#: GPU holds 44 bytes a pixel for the AOV targets, so this keeps a frame within 3 GiB. An
+#: adapter may allow fewer: its largest buffer must hold 16 bytes a pixel (the position and
+#: normal AOVs), and :func:`adapter`'s ``max_image_pixels`` says how many that is.
 MAX_IMAGE_PIXELS: Final = 1 << 26
 
 #: How many baked surfaces are kept (least recently used ones are dropped first).
@@ -187,7 +189,9 @@ def _forget_lost(backend: str, renderer: Renderer) -> None:
 
 def adapter(backend: str = "auto") -> dict[str, Any]:
     """The adapter :func:`render` uses for `backend`: ``name``, ``backend`` (Vulkan, Metal,
-    Dx12 or Gl), ``driver``, ``device_type`` and ``max_texture_side``.
+    Dx12 or Gl), ``driver``, ``device_type``, ``max_texture_side`` and ``max_image_pixels``
+    (the most pixels one frame may have there: at most :data:`MAX_IMAGE_PIXELS`, fewer where
+    the adapter's buffers are smaller).
 
     Raises
     ------
@@ -219,7 +223,8 @@ def render(
         A :class:`~groovers.Scene`, a scene v1 dict, or the path of a scene file.
     width, height : int, optional
         Image size in pixels, 1 to 16384 each and at most :data:`MAX_IMAGE_PIXELS` (8192 x
-        8192) together; default the scene's ``render`` settings.
+        8192) together, or fewer where the adapter's buffers are smaller (``max_image_pixels``
+        of :func:`adapter`); default the scene's ``render`` settings.
     aovs : str or iterable of str, default ("color",)
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
         (the README's AOV list). Rendering fewer is faster.
@@ -272,9 +277,15 @@ def render(
             f"{w} x {h} = {w * h}"
         )
 
+    renderer = _renderer(backend)
+    most = int(renderer.adapter_info()["max_image_pixels"])
+    if w * h > most:
+        raise ValueError(
+            f"width x height must be at most {most} pixels on this adapter (its buffers hold "
+            f"no more; see `groovers info --adapter`), got {w} x {h} = {w * h}"
+        )
     d = s.to_dict()
     baked = _baked(s, d)
-    renderer = _renderer(backend)
     try:
         result = renderer.render(baked, _view_json(d), w, h, list(names))
     except RenderError:

@@ -433,7 +433,8 @@ def _adapter_info(as_json: bool) -> None:
         print(json.dumps({"adapter": a}, indent=2))
         return
     print(f"adapter  {a['name']} ({a['backend']}, {a['device_type']}; driver {a['driver']}; "
-          f"textures up to {a['max_texture_side']} texels a side)")
+          f"textures up to {a['max_texture_side']} texels a side; images up to "
+          f"{a['max_image_pixels']} pixels)")
 
 
 def _info(args: argparse.Namespace) -> int:

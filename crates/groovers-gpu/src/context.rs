@@ -165,6 +165,16 @@ impl GpuContext {
         self.limits.max_texture_dimension_2d
     }
 
+    /// The most pixels one frame may have on this device: the widest AOV buffer
+    /// ([`crate::render::WIDEST_AOV_BYTES`] a pixel) must fit both the largest buffer and the
+    /// largest storage-buffer binding the device allows, and each side a texture.
+    pub fn max_image_pixels(&self) -> u64 {
+        let bytes =
+            u64::from(self.limits.max_storage_buffer_binding_size).min(self.limits.max_buffer_size);
+        let side = u64::from(self.max_texture_side());
+        (bytes / crate::render::WIDEST_AOV_BYTES).min(side * side)
+    }
+
     /// Why the device was lost (wgpu's reason and message), or None while it works.
     pub fn lost(&self) -> Option<String> {
         self.lost.lock().ok().and_then(|slot| slot.clone())

@@ -332,6 +332,10 @@ impl SurfacePipeline {
     }
 }
 
+/// Bytes a pixel takes in the widest AOV buffer (position and normal: four f32s), which
+/// bounds a frame's size by the device's buffer limits ([`GpuContext::max_image_pixels`]).
+pub(crate) const WIDEST_AOV_BYTES: u64 = 16;
+
 fn aov_buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
@@ -368,8 +372,8 @@ impl Targets {
             height,
             color_view: color.create_view(&Default::default()),
             color,
-            position: aov_buffer(device, "groovers position", pixels * 16),
-            normal: aov_buffer(device, "groovers normal", pixels * 16),
+            position: aov_buffer(device, "groovers position", pixels * WIDEST_AOV_BYTES),
+            normal: aov_buffer(device, "groovers normal", pixels * WIDEST_AOV_BYTES),
             depth: aov_buffer(device, "groovers depth", pixels * 4),
             material: aov_buffer(device, "groovers material", pixels * 4),
             queue: aov_buffer(device, "groovers queue", pixels * 4),
@@ -422,6 +426,15 @@ impl GpuContext {
         if w == 0 || h == 0 || w > max || h > max {
             return Err(GpuError::TooLarge(format!(
                 "a {w}x{h} image does not fit this adapter (1 to {max} pixels per side)"
+            )));
+        }
+        let pixels = u64::from(w) * u64::from(h);
+        let most = self.max_image_pixels();
+        if pixels > most {
+            return Err(GpuError::TooLarge(format!(
+                "a {w}x{h} image ({pixels} pixels) does not fit this adapter's buffers: it \
+                 allows at most {most} pixels a frame ({WIDEST_AOV_BYTES} bytes a pixel in the \
+                 position and normal AOVs)"
             )));
         }
         let p = &self.pipeline;

@@ -116,7 +116,8 @@ impl Renderer {
         })
     }
 
-    /// The adapter: name, backend, driver, device_type.
+    /// The adapter: name, backend, driver, device_type, max_texture_side and
+    /// max_image_pixels (the most pixels one frame may have on it).
     fn adapter_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let a = self.ctx.adapter();
         let d = PyDict::new(py);
@@ -125,6 +126,7 @@ impl Renderer {
         d.set_item("driver", &a.driver)?;
         d.set_item("device_type", &a.device_type)?;
         d.set_item("max_texture_side", self.ctx.max_texture_side())?;
+        d.set_item("max_image_pixels", self.ctx.max_image_pixels())?;
         Ok(d)
     }
 
