@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from groovers import _native, bench
+import frame as bench  # benches/frame.py, beside this file
+from groovers import _native
 from groovers._render import _baked, _renderer, _view_json
 from groovers.maps import bake_maps
 from groovers.scene import Scene
@@ -22,19 +23,21 @@ ROOT = Path(__file__).resolve().parent.parent
 def main(out: Path, size: int = 400) -> None:
     camera = {"eye": [0.3, 0.28, 0.09], "target": [0.42, 0.45, 0.0], "up": [0, 0, 1],
               "projection": "perspective", "fov_y_deg": 35.0}
-    scene = Scene.from_dict(bench._with_view(bench.scenes()["brick wall"], camera))
+    scene = Scene.from_dict(bench._with_view(bench.scenes()["brick wall"][0], camera))
     view = _view_json(scene.to_dict())
     r = _renderer("auto")
+    b = bench._baselines.BaselineRenderer(r)
     baked = _baked(scene)
     sx = tuple(scene.to_dict()["mesh"]["size"])
     m = bake_maps(baked, 512)
-    relief = _native.ReliefSurface(m.height, m.normal, m.material, sx, materials=baked)
+    relief = bench._baselines.ReliefSurface(m.height, m.normal, m.material, sx, materials=baked)
     mm = bake_maps(baked, 1024)
-    mesh = _native.MeshSurface(mm.height, mm.normal, mm.material, sx, 257, materials=baked,
-                               vertex_heights=_native.MeshSurface.exact_vertex_heights(baked, 257))
+    exact = bench._baselines.MeshSurface.exact_vertex_heights(baked, 257)
+    mesh = bench._baselines.MeshSurface(mm.height, mm.normal, mm.material, sx, 257, materials=baked,
+                                        vertex_heights=exact)
     images = [
-        r.render_relief(relief, view, size, size, ["color"])["color"],
-        r.render_mesh(mesh, view, size, size, ["color"])["color"],
+        b.render_relief(relief, view, size, size, ["color"])["color"],
+        b.render_mesh(mesh, view, size, size, ["color"])["color"],
         r.render(baked, view, size, size, ["color"])["color"],
     ]
     gap = np.zeros((size, 6, 4), dtype=np.uint8)

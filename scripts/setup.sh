@@ -32,7 +32,11 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust
 
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10" "pillow>=10"
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "pytest>=8" "mypy>=1.10" "pillow>=10" \
+    "jsonschema>=4.18"
 # In place (the extension lands in python/groovers/), so the tests run against this checkout.
-.venv/bin/maturin develop --release --quiet
+# The `baselines` feature adds the comparison baselines (crates/groovers-baselines) as
+# groovers._native._baselines, for benches/frame.py and tests/test_baselines.py; a plain build
+# (`pip install .`, the wheel) leaves them out.
+.venv/bin/maturin develop --release --quiet --features baselines
 echo "setup: done; groovers is installed in .venv (try: .venv/bin/groovers --help)"

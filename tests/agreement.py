@@ -1,4 +1,4 @@
-"""Comparison of a render against the ground-truth tracer, AOV by AOV (DESIGN §5).
+"""Comparison of a render against the ground-truth tracer, AOV by AOV (docs/testing.md).
 
 Tolerances (stated once, here): a pixel agrees in position when |Δu|, |Δv| and |Δh| are all
 ≤ 1e-3 texture units and both hit or both miss; in material when the indices are equal; in normal

@@ -72,7 +72,7 @@ def gpu() -> groovers.Renderer:
 # Scenes
 # -------------------------------------------------------------------------------------------
 
-#: The example of DESIGN.md §2, verbatim.
+#: The example of docs/scene-format.md, verbatim.
 DESIGN_EXAMPLE: dict[str, Any] = {
     "groovers_scene": 1,
     "camera": {
@@ -105,7 +105,7 @@ DESIGN_EXAMPLE: dict[str, Any] = {
 }
 
 #: The smallest valid scene: everything that has a default left out, a bare surface. (The
-#: camera's projection and field of view have none: DESIGN.md §2 lists no default for them.)
+#: camera's projection and field of view have none: docs/scene-format.md lists no default for them.)
 MINIMAL: dict[str, Any] = {
     "groovers_scene": 1,
     "camera": {"eye": [0.5, -0.6, 0.8], "target": [0.5, 0.5, 0.0], "projection": "perspective",
@@ -121,7 +121,7 @@ MINIMAL: dict[str, Any] = {
 
 @pytest.fixture
 def design_example() -> dict[str, Any]:
-    """A fresh deep copy of the DESIGN.md §2 example scene."""
+    """A fresh deep copy of docs/scene-format.md's example scene."""
     return copy.deepcopy(DESIGN_EXAMPLE)
 
 

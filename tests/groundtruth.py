@@ -1,6 +1,6 @@
-"""Independent ground-truth ray tracer for groovers scene files (DESIGN.md §2-§4).
+"""Independent ground-truth ray tracer for groovers scene files (docs/scene-format.md and docs/semantics.md).
 
-This module is written from DESIGN.md alone and shares no code or method with the renderer
+This module is written from docs/scene-format.md and docs/semantics.md alone and shares no code or method with the renderer
 (crates/, shaders/): the renderer intersects rays with profile facets analytically, cell by cell;
 this tracer *classifies points*.  Along each camera ray it evaluates the §3 CSG rule
 
@@ -23,7 +23,7 @@ smallest pixel footprint on the surface, so those rays lie within 1/8 pixel of t
 segment length), so that no feature, however much smaller than a pixel, is stepped over whole.
 Everywhere else the hit is exact to the bisection tolerance and material and normal are exact.
 
-Only plane meshes are supported.  Besides the AOVs of DESIGN §4, `trace` returns "lit" (whether
+Only plane meshes are supported.  Besides the AOVs of docs/semantics.md ("Frames and AOVs"), `trace` returns "lit" (whether
 each light reaches the hit) and "surface_id" (which primitive was hit, used by
 `discontinuity_mask`).
 """
@@ -66,7 +66,7 @@ def _slab(o: np.ndarray, d: np.ndarray, lo: float, hi: float) -> tuple[np.ndarra
 
 
 class _Profile:
-    """A profile polyline, its polygon R, opening and strip (DESIGN §3 "Profile")."""
+    """A profile polyline, its polygon R, opening and strip (docs/semantics.md "Profile")."""
 
     def __init__(self, name: str, spec: dict):
         pts = np.asarray(spec["points"], dtype=float)
@@ -95,7 +95,7 @@ class _Profile:
         self.edge_normals = np.array(nrm)
 
     def _opening(self) -> list[tuple[float, float]]:
-        """Intervals of x where "the point just below y = 0 is inside R" (DESIGN §3)."""
+        """Intervals of x where "the point just below y = 0 is inside R" (docs/semantics.md)."""
         breaks = set()
         for p, q in self._ring:
             for r in (p, q):
@@ -158,7 +158,7 @@ class _Profile:
 
 @dataclass
 class _End:
-    """How a segment ends (DESIGN §3 "Segments, joins, ends").
+    """How a segment ends (docs/semantics.md "Segments, joins, ends").
 
     kind "round": a free end whose cap is the revolved profile (no bounding plane).
     kinds "mitre", "tclip", "butt": the segment owns the points X with (X - P)·c <= 0.
@@ -226,7 +226,7 @@ class _Segment:
         """Cross-section x' of points, with the cap zone (-1 start cap, +1 end cap, 0 body)
         and the side sign.
 
-        DESIGN §3, round cap: "Past the end, at distance t > 0 along the path's direction and
+        docs/semantics.md, round cap: "Past the end, at distance t > 0 along the path's direction and
         lateral offset x, use the cross-section point (+sqrt(x^2 + t^2), y) for x >= 0 and
         (-sqrt(x^2 + t^2), y) for x < 0."
         """
@@ -248,7 +248,7 @@ class _Segment:
         return (X[:, 0] - end.P[0]) * end.c[0] + (X[:, 1] - end.P[1]) * end.c[1] <= 0
 
     def classify(self, X, s, lat, inrect=None, detail=False):
-        """ADD/SUB masks of points X (DESIGN §3 "Classification"); with detail, every
+        """ADD/SUB masks of points X (docs/semantics.md "Classification"); with detail, every
         ingredient too, so that `_Surface.identify` can tell which primitive separates two
         points."""
         h = X[:, 2]
@@ -343,7 +343,7 @@ class _Surface:
             dims += [v for v in (p.y_max, -p.y_min) if v > 0]
         self.feature_size = min(dims) if dims else self.size
 
-    # -- DESIGN §3 "Segments, joins, ends" ----------------------------------------------------
+    # -- docs/semantics.md "Segments, joins, ends" ----------------------------------------------------
 
     def _decide_ends(self, paths) -> None:
         """Give every segment end its rule, "decided in this order": join, intersected end,
@@ -444,7 +444,7 @@ class _Surface:
         return (X[:, 0] >= 0) & (X[:, 0] <= self.sx) & (X[:, 1] >= 0) & (X[:, 1] <= self.sy)
 
     def solid(self, X: np.ndarray) -> np.ndarray:
-        """Solid/air state of points X (N, 3) by DESIGN §3: "Over all segments that cover a
+        """Solid/air state of points X (N, 3) by docs/semantics.md: "Over all segments that cover a
         point: any SUB -> air; else any ADD -> solid; else solid iff h < 0"."""
         inrect = self.in_rect(X)
         add = np.zeros(len(X), dtype=bool)
@@ -461,7 +461,7 @@ class _Surface:
 
     def identify(self, Xa, Xs, D):
         """Material index, unit normal (facing the ray) and surface id of hits bracketed by an
-        air point Xa and a solid point Xs a hair apart along rays D (DESIGN §3 "Which surface
+        air point Xa and a solid point Xs a hair apart along rays D (docs/semantics.md "Which surface
         is seen")."""
         n = len(Xa)
         Xm = 0.5 * (Xa + Xs)
@@ -519,7 +519,7 @@ class _Surface:
             nrm[m, :2] = normal2d[m] if normal2d.ndim == 2 else normal2d
             nrm[m, 2] = 0.0
 
-        # The plane rectangle's edge, where a feature runs off the plane: DESIGN §3 is silent;
+        # The plane rectangle's edge, where a feature runs off the plane: docs/semantics.md is silent;
         # docs/semantics.md makes it a wall of the bare base beyond (base material).
         rect = a["inrect"] != b["inrect"]
         if rect.any():
@@ -653,7 +653,7 @@ class _Surface:
 
 
 def _camera_rays(cam: dict, W: int, H: int):
-    """Ray origins and unit directions (H*W, 3), row-major from the top row (DESIGN §2)."""
+    """Ray origins and unit directions (H*W, 3), row-major from the top row (docs/scene-format.md)."""
     eye = np.asarray(cam["eye"], dtype=float)
     f = _unit(np.asarray(cam["target"], dtype=float) - eye)
     right = np.cross(f, np.asarray(cam.get("up", [0, 0, 1]), dtype=float))
@@ -694,7 +694,7 @@ def _sample_step(surf: _Surface, footprint: float) -> float:
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:
     """Linear RGB -> uint8 sRGB: "clamp to [0, 1], the standard sRGB curve,
-    uint8 = floor(255·c + 0.5)" (DESIGN §3 "Shading")."""
+    uint8 = floor(255·c + 0.5)" (docs/semantics.md "Shading")."""
     c = np.clip(np.asarray(linear, dtype=float), 0.0, 1.0)
     c = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
     return np.floor(255 * c + 0.5).astype(np.uint8)
@@ -719,7 +719,7 @@ def _lights(scene: dict):
 
 
 def trace(scene: dict, width: int | None = None, height: int | None = None) -> dict[str, np.ndarray]:
-    """Render a scene v1 dict (DESIGN §2) and return its AOVs (DESIGN §4).
+    """Render a scene v1 dict (docs/scene-format.md) and return its AOVs (docs/semantics.md, "Frames and AOVs").
 
     Returns "color" (H, W, 4) uint8 sRGB, "position" (H, W, 4) float32 (u, v, h, 1; zeros on a
     miss), "normal" (H, W, 4) float32 (unit world normal facing the viewer, 1; zeros on a

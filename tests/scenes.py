@@ -1,6 +1,6 @@
-"""Scenes the render tests compare against the ground-truth tracer (DESIGN §5).
+"""Scenes the render tests compare against the ground-truth tracer (docs/testing.md).
 
-Each is a scene v1 dict on the unit plane, chosen to exercise one part of DESIGN §3: oblique and
+Each is a scene v1 dict on the unit plane, chosen to exercise one part of docs/semantics.md: oblique and
 grazing views, an orthographic top-down view, crossings, protrusions, undercuts and shadows.
 Free ends are "butt" and placed where they are seen, since round caps are not rendered yet.
 """
@@ -141,7 +141,7 @@ ALL = {
 
 
 # ---------------------------------------------------------------------------------------------
-# Issue 3: joins, free ends and T-junctions (DESIGN §3 "Segments, joins, ends"). Each case is
+# Issue 3: joins, free ends and T-junctions (docs/semantics.md "Segments, joins, ends"). Each case is
 # seen from two views, one of them grazing.
 
 ONE_SIDED = {"points": [[0.0, 0], [0.0, -0.03], [0.05, -0.03], [0.05, 0]]}

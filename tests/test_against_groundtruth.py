@@ -1,4 +1,4 @@
-"""Renders compared with the independent ground-truth tracer (issue 2, item 9; DESIGN §5).
+"""Renders compared with the independent ground-truth tracer (issue 2, item 9; docs/testing.md).
 
 At least 99 % of the pixels away from discontinuities must agree in position (within 1e-3) and in
 material; normals and colour are held to the same 99 % (tolerances in agreement.py).

@@ -1,4 +1,4 @@
-"""The comparison baselines of DESIGN.md §6 — relief mapping, real geometry and a plain textured
+"""The comparison baselines of docs/baselines.md — relief mapping, real geometry and a plain textured
 plane — render a surface from its maps with the camera, lights, shading and AOVs of groovers.
 
 Each is checked where the answer is known: a V-groove height field seen straight down
@@ -21,6 +21,19 @@ import pytest
 import groovers
 from conftest import DESIGN_EXAMPLE
 from groovers import _native
+
+#: The baselines live only in the bench build of the extension (cargo feature `baselines`,
+#: which scripts/setup.sh enables); a plain build leaves them out.
+_baselines: Any = getattr(_native, "_baselines", None)
+if _baselines is None:
+    raise ImportError("groovers._native was built without the `baselines` feature; "
+                      "build with scripts/setup.sh (maturin develop --features baselines)")
+
+
+@pytest.fixture
+def baselines(gpu: _native.Renderer) -> Any:
+    """The baselines' renderer on the device of the shared "auto" Renderer (`gpu`)."""
+    return _baselines.BaselineRenderer(gpu)
 
 #: The synthetic groove: along v at u = U0, half-width W, depth D, walls of slope S; off the
 #: texel and vertex grids, so that its kinks fall between samples.
@@ -92,11 +105,11 @@ def check_top_down(frame: dict[str, Any], tol: float) -> float:
 
 @pytest.mark.gpu
 @pytest.mark.parametrize("steps", [(64, 8), (8, 2)])
-def test_relief_finds_the_height_field(gpu: _native.Renderer, steps: tuple[int, int]) -> None:
+def test_relief_finds_the_height_field(baselines: Any, steps: tuple[int, int]) -> None:
     h, n, m = groove_maps(96, 64)
-    surface = _native.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS)
+    surface = _baselines.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS)
     assert surface.h_range == (pytest.approx(float(h.min())), 0.0)
-    f = gpu.render_relief(surface, view(), SIDE, SIDE, ALL_AOVS, *steps)
+    f = baselines.render_relief(surface, view(), SIDE, SIDE, ALL_AOVS, *steps)
     # The hit lies within the last bracket of the binary refinement, (h_max - h_min) /
     # (N 2^(M+1)) in height, of the bilinearly filtered map, which is within S/2 texel of the
     # V at its kinks (linear interpolation of a kink of slope S across one texel, 1/96 in u).
@@ -113,9 +126,9 @@ def test_relief_finds_the_height_field(gpu: _native.Renderer, steps: tuple[int, 
 
 
 @pytest.mark.gpu
-def test_relief_times_frames(gpu: _native.Renderer) -> None:
-    surface = _native.ReliefSurface(*groove_maps(32, 32), (1.0, 1.0), materials=MATERIALS)
-    times = gpu.time_relief(surface, view(), 32, 24, 2, linear_steps=16, binary_steps=4)
+def test_relief_times_frames(baselines: Any) -> None:
+    surface = _baselines.ReliefSurface(*groove_maps(32, 32), (1.0, 1.0), materials=MATERIALS)
+    times = baselines.time_relief(surface, view(), 32, 24, 2, linear_steps=16, binary_steps=4)
     assert len(times) == 2 and all(t > 0 for t in times)
 
 
@@ -125,7 +138,7 @@ def test_relief_times_frames(gpu: _native.Renderer) -> None:
 
 @pytest.mark.gpu
 @pytest.mark.parametrize("exact", [True, False])
-def test_the_mesh_is_the_height_field_up_to_its_triangles(gpu: _native.Renderer,
+def test_the_mesh_is_the_height_field_up_to_its_triangles(baselines: Any,
                                                           exact: bool) -> None:
     maps = groove_maps(128, 128)
     n = 33 if exact else 65
@@ -133,9 +146,9 @@ def test_the_mesh_is_the_height_field_up_to_its_triangles(gpu: _native.Renderer,
     if exact:
         u = np.arange(n) / (n - 1)
         vertex_heights = np.tile(height_of(u), (n, 1)).astype(np.float32)
-    surface = _native.MeshSurface(*maps, (1.0, 1.0), n, materials=MATERIALS,
+    surface = _baselines.MeshSurface(*maps, (1.0, 1.0), n, materials=MATERIALS,
                                   vertex_heights=vertex_heights)
-    f = gpu.render_mesh(surface, view(), SIDE, SIDE, ALL_AOVS)
+    f = baselines.render_mesh(surface, view(), SIDE, SIDE, ALL_AOVS)
     # Between vertices c = 1/(N - 1) apart the mesh interpolates the V linearly: at most S c/2
     # off at a kink (the groove varies along u only). Heights resampled from the 128^2 map
     # add the map's own bilinear error there, S/2 texel.
@@ -147,24 +160,24 @@ def test_the_mesh_is_the_height_field_up_to_its_triangles(gpu: _native.Renderer,
 
 @pytest.mark.gpu
 def test_mesh_shadows_come_from_a_shadow_map_per_directional_light(
-        gpu: _native.Renderer) -> None:
+        baselines: Any) -> None:
     maps = groove_maps(64, 64)
-    surface = _native.MeshSurface(*maps, (1.0, 1.0), 33, materials=MATERIALS)
+    surface = _baselines.MeshSurface(*maps, (1.0, 1.0), 33, materials=MATERIALS)
     fixed = (33 * 33 + 4 * 33 + 8) * 12 + (32 * 32 + 4 * 32 + 4) * 6 * 4 + 64 * 64 * 18 + 2 * 32
     assert surface.bytes == fixed
     lights = [{"type": "directional", "to_light": [1, 0, 0.1]},
               {"type": "point", "position": [0.5, 0.5, 2.0]},
               {"type": "directional", "to_light": [0, 1, 1]}]
-    gpu.render_mesh(surface, view(lights), 16, 16, ["color"])
+    baselines.render_mesh(surface, view(lights), 16, 16, ["color"])
     assert surface.bytes == fixed + 2 * 2048 * 2048 * 4  # the point light has none
-    gpu.render_mesh(surface, view(lights, shadows=False), 16, 16, ["color"])
+    baselines.render_mesh(surface, view(lights, shadows=False), 16, 16, ["color"])
     assert surface.bytes == fixed + 2 * 2048 * 2048 * 4  # kept for later frames
-    times = gpu.time_mesh(surface, view(lights), 16, 16, 2)
+    times = baselines.time_mesh(surface, view(lights), 16, 16, 2)
     assert len(times) == 2 and all(t > 0 for t in times)
 
 
 @pytest.mark.gpu
-def test_relief_and_mesh_shadow_the_groove_where_its_rim_does(gpu: _native.Renderer) -> None:
+def test_relief_and_mesh_shadow_the_groove_where_its_rim_does(baselines: Any) -> None:
     """Light from +u at elevation tan e = 1/10 < S: on the groove's left wall the points with
     u0 - u < W (S - tan e) / (S + tan e) lie in the shadow of the right wall's rim."""
     tan_e = 0.1
@@ -177,14 +190,14 @@ def test_relief_and_mesh_shadow_the_groove_where_its_rim_does(gpu: _native.Rende
                                              1.055 * c ** (1 / 2.4) - 0.055) + 0.5)
     lit, dark = srgb(groove * (0.5 + n_left @ l)), srgb(groove * 0.5)
     maps = groove_maps(96, 96)
-    relief = _native.ReliefSurface(*maps, (1.0, 1.0), materials=MATERIALS)
-    mesh = _native.MeshSurface(*maps, (1.0, 1.0), 97, materials=MATERIALS)
+    relief = _baselines.ReliefSurface(*maps, (1.0, 1.0), materials=MATERIALS)
+    mesh = _baselines.MeshSurface(*maps, (1.0, 1.0), 97, materials=MATERIALS)
     u, _ = pixel_uv()
     a = U0 - u[SIDE // 2]
     for name, f, margin in [
-        ("relief", gpu.render_relief(relief, view(lights), SIDE, SIDE, ["color"]), 2 / 96),
+        ("relief", baselines.render_relief(relief, view(lights), SIDE, SIDE, ["color"]), 2 / 96),
         # The mesh rounds the rim over one facet and (resampled) one texel.
-        ("mesh", gpu.render_mesh(mesh, view(lights), SIDE, SIDE, ["color"]), 3 / 96),
+        ("mesh", baselines.render_mesh(mesh, view(lights), SIDE, SIDE, ["color"]), 3 / 96),
     ]:
         row = f["color"][SIDE // 2, :, :3].astype(int)
         on_wall = (a > margin) & (a < W - margin)
@@ -200,18 +213,18 @@ def test_relief_and_mesh_shadow_the_groove_where_its_rim_does(gpu: _native.Rende
 
 
 @pytest.mark.gpu
-def test_the_textured_plane_shows_its_texture(gpu: _native.Renderer) -> None:
+def test_the_textured_plane_shows_its_texture(baselines: Any) -> None:
     rng = np.random.default_rng(4)
     rgba = rng.integers(0, 256, (SIDE, SIDE, 4), dtype=np.uint8)
-    plane = _native.TexturedPlane(rgba, (1.0, 1.0))
+    plane = _baselines.TexturedPlane(rgba, (1.0, 1.0))
     assert plane.bytes == SIDE * SIDE * 4
-    f = gpu.render_plane(plane, view(), SIDE, SIDE, ALL_AOVS)
+    f = baselines.render_plane(plane, view(), SIDE, SIDE, ALL_AOVS)
     # Pixel centres are texel centres here, where the bilinear filter returns the texel.
     np.testing.assert_array_equal(f["color"], rgba)
     assert (f["material"] == 0).all()
     np.testing.assert_allclose(f["depth"], 1.0, atol=1e-6)
     np.testing.assert_allclose(f["normal"][..., 2:], 1.0)
-    times = gpu.time_plane(plane, view(), SIDE, SIDE, 3)
+    times = baselines.time_plane(plane, view(), SIDE, SIDE, 3)
     assert len(times) == 3
 
 
@@ -229,23 +242,23 @@ def groove_scene() -> dict[str, Any]:
 
 
 @pytest.mark.gpu
-def test_baselines_of_a_baked_scene_match_groovers(gpu: _native.Renderer) -> None:
+def test_baselines_of_a_baked_scene_match_groovers(gpu: _native.Renderer, baselines: Any) -> None:
     if not hasattr(groovers, "bake_maps"):
         pytest.skip("groovers.bake_maps is not there yet")
     scene = groove_scene()
     baked = _native.BakedSurface(json.dumps(scene))
     maps = groovers.bake_maps(baked, 96)
     gt = gpu.render(baked, view(), SIDE, SIDE, ALL_AOVS)
-    relief = _native.ReliefSurface(maps.height, maps.normal, maps.material, (1.0, 1.0),
+    relief = _baselines.ReliefSurface(maps.height, maps.normal, maps.material, (1.0, 1.0),
                                    maps.h_range, materials=baked)
     n = 49
-    mesh = _native.MeshSurface(maps.height, maps.normal, maps.material, (1.0, 1.0), n,
+    mesh = _baselines.MeshSurface(maps.height, maps.normal, maps.material, (1.0, 1.0), n,
                                materials=baked,
-                               vertex_heights=_native.MeshSurface.exact_vertex_heights(baked, n))
+                               vertex_heights=_baselines.MeshSurface.exact_vertex_heights(baked, n))
     for f, tol in [
-        (gpu.render_relief(relief, view(), SIDE, SIDE, ALL_AOVS),
+        (baselines.render_relief(relief, view(), SIDE, SIDE, ALL_AOVS),
          D / (64 * 2 ** 9) + S * 0.5 / 96 + 1e-5),
-        (gpu.render_mesh(mesh, view(), SIDE, SIDE, ALL_AOVS), S / (n - 1) / 2 + 1e-5),
+        (baselines.render_mesh(mesh, view(), SIDE, SIDE, ALL_AOVS), S / (n - 1) / 2 + 1e-5),
     ]:
         np.testing.assert_allclose(f["position"][..., :2], gt["position"][..., :2], atol=1e-5)
         assert np.abs(f["position"][..., 2] - gt["position"][..., 2]).max() <= tol
@@ -256,8 +269,8 @@ def test_baselines_of_a_baked_scene_match_groovers(gpu: _native.Renderer) -> Non
     # groove's edges.
     scene_view = json.dumps({k: v for k, v in scene.items() if k not in ("mesh", "surface")})
     gt = gpu.render(baked, scene_view, 64, 48, ["color", "material"])
-    for f in [gpu.render_relief(relief, scene_view, 64, 48, ["color", "material"]),
-              gpu.render_mesh(mesh, scene_view, 64, 48, ["color", "material"])]:
+    for f in [baselines.render_relief(relief, scene_view, 64, 48, ["color", "material"]),
+              baselines.render_mesh(mesh, scene_view, 64, 48, ["color", "material"])]:
         assert ((f["material"] >= 0) == (gt["material"] >= 0)).all()
         close = np.abs(f["color"].astype(int) - gt["color"]).max(-1) <= 3
         assert close.mean() > 0.9, close.mean()
@@ -269,39 +282,39 @@ def test_baselines_of_a_baked_scene_match_groovers(gpu: _native.Renderer) -> Non
 
 def test_bytes_are_what_the_textures_and_buffers_take() -> None:
     h, n, m = groove_maps(20, 10)
-    assert _native.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS).bytes \
+    assert _baselines.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS).bytes \
         == 200 * (4 + 16 + 2) + 2 * 32
-    mesh = _native.MeshSurface(h, n, m, (1.0, 1.0), 5, materials=MATERIALS)
+    mesh = _baselines.MeshSurface(h, n, m, (1.0, 1.0), 5, materials=MATERIALS)
     # The grid, its four sides and the base ring: N^2 + 4N + 8 vertices, (N - 1)^2 + 4(N - 1) + 4
     # quads.
     assert mesh.bytes == (25 + 20 + 8) * 12 + (16 + 16 + 4) * 6 * 4 + 200 * (16 + 2) + 2 * 32
     assert mesh.vertices_per_side == 5
-    assert _native.TexturedPlane(np.zeros((3, 5, 4), np.uint8), (1.0, 2.0)).bytes == 60
+    assert _baselines.TexturedPlane(np.zeros((3, 5, 4), np.uint8), (1.0, 2.0)).bytes == 60
 
 
 def test_bad_input_is_a_value_error() -> None:
     h, n, m = groove_maps(8, 8)
     with pytest.raises(ValueError, match="normal"):
-        _native.ReliefSurface(h, n[:4], m, (1.0, 1.0))
+        _baselines.ReliefSurface(h, n[:4], m, (1.0, 1.0))
     with pytest.raises(ValueError, match="material map holds index 1"):
-        _native.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS[:1])
+        _baselines.ReliefSurface(h, n, m, (1.0, 1.0), materials=MATERIALS[:1])
     with pytest.raises(ValueError, match="h_range"):
-        _native.ReliefSurface(h, n, m, (1.0, 1.0), (-0.01, 0.0))
+        _baselines.ReliefSurface(h, n, m, (1.0, 1.0), (-0.01, 0.0))
     with pytest.raises(ValueError, match="vertex_heights"):
-        _native.MeshSurface(h, n, m, (1.0, 1.0), 5, vertex_heights=np.zeros((4, 4)))
+        _baselines.MeshSurface(h, n, m, (1.0, 1.0), 5, vertex_heights=np.zeros((4, 4)))
     with pytest.raises(ValueError, match="materials"):
-        _native.MeshSurface(h, n, m, (1.0, 1.0), 5, materials=np.zeros((2, 3)))
+        _baselines.MeshSurface(h, n, m, (1.0, 1.0), 5, materials=np.zeros((2, 3)))
     with pytest.raises(ValueError, match="rgba"):
-        _native.TexturedPlane(np.zeros((4, 4, 3), np.uint8), (1.0, 1.0))
+        _baselines.TexturedPlane(np.zeros((4, 4, 3), np.uint8), (1.0, 1.0))
 
 
 @pytest.mark.gpu
-def test_bad_steps_and_sizes_are_refused_at_render(gpu: _native.Renderer) -> None:
-    surface = _native.ReliefSurface(*groove_maps(8, 8), (1.0, 1.0), materials=MATERIALS)
+def test_bad_steps_and_sizes_are_refused_at_render(baselines: Any) -> None:
+    surface = _baselines.ReliefSurface(*groove_maps(8, 8), (1.0, 1.0), materials=MATERIALS)
     with pytest.raises(ValueError, match="relief steps"):
-        gpu.render_relief(surface, view(), 8, 8, ["color"], linear_steps=0)
-    plane = _native.TexturedPlane(np.zeros((4, 4, 4), np.uint8), (0.0, 1.0))
+        baselines.render_relief(surface, view(), 8, 8, ["color"], linear_steps=0)
+    plane = _baselines.TexturedPlane(np.zeros((4, 4, 4), np.uint8), (0.0, 1.0))
     with pytest.raises(ValueError, match="size"):
-        gpu.render_plane(plane, view(), 8, 8, ["color"])
+        baselines.render_plane(plane, view(), 8, 8, ["color"])
     with pytest.raises(ValueError, match="unknown AOV"):
-        gpu.render_plane(plane, view(), 8, 8, ["colour"])
+        baselines.render_plane(plane, view(), 8, 8, ["colour"])

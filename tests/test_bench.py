@@ -1,14 +1,29 @@
-"""The comparison bench's own code (issue 4): every method renders and gets its error figures,
-at tiny sizes. No timing is asserted."""
+"""The comparison bench's own code (benches/frame.py, issue 4): every method renders and gets
+its error figures, at tiny sizes. No timing is asserted."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import sys
 from pathlib import Path
 
 import pytest
 
-from groovers import bench
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _load_bench():  # type: ignore[no-untyped-def]
+    """benches/frame.py as a module (the bench is not part of the package)."""
+    spec = importlib.util.spec_from_file_location("frame_bench", ROOT / "benches" / "frame.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["frame_bench"] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+bench = _load_bench()
 
 
 @pytest.mark.gpu
@@ -18,7 +33,10 @@ def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
     methods = {r.method for r in results}
     assert {"groovers", "textured plane"} <= methods
     assert any(m.startswith("relief") for m in methods) and any(m.startswith("geometry") for m in methods)
-    assert len({(r.scene, r.distance) for r in results}) == 6, "three scenes × two distances"
+    assert any(m.startswith("relief") and m.endswith("(32+8)") for m in methods)
+    scenes = {r.scene for r in results}
+    assert {"bare base", "sparse grooves + 10× off-screen"} <= scenes
+    assert len({(r.scene, r.distance) for r in results}) == 10, "five scenes × two distances"
     for r in results:
         assert r.frame_ms > 0 and r.bytes > 0
         assert r.color_psnr_db is not None

@@ -1,7 +1,7 @@
-"""Joins, free ends and T-junctions (issue 3; DESIGN §3 "Segments, joins, ends").
+"""Joins, free ends and T-junctions (issue 3; docs/semantics.md "Segments, joins, ends").
 
 Each case of tests/scenes.py is compared with the ground-truth tracer from two views (one of
-them grazing); the named tests below check the shapes DESIGN §3 promises directly from the
+them grazing); the named tests below check the shapes docs/semantics.md promises directly from the
 position AOV of close orthographic renders.
 """
 

@@ -1,6 +1,6 @@
 """Tests of the ground-truth tracer (tests/groundtruth.py) against hand-computed answers.
 
-Every expectation below is derived by hand from DESIGN.md §2-§3 for simple geometry: straight
+Every expectation below is derived by hand from docs/scene-format.md and docs/semantics.md for simple geometry: straight
 paths along the axes, orthographic cameras whose rays are written out in closed form, and
 profiles whose facets are easy planes.
 """

@@ -3,7 +3,7 @@ ground-truth tracer seen from straight above.
 
 The tracer (tests/groundtruth.py), given an orthographic camera looking straight down with
 ortho_height = sy and as many pixels as the map has texels, traces a vertical ray through each
-texel centre: its hit is the exact top surface of DESIGN §3. Heights must agree within 1e-4 and
+texel centre: its hit is the exact top surface of docs/semantics.md. Heights must agree within 1e-4 and
 normals within 1e-3 (each component), and materials exactly, on at least 99 % of the pixels away
 from the tracer's discontinuity_mask (and of the feature pixels among them). The scenes are those
 the render tests use, their profiles scaled up so that features span many texels of a 128² map.

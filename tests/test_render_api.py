@@ -31,7 +31,7 @@ HIT_ROWS = slice(12, 36)
 
 
 def srgb8(linear: float) -> int:
-    """DESIGN.md §3's output encoding of one linear channel."""
+    """docs/semantics.md's output encoding of one linear channel."""
     c = min(max(linear, 0.0), 1.0)
     s = 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
     return int(np.floor(255 * s + 0.5))

@@ -69,7 +69,7 @@ V = Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])
 
 
 def design_scene_built() -> Scene:
-    """DESIGN.md §2's example, made with the builders."""
+    """docs/scene-format.md's example, made with the builders."""
     return Scene(
         camera=Camera(eye=(0.5, -0.6, 0.8), target=(0.5, 0.5, 0.0), up=(0, 0, 1), fov_y_deg=40),
         lights=[

@@ -2,7 +2,7 @@
 message starts with the exact field path ("FIELD.PATH: problem"), and that it names the
 problem. No GPU needed.
 
-The scenes are DESIGN.md §2's example with two more paths (so that path indices are seen to be
+The scenes are docs/scene-format.md's example with two more paths (so that path indices are seen to be
 counted), broken in one place each.
 """
 

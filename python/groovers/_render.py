@@ -160,7 +160,7 @@ def render(
         Image size in pixels, 1 to 16384; default the scene's ``render`` settings.
     aovs : str or iterable of str, default ("color",)
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
-        (DESIGN.md §4). Rendering fewer is faster.
+        (docs/semantics.md, "Frames and AOVs"). Rendering fewer is faster.
     backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
 
     Returns

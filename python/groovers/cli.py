@@ -126,15 +126,6 @@ def _parser() -> argparse.ArgumentParser:
                    help="folder to write the maps into (created if missing)")
     b.add_argument("--resolution", type=_image_size, default=2048, metavar="N",
                    help="texels on the surface's longer side (default: 2048)")
-
-    bench = commands.add_parser(
-        "bench",
-        help="compare with relief mapping, real geometry and a textured plane (from a checkout)",
-        description="Run the comparison of benches/frame.py; `groovers bench --help` lists "
-        "its options.",
-        add_help=False,
-    )
-    bench.add_argument("bench_args", nargs=argparse.REMAINDER, help="options of the bench")
     return parser
 
 
@@ -271,11 +262,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     2
     """
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["bench"]:
-        # The bench has its own options; hand them over untouched.
-        from groovers.bench import main as bench_main
-
-        return bench_main(argv[1:])
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command == "render" and args.output is None and not args.aov:

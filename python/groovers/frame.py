@@ -1,6 +1,6 @@
 """A rendered frame: the AOVs (arbitrary output values) of one render, as numpy arrays.
 
-See DESIGN.md §4 for what each AOV holds:
+See docs/semantics.md ("Frames and AOVs") for what each AOV holds:
 
 ==========  ==============  =========  ============================================  ===========
 AOV         shape           dtype      value                                         on a miss
@@ -31,7 +31,7 @@ from groovers.errors import MissingAOVError
 
 __all__ = ["AOVS", "Frame"]
 
-#: The AOV names, in the order of DESIGN.md §4.
+#: The AOV names, in the order of docs/semantics.md ("Frames and AOVs").
 AOVS: Final = ("color", "position", "normal", "material", "depth")
 
 # name -> (dtype, channels or None for a 2-D array)
@@ -183,7 +183,7 @@ class Frame(Mapping[str, npt.NDArray[Any]]):
 
     @property
     def aovs(self) -> tuple[str, ...]:
-        """Names of the AOVs this frame holds, in DESIGN.md §4 order."""
+        """Names of the AOVs this frame holds, in docs/semantics.md ("Frames and AOVs") order."""
         return tuple(self._arrays)
 
     @property

@@ -1,7 +1,7 @@
 """Height, normal and material maps baked from a scene's features (docs/maps.md).
 
 For engines without groovers' shader: :func:`bake_maps` evaluates, at the centre of every texel,
-what a vertical ray from above first meets (DESIGN.md §3, exactly: no sampling along the ray),
+what a vertical ray from above first meets (docs/semantics.md, exactly: no sampling along the ray),
 and :meth:`Maps.save` writes the maps as EXR and 16-bit PNG files.
 """
 
@@ -213,7 +213,7 @@ def _resolution(surface: BakedSurface, resolution: int | Sequence[int]) -> tuple
 def bake_maps(scene: SceneLike | BakedSurface, resolution: int | Sequence[int] = 1024) -> Maps:
     """Bake height, normal and material maps of a scene's surface (on the CPU).
 
-    Each texel's centre is evaluated exactly from DESIGN.md §3: the height is where a vertical
+    Each texel's centre is evaluated exactly from docs/semantics.md: the height is where a vertical
     ray from above first passes from air into solid (over an undercut, the top surface, not
     the floor beneath the overhang), the normal that surface's (flat per profile edge, revolved
     on round caps, +z on the base), the material its material.

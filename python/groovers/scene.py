@@ -1,4 +1,4 @@
-"""Scene builders: scene file version 1 (DESIGN.md §2) as small frozen dataclasses.
+"""Scene builders: scene file version 1 (docs/scene-format.md) as small frozen dataclasses.
 
 A :class:`Scene` is a camera, lights and a :class:`Surface` (materials, profiles and the paths
 swept with them) on a mesh. Build one in Python, or load one with :meth:`Scene.from_json` /
@@ -8,7 +8,7 @@ Every scene is validated by the native core (``groovers._native.normalize_scene`
 made, so an invalid one raises :class:`~groovers.SceneError` whose message starts with the path
 of the offending field (``surface.paths[3].points[0]: expected a finite number, got NaN``).
 
-The dictionary form is *canonical*: keys in the order of DESIGN.md §2, every default written
+The dictionary form is *canonical*: keys in the order of docs/scene-format.md, every default written
 out, materials and profiles in the order they were given (which fixes the material indices of
 the ``material`` AOV). A scene loaded from a dict or file holds the canonical values the core
 returns (defaults filled in, direction vectors such as ``to_light`` normalised), so
@@ -194,7 +194,7 @@ class Material:
 
 @dataclasses.dataclass(frozen=True, init=False)
 class Profile:
-    """A feature's cross-section: a polyline of (x, y) points (DESIGN.md §3).
+    """A feature's cross-section: a polyline of (x, y) points (docs/semantics.md).
 
     ``x`` is the lateral offset from the path's centreline, positive to the left of the
     direction of travel; ``y`` is the height (negative inside a groove). The first and last
@@ -605,7 +605,7 @@ def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
 
 @dataclasses.dataclass(frozen=True, init=False)
 class Camera:
-    """A pinhole or orthographic camera (DESIGN.md §2 gives the exact ray of each pixel).
+    """A pinhole or orthographic camera (docs/scene-format.md gives the exact ray of each pixel).
 
     Parameters
     ----------
@@ -940,7 +940,7 @@ class Scene:
     # -- conversions --------------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:
-        """The canonical scene v1 dict (keys in DESIGN.md §2 order, defaults written out).
+        """The canonical scene v1 dict (keys in docs/scene-format.md order, defaults written out).
 
         Examples
         --------

@@ -1,4 +1,4 @@
-//! Camera rays exactly as DESIGN §2 defines them, and the matrix that rasterises the proxy.
+//! Camera rays exactly as docs/scene-format.md defines them, and the matrix that rasterises the proxy.
 
 use crate::scene::{Camera, Projection};
 use glam::{DMat4, DVec3, DVec4};

@@ -123,8 +123,9 @@ pub fn encode_exr(
     Ok(out.into_inner())
 }
 
-/// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it.
-/// On any failure the temporary file is removed and `path` is untouched.
+/// Writes `bytes` to `path` atomically: into a temporary file beside it (a hidden name unique
+/// to this write), synced, then renamed over `path` (`tempfile`'s persist). On any failure the
+/// temporary file is removed and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
     let io_err = |source| ImageError::Io {
         path: path.display().to_string(),
@@ -140,21 +141,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
             "the path names no file",
         ))
     })?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(e));
-    }
+    let prefix = format!(".{}.", name.to_string_lossy());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    // As for any new file, the umask decides the mode (tempfile's own default is 0o600).
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut file = builder.tempfile_in(dir).map_err(io_err)?;
+    file.write_all(bytes).map_err(io_err)?;
+    file.as_file().sync_all().map_err(io_err)?;
+    // Dropping the temporary file on an error above removes it; a failed persist returns it,
+    // and dropping that removes it too.
+    file.persist(path).map_err(|e| io_err(e.error))?;
     Ok(())
 }
 
@@ -173,6 +171,18 @@ mod tests {
         let path = dir.join("a.png");
         write_atomic(&path, &png).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), png);
+        // Overwrites, and with the mode any new file gets (not tempfile's 0o600).
+        write_atomic(&path, &png[..8]).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), &png[..8]);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+            let plain = dir.join("plain");
+            std::fs::File::create(&plain).unwrap();
+            assert_eq!(mode(&path), mode(&plain));
+            std::fs::remove_file(&plain).unwrap();
+        }
         let missing = dir.join("no/such/dir/b.png");
         assert!(write_atomic(&missing, &png).is_err());
         assert_eq!(

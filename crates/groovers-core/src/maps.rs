@@ -1,6 +1,6 @@
 //! Height, normal and material maps of a baked surface, for engines without groovers' shader
 //! (issue 4): what a vertical ray from above sees at each texel centre, evaluated exactly from
-//! DESIGN §3 (docs/maps.md).
+//! docs/semantics.md (docs/maps.md).
 //!
 //! Method, per texel: along a vertical line the cross-section coordinate of every segment is a
 //! constant (its lateral offset, or ±√(x² + t²) past a round cap), so its classification

@@ -1,7 +1,9 @@
-//! Adapter and device selection, and the compiled surface pipeline.
+//! Adapter and device selection, error scopes, and the device's shared resources (compiled
+//! pipelines, output targets), made on first use by whichever module needs them.
 
 use crate::error::GpuError;
-use crate::render::SurfacePipeline;
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// Which graphics API wgpu may use.
@@ -56,16 +58,19 @@ pub struct AdapterSummary {
     pub device_type: String,
 }
 
-/// A device ready to render: adapter, device, queue and the compiled pipeline.
+/// What [`GpuContext::resource`] keeps: one value per type.
+type Resources = HashMap<TypeId, Arc<dyn Any + Send + Sync>>;
+
+/// A device ready to render: adapter, device, queue, and the resources made for it so far.
 pub struct GpuContext {
-    pub(crate) device: wgpu::Device,
-    pub(crate) queue: wgpu::Queue,
-    pub(crate) pipeline: SurfacePipeline,
-    pub(crate) limits: wgpu::Limits,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    limits: wgpu::Limits,
     /// Errors wgpu reported outside any error scope (instead of wgpu's default: a panic).
-    pub(crate) uncaptured: Arc<Mutex<Vec<String>>>,
-    /// The comparison baselines' pipelines (built on first use) and targets.
-    pub(crate) baselines: crate::baseline::Baselines,
+    uncaptured: Arc<Mutex<Vec<String>>>,
+    /// Pipelines and targets, keyed by their type: the context need not know the modules
+    /// (the surface renderer here, the baselines in their own crate) that make them.
+    resources: Mutex<Resources>,
     summary: AdapterSummary,
 }
 
@@ -126,14 +131,12 @@ impl GpuContext {
                 v.push(e.to_string());
             }
         }));
-        let pipeline = SurfacePipeline::new(&device)?;
         Ok(Self {
             device,
             queue,
-            pipeline,
             limits,
             uncaptured,
-            baselines: Default::default(),
+            resources: Mutex::new(HashMap::new()),
             summary: AdapterSummary {
                 name: info.name,
                 backend: format!("{:?}", info.backend),
@@ -155,12 +158,48 @@ impl GpuContext {
         self.limits.max_texture_dimension_2d
     }
 
+    /// The device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The device's queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The limits the device was opened with (the adapter's own).
+    pub fn limits(&self) -> &wgpu::Limits {
+        &self.limits
+    }
+
+    /// The context's one value of type `T`, made by `make` on first use (a compiled pipeline,
+    /// a set of targets). `make` runs without any lock held, so it may itself ask for other
+    /// resources; where two threads race, the first value stored wins.
+    pub fn resource<T: Any + Send + Sync>(
+        &self,
+        make: impl FnOnce(&Self) -> Result<T, GpuError>,
+    ) -> Result<Arc<T>, GpuError> {
+        let lookup = |map: &Resources| {
+            map.get(&TypeId::of::<T>()).map(|r| {
+                r.clone()
+                    .downcast::<T>()
+                    .expect("resources are keyed by type")
+            })
+        };
+        let poisoned = || GpuError::Wgpu("a previous resource build failed mid-way".into());
+        if let Some(r) = lookup(&*self.resources.lock().map_err(|_| poisoned())?) {
+            return Ok(r);
+        }
+        let made: Arc<dyn Any + Send + Sync> = Arc::new(make(self)?);
+        let mut map = self.resources.lock().map_err(|_| poisoned())?;
+        map.entry(TypeId::of::<T>()).or_insert(made);
+        Ok(lookup(&map).expect("just stored"))
+    }
+
     /// Runs `f` inside validation and out-of-memory error scopes and turns what they caught
     /// (or what arrived uncaptured meanwhile) into an error.
-    pub(crate) fn checked<T>(
-        &self,
-        f: impl FnOnce() -> Result<T, GpuError>,
-    ) -> Result<T, GpuError> {
+    pub fn checked<T>(&self, f: impl FnOnce() -> Result<T, GpuError>) -> Result<T, GpuError> {
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = f();

@@ -1,15 +1,15 @@
 //! A baked surface uploaded to the GPU: the grid texture and the data texture (paper §3.1).
 
-use crate::baseline::upload_texture;
 use crate::context::GpuContext;
 use crate::error::GpuError;
+use crate::frame::upload_texture;
 use groovers_core::BakedSurface;
 
 /// The two textures of a baked surface on one device, and what the frame uniform needs of it.
 pub struct GpuSurface {
     pub(crate) grid_view: wgpu::TextureView,
     pub(crate) data_view: wgpu::TextureView,
-    /// Height of the proxy geometry: the highest protrusion (DESIGN §3 "The mesh's extent").
+    /// Height of the proxy geometry: the highest protrusion (docs/semantics.md, "The mesh's extent").
     pub h_top: f64,
     /// Bytes uploaded (both textures).
     pub bytes: usize,

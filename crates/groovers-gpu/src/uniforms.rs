@@ -1,5 +1,6 @@
-//! The `Frame` uniform, byte for byte as `struct Frame` in `shaders/groovers.wgsl` (keep the
-//! two in sync; `tests/shaders.rs` checks the size against naga's layout).
+//! The `Frame` uniform, byte for byte as `struct Frame` in `shaders/groovers.wgsl` and in the
+//! shared `src/wgsl/frame.wgsl` (keep them in sync; `tests/shaders.rs` checks the sizes against
+//! naga's layouts).
 
 use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
@@ -7,8 +8,9 @@ use glam::DVec3;
 use groovers_core::camera::{CameraFrame, view_projection};
 use groovers_core::scene::{Light, Projection, View};
 
-/// Most lights one frame shades with (`MAX_LIGHTS` in the shader).
-pub const MAX_LIGHTS: usize = 8;
+/// Most lights one frame shades with: as many as a scene may have. The shared WGSL gets it
+/// from here ([`crate::wgsl::limits`]).
+pub const MAX_LIGHTS: usize = groovers_core::scene::MAX_LIGHTS;
 
 /// One light as the shader sees it.
 #[repr(C)]
@@ -148,33 +150,4 @@ impl FrameUniform {
             lights,
         }
     }
-}
-
-/// The relief-mapping parameters, byte for byte as `struct Relief` in `shaders/relief.wgsl`
-/// (`tests/shaders.rs` checks the size against naga's layout).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct ReliefUniform {
-    /// h_min, h_max (the proxy's height), the shadow ray's start offset along the normal, the
-    /// height tolerance of the shadow test (world units).
-    pub slab: [f32; 4],
-    /// Linear search steps N, binary refinement steps M, unused, unused.
-    pub steps: [u32; 4],
-}
-
-/// The mesh baseline's shadow maps and base material, byte for byte as `struct Mesh` in
-/// `shaders/mesh.wgsl`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct MeshUniform {
-    /// World → light clip space of each shadow-map layer (an orthographic projection along the
-    /// light's direction; depth 0 nearest the light).
-    pub light_view_proj: [[[f32; 4]; 4]; MAX_LIGHTS],
-    /// Per light: x = its shadow-map layer, −1 for none (point lights, or shadows off).
-    pub layer_of: [[i32; 4]; MAX_LIGHTS],
-    /// Per layer: x: depth bias per unit of tan θ, y: constant depth bias (both in the
-    /// layer's depth units), z, w: unused.
-    pub bias: [[f32; 4]; MAX_LIGHTS],
-    /// x: the base material index (the rectangle's sides), y, z, w: unused.
-    pub base: [u32; 4],
 }

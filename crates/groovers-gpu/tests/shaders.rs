@@ -1,118 +1,62 @@
-//! Every WGSL file in `shaders/` parses and validates with naga, so a shader error fails
-//! `cargo test` even where no GPU adapter exists; and the host's uniform structs match the
-//! shaders' layouts as naga computes them.
-//!
-//! A shader whose first lines are `// #include "include/NAME.wgsl"` is validated after those
-//! snippets (in order), as the crate concatenates it; the snippets themselves are not shaders.
+//! The surface shader and the shared WGSL parse and validate with naga, so a shader error
+//! fails `cargo test` even where no GPU adapter exists; the host's uniform structs match the
+//! shaders' layouts as naga computes them; and the surface shader's own copies of the shared
+//! code and limits agree with `groovers_gpu::wgsl`. (The baselines' shaders are checked the
+//! same way in crates/groovers-baselines/tests/shaders.rs.)
 
-use groovers_gpu::uniforms::{FrameUniform, LightUniform, MeshUniform, ReliefUniform};
-use std::path::{Path, PathBuf};
+#[path = "support/naga.rs"]
+mod naga_support;
 
-fn shader_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shaders")
-}
+use groovers_gpu::uniforms::{FrameUniform, LightUniform, MAX_LIGHTS, aov_bits};
+use groovers_gpu::wgsl;
+use naga_support::{struct_size, validate};
 
-/// The source of a shader file with its `// #include` lines resolved.
-fn assembled(path: &Path) -> String {
-    let source = std::fs::read_to_string(path).unwrap();
-    let mut out = String::new();
-    for line in source.lines() {
-        let Some(rest) = line.strip_prefix("// #include ") else {
-            break;
-        };
-        let name = rest.trim().trim_matches('"');
-        out += &std::fs::read_to_string(shader_dir().join(name))
-            .unwrap_or_else(|e| panic!("{} includes {name}: {e}", path.display()));
-    }
-    out + &source
-}
-
-fn validate(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
-    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::default(),
+/// The shared code as a shader of its own: limits, frame, shading, and the `shadowed` that
+/// shading.wgsl leaves to its includer.
+fn shared() -> String {
+    wgsl::assemble(
+        &[],
+        &[
+            wgsl::FRAME,
+            wgsl::SHADING,
+            "fn shadowed(i: u32, x: vec3<f32>, n: vec3<f32>, ls: LightSample) -> bool {\n    return false;\n}\n",
+        ],
     )
-    .validate(&module)
-    .map_err(|e| e.emit_to_string(source))?;
-    Ok((module, info))
 }
 
 #[test]
 fn every_shader_validates() {
-    let mut count = 0;
-    for entry in std::fs::read_dir(shader_dir()).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "wgsl") {
-            let source = assembled(&path);
-            if let Err(e) = validate(&source) {
-                panic!("{} does not validate:\n{e}", path.display());
-            }
-            count += 1;
+    for (what, source) in [
+        ("groovers.wgsl", wgsl::SURFACE.to_string()),
+        ("shared", shared()),
+    ] {
+        if let Err(e) = validate(&source) {
+            panic!("{what} does not validate:\n{e}");
         }
     }
-    assert!(
-        count >= 4,
-        "expected groovers, relief, mesh and plane in {}",
-        shader_dir().display()
-    );
-}
-
-#[test]
-fn the_crate_compiles_the_shaders_as_assembled_here() {
-    for (file, source) in [
-        ("groovers.wgsl", groovers_gpu::SURFACE_SHADER),
-        ("relief.wgsl", groovers_gpu::RELIEF_SHADER),
-        ("mesh.wgsl", groovers_gpu::MESH_SHADER),
-        ("plane.wgsl", groovers_gpu::PLANE_SHADER),
-    ] {
-        assert_eq!(assembled(&shader_dir().join(file)), source, "{file}");
-    }
-}
-
-/// The byte size naga lays struct `name` of `source` out with.
-fn struct_size(source: &str, name: &str) -> usize {
-    let (module, _) = validate(source).unwrap();
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).unwrap();
-    let (handle, _) = module
-        .types
-        .iter()
-        .find(|(_, t)| t.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("struct {name} not in the shader"));
-    layouter[handle].size as usize
 }
 
 #[test]
 fn frame_uniform_matches_the_shader_layout() {
-    for source in [
-        groovers_gpu::SURFACE_SHADER,
-        groovers_gpu::RELIEF_SHADER,
-        groovers_gpu::MESH_SHADER,
-        groovers_gpu::PLANE_SHADER,
-    ] {
+    for source in [wgsl::SURFACE.to_string(), shared()] {
         assert_eq!(
-            struct_size(source, "Frame"),
+            struct_size(&source, "Frame"),
             std::mem::size_of::<FrameUniform>()
         );
         assert_eq!(
-            struct_size(source, "Light"),
+            struct_size(&source, "Light"),
             std::mem::size_of::<LightUniform>()
         );
     }
 }
 
-#[test]
-fn baseline_uniforms_match_the_shader_layouts() {
-    assert_eq!(
-        struct_size(groovers_gpu::RELIEF_SHADER, "Relief"),
-        std::mem::size_of::<ReliefUniform>()
-    );
-    assert_eq!(
-        struct_size(groovers_gpu::MESH_SHADER, "Mesh"),
-        std::mem::size_of::<MeshUniform>()
-    );
-    assert_eq!(struct_size(groovers_gpu::MESH_SHADER, "ShadowLayer"), 16);
+/// `source` without its comments and trailing blanks, line by line.
+fn code(source: &str) -> String {
+    source
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or("").trim_end())
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// The text of the top-level item `fn NAME(` or `struct NAME {` of `source`: from its first
@@ -138,14 +82,16 @@ fn item(source: &str, kind: &str, name: &str) -> String {
             .iter()
             .position(|l| *l == "}" || *l == "};")
             .unwrap_or_else(|| panic!("{kind} {name} not closed"));
-    lines[start..=end].join("\n")
+    code(&lines[start..=end].join("\n"))
 }
 
+/// groovers.wgsl is complete on its own (it is being rewritten and will include the shared
+/// code then); until it does, its copies must not drift from `wgsl::FRAME` and
+/// `wgsl::SHADING`, with the injected limits written out as their values.
 #[test]
-fn baseline_snippets_match_groovers() {
-    let groovers = groovers_gpu::SURFACE_SHADER;
-    let frame = std::fs::read_to_string(shader_dir().join("include/frame.wgsl")).unwrap();
-    let shading = std::fs::read_to_string(shader_dir().join("include/shading.wgsl")).unwrap();
+fn shared_wgsl_matches_groovers() {
+    let surface = wgsl::SURFACE;
+    let frame = wgsl::FRAME.replace("MAX_LIGHTS>", &format!("{MAX_LIGHTS}>"));
     for (snippet, kind, name) in [
         (&frame, "struct", "Light"),
         (&frame, "struct", "Frame"),
@@ -154,15 +100,35 @@ fn baseline_snippets_match_groovers() {
         (&frame, "fn", "camera_ray"),
         (&frame, "fn", "srgb_encode"),
         (&frame, "fn", "vs_proxy"),
-        (&shading, "struct", "Material"),
-        (&shading, "struct", "LightSample"),
-        (&shading, "fn", "light_sample"),
-        (&shading, "fn", "light_term"),
+        (&wgsl::SHADING.to_string(), "struct", "Material"),
+        (&wgsl::SHADING.to_string(), "struct", "LightSample"),
+        (&wgsl::SHADING.to_string(), "fn", "light_sample"),
+        (&wgsl::SHADING.to_string(), "fn", "light_term"),
     ] {
         assert_eq!(
             item(snippet, kind, name),
-            item(groovers, kind, name),
+            item(surface, kind, name),
             "{kind} {name} differs from groovers.wgsl's"
         );
     }
+    // The limits groovers.wgsl writes itself are the ones Rust injects elsewhere.
+    for (name, value) in [
+        ("MAX_LIGHTS", MAX_LIGHTS as u32),
+        ("AOV_POSITION", aov_bits::POSITION),
+        ("AOV_NORMAL", aov_bits::NORMAL),
+        ("AOV_DEPTH", aov_bits::DEPTH),
+    ] {
+        let line = format!("const {name}: u32 = {value}u;");
+        assert!(
+            surface.lines().any(|l| l.trim() == line),
+            "groovers.wgsl lacks `{line}`"
+        );
+        assert!(wgsl::limits(&[]).contains(&line));
+    }
+    let data_width = format!(
+        "const DATA_WIDTH_LOG2: u32 = {}u;",
+        groovers_core::bake::pack::DATA_TEXTURE_WIDTH.trailing_zeros()
+    );
+    assert!(surface.lines().any(|l| l.trim() == data_width));
+    assert!(groovers_core::bake::pack::DATA_TEXTURE_WIDTH.is_power_of_two());
 }

@@ -1,15 +1,17 @@
-//! The comparison baselines of DESIGN §6: `ReliefSurface`, `MeshSurface` and `TexturedPlane`
-//! (numpy maps in, uploaded to a renderer's device on first use), and what the `Renderer`
-//! methods `render_relief`, `time_relief`, `render_mesh`, … (declared in renderer.rs) do.
+//! `groovers._native._baselines`, only in the bench build (cargo feature `baselines`): the
+//! comparison baselines of docs/baselines.md. `ReliefSurface`, `MeshSurface` and
+//! `TexturedPlane` take numpy maps and are uploaded to a renderer's device on first use;
+//! `BaselineRenderer` renders them on a `Renderer`'s device, with the same view, AOVs and
+//! results as `Renderer.render` and `Renderer.time_frames`.
 
 use crate::errors;
-use crate::renderer::{images_to_dict, parse_aovs};
+use crate::renderer::{Renderer, images_to_dict, parse_aovs};
 use crate::surface::BakedSurface;
 use glam::{DVec2, DVec3};
+use groovers_baselines::mesh::SHADOW_MAP_LAYER_BYTES;
+use groovers_baselines::{MapsRef, ReliefSteps};
 use groovers_core::scene::Material;
-use groovers_gpu::{
-    Aovs, FrameRequest, GpuContext, GpuError, MapsRef, ReliefSteps, SHADOW_MAP_LAYER_BYTES,
-};
+use groovers_gpu::{Aovs, FrameRequest, GpuContext, GpuError};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArrayLike2, PyArrayLike3, PyArrayMethods, PyReadonlyArray3,
     PyUntypedArrayMethods,
@@ -166,13 +168,13 @@ fn size_of(size: (f64, f64)) -> DVec2 {
 }
 
 /// A surface's height, normal and material maps, for relief mapping.
-#[pyclass(frozen, module = "groovers._native")]
+#[pyclass(frozen, module = "groovers._native._baselines")]
 pub struct ReliefSurface {
     maps: MapsData,
     materials: Vec<Material>,
     size: DVec2,
     h_range: (f64, f64),
-    upload: Upload<groovers_gpu::ReliefSurface>,
+    upload: Upload<groovers_baselines::ReliefSurface>,
 }
 
 #[pymethods]
@@ -195,7 +197,7 @@ impl ReliefSurface {
         maps.view()
             .validate(materials.len())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let h_range = groovers_gpu::ReliefSurface::fit_h_range(&maps.view(), h_range)
+        let h_range = groovers_baselines::ReliefSurface::fit_h_range(&maps.view(), h_range)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(Self {
             maps,
@@ -209,7 +211,7 @@ impl ReliefSurface {
     /// Bytes on the GPU: height (4), normal (16) and material (2) per texel, 32 per material.
     #[getter]
     fn bytes(&self) -> usize {
-        groovers_gpu::ReliefSurface::bytes_for(
+        groovers_baselines::ReliefSurface::bytes_for(
             self.maps.width,
             self.maps.height,
             self.materials.len(),
@@ -224,9 +226,12 @@ impl ReliefSurface {
 }
 
 impl ReliefSurface {
-    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::ReliefSurface>, GpuError> {
+    fn gpu(
+        &self,
+        ctx: &Arc<GpuContext>,
+    ) -> Result<Arc<groovers_baselines::ReliefSurface>, GpuError> {
         self.upload.get(ctx, || {
-            groovers_gpu::ReliefSurface::upload(
+            groovers_baselines::ReliefSurface::upload(
                 ctx,
                 &self.maps.view(),
                 &self.materials,
@@ -238,7 +243,7 @@ impl ReliefSurface {
 }
 
 /// A surface as a triangle mesh: an N × N vertex grid, with its normal and material maps.
-#[pyclass(frozen, module = "groovers._native")]
+#[pyclass(frozen, module = "groovers._native._baselines")]
 pub struct MeshSurface {
     maps: MapsData,
     materials: Vec<Material>,
@@ -246,7 +251,7 @@ pub struct MeshSurface {
     n: u32,
     base_material: u32,
     size: DVec2,
-    upload: Upload<groovers_gpu::MeshSurface>,
+    upload: Upload<groovers_baselines::MeshSurface>,
 }
 
 #[pymethods]
@@ -300,7 +305,7 @@ impl MeshSurface {
                 }
                 v.as_array().iter().copied().collect()
             }
-            None => groovers_gpu::resample_vertex_heights(&maps.view(), n, size),
+            None => groovers_baselines::mesh::resample_vertex_heights(&maps.view(), n, size),
         };
         Ok(Self {
             maps,
@@ -329,7 +334,8 @@ impl MeshSurface {
             )));
         }
         let (baked, scene_surface) = (surface.baked.clone(), surface.surface.clone());
-        let heights = py.detach(|| groovers_gpu::exact_vertex_heights(&baked, &scene_surface, n));
+        let heights =
+            py.detach(|| groovers_baselines::mesh::exact_vertex_heights(&baked, &scene_surface, n));
         Ok(heights
             .into_pyarray(py)
             .reshape([n as usize, n as usize])?
@@ -344,7 +350,7 @@ impl MeshSurface {
     #[getter]
     fn bytes(&self) -> usize {
         let layers = self.upload.current().map_or(0, |m| m.shadow_map_layers());
-        groovers_gpu::MeshSurface::fixed_bytes_for(
+        groovers_baselines::MeshSurface::fixed_bytes_for(
             self.n,
             self.maps.width,
             self.maps.height,
@@ -360,9 +366,9 @@ impl MeshSurface {
 }
 
 impl MeshSurface {
-    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::MeshSurface>, GpuError> {
+    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_baselines::MeshSurface>, GpuError> {
         self.upload.get(ctx, || {
-            groovers_gpu::MeshSurface::upload(
+            groovers_baselines::MeshSurface::upload(
                 ctx,
                 &self.maps.view(),
                 &self.vertex_heights,
@@ -376,13 +382,13 @@ impl MeshSurface {
 }
 
 /// An RGBA8 texture on the plane, shown unshaded: a full-screen pass's cost.
-#[pyclass(frozen, module = "groovers._native")]
+#[pyclass(frozen, module = "groovers._native._baselines")]
 pub struct TexturedPlane {
     rgba: Vec<u8>,
     width: u32,
     height: u32,
     size: DVec2,
-    upload: Upload<groovers_gpu::TexturedPlane>,
+    upload: Upload<groovers_baselines::TexturedPlane>,
 }
 
 #[pymethods]
@@ -416,15 +422,24 @@ impl TexturedPlane {
 }
 
 impl TexturedPlane {
-    fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_gpu::TexturedPlane>, GpuError> {
+    fn gpu(
+        &self,
+        ctx: &Arc<GpuContext>,
+    ) -> Result<Arc<groovers_baselines::TexturedPlane>, GpuError> {
         self.upload.get(ctx, || {
-            groovers_gpu::TexturedPlane::upload(ctx, &self.rgba, self.width, self.height, self.size)
+            groovers_baselines::TexturedPlane::upload(
+                ctx,
+                &self.rgba,
+                self.width,
+                self.height,
+                self.size,
+            )
         })
     }
 }
 
-/// Which baseline a `Renderer` method renders.
-pub(crate) enum Baseline<'a> {
+/// Which baseline a `BaselineRenderer` method renders.
+enum Baseline<'a> {
     /// Relief mapping with these steps.
     Relief(&'a ReliefSurface, ReliefSteps),
     /// Real geometry.
@@ -444,16 +459,16 @@ fn frames(
 ) -> Result<Vec<groovers_gpu::FrameImages>, GpuError> {
     if readback {
         let f = match which {
-            Baseline::Relief(s, steps) => ctx.render_relief(&*s.gpu(ctx)?, request, *steps),
-            Baseline::Mesh(s) => ctx.render_mesh(&*s.gpu(ctx)?, request),
-            Baseline::Plane(s) => ctx.render_plane(&*s.gpu(ctx)?, request),
+            Baseline::Relief(s, steps) => s.gpu(ctx)?.render(ctx, request, *steps),
+            Baseline::Mesh(s) => s.gpu(ctx)?.render(ctx, request),
+            Baseline::Plane(s) => s.gpu(ctx)?.render(ctx, request),
         }?;
         return Ok(vec![f]);
     }
     let times = match which {
-        Baseline::Relief(s, steps) => ctx.time_relief(&*s.gpu(ctx)?, request, *steps, count),
-        Baseline::Mesh(s) => ctx.time_mesh(&*s.gpu(ctx)?, request, count),
-        Baseline::Plane(s) => ctx.time_plane(&*s.gpu(ctx)?, request, count),
+        Baseline::Relief(s, steps) => s.gpu(ctx)?.time(ctx, request, *steps, count),
+        Baseline::Mesh(s) => s.gpu(ctx)?.time(ctx, request, count),
+        Baseline::Plane(s) => s.gpu(ctx)?.time(ctx, request, count),
     }?;
     Ok(times
         .into_iter()
@@ -464,8 +479,8 @@ fn frames(
         .collect())
 }
 
-/// `Renderer.render_relief` / `render_mesh` / `render_plane`: as `Renderer.render`.
-pub(crate) fn render<'py>(
+/// `BaselineRenderer.render_relief` / `render_mesh` / `render_plane`: as `Renderer.render`.
+fn render<'py>(
     py: Python<'py>,
     ctx: &Arc<GpuContext>,
     which: Baseline<'_>,
@@ -488,8 +503,8 @@ pub(crate) fn render<'py>(
     images_to_dict(py, images.remove(0))
 }
 
-/// `Renderer.time_relief` / `time_mesh` / `time_plane`: as `Renderer.time_frames`.
-pub(crate) fn time(
+/// `BaselineRenderer.time_relief` / `time_mesh` / `time_plane`: as `Renderer.time_frames`.
+fn time(
     py: Python<'_>,
     ctx: &Arc<GpuContext>,
     which: Baseline<'_>,
@@ -512,4 +527,135 @@ pub(crate) fn time(
         .detach(|| frames(ctx, &which, &request, count, false))
         .map_err(|e| gpu_error(py, &e))?;
     Ok(frames.into_iter().map(|f| f.gpu_seconds).collect())
+}
+
+/// The baselines' renderer: a `Renderer`'s device (so that the baselines and groovers are timed
+/// on the same one), with the baselines' pipelines built there on first use.
+#[pyclass(frozen, module = "groovers._native._baselines")]
+pub struct BaselineRenderer {
+    ctx: Arc<GpuContext>,
+}
+
+#[pymethods]
+impl BaselineRenderer {
+    /// Renders on `renderer`'s device.
+    #[new]
+    fn new(renderer: &Renderer) -> Self {
+        Self {
+            ctx: renderer.ctx.clone(),
+        }
+    }
+
+    /// Renders `surface` by relief mapping (`linear_steps` N, `binary_steps` M) and returns
+    /// the AOVs asked for, as `Renderer.render` does.
+    #[pyo3(signature = (surface, view_json, width, height, aovs, linear_steps = 64, binary_steps = 8))]
+    #[allow(clippy::too_many_arguments)]
+    fn render_relief<'py>(
+        &self,
+        py: Python<'py>,
+        surface: &ReliefSurface,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+        linear_steps: u32,
+        binary_steps: u32,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let steps = ReliefSteps {
+            linear: linear_steps,
+            binary: binary_steps,
+        };
+        let which = Baseline::Relief(surface, steps);
+        render(py, &self.ctx, which, view_json, (width, height), &aovs)
+    }
+
+    /// Renders `count` relief-mapping frames without readback; each one's GPU seconds.
+    #[pyo3(signature = (surface, view_json, width, height, count, linear_steps = 64, binary_steps = 8))]
+    #[allow(clippy::too_many_arguments)]
+    fn time_relief(
+        &self,
+        py: Python<'_>,
+        surface: &ReliefSurface,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        count: usize,
+        linear_steps: u32,
+        binary_steps: u32,
+    ) -> PyResult<Vec<f64>> {
+        let steps = ReliefSteps {
+            linear: linear_steps,
+            binary: binary_steps,
+        };
+        let which = Baseline::Relief(surface, steps);
+        time(py, &self.ctx, which, view_json, (width, height), count)
+    }
+
+    /// Renders `surface` as real geometry and returns the AOVs asked for, as `Renderer.render`
+    /// does.
+    fn render_mesh<'py>(
+        &self,
+        py: Python<'py>,
+        surface: &MeshSurface,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let which = Baseline::Mesh(surface);
+        render(py, &self.ctx, which, view_json, (width, height), &aovs)
+    }
+
+    /// Renders `count` real-geometry frames without readback; each one's GPU seconds.
+    fn time_mesh(
+        &self,
+        py: Python<'_>,
+        surface: &MeshSurface,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        count: usize,
+    ) -> PyResult<Vec<f64>> {
+        let which = Baseline::Mesh(surface);
+        time(py, &self.ctx, which, view_json, (width, height), count)
+    }
+
+    /// Renders the textured plane and returns the AOVs asked for, as `Renderer.render` does.
+    fn render_plane<'py>(
+        &self,
+        py: Python<'py>,
+        plane: &TexturedPlane,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let which = Baseline::Plane(plane);
+        render(py, &self.ctx, which, view_json, (width, height), &aovs)
+    }
+
+    /// Renders `count` textured-plane frames without readback; each one's GPU seconds.
+    fn time_plane(
+        &self,
+        py: Python<'_>,
+        plane: &TexturedPlane,
+        view_json: &str,
+        width: u32,
+        height: u32,
+        count: usize,
+    ) -> PyResult<Vec<f64>> {
+        let which = Baseline::Plane(plane);
+        time(py, &self.ctx, which, view_json, (width, height), count)
+    }
+}
+
+/// Sets the submodule `_baselines` on `m`, as a private attribute outside `m.__all__` (the
+/// stubs of `groovers._native`, checked by stubtest, describe the product only).
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let sub = PyModule::new(m.py(), "_baselines")?;
+    sub.add_class::<ReliefSurface>()?;
+    sub.add_class::<MeshSurface>()?;
+    sub.add_class::<TexturedPlane>()?;
+    sub.add_class::<BaselineRenderer>()?;
+    m.setattr("_baselines", sub)
 }

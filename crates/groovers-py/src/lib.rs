@@ -2,6 +2,7 @@
 //! converts its arguments, calls groovers-core or groovers-gpu with the GIL released where the
 //! work is heavy, and maps errors to the exception types of [`errors`].
 
+#[cfg(feature = "baselines")]
 mod baselines;
 mod errors;
 mod images;
@@ -36,9 +37,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(maps::map_resolution, m)?)?;
     m.add_class::<surface::BakedSurface>()?;
     m.add_class::<renderer::Renderer>()?;
-    m.add_class::<baselines::ReliefSurface>()?;
-    m.add_class::<baselines::MeshSurface>()?;
-    m.add_class::<baselines::TexturedPlane>()?;
+    #[cfg(feature = "baselines")]
+    baselines::register(m)?;
     m.add("FORMAT_VERSION", groovers_core::bake::pack::FORMAT_VERSION)?;
     Ok(())
 }

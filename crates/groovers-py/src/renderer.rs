@@ -1,9 +1,8 @@
 //! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
 
-use crate::baselines::{self, Baseline, MeshSurface, ReliefSurface, TexturedPlane};
 use crate::errors;
 use crate::surface::BakedSurface;
-use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface, ReliefSteps};
+use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -16,7 +15,8 @@ const SURFACE_CACHE: usize = 16;
 /// A GPU device for one backend. Surfaces are uploaded on first use and then reused.
 #[pyclass(frozen, module = "groovers._native")]
 pub struct Renderer {
-    ctx: Arc<GpuContext>,
+    /// The device (shared with the bench build's baselines, which render on the same one).
+    pub(crate) ctx: Arc<GpuContext>,
     surfaces: Mutex<SurfaceCache>,
 }
 
@@ -120,7 +120,7 @@ impl Renderer {
     }
 
     /// Renders `surface` with the camera, lights and settings of `view_json` (a scene document
-    /// without `mesh` and `surface`) and returns the AOVs asked for as numpy arrays (DESIGN §4),
+    /// without `mesh` and `surface`) and returns the AOVs asked for as numpy arrays (docs/semantics.md, "Frames and AOVs"),
     /// plus "gpu_seconds". Releases the GIL while rendering.
     fn render<'py>(
         &self,
@@ -183,110 +183,6 @@ impl Renderer {
             )
         })
         .map_err(|e| errors::from_gpu(py, &e))
-    }
-
-    // The comparison baselines of DESIGN §6 (implemented in baselines.rs): the same view,
-    // AOVs and conventions as `render` and `time_frames`.
-
-    /// Renders `surface` by relief mapping (`linear_steps` N, `binary_steps` M) and returns
-    /// the AOVs asked for, as `render` does.
-    #[pyo3(signature = (surface, view_json, width, height, aovs, linear_steps = 64, binary_steps = 8))]
-    #[allow(clippy::too_many_arguments)]
-    fn render_relief<'py>(
-        &self,
-        py: Python<'py>,
-        surface: &ReliefSurface,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        aovs: Vec<String>,
-        linear_steps: u32,
-        binary_steps: u32,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let steps = ReliefSteps {
-            linear: linear_steps,
-            binary: binary_steps,
-        };
-        let which = Baseline::Relief(surface, steps);
-        baselines::render(py, &self.ctx, which, view_json, (width, height), &aovs)
-    }
-
-    /// Renders `count` relief-mapping frames without readback; each one's GPU seconds.
-    #[pyo3(signature = (surface, view_json, width, height, count, linear_steps = 64, binary_steps = 8))]
-    #[allow(clippy::too_many_arguments)]
-    fn time_relief(
-        &self,
-        py: Python<'_>,
-        surface: &ReliefSurface,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        count: usize,
-        linear_steps: u32,
-        binary_steps: u32,
-    ) -> PyResult<Vec<f64>> {
-        let steps = ReliefSteps {
-            linear: linear_steps,
-            binary: binary_steps,
-        };
-        let which = Baseline::Relief(surface, steps);
-        baselines::time(py, &self.ctx, which, view_json, (width, height), count)
-    }
-
-    /// Renders `surface` as real geometry and returns the AOVs asked for, as `render` does.
-    fn render_mesh<'py>(
-        &self,
-        py: Python<'py>,
-        surface: &MeshSurface,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        aovs: Vec<String>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let which = Baseline::Mesh(surface);
-        baselines::render(py, &self.ctx, which, view_json, (width, height), &aovs)
-    }
-
-    /// Renders `count` real-geometry frames without readback; each one's GPU seconds.
-    fn time_mesh(
-        &self,
-        py: Python<'_>,
-        surface: &MeshSurface,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        count: usize,
-    ) -> PyResult<Vec<f64>> {
-        let which = Baseline::Mesh(surface);
-        baselines::time(py, &self.ctx, which, view_json, (width, height), count)
-    }
-
-    /// Renders the textured plane and returns the AOVs asked for, as `render` does.
-    fn render_plane<'py>(
-        &self,
-        py: Python<'py>,
-        plane: &TexturedPlane,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        aovs: Vec<String>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let which = Baseline::Plane(plane);
-        baselines::render(py, &self.ctx, which, view_json, (width, height), &aovs)
-    }
-
-    /// Renders `count` textured-plane frames without readback; each one's GPU seconds.
-    fn time_plane(
-        &self,
-        py: Python<'_>,
-        plane: &TexturedPlane,
-        view_json: &str,
-        width: u32,
-        height: u32,
-        count: usize,
-    ) -> PyResult<Vec<f64>> {
-        let which = Baseline::Plane(plane);
-        baselines::time(py, &self.ctx, which, view_json, (width, height), count)
     }
 }
 

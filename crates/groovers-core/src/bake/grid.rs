@@ -1,6 +1,6 @@
 //! The uniform grid over texture space and which segments each cell lists (paper §3.1).
 //!
-//! A cell lists exactly the segments whose footprint (DESIGN §3: the strip between the
+//! A cell lists exactly the segments whose footprint (docs/semantics.md: the strip between the
 //! segment's clip lines, everything it can classify as other than NONE) overlaps the cell grown
 //! by ε on every side. Growing by ε makes a footprint that ends exactly on a cell line appear in
 //! both cells, so rounding in the shader's cell walk can never drop a wall that lies on it.

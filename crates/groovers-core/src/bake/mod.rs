@@ -18,7 +18,7 @@ use std::time::Instant;
 pub struct BakedSurface {
     /// The grid's resolution and placement.
     pub grid: GridLayout,
-    /// The segments, numbered as DESIGN §3 says.
+    /// The segments, numbered as docs/semantics.md says.
     pub segments: Vec<Segment>,
     /// Per profile, its derived shape.
     pub shapes: Vec<ProfileShape>,
@@ -29,7 +29,7 @@ pub struct BakedSurface {
     /// Lowest and highest feature height over the surface (h_min ≤ 0 ≤ h_max): the slab rays
     /// are traced through, and `h_max` is where the proxy geometry sits.
     pub slab: (f64, f64),
-    /// ε of DESIGN §3: 1e-6 times the surface's size.
+    /// ε of docs/semantics.md: 1e-6 times the surface's size.
     pub epsilon: f64,
     /// Figures about the bake.
     pub stats: BakeStats,

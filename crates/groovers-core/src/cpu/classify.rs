@@ -1,4 +1,4 @@
-//! Per-point classification of DESIGN §3 on the CPU: where a texture-space point (u, v, h) lies
+//! Per-point classification of docs/semantics.md on the CPU: where a texture-space point (u, v, h) lies
 //! in a segment's cross-section (round caps revolved), how one segment classifies it (ADD, SUB,
 //! NONE), and the CSG over a cell's list (any SUB → air; else any ADD → solid; else solid iff
 //! h < 0).
@@ -40,7 +40,7 @@ pub fn segment_end(s: &Segment) -> DVec2 {
 
 /// The cross-section point (lateral offset, height) of `x` for segment `s`: between the end
 /// lines the lateral offset; past a round cap the revolved coordinate (±√(x² + t²), y) of
-/// DESIGN §3 "Free end"; `None` where the segment has no say (past any other end).
+/// docs/semantics.md "Free end"; `None` where the segment has no say (past any other end).
 pub fn section_point(s: &Segment, x: DVec3) -> Option<DVec2> {
     let xy = x.truncate();
     let lateral = (xy - s.a).dot(s.left);

@@ -1,5 +1,5 @@
 //! CPU counterparts of the shader's stages (STYLE: "CPU mirrors named stage for stage"): the
-//! per-point classification of DESIGN §3 ([`classify`]), used by the map baker
+//! per-point classification of docs/semantics.md ([`classify`]), used by the map baker
 //! ([`crate::maps`]) and as a test oracle.
 
 pub mod classify;

@@ -1,4 +1,4 @@
-//! Curves → polylines, within a tolerance (DESIGN §3: "curves are flattened within a
+//! Curves → polylines, within a tolerance (docs/semantics.md: "curves are flattened within a
 //! tolerance").
 //!
 //! A path given as SVG path data ([`super::svg`]) is a chain of lines, cubic and quadratic
@@ -10,7 +10,7 @@
 //!   the polyline within `tolerance` of the curve (the Hausdorff distance is at most
 //!   `tolerance`), and
 //! - (b) consecutive pieces of one curve turn by at most [`MAX_TURN_DEG`], so that the mitred
-//!   joins along a curve (DESIGN §3 "Join") come out smooth. The same holds across a command
+//!   joins along a curve (docs/semantics.md "Join") come out smooth. The same holds across a command
 //!   boundary where the curve's direction is continuous; corners the data draws (a direction
 //!   that jumps, a cusp) stay corners.
 //!

@@ -1,5 +1,5 @@
 //! Texture-space geometry of features: profiles (cross-sections), path segments with their
-//! ends (DESIGN §3), and curved paths: SVG path data and its flattening into polylines.
+//! ends (docs/semantics.md), and curved paths: SVG path data and its flattening into polylines.
 
 pub mod curves;
 pub mod polyline;

@@ -1,10 +1,10 @@
 //! A profile's cross-section polygon R, its opening and the ADD/SUB/NONE classification of
-//! DESIGN §3 ("Profile", "Classification").
+//! docs/semantics.md ("Profile", "Classification").
 
 use crate::scene::Profile;
 use glam::DVec2;
 
-/// How one feature classifies a point of its cross-section (DESIGN §3 "Classification").
+/// How one feature classifies a point of its cross-section (docs/semantics.md "Classification").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Class {
     /// Material added above the base (inside R, y > 0).
@@ -80,7 +80,7 @@ impl ProfileShape {
         self.opening.iter().any(|&(lo, hi)| x > lo && x < hi)
     }
 
-    /// DESIGN §3 classification of the cross-section point (x, y).
+    /// docs/semantics.md classification of the cross-section point (x, y).
     pub fn classify(&self, p: DVec2) -> Class {
         let inside = self.inside(p);
         if inside && p.y > 0.0 {

@@ -1,4 +1,4 @@
-//! Paths → segments with their ends decided (DESIGN §3 "Segments, joins, ends").
+//! Paths → segments with their ends decided (docs/semantics.md "Segments, joins, ends").
 //!
 //! Each segment covers the part of its strip between two clip lines. A mitred join gives both
 //! segments the bisector line through the shared vertex; an intersected end (T-junction) the
@@ -58,7 +58,7 @@ pub struct End {
     pub clip: ClipLine,
 }
 
-/// A straight piece of a path, numbered in path order then along the path (DESIGN §3).
+/// A straight piece of a path, numbered in path order then along the path (docs/semantics.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     /// Index of the path in the surface.
@@ -125,9 +125,9 @@ pub fn mitre_bisector(d1: DVec2, d2: DVec2) -> Option<DVec2> {
     Some((d1 + d2).normalize())
 }
 
-/// Splits every path of `surface` into segments and decides their ends in DESIGN §3's order:
+/// Splits every path of `surface` into segments and decides their ends in docs/semantics.md's order:
 /// joins (interior vertices, closed paths, two coincident path endpoints), then intersected
-/// ends, then free ends. `epsilon` is DESIGN's ε; `strips[p]` the lateral extent
+/// ends, then free ends. `epsilon` is the ε of docs/semantics.md; `strips[p]` the lateral extent
 /// (x_min, x_max) of profile p.
 pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) -> Vec<Segment> {
     let mut segs = Vec::new();
@@ -260,7 +260,7 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
 
 /// Mitres the ends `a` and `b` (segment, end) meeting at `p`; false (both left free) when the
 /// mitre ratio exceeds [`MITRE_LIMIT`]. With e1, e2 the directions pointing into p, the
-/// incoming direction is d1 = e1 and the outgoing d2 = −e2 (DESIGN §3 "Join").
+/// incoming direction is d1 = e1 and the outgoing d2 = −e2 (docs/semantics.md "Join").
 fn join(segs: &mut [Segment], a: (usize, usize), b: (usize, usize), p: DVec2) -> bool {
     let d1 = segs[a.0].into_end(a.1);
     let d2 = -segs[b.0].into_end(b.1);

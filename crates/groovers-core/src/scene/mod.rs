@@ -1,4 +1,4 @@
-//! The scene model (scene file v1, DESIGN §2): validated, with every default applied.
+//! The scene model (scene file v1, docs/scene-format.md): validated, with every default applied.
 //!
 //! Values are only ever built by [`parse`] (from JSON) so every `Scene` in the program has
 //! passed validation: indices are in range, vectors are finite and non-zero where they must be,
@@ -9,7 +9,7 @@ mod json_text;
 mod parse;
 mod to_json;
 
-pub use parse::{parse_scene_json, parse_scene_value, parse_view_json};
+pub use parse::{MAX_DIMENSION, MAX_LIGHTS, parse_scene_json, parse_scene_value, parse_view_json};
 pub use to_json::scene_to_json;
 
 use glam::{DVec2, DVec3};
@@ -69,7 +69,7 @@ impl Scene {
     }
 }
 
-/// The camera (DESIGN §2 "Camera").
+/// The camera (docs/scene-format.md, "Camera").
 #[derive(Debug, Clone, PartialEq)]
 pub struct Camera {
     /// World position of the eye (for orthographic cameras, the centre of the image plane).
@@ -138,7 +138,7 @@ impl Mesh {
         }
     }
 
-    /// The length scale of the surface: ε of DESIGN §3 is 1e-6 times this.
+    /// The length scale of the surface: ε of docs/semantics.md is 1e-6 times this.
     pub fn scale(&self) -> f64 {
         let e = self.uv_extent();
         e.x.max(e.y)
@@ -156,7 +156,7 @@ pub struct Material {
     pub shininess: f64,
 }
 
-/// A cross-section (DESIGN §3 "Profile"): x is the offset to the left of the path, y the height.
+/// A cross-section (docs/semantics.md "Profile"): x is the offset to the left of the path, y the height.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
     /// The polyline; first and last on y = 0, x_first < x_last, not self-crossing.
@@ -165,7 +165,7 @@ pub struct Profile {
     pub facet_materials: Vec<Option<usize>>,
 }
 
-/// How a free path end looks (DESIGN §3 "Free end").
+/// How a free path end looks (docs/semantics.md "Free end").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cap {
     /// The profile revolved about the endpoint.

@@ -1,4 +1,4 @@
-//! Scene file v1 → [`Scene`], validating every field (DESIGN §2).
+//! Scene file v1 → [`Scene`], validating every field (docs/scene-format.md).
 //!
 //! Parsing walks the `serde_json::Value` tree by hand instead of deriving `Deserialize`, so each
 //! error names its exact field path (`surface.paths[3].points[0]`) and says what is wrong in
@@ -556,7 +556,7 @@ fn parse_path(
     ))
 }
 
-/// The zero-length-segment check (DESIGN §3's ε): `error(j, k, message)` makes the error for
+/// The zero-length-segment check (docs/semantics.md's ε): `error(j, k, message)` makes the error for
 /// the segment from the point kept with index `j` to the one kept with index `k`.
 fn check_segment_lengths(
     kept: &[(usize, DVec2)],

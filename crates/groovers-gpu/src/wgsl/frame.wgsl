@@ -1,14 +1,14 @@
-// include/frame.wgsl — what every baseline renderer (relief.wgsl, mesh.wgsl, plane.wgsl) shares
-// with groovers.wgsl: the Frame uniform, the AOV outputs, the camera ray of DESIGN §2 and the
-// sRGB output of DESIGN §3 "Shading".
+// frame.wgsl — what every renderer's shader shares with groovers.wgsl: the Frame uniform, the
+// AOV outputs, the camera ray (docs/scene-format.md "camera") and the sRGB output of the
+// shading (docs/semantics.md "Shading").
 //
-// Not a shader on its own: crates/groovers-gpu concatenates it in front of each baseline (the
-// `// #include` lines at the top of those files name what is prepended, in order), and
-// tests/shaders.rs validates the concatenation. The structs, `ray_at`, `camera_ray`,
-// `srgb_encode` and `vs_proxy` below are verbatim copies of those in groovers.wgsl; the test
-// `baseline_snippets_match_groovers` fails when the two drift apart.
+// Not a shader on its own: `groovers_gpu::wgsl::assemble` puts it after the limits that Rust
+// injects (`MAX_LIGHTS`, the AOV mask bits: `groovers_gpu::wgsl::limits`) and before the
+// includer's own code; tests/shaders.rs validates each assembled shader. groovers.wgsl still
+// carries its own copies of the structs, `ray_at`, `camera_ray`, `srgb_encode` and `vs_proxy`
+// below; the test `shared_wgsl_matches_groovers` fails when the two drift apart.
 //
-// Bindings of group 0 that every baseline uses: 0 the frame, 1–4 the AOV storage buffers (the
+// Bindings of group 0 that every includer uses: 0 the frame, 1–4 the AOV storage buffers (the
 // same buffers, layout and encoding as groovers.wgsl's bindings 3–6).
 
 struct Light {
@@ -36,7 +36,7 @@ struct Frame {
     proxy: vec4<f32>,
     // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: unused.
     flags: vec4<u32>,
-    lights: array<Light, 8>,
+    lights: array<Light, MAX_LIGHTS>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -45,14 +45,6 @@ struct Frame {
 @group(0) @binding(3) var<storage, read_write> out_depth: array<f32>;
 // Material index + 1 (0 = miss, so a cleared buffer reads as all misses).
 @group(0) @binding(4) var<storage, read_write> out_material: array<i32>;
-
-const MAX_LIGHTS: u32 = 8u;
-const AOV_POSITION: u32 = 1u;
-const AOV_NORMAL: u32 = 2u;
-const AOV_DEPTH: u32 = 4u;
-// Baselines only (plane.wgsl): write the material AOV. relief.wgsl and mesh.wgsl always write
-// it, as groovers.wgsl does, so that their frame times pay for the same outputs.
-const AOV_MATERIAL: u32 = 8u;
 
 const INF: f32 = 3.4e38;
 
@@ -65,7 +57,7 @@ fn ray_at(r: Ray, t: f32) -> vec3<f32> {
     return r.o + r.d * t;
 }
 
-// The ray through a pixel centre, exactly as DESIGN §2 defines it.
+// The ray through a pixel centre, exactly as docs/scene-format.md ("camera") defines it.
 fn camera_ray(pixel: vec2<f32>) -> Ray {
     let size = frame.view.xy;
     let ndc = vec2<f32>(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);

@@ -1,15 +1,14 @@
 //! The comparison baselines on a real adapter (lavapipe is enough): a synthetic V-groove
 //! height field seen straight down orthographically, each baseline's position AOV against the
-//! height function, its colour against the shading of DESIGN §3, and its self-shadows against
+//! height function, its colour against the shading of docs/semantics.md, and its self-shadows against
 //! the groove's analytic shadow line. Skipped where wgpu finds no adapter, unless
 //! GROOVERS_REQUIRE_GPU=1.
 
 use glam::{DVec2, DVec3};
+use groovers_baselines::mesh::resample_vertex_heights;
+use groovers_baselines::{MapsRef, MeshSurface, ReliefSteps, ReliefSurface, TexturedPlane};
 use groovers_core::scene::{Material, parse_view_json};
-use groovers_gpu::{
-    Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuError, MapsRef, MeshSurface,
-    ReliefSteps, ReliefSurface, TexturedPlane, resample_vertex_heights,
-};
+use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuError};
 
 /// The groove: along v at u = 0.5, half-width W, depth D (walls of slope S = D/W).
 // Off the vertex and texel grids, so that the kinks fall between samples.
@@ -233,7 +232,7 @@ fn relief_mapping_finds_the_height_field() {
         height: SIDE,
         aovs: all_aovs(),
     };
-    let f = ctx.render_relief(&surface, &req, steps).unwrap();
+    let f = surface.render(&ctx, &req, steps).unwrap();
     // The binary refinement's bracket, plus the bilinear filter's error at the kinks (S times
     // half a texel).
     let tol = steps.height_error(surface.h_range()) + S * 0.5 / 96.0 + 1e-5;
@@ -248,9 +247,9 @@ fn relief_mapping_finds_the_height_field() {
     );
     let view = parse_view_json(&lit).unwrap();
     let req = FrameRequest { view: &view, ..req };
-    let f = ctx.render_relief(&surface, &req, steps).unwrap();
+    let f = surface.render(&ctx, &req, steps).unwrap();
     check_shadows(&f, 2.0 / 96.0, "relief");
-    assert_eq!(ctx.time_relief(&surface, &req, steps, 2).unwrap().len(), 2);
+    assert_eq!(surface.time(&ctx, &req, steps, 2).unwrap().len(), 2);
 }
 
 #[test]
@@ -280,7 +279,7 @@ fn the_mesh_is_the_height_field_up_to_its_triangulation() {
             height: SIDE,
             aovs: all_aovs(),
         };
-        let f = ctx.render_mesh(&surface, &req).unwrap();
+        let f = surface.render(&ctx, &req).unwrap();
         // Linear interpolation of the V between vertices c = 1/(n − 1) apart: S c/2 at a kink;
         // resampled vertex heights add the map's bilinear error there (S times half a texel).
         let c = 1.0 / (n - 1) as f64;
@@ -293,13 +292,13 @@ fn the_mesh_is_the_height_field_up_to_its_triangulation() {
         );
         let view = parse_view_json(&lit).unwrap();
         let req = FrameRequest { view: &view, ..req };
-        let f = ctx.render_mesh(&surface, &req).unwrap();
+        let f = surface.render(&ctx, &req).unwrap();
         // The mesh rounds the rim that casts the shadow over one facet (c) and, resampled, over
         // a map texel; a shadow-map texel is ~1/2048 of the light's view.
         check_shadows(&f, c + 2.0 / 128.0, &format!("mesh {n}²"));
         assert_eq!(surface.shadow_map_layers(), 1);
         assert_eq!(surface.bytes(), fixed + 2048 * 2048 * 4);
-        assert_eq!(ctx.time_mesh(&surface, &req, 2).unwrap().len(), 2);
+        assert_eq!(surface.time(&ctx, &req, 2).unwrap().len(), 2);
     }
 }
 
@@ -321,7 +320,7 @@ fn the_textured_plane_shows_its_texture() {
         height: SIDE,
         aovs: all_aovs(),
     };
-    let f = ctx.render_plane(&plane, &req).unwrap();
+    let f = plane.render(&ctx, &req).unwrap();
     assert_eq!(f.color.as_ref().unwrap(), &rgba);
     assert!(f.material.as_ref().unwrap().iter().all(|&m| m == 0));
     assert!(
@@ -331,7 +330,7 @@ fn the_textured_plane_shows_its_texture() {
             .iter()
             .all(|&d| (d - 1.0).abs() < 1e-6)
     );
-    assert_eq!(ctx.time_plane(&plane, &req, 2).unwrap().len(), 2);
+    assert_eq!(plane.time(&ctx, &req, 2).unwrap().len(), 2);
 }
 
 #[test]

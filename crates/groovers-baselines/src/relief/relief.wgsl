@@ -1,16 +1,12 @@
-// #include "include/frame.wgsl"
-// #include "include/shading.wgsl"
-// #include "include/maps.wgsl"
-//
-// relief.wgsl — the relief-mapping baseline (issue 4; DESIGN §6): the same surface as a height
+// relief.wgsl — the relief-mapping baseline (issue 4; docs/baselines.md): the same surface as a height
 // map, ray-marched per pixel as Policarpo & Oliveira, "Real-Time Relief Mapping on Arbitrary
 // Polygonal Surfaces" (2005) do, and as Bevy's relief method of parallax_mapping.wgsl does: a
 // linear search for the first sample below the height field, then a binary refinement between
 // the last sample above and the first below. Self-shadows by a second linear march towards
-// each light. Shaded exactly as groovers.wgsl (include/shading.wgsl), written to the same AOVs.
+// each light. Shaded exactly as groovers.wgsl (groovers-gpu's shared shading.wgsl), written to the same AOVs.
 //
 // Spaces: on the plane, texture space is world space (u = x, v = y, h = z), so the camera ray
-// of DESIGN §2 is marched as it is. The proxy is the plane lifted to h_max (frame.proxy.z).
+// of docs/scene-format.md ("camera") is marched as it is. The proxy is the plane lifted to h_max (frame.proxy.z).
 //
 // Steps: N linear steps split the ray's run through the slab [h_min, h_max] into N equal parts
 // (equal in height, since h is linear along the ray). Surface detail thinner than one part,
@@ -30,7 +26,7 @@ struct Relief {
 @group(0) @binding(8) var<uniform> relief: Relief;
 @group(0) @binding(9) var height_tex: texture_2d<f32>;
 
-// The height field at p: the height map filtered bilinearly (include/maps.wgsl).
+// The height field at p: the height map filtered bilinearly (maps.wgsl).
 fn height_at(p: vec2<f32>) -> f32 {
     let b = bilinear(p, textureDimensions(height_tex));
     let h00 = textureLoad(height_tex, b.lo, 0).x;

@@ -1,10 +1,6 @@
-// #include "include/frame.wgsl"
-// #include "include/shading.wgsl"
-// #include "include/maps.wgsl"
-//
-// mesh.wgsl — the real-geometry baseline (issue 4; DESIGN §6): the surface as a triangle mesh
+// mesh.wgsl — the real-geometry baseline (issue 4; docs/baselines.md): the surface as a triangle mesh
 // (an N × N vertex grid over the plane, z the height at each vertex), rasterised with a depth
-// buffer. Shaded exactly as groovers.wgsl (include/shading.wgsl), written to the same AOVs.
+// buffer. Shaded exactly as groovers.wgsl (groovers-gpu's shared shading.wgsl), written to the same AOVs.
 //
 // Normals are per fragment, from the normal map filtered bilinearly: the map holds the exact
 // normals of the features (flat per profile edge, sharp at the creases), which per-vertex
@@ -22,7 +18,7 @@
 // bias; point lights are shaded unshadowed (a cube shadow map per point light is not worth
 // it for a baseline; the bench's scenes shadow with directional lights).
 //
-// The mesh's extent follows DESIGN §3 and docs/semantics.md as groovers.wgsl does: beyond the
+// The mesh's extent follows docs/semantics.md as groovers.wgsl does: beyond the
 // rectangle lies bare base, so the grid is closed by vertical strips on the rectangle's sides,
 // from the edge vertices to h = 0 (the wall that ends a groove running off the edge), walls
 // of the base material with the side's axis as normal, and surrounded by a flat ring of base
@@ -33,12 +29,12 @@
 struct Mesh {
     // World → light clip space of each shadow-map layer (orthographic; depth 0 nearest the
     // light).
-    light_view_proj: array<mat4x4<f32>, 8>,
+    light_view_proj: array<mat4x4<f32>, MAX_LIGHTS>,
     // Per light: x = its shadow-map layer, −1 for none (a point light, or shadows off).
-    layer_of: array<vec4<i32>, 8>,
+    layer_of: array<vec4<i32>, MAX_LIGHTS>,
     // Per layer: x: depth bias per unit of tan θ, y: constant depth bias (the layer's depth
     // units: one shadow-map texel's world size over the depth range), z, w: unused.
-    bias: array<vec4<f32>, 8>,
+    bias: array<vec4<f32>, MAX_LIGHTS>,
     // x: the base material (the sides'), y, z, w: unused.
     base: vec4<u32>,
 };
@@ -148,7 +144,7 @@ fn fs_mesh(v: MeshVertex) -> @location(0) vec4<f32> {
         material = params.base.x;
     }
     let color = shade(r, x, n, material);
-    // x lies on the pixel's ray, so this is the distance along it (DESIGN §4 "depth").
+    // x lies on the pixel's ray, so this is the distance along it (docs/semantics.md, AOV "depth").
     write_aovs(pixel_index(v.clip), x, n, dot(x - r.o, r.d), material);
     return vec4<f32>(srgb_encode(color), 1.0);
 }

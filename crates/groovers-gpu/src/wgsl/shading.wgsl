@@ -1,11 +1,12 @@
-// include/shading.wgsl — DESIGN §3 "Shading" for the baselines that shade (relief.wgsl,
-// mesh.wgsl): the material table and Blinn-Phong lighting of groovers.wgsl.
+// shading.wgsl — the shading of docs/semantics.md "Shading" for shaders that shade from a
+// material table (the relief and real-geometry baselines): the Blinn-Phong lighting of
+// groovers.wgsl.
 //
-// Prepended after include/frame.wgsl. `Material`, `LightSample`, `light_sample` and
-// `light_term` are verbatim copies of groovers.wgsl's (checked by the test
-// `baseline_snippets_match_groovers`); `shade` composes them as groovers.wgsl's fs_surface
-// does: ambient·diffuse, plus light_term for every light with n·l > 0 that is not shadowed.
-// Each includer defines `shadowed(i, x, n, ls)`, its own shadow test of light i.
+// Assembled after frame.wgsl (`groovers_gpu::wgsl::SHADING`). `Material`, `LightSample`,
+// `light_sample` and `light_term` are verbatim copies of groovers.wgsl's (checked by the test
+// `shared_wgsl_matches_groovers`); `shade` composes them as groovers.wgsl's fs_surface does:
+// ambient·diffuse, plus light_term for every light with n·l > 0 that is not shadowed. Each
+// includer defines `shadowed(i, x, n, ls)`, its own shadow test of light i.
 //
 // Binding 5 of group 0: the materials, two texels each as in the data texture of groovers
 // (docs/baked-format.md): (diffuse, shininess), (specular, 0).
@@ -43,11 +44,11 @@ fn light_sample(i: u32, x: vec3<f32>) -> LightSample {
     return LightSample(light.vector.xyz, 1.0, INF);
 }
 
-// One light's Blinn-Phong term (DESIGN §3 "Shading"), for n·l > 0.
+// One light's Blinn-Phong term (docs/semantics.md "Shading"), for n·l > 0.
 fn light_term(m: Material, n: vec3<f32>, v: vec3<f32>, ls: LightSample, radiance: vec3<f32>) -> vec3<f32> {
     let half_vec = normalize(ls.l + v);
     let n_dot_h = max(dot(n, half_vec), 0.0);
-    // 0^0 = 1 (DESIGN §2); WGSL's pow is undefined at 0.
+    // 0^0 = 1 (docs/semantics.md "Shading"); WGSL's pow is undefined at 0.
     var spec = 1.0;
     if (m.shininess > 0.0) {
         spec = select(0.0, pow(n_dot_h, m.shininess), n_dot_h > 0.0);

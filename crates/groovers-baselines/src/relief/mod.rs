@@ -1,16 +1,38 @@
-//! The relief-mapping baseline (`shaders/relief.wgsl`): the surface's height map ray-marched per
+//! The relief-mapping baseline (`relief.wgsl`): the surface's height map ray-marched per
 //! pixel (Policarpo & Oliveira 2005), shaded and written out like the groovers shader.
 
-use crate::baseline::{
-    MapTextures, MapsRef, aov_mask, build_pipeline, check_size, color_attachment, frame_entries,
-    layout, map_bytes, run_frames, uniform_buffer, upload_texture,
-};
-use crate::context::GpuContext;
-use crate::error::GpuError;
-use crate::render::{COLOR_FORMAT, FrameImages, FrameRequest};
-use crate::uniforms::{FrameUniform, ReliefUniform};
+use crate::maps::{self, MapTextures, MapsRef, check_size, map_bytes};
+use bytemuck::{Pod, Zeroable};
 use glam::DVec2;
 use groovers_core::scene::Material;
+use groovers_gpu::frame::{self, FrameImages, FrameRequest, layout, upload_texture};
+use groovers_gpu::uniforms::FrameUniform;
+use groovers_gpu::{GpuContext, GpuError, wgsl};
+
+/// The relief-mapping parameters, byte for byte as `struct Relief` in `relief.wgsl`
+/// (`tests/shaders.rs` checks the size against naga's layout).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct ReliefUniform {
+    /// h_min, h_max (the proxy's height), the shadow ray's start offset along the normal, the
+    /// height tolerance of the shadow test (world units).
+    pub slab: [f32; 4],
+    /// Linear search steps N, binary refinement steps M, unused, unused.
+    pub steps: [u32; 4],
+}
+
+/// The relief shader as compiled: the shared frame and shading, the maps, `relief.wgsl`.
+pub fn shader() -> String {
+    wgsl::assemble(
+        &[],
+        &[
+            wgsl::FRAME,
+            wgsl::SHADING,
+            maps::WGSL,
+            include_str!("relief.wgsl"),
+        ],
+    )
+}
 
 /// The step counts of the relief march.
 ///
@@ -152,8 +174,8 @@ impl ReliefSurface {
     }
 }
 
-/// The compiled pipeline of `shaders/relief.wgsl` and its uniform buffers.
-pub(crate) struct ReliefPipeline {
+/// The compiled pipeline of `relief.wgsl` and its uniform buffers.
+struct ReliefPipeline {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     frame: wgpu::Buffer,
@@ -161,62 +183,36 @@ pub(crate) struct ReliefPipeline {
 }
 
 impl ReliefPipeline {
-    pub(crate) fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
-        build_pipeline(device, "relief", crate::RELIEF_SHADER, |module| {
-            let mut entries = layout::frame_and_aovs().to_vec();
-            entries.extend(layout::maps());
+    fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
+        frame::build_pipeline(device, "relief", &shader(), |module| {
+            let mut entries = layout::frame_and_aovs();
+            entries.extend(MapTextures::layout());
             entries.push(layout::uniform(8, wgpu::ShaderStages::FRAGMENT));
             entries.push(layout::texture(
                 9,
                 wgpu::TextureSampleType::Float { filterable: false },
-                wgpu::TextureViewDimension::D2,
             ));
-            let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("groovers relief"),
                 entries: &entries,
             });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("groovers relief"),
-                bind_group_layouts: &[Some(&bind_layout)],
-                immediate_size: 0,
-            });
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("groovers relief"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_proxy"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("fs_relief"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
+            let pipeline_layout = frame::pipeline_layout(device, "groovers relief", &group);
             Self {
-                layout: bind_layout,
-                pipeline,
-                frame: uniform_buffer(
+                layout: group,
+                pipeline: frame::color_pipeline(
+                    device,
+                    "groovers relief",
+                    &pipeline_layout,
+                    module,
+                    ("vs_proxy", "fs_relief"),
+                    &[],
+                ),
+                frame: frame::uniform_buffer(
                     device,
                     "groovers relief frame",
                     std::mem::size_of::<FrameUniform>(),
                 ),
-                params: uniform_buffer(
+                params: frame::uniform_buffer(
                     device,
                     "groovers relief params",
                     std::mem::size_of::<ReliefUniform>(),
@@ -226,53 +222,50 @@ impl ReliefPipeline {
     }
 }
 
-impl GpuContext {
-    /// Renders one frame of `surface` by relief mapping and reads back the AOVs `request`
-    /// asks for (as [`GpuContext::render`] does for the groovers shader).
-    pub fn render_relief(
+impl ReliefSurface {
+    /// Renders one frame by relief mapping on `ctx` and reads back the AOVs `request` asks
+    /// for (as `GpuContext::render` does for the groovers shader).
+    pub fn render(
         &self,
-        surface: &ReliefSurface,
+        ctx: &GpuContext,
         request: &FrameRequest,
         steps: ReliefSteps,
     ) -> Result<FrameImages, GpuError> {
-        self.relief_frames(surface, request, steps, 1, true)
-            .map(|mut v| v.remove(0))
+        self.frames(ctx, request, steps, 1, true).map(frame::first)
     }
 
     /// Renders `count` relief frames without readback; each one's seconds from submission to
     /// completion.
-    pub fn time_relief(
+    pub fn time(
         &self,
-        surface: &ReliefSurface,
+        ctx: &GpuContext,
         request: &FrameRequest,
         steps: ReliefSteps,
         count: usize,
     ) -> Result<Vec<f64>, GpuError> {
-        Ok(self
-            .relief_frames(surface, request, steps, count, false)?
-            .into_iter()
-            .map(|f| f.gpu_seconds)
-            .collect())
+        self.frames(ctx, request, steps, count, false)
+            .map(frame::seconds)
     }
 
-    fn relief_frames(
+    fn frames(
         &self,
-        surface: &ReliefSurface,
+        ctx: &GpuContext,
         request: &FrameRequest,
         steps: ReliefSteps,
         count: usize,
         readback: bool,
     ) -> Result<Vec<FrameImages>, GpuError> {
         steps.check()?;
-        let p = self.relief_pipeline()?;
+        let surface = self;
+        let p = ctx.resource(|ctx| ReliefPipeline::new(ctx.device()))?;
         let (h_min, h_max) = surface.h_range;
-        let frame = FrameUniform::new(
+        let uniform = FrameUniform::new(
             request.view,
             surface.size,
             request.width,
             request.height,
             h_max,
-            aov_mask(request.aovs),
+            frame::aov_mask(request.aovs),
         );
         // The shadow ray leaves the surface by twice the hit's height error (plus groovers'
         // own 10ε), and the shadow test forgives one such error.
@@ -287,17 +280,17 @@ impl GpuContext {
             ],
             steps: [steps.linear, steps.binary, 0, 0],
         };
-        run_frames(
-            self,
+        frame::run_frames(
+            ctx,
             request,
             count,
             readback,
             |targets| {
-                self.queue
-                    .write_buffer(&p.frame, 0, bytemuck::bytes_of(&frame));
-                self.queue
+                ctx.queue()
+                    .write_buffer(&p.frame, 0, bytemuck::bytes_of(&uniform));
+                ctx.queue()
                     .write_buffer(&p.params, 0, bytemuck::bytes_of(&params));
-                let mut entries = frame_entries(&p.frame, targets).to_vec();
+                let mut entries = targets.frame_entries(&p.frame);
                 entries.extend(surface.maps.entries());
                 entries.push(wgpu::BindGroupEntry {
                     binding: 8,
@@ -307,24 +300,21 @@ impl GpuContext {
                     binding: 9,
                     resource: wgpu::BindingResource::TextureView(&surface.height_view),
                 });
-                Ok(self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                Ok(ctx.device().create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("groovers relief"),
                     layout: &p.layout,
                     entries: &entries,
                 }))
             },
             |bind_group, targets, encoder| {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("groovers relief"),
-                    color_attachments: &[Some(color_attachment(targets, &frame))],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&p.pipeline);
-                pass.set_bind_group(0, bind_group, &[]);
-                pass.draw(0..6, 0..1);
+                frame::draw_quad(
+                    encoder,
+                    "groovers relief",
+                    targets,
+                    uniform.background,
+                    &p.pipeline,
+                    bind_group,
+                );
             },
         )
     }

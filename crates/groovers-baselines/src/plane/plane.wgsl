@@ -1,6 +1,4 @@
-// #include "include/frame.wgsl"
-//
-// plane.wgsl — the textured-plane baseline (issue 4; DESIGN §6): the plane quad with one RGBA8
+// plane.wgsl — the textured-plane baseline (issue 4; docs/baselines.md): the plane quad with one RGBA8
 // texture sampled per pixel and written out unshaded: what a full-screen pass with one
 // texture fetch costs on this adapter, the limit any surface shader is measured against.
 // The texture holds sRGB-encoded colour and goes to the colour target as it is. The AOVs are

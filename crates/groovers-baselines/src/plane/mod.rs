@@ -1,18 +1,24 @@
-//! The textured-plane baseline (`shaders/plane.wgsl`): the plane quad with one RGBA8 texture,
+//! The textured-plane baseline (`plane.wgsl`): the plane quad with one RGBA8 texture,
 //! sampled per pixel and written out unshaded — a full-screen pass's cost on this adapter.
 
-use crate::baseline::{
-    aov_mask, build_pipeline, check_size, color_attachment, frame_entries, layout, run_frames,
-    uniform_buffer, upload_texture,
-};
-use crate::context::GpuContext;
-use crate::error::GpuError;
-use crate::render::{COLOR_FORMAT, FrameImages, FrameRequest};
-use crate::uniforms::FrameUniform;
+use crate::maps::check_size;
 use glam::DVec2;
+use groovers_gpu::frame::{self, FrameImages, FrameRequest, layout, upload_texture};
+use groovers_gpu::uniforms::FrameUniform;
+use groovers_gpu::{GpuContext, GpuError, wgsl};
 
-/// `AOV_MATERIAL` of the shaders' frame.wgsl: the plane writes its material AOV only then.
+/// The mask bit (frame `flags.z`, injected into the shader as `AOV_MATERIAL`) that makes the
+/// plane write its material AOV. The other renderers always write it, so that their frame
+/// times pay for the same outputs as groovers'; the plane writes only what is asked.
 const AOV_MATERIAL: u32 = 8;
+
+/// The plane shader as compiled: the shared frame, then `plane.wgsl`.
+pub fn shader() -> String {
+    wgsl::assemble(
+        &[("AOV_MATERIAL", AOV_MATERIAL)],
+        &[wgsl::FRAME, include_str!("plane.wgsl")],
+    )
+}
 
 /// An RGBA8 texture over a plane of `size`, on the GPU.
 pub struct TexturedPlane {
@@ -68,8 +74,8 @@ impl TexturedPlane {
     }
 }
 
-/// The compiled pipeline of `shaders/plane.wgsl`, its sampler and uniform buffer.
-pub(crate) struct PlanePipeline {
+/// The compiled pipeline of `plane.wgsl`, its sampler and uniform buffer.
+struct PlanePipeline {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
@@ -77,13 +83,12 @@ pub(crate) struct PlanePipeline {
 }
 
 impl PlanePipeline {
-    pub(crate) fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
-        build_pipeline(device, "plane", crate::PLANE_SHADER, |module| {
-            let mut entries = layout::frame_and_aovs().to_vec();
+    fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
+        frame::build_pipeline(device, "plane", &shader(), |module| {
+            let mut entries = layout::frame_and_aovs();
             entries.push(layout::texture(
                 5,
                 wgpu::TextureSampleType::Float { filterable: true },
-                wgpu::TextureViewDimension::D2,
             ));
             entries.push(wgpu::BindGroupLayoutEntry {
                 binding: 6,
@@ -91,43 +96,11 @@ impl PlanePipeline {
                 ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                 count: None,
             });
-            let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("groovers plane"),
                 entries: &entries,
             });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("groovers plane"),
-                bind_group_layouts: &[Some(&bind_layout)],
-                immediate_size: 0,
-            });
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("groovers plane"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_plane"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("fs_plane"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
+            let pipeline_layout = frame::pipeline_layout(device, "groovers plane", &group);
             let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some("groovers plane"),
                 mag_filter: wgpu::FilterMode::Linear,
@@ -135,10 +108,17 @@ impl PlanePipeline {
                 ..Default::default()
             });
             Self {
-                layout: bind_layout,
-                pipeline,
+                layout: group,
+                pipeline: frame::color_pipeline(
+                    device,
+                    "groovers plane",
+                    &pipeline_layout,
+                    module,
+                    ("vs_plane", "fs_plane"),
+                    &[],
+                ),
                 sampler,
-                frame: uniform_buffer(
+                frame: frame::uniform_buffer(
                     device,
                     "groovers plane frame",
                     std::mem::size_of::<FrameUniform>(),
@@ -148,41 +128,37 @@ impl PlanePipeline {
     }
 }
 
-impl GpuContext {
-    /// Renders one frame of the textured plane and reads back the AOVs `request` asks for:
-    /// colour = the texture (bilinear), position, normal +z, depth, material 0.
-    pub fn render_plane(
+impl TexturedPlane {
+    /// Renders one frame of the textured plane on `ctx` and reads back the AOVs `request`
+    /// asks for: colour = the texture (bilinear), position, normal +z, depth, material 0.
+    pub fn render(
         &self,
-        plane: &TexturedPlane,
+        ctx: &GpuContext,
         request: &FrameRequest,
     ) -> Result<FrameImages, GpuError> {
-        self.plane_frames(plane, request, 1, true)
-            .map(|mut v| v.remove(0))
+        self.frames(ctx, request, 1, true).map(frame::first)
     }
 
     /// Renders `count` frames of the textured plane (colour only) without readback; each
     /// one's seconds from submission to completion.
-    pub fn time_plane(
+    pub fn time(
         &self,
-        plane: &TexturedPlane,
+        ctx: &GpuContext,
         request: &FrameRequest,
         count: usize,
     ) -> Result<Vec<f64>, GpuError> {
-        Ok(self
-            .plane_frames(plane, request, count, false)?
-            .into_iter()
-            .map(|f| f.gpu_seconds)
-            .collect())
+        self.frames(ctx, request, count, false).map(frame::seconds)
     }
 
-    fn plane_frames(
+    fn frames(
         &self,
-        plane: &TexturedPlane,
+        ctx: &GpuContext,
         request: &FrameRequest,
         count: usize,
         readback: bool,
     ) -> Result<Vec<FrameImages>, GpuError> {
-        let p = self.plane_pipeline()?;
+        let plane = self;
+        let p = ctx.resource(|ctx| PlanePipeline::new(ctx.device()))?;
         let aovs = request.aovs;
         let material = if readback && (aovs.material || aovs.depth) {
             AOV_MATERIAL
@@ -190,11 +166,11 @@ impl GpuContext {
             0
         };
         let mask = if readback {
-            aov_mask(aovs) | material
+            frame::aov_mask(aovs) | material
         } else {
             0
         };
-        let frame = FrameUniform::new(
+        let uniform = FrameUniform::new(
             request.view,
             plane.size,
             request.width,
@@ -202,15 +178,15 @@ impl GpuContext {
             0.0,
             mask,
         );
-        run_frames(
-            self,
+        frame::run_frames(
+            ctx,
             request,
             count,
             readback,
             |targets| {
-                self.queue
-                    .write_buffer(&p.frame, 0, bytemuck::bytes_of(&frame));
-                let mut entries = frame_entries(&p.frame, targets).to_vec();
+                ctx.queue()
+                    .write_buffer(&p.frame, 0, bytemuck::bytes_of(&uniform));
+                let mut entries = targets.frame_entries(&p.frame);
                 entries.push(wgpu::BindGroupEntry {
                     binding: 5,
                     resource: wgpu::BindingResource::TextureView(&plane.view),
@@ -219,24 +195,21 @@ impl GpuContext {
                     binding: 6,
                     resource: wgpu::BindingResource::Sampler(&p.sampler),
                 });
-                Ok(self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                Ok(ctx.device().create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("groovers plane"),
                     layout: &p.layout,
                     entries: &entries,
                 }))
             },
             |bind_group, targets, encoder| {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("groovers plane"),
-                    color_attachments: &[Some(color_attachment(targets, &frame))],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&p.pipeline);
-                pass.set_bind_group(0, bind_group, &[]);
-                pass.draw(0..6, 0..1);
+                frame::draw_quad(
+                    encoder,
+                    "groovers plane",
+                    targets,
+                    uniform.background,
+                    &p.pipeline,
+                    bind_group,
+                );
             },
         )
     }
