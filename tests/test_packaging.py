@@ -41,14 +41,12 @@ def test_setup_installs_the_declared_dependencies() -> None:
 
 
 def _included_by_the_crates() -> set[str]:
-    """Files outside the crates that Rust sources include (include_str!/include_bytes!), as
-    paths from the repository root."""
+    """Files that the crates' Rust sources include (include_str!/include_bytes!), as paths from
+    the repository root."""
     found = set()
     for source in ROOT.glob("crates/*/src/**/*.rs"):
         for rel in re.findall(r'include_(?:str|bytes)!\("([^"]+)"\)', source.read_text(encoding="utf-8")):
-            path = (source.parent / rel).resolve()
-            if ROOT / "crates" not in path.parents:
-                found.add(str(path.relative_to(ROOT)))
+            found.add(str((source.parent / rel).resolve().relative_to(ROOT)))
     return found
 
 
@@ -57,7 +55,8 @@ def test_the_sdist_holds_what_the_build_includes(tmp_path: pathlib.Path) -> None
     if maturin is None:
         pytest.skip("maturin (scripts/setup.sh installs it) builds the sdist")
     included = _included_by_the_crates()
-    assert "shaders/relief.wgsl" in included
+    assert {"crates/groovers-gpu/shaders/surface/common.wgsl",
+            "crates/groovers-baselines/src/relief/relief.wgsl"} <= included
     subprocess.run([maturin, "sdist", "--out", str(tmp_path)], cwd=ROOT, check=True,
                    capture_output=True)
     (sdist,) = tmp_path.glob("groovers-*.tar.gz")

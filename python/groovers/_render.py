@@ -227,7 +227,7 @@ def render(
         of :func:`adapter`); default the scene's ``render`` settings.
     aovs : str or iterable of str, default ("color",)
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
-        (the README's AOV list). Rendering fewer is faster.
+        (docs/semantics.md, "Frames and AOVs"). Rendering fewer is faster.
     backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
 
     Returns

@@ -244,14 +244,6 @@ def _parser() -> argparse.ArgumentParser:
 
     _import_svg_parser(commands)
 
-    bench = commands.add_parser(
-        "bench",
-        help="compare with relief mapping, real geometry and a textured plane (from a checkout)",
-        description="Run the comparison of benches/frame.py; `groovers bench --help` lists "
-        "its options.",
-        add_help=False,
-    )
-    bench.add_argument("bench_args", nargs=argparse.REMAINDER, help="options of the bench")
     return parser
 
 
@@ -608,11 +600,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     2
     """
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["bench"]:
-        # The bench has its own options; hand them over untouched.
-        from groovers.bench import main as bench_main
-
-        return bench_main(argv[1:])
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command == "render" and args.output is None and not args.aov:

@@ -1,12 +1,12 @@
 //! groovers-core: the pure-Rust part of groovers, a renderer of path-based surface detail after
 //! Bosch & Patow, "Real-Time Path-Based Surface Detail".
 //!
-//! Scene loading and validation ([`scene`]), the texture-space geometry of features
-//! ([`geometry`]), baking into the grid and data textures ([`bake`]), the camera model shared
-//! with the GPU renderer ([`camera`]), the CPU counterparts of the shader's stages ([`cpu`]),
-//! height and normal map baking ([`maps`]), image output ([`image_io`]) and the resource
-//! limits checked before a bake ([`limits`]). No GPU and no Python
-//! here.
+//! The scene model and its parser ([`scene`]), whole scenes loaded and validated ([`load`]),
+//! the texture-space geometry of features ([`geometry`]), baking into the grid and data
+//! textures ([`bake`]), the camera model shared with the GPU renderer ([`camera`]), the CPU
+//! counterparts of the shader's stages ([`cpu`]), height and normal map baking ([`maps`]),
+//! image output ([`image_io`]) and the resource limits checked before a bake ([`limits`]). No
+//! GPU and no Python here.
 
 pub mod bake;
 pub mod camera;
@@ -15,9 +15,11 @@ pub mod error;
 pub mod geometry;
 pub mod image_io;
 pub mod limits;
+pub mod load;
 pub mod maps;
 pub mod scene;
 
 pub use bake::BakedSurface;
 pub use error::{SceneError, SceneResult};
-pub use scene::{Scene, parse_scene_json, scene_to_json};
+pub use load::{parse_scene_json, parse_scene_value};
+pub use scene::{Scene, scene_to_json};

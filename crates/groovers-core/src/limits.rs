@@ -220,7 +220,7 @@ fn exact_lists(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::parse_scene_json;
+    use crate::parse_scene_json;
 
     fn scene(grid: &str, paths: &str, width: f64) -> String {
         format!(

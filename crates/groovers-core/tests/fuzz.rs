@@ -7,7 +7,7 @@
 //!   grids), never panics, lists only existing segments in existing cells, and stays within
 //!   the bounds `limits::check_bake` promised before it ran.
 
-use groovers_core::{BakedSurface, limits, parse_scene_json, scene::parse_scene_value};
+use groovers_core::{BakedSurface, limits, parse_scene_json, parse_scene_value};
 use proptest::prelude::*;
 use serde_json::{Value, json};
 

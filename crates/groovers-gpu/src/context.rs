@@ -1,7 +1,9 @@
-//! Adapter and device selection, and the compiled surface pipeline.
+//! Adapter and device selection, error scopes, and the device's shared resources (compiled
+//! pipelines, output targets), made on first use by whichever module needs them.
 
 use crate::error::GpuError;
-use crate::render::SurfacePipeline;
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// Which graphics API wgpu may use.
@@ -56,18 +58,21 @@ pub struct AdapterSummary {
     pub device_type: String,
 }
 
-/// A device ready to render: adapter, device, queue and the compiled pipeline.
+/// What [`GpuContext::resource`] keeps: one value per type.
+type Resources = HashMap<TypeId, Arc<dyn Any + Send + Sync>>;
+
+/// A device ready to render: adapter, device, queue, and the resources made for it so far.
 pub struct GpuContext {
-    pub(crate) device: wgpu::Device,
-    pub(crate) queue: wgpu::Queue,
-    pub(crate) pipeline: SurfacePipeline,
-    pub(crate) limits: wgpu::Limits,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    limits: wgpu::Limits,
     /// Errors wgpu reported outside any error scope (instead of wgpu's default: a panic).
-    pub(crate) uncaptured: Arc<Mutex<Vec<String>>>,
+    uncaptured: Arc<Mutex<Vec<String>>>,
     /// Why the device was lost, once wgpu's device-lost callback has said so.
     lost: Arc<Mutex<Option<String>>>,
-    /// The comparison baselines' pipelines (built on first use) and targets.
-    pub(crate) baselines: crate::baseline::Baselines,
+    /// Pipelines and targets, keyed by their type: the context need not know the modules
+    /// (the surface renderer here, the baselines in their own crate) that make them.
+    resources: Mutex<Resources>,
     summary: AdapterSummary,
 }
 
@@ -135,15 +140,13 @@ impl GpuContext {
                 *slot = Some(format!("{reason:?}: {message}"));
             }
         });
-        let pipeline = SurfacePipeline::new(&device)?;
         Ok(Self {
             lost,
             device,
             queue,
-            pipeline,
             limits,
             uncaptured,
-            baselines: Default::default(),
+            resources: Mutex::new(HashMap::new()),
             summary: AdapterSummary {
                 name: info.name,
                 backend: format!("{:?}", info.backend),
@@ -165,16 +168,6 @@ impl GpuContext {
         self.limits.max_texture_dimension_2d
     }
 
-    /// The most pixels one frame may have on this device: the widest AOV buffer
-    /// ([`crate::render::WIDEST_AOV_BYTES`] a pixel) must fit both the largest buffer and the
-    /// largest storage-buffer binding the device allows, and each side a texture.
-    pub fn max_image_pixels(&self) -> u64 {
-        let bytes =
-            u64::from(self.limits.max_storage_buffer_binding_size).min(self.limits.max_buffer_size);
-        let side = u64::from(self.max_texture_side());
-        (bytes / crate::render::WIDEST_AOV_BYTES).min(side * side)
-    }
-
     /// Why the device was lost (wgpu's reason and message), or None while it works.
     pub fn lost(&self) -> Option<String> {
         self.lost.lock().ok().and_then(|slot| slot.clone())
@@ -186,14 +179,50 @@ impl GpuContext {
         self.device.destroy();
     }
 
+    /// The device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The device's queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The limits the device was opened with (the adapter's own).
+    pub fn limits(&self) -> &wgpu::Limits {
+        &self.limits
+    }
+
+    /// The context's one value of type `T`, made by `make` on first use (a compiled pipeline,
+    /// a set of targets). `make` runs without any lock held, so it may itself ask for other
+    /// resources; where two threads race, the first value stored wins.
+    pub fn resource<T: Any + Send + Sync>(
+        &self,
+        make: impl FnOnce(&Self) -> Result<T, GpuError>,
+    ) -> Result<Arc<T>, GpuError> {
+        let lookup = |map: &Resources| {
+            map.get(&TypeId::of::<T>()).map(|r| {
+                r.clone()
+                    .downcast::<T>()
+                    .expect("resources are keyed by type")
+            })
+        };
+        let poisoned = || GpuError::Wgpu("a previous resource build failed mid-way".into());
+        if let Some(r) = lookup(&*self.resources.lock().map_err(|_| poisoned())?) {
+            return Ok(r);
+        }
+        let made: Arc<dyn Any + Send + Sync> = Arc::new(make(self)?);
+        let mut map = self.resources.lock().map_err(|_| poisoned())?;
+        map.entry(TypeId::of::<T>()).or_insert(made);
+        Ok(lookup(&map).expect("just stored"))
+    }
+
     /// Runs `f` inside validation and out-of-memory error scopes and turns what they caught
     /// (or what arrived uncaptured meanwhile) into an error; on a lost device, into
     /// [`GpuError::DeviceLost`], before and after `f` (what a lost device reports meanwhile
     /// is a consequence, not the cause).
-    pub(crate) fn checked<T>(
-        &self,
-        f: impl FnOnce() -> Result<T, GpuError>,
-    ) -> Result<T, GpuError> {
+    pub fn checked<T>(&self, f: impl FnOnce() -> Result<T, GpuError>) -> Result<T, GpuError> {
         if let Some(why) = self.lost() {
             return Err(GpuError::DeviceLost(why));
         }

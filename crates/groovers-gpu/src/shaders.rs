@@ -1,7 +1,8 @@
 //! The WGSL of the surface renderer, assembled from the stage files in `shaders/surface/`.
 //!
-//! Each module is a prelude of the constants the shaders share with Rust (written here from the
-//! Rust values, so the two cannot drift) followed by the stage files it needs, in order:
+//! Each module is a prelude of the constants the shaders share with Rust (written from the Rust
+//! values by [`wgsl::limits`], so the two cannot drift) followed by the stage files it needs, in
+//! order:
 //!
 //! | file | what it holds |
 //! |---|---|
@@ -18,7 +19,7 @@
 //! | `trace_pass.wgsl` | two passes, 2: the whole tracer over the queued pixels |
 //! | `full_pass.wgsl` | one pass: every pixel traced whole in the fragment stage |
 
-use crate::uniforms::MAX_LIGHTS;
+use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
 use groovers_core::bake::pack::DATA_TEXTURE_WIDTH;
 
@@ -40,18 +41,16 @@ const FIRST_PASS: &str = include_str!("../shaders/surface/first_pass.wgsl");
 const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
 const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
 
-/// The constants every module starts with.
+/// The constants every module starts with: the shared limits ([`wgsl::limits`]) and the
+/// surface renderer's own.
 fn prelude() -> String {
     assert!(DATA_TEXTURE_WIDTH.is_power_of_two());
-    format!(
-        "// Written by crates/groovers-gpu/src/shaders.rs from the Rust values.\n\
-         const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\n\
-         const DATA_WIDTH_LOG2: u32 = {}u;\n\
-         const TRACE_GROUP_SIZE: u32 = {TRACE_GROUP_SIZE}u;\n\
-         const MAX_GROUPS_X: u32 = {MAX_GROUPS_X}u;\n\
-         const SUB_CELLS: u32 = {SUB_CELLS}u;\n\n",
-        DATA_TEXTURE_WIDTH.trailing_zeros()
-    )
+    wgsl::limits(&[
+        ("DATA_WIDTH_LOG2", DATA_TEXTURE_WIDTH.trailing_zeros()),
+        ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
+        ("MAX_GROUPS_X", MAX_GROUPS_X),
+        ("SUB_CELLS", SUB_CELLS),
+    ]) + "\n"
 }
 
 fn assemble(files: &[&str]) -> String {

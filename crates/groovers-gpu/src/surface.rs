@@ -1,8 +1,8 @@
 //! A baked surface uploaded to the GPU: the grid texture and the data texture (paper §3.1).
 
-use crate::baseline::upload_texture;
 use crate::context::GpuContext;
 use crate::error::GpuError;
+use crate::frame::upload_texture;
 use groovers_core::BakedSurface;
 use groovers_core::bake::occupancy::occupancy;
 
@@ -45,7 +45,7 @@ pub struct GpuSurface {
     pub(crate) data_view: wgpu::TextureView,
     /// Per cell, its 8 × 8 sub-cell occupancy bits (the first pass's bare-base test).
     pub(crate) occupancy_view: wgpu::TextureView,
-    /// Height of the proxy geometry: the highest protrusion (DESIGN §3 "The mesh's extent").
+    /// Height of the proxy geometry: the highest protrusion (docs/semantics.md, "The mesh's extent").
     pub h_top: f64,
     /// One pass or two.
     pub passes: Passes,

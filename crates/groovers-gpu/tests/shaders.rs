@@ -1,127 +1,64 @@
-//! Every WGSL file in `shaders/` parses and validates with naga, so a shader error fails
-//! `cargo test` even where no GPU adapter exists; and the host's uniform structs match the
-//! shaders' layouts as naga computes them.
-//!
-//! A shader whose first lines are `// #include "include/NAME.wgsl"` is validated after those
-//! snippets (in order), as the crate concatenates it; the snippets themselves are not shaders.
+//! The surface shader and the shared WGSL parse and validate with naga, so a shader error
+//! fails `cargo test` even where no GPU adapter exists; the host's uniform structs match the
+//! shaders' layouts as naga computes them; and the surface shader's own copies of the shared
+//! code and limits agree with `groovers_gpu::wgsl`. (The baselines' shaders are checked the
+//! same way in crates/groovers-baselines/tests/shaders.rs.)
 
-use groovers_gpu::uniforms::{FrameUniform, LightUniform, MeshUniform, ReliefUniform};
-use std::path::{Path, PathBuf};
+#[path = "support/naga.rs"]
+mod naga_support;
 
-fn shader_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shaders")
-}
+use groovers_gpu::uniforms::{FrameUniform, LightUniform, MAX_LIGHTS};
+use groovers_gpu::{shaders, wgsl};
+use naga_support::{struct_size, validate};
 
-/// The source of a shader file with its `// #include` lines resolved.
-fn assembled(path: &Path) -> String {
-    let source = std::fs::read_to_string(path).unwrap();
-    let mut out = String::new();
-    for line in source.lines() {
-        let Some(rest) = line.strip_prefix("// #include ") else {
-            break;
-        };
-        let name = rest.trim().trim_matches('"');
-        out += &std::fs::read_to_string(shader_dir().join(name))
-            .unwrap_or_else(|e| panic!("{} includes {name}: {e}", path.display()));
-    }
-    out + &source
-}
-
-fn validate(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
-    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::default(),
+/// The shared code as a shader of its own: limits, frame, shading, and the `shadowed` that
+/// shading.wgsl leaves to its includer.
+fn shared() -> String {
+    wgsl::assemble(
+        &[],
+        &[
+            wgsl::FRAME,
+            wgsl::SHADING,
+            "fn shadowed(i: u32, x: vec3<f32>, n: vec3<f32>, ls: LightSample) -> bool {\n    return false;\n}\n",
+        ],
     )
-    .validate(&module)
-    .map_err(|e| e.emit_to_string(source))?;
-    Ok((module, info))
 }
 
 #[test]
 fn every_shader_validates() {
-    let mut count = 0;
-    for entry in std::fs::read_dir(shader_dir()).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "wgsl") {
-            let source = assembled(&path);
-            if let Err(e) = validate(&source) {
-                panic!("{} does not validate:\n{e}", path.display());
-            }
-            count += 1;
-        }
-    }
-    assert!(
-        count >= 3,
-        "expected relief, mesh and plane in {}",
-        shader_dir().display()
-    );
-}
-
-#[test]
-fn every_surface_module_validates() {
-    for (name, source) in groovers_gpu::shaders::all() {
+    for (what, source) in shaders::all().into_iter().chain([("shared", shared())]) {
         if let Err(e) = validate(&source) {
-            panic!("the surface module {name} does not validate:\n{e}");
+            panic!("{what} does not validate:\n{e}");
         }
     }
-}
-
-#[test]
-fn the_crate_compiles_the_shaders_as_assembled_here() {
-    for (file, source) in [
-        ("relief.wgsl", groovers_gpu::RELIEF_SHADER),
-        ("mesh.wgsl", groovers_gpu::MESH_SHADER),
-        ("plane.wgsl", groovers_gpu::PLANE_SHADER),
-    ] {
-        assert_eq!(assembled(&shader_dir().join(file)), source, "{file}");
-    }
-}
-
-/// The byte size naga lays struct `name` of `source` out with.
-fn struct_size(source: &str, name: &str) -> usize {
-    let (module, _) = validate(source).unwrap();
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).unwrap();
-    let (handle, _) = module
-        .types
-        .iter()
-        .find(|(_, t)| t.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("struct {name} not in the shader"));
-    layouter[handle].size as usize
 }
 
 #[test]
 fn frame_uniform_matches_the_shader_layout() {
     for source in [
-        &groovers_gpu::shaders::first_pass(),
-        &groovers_gpu::shaders::trace_pass(),
-        groovers_gpu::RELIEF_SHADER,
-        groovers_gpu::MESH_SHADER,
-        groovers_gpu::PLANE_SHADER,
+        shaders::first_pass(),
+        shaders::trace_pass(),
+        shaders::full_pass(),
+        shared(),
     ] {
         assert_eq!(
-            struct_size(source, "Frame"),
+            struct_size(&source, "Frame"),
             std::mem::size_of::<FrameUniform>()
         );
         assert_eq!(
-            struct_size(source, "Light"),
+            struct_size(&source, "Light"),
             std::mem::size_of::<LightUniform>()
         );
     }
 }
 
-#[test]
-fn baseline_uniforms_match_the_shader_layouts() {
-    assert_eq!(
-        struct_size(groovers_gpu::RELIEF_SHADER, "Relief"),
-        std::mem::size_of::<ReliefUniform>()
-    );
-    assert_eq!(
-        struct_size(groovers_gpu::MESH_SHADER, "Mesh"),
-        std::mem::size_of::<MeshUniform>()
-    );
-    assert_eq!(struct_size(groovers_gpu::MESH_SHADER, "ShadowLayer"), 16);
+/// `source` without its comments and trailing blanks, line by line.
+fn code(source: &str) -> String {
+    source
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or("").trim_end())
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// The text of the top-level item `fn NAME(` or `struct NAME {` of `source`: from its first
@@ -147,15 +84,18 @@ fn item(source: &str, kind: &str, name: &str) -> String {
             .iter()
             .position(|l| *l == "}" || *l == "};")
             .unwrap_or_else(|| panic!("{kind} {name} not closed"));
-    lines[start..=end].join("\n")
+    code(&lines[start..=end].join("\n"))
 }
 
+/// The surface shaders hold their own copies of the shared frame and shading code (their
+/// bindings differ from the baselines'); the copies must not drift from `wgsl::FRAME` and
+/// `wgsl::SHADING`. The limits both start with are `wgsl::limits`'s.
 #[test]
-fn baseline_snippets_match_groovers() {
+fn shared_wgsl_matches_the_surface_shaders() {
     // The trace pass holds every shared item but the proxy's vertex stage (first pass).
-    let groovers = groovers_gpu::shaders::trace_pass() + &groovers_gpu::shaders::first_pass();
-    let frame = std::fs::read_to_string(shader_dir().join("include/frame.wgsl")).unwrap();
-    let shading = std::fs::read_to_string(shader_dir().join("include/shading.wgsl")).unwrap();
+    let surface = shaders::trace_pass() + &shaders::first_pass();
+    let frame = wgsl::FRAME.replace("MAX_LIGHTS>", &format!("{MAX_LIGHTS}>"));
+    let surface_frame = surface.replace("MAX_LIGHTS>", &format!("{MAX_LIGHTS}>"));
     for (snippet, kind, name) in [
         (&frame, "struct", "Light"),
         (&frame, "struct", "Frame"),
@@ -164,15 +104,21 @@ fn baseline_snippets_match_groovers() {
         (&frame, "fn", "camera_ray"),
         (&frame, "fn", "srgb_encode"),
         (&frame, "fn", "vs_proxy"),
-        (&shading, "struct", "Material"),
-        (&shading, "struct", "LightSample"),
-        (&shading, "fn", "light_sample"),
-        (&shading, "fn", "light_term"),
+        (&wgsl::SHADING.to_string(), "struct", "Material"),
+        (&wgsl::SHADING.to_string(), "struct", "LightSample"),
+        (&wgsl::SHADING.to_string(), "fn", "light_sample"),
+        (&wgsl::SHADING.to_string(), "fn", "light_term"),
     ] {
         assert_eq!(
             item(snippet, kind, name),
-            item(&groovers, kind, name),
-            "{kind} {name} differs from the surface shader's"
+            item(&surface_frame, kind, name),
+            "{kind} {name} differs from the surface shaders'"
+        );
+    }
+    for (name, source) in shaders::all() {
+        assert!(
+            source.contains(&wgsl::limits(&[])),
+            "the surface module {name} does not start with wgsl::limits"
         );
     }
 }

@@ -53,7 +53,8 @@ pub fn occupancy(baked: &BakedSurface) -> Vec<[u32; 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Mesh, parse_scene_json};
+    use crate::parse_scene_json;
+    use crate::scene::Mesh;
 
     fn baked(paths: &str) -> BakedSurface {
         let json = format!(

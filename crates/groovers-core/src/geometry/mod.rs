@@ -1,6 +1,6 @@
 //! Texture-space geometry of features: profiles (cross-sections), path segments with their
-//! ends (DESIGN §3), curved paths (SVG path data and its flattening into polylines), and the
-//! uniform grid that footprints and strips are rasterised into.
+//! ends (docs/semantics.md), curved paths (SVG path data and its flattening into polylines), and
+//! the uniform grid that footprints and strips are rasterised into.
 
 pub mod cell_lists;
 pub mod clip;

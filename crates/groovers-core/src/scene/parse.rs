@@ -1,4 +1,4 @@
-//! Scene file v1 → [`Scene`], validating every field (DESIGN §2).
+//! Scene file v1 → [`Scene`], validating every field (docs/scene-format.md).
 //!
 //! Parsing walks the `serde_json::Value` tree by hand instead of deriving `Deserialize`, so each
 //! error names its exact field path (`surface.paths[3].points[0]`) and says what is wrong in
@@ -25,15 +25,17 @@ pub const MIN_SIZE: f64 = 1e-18;
 /// Most lights a scene may have (the shader's fixed light array).
 pub const MAX_LIGHTS: usize = 8;
 
-/// Parses and validates a scene file's text.
-pub fn parse_scene_json(text: &str) -> SceneResult<Scene> {
+/// Parses a scene file's text and validates its fields (not its resource limits: see
+/// [`crate::load`]).
+pub(crate) fn parse_fields_json(text: &str) -> SceneResult<Scene> {
     let value: Value = serde_json::from_str(&quote_non_finite_tokens(text))
         .map_err(|e| SceneError::new("", format!("not valid JSON: {e}")))?;
-    parse_scene_value(&value)
+    parse_fields_value(&value)
 }
 
-/// Validates an already parsed scene document.
-pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
+/// Validates the fields of an already parsed scene document (not its resource limits: see
+/// [`crate::load`]).
+pub(crate) fn parse_fields_value(value: &Value) -> SceneResult<Scene> {
     let root = Node::root(value);
     let top = root.object(&[
         "groovers_scene",
@@ -48,7 +50,6 @@ pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
     check_version(&top)?;
     let mesh = parse_mesh(&top.required("mesh")?)?;
     let (surface, path_sources) = parse_surface(&top.required("surface")?, mesh.scale())?;
-    crate::limits::check_bake(&surface, &mesh)?;
     let view = parse_view(&top)?;
     Ok(Scene {
         path_sources,
@@ -571,7 +572,7 @@ fn parse_path(
     ))
 }
 
-/// The zero-length-segment check (DESIGN §3's ε): `error(j, k, message)` makes the error for
+/// The zero-length-segment check (docs/semantics.md's ε): `error(j, k, message)` makes the error for
 /// the segment from the point kept with index `j` to the one kept with index `k`.
 fn check_segment_lengths(
     kept: &[(usize, DVec2)],
@@ -976,6 +977,7 @@ impl<'a> Obj<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::load::{parse_scene_json, parse_scene_value};
     use crate::scene::to_json::scene_to_json;
     use serde_json::json;
 

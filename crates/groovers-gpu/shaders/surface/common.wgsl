@@ -7,8 +7,9 @@
 //
 // The packed layout read here is documented in docs/baked-format.md and written by
 // crates/groovers-core/src/bake/pack.rs; the `Frame` uniform mirrors
-// crates/groovers-gpu/src/uniforms.rs. Keep the three in sync. `MAX_LIGHTS` and
-// `DATA_WIDTH_LOG2` come from Rust (the prelude the gpu crate writes before this file).
+// crates/groovers-gpu/src/uniforms.rs. Keep the three in sync. `MAX_LIGHTS`, the AOV mask bits
+// (`AOV_POSITION`, …) and `DATA_WIDTH_LOG2` come from Rust (the prelude
+// crates/groovers-gpu/src/shaders.rs writes before this file).
 
 // ---------------------------------------------------------------------------------------------
 // Bindings
@@ -51,10 +52,6 @@ struct Frame {
 @group(0) @binding(5) var<storage, read_write> out_depth: array<f32>;
 // Material index + 1 (0 = miss, so a cleared buffer reads as all misses).
 @group(0) @binding(6) var<storage, read_write> out_material: array<i32>;
-
-const AOV_POSITION: u32 = 1u;
-const AOV_NORMAL: u32 = 2u;
-const AOV_DEPTH: u32 = 4u;
 
 // Texels per segment record, and where the header keeps things (docs/baked-format.md).
 const SEGMENT_TEXELS: u32 = 4u;

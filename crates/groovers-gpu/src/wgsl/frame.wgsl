@@ -1,15 +1,16 @@
-// include/frame.wgsl — what every baseline renderer (relief.wgsl, mesh.wgsl, plane.wgsl) shares
-// with groovers.wgsl: the Frame uniform, the AOV outputs, the camera ray of DESIGN §2 and the
-// sRGB output of DESIGN §3 "Shading".
+// frame.wgsl — what every renderer's shader shares with the surface shaders: the Frame uniform, the
+// AOV outputs, the camera ray (docs/scene-format.md "camera") and the sRGB output of the
+// shading (docs/semantics.md "Shading").
 //
-// Not a shader on its own: crates/groovers-gpu concatenates it in front of each baseline (the
-// `// #include` lines at the top of those files name what is prepended, in order), and
-// tests/shaders.rs validates the concatenation. The structs, `ray_at`, `camera_ray`,
-// `srgb_encode` and `vs_proxy` below are verbatim copies of those in groovers.wgsl; the test
-// `baseline_snippets_match_groovers` fails when the two drift apart.
+// Not a shader on its own: `groovers_gpu::wgsl::assemble` puts it after the limits that Rust
+// injects (`MAX_LIGHTS`, the AOV mask bits: `groovers_gpu::wgsl::limits`) and before the
+// includer's own code; tests/shaders.rs validates each assembled shader. The surface
+// shaders (crates/groovers-gpu/shaders/surface/) carry their own copies of the structs,
+// `ray_at`, `camera_ray`, `srgb_encode` and `vs_proxy` below (their bindings differ); the test
+// `shared_wgsl_matches_the_surface_shaders` fails when the two drift apart.
 //
-// Bindings of group 0 that every baseline uses: 0 the frame, 1–4 the AOV storage buffers (the
-// same buffers, layout and encoding as groovers.wgsl's bindings 3–6).
+// Bindings of group 0 that every includer uses: 0 the frame, 1–4 the AOV storage buffers (the
+// same buffers, layout and encoding as the surface shaders' bindings 3–6).
 
 struct Light {
     // x: 0 directional, 1 point.
@@ -46,14 +47,6 @@ struct Frame {
 // Material index + 1 (0 = miss, so a cleared buffer reads as all misses).
 @group(0) @binding(4) var<storage, read_write> out_material: array<i32>;
 
-const MAX_LIGHTS: u32 = 8u;
-const AOV_POSITION: u32 = 1u;
-const AOV_NORMAL: u32 = 2u;
-const AOV_DEPTH: u32 = 4u;
-// Baselines only (plane.wgsl): write the material AOV. relief.wgsl and mesh.wgsl always write
-// it, as groovers.wgsl does, so that their frame times pay for the same outputs.
-const AOV_MATERIAL: u32 = 8u;
-
 const INF: f32 = 3.4e38;
 
 struct Ray {
@@ -65,7 +58,7 @@ fn ray_at(r: Ray, t: f32) -> vec3<f32> {
     return r.o + r.d * t;
 }
 
-// The ray through a pixel centre, exactly as DESIGN §2 defines it.
+// The ray through a pixel centre, exactly as docs/scene-format.md ("camera") defines it.
 fn camera_ray(pixel: vec2<f32>) -> Ray {
     let size = frame.view.xy;
     let ndc = vec2<f32>(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
@@ -100,7 +93,7 @@ fn pixel_index(frag: vec4<f32>) -> u32 {
     return pixel.y * u32(frame.view.x) + pixel.x;
 }
 
-// Writes a hit's AOVs as groovers.wgsl's fs_surface does: texture-space position (on the plane
+// Writes a hit's AOVs as the surface shaders' pixel.wgsl does: texture-space position (on the plane
 // world space) and 1, world normal and 1, distance along the ray, material index + 1.
 fn write_aovs(index: u32, x: vec3<f32>, n: vec3<f32>, t: f32, material: u32) {
     let mask = frame.flags.z;

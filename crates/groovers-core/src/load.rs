@@ -1,0 +1,26 @@
+//! Scenes from their documents, validated whole: every field ([`crate::scene`]'s parser), then
+//! the resource limits of baking them ([`crate::limits`]), so that a scene too large to bake is
+//! refused before any work.
+//!
+//! The limits need the geometry and the bake's layout, which need the scene's types: checking
+//! them here, above both, keeps the scene module free of them.
+
+use crate::error::SceneResult;
+use crate::limits::check_bake;
+use crate::scene::{Scene, parse_fields_json, parse_fields_value};
+use serde_json::Value;
+
+/// Parses and validates a scene file's text (docs/scene-format.md), limits included.
+pub fn parse_scene_json(text: &str) -> SceneResult<Scene> {
+    checked(parse_fields_json(text)?)
+}
+
+/// Validates an already parsed scene document, limits included.
+pub fn parse_scene_value(value: &Value) -> SceneResult<Scene> {
+    checked(parse_fields_value(value)?)
+}
+
+fn checked(scene: Scene) -> SceneResult<Scene> {
+    check_bake(&scene.surface, &scene.mesh)?;
+    Ok(scene)
+}
