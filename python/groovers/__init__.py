@@ -43,6 +43,7 @@ from groovers.errors import (
 )
 from groovers.frame import AOVS, Frame
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
+from groovers.fonts import text
 from groovers.maps import Maps, bake_maps
 from groovers.scene import (
     SCENE_VERSION,
@@ -97,4 +98,5 @@ __all__ = [
     "bake_maps",
     "info",
     "render",
+    "text",
 ]
