@@ -73,7 +73,7 @@ def load(name: str) -> Font:
     available = names()
     if name not in available:
         raise ValueError(
-            f"font: no Hershey font {name!r}; expected one of {', '.join(available)}, or the "
+            f"text font: no Hershey font {name!r}; expected one of {', '.join(available)}, or the "
             "path of a .ttf or .otf file"
         )
     package = _package()()

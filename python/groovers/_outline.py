@@ -17,6 +17,7 @@ advances are ``hmtx``'s (no kerning).
 from __future__ import annotations
 
 import functools
+import io
 import os
 from typing import Any
 
@@ -45,6 +46,8 @@ def _contour_pen() -> Any:
             self._segments: list[Segment] = []
 
         def _flush(self, closed: bool) -> None:
+            if closed and self._segments and self._segments[-1] == (self._start,):
+                self._segments.pop()  # a line back to the start: the same as closing
             if self._start is not None and self._segments:
                 self.contours.append(Contour(self._start, tuple(self._segments), closed))
             self._start, self._segments = None, []
@@ -89,22 +92,28 @@ def _cap_height(font: Any, glyph_set: Any, cmap: dict[int, str]) -> float:
 def _load(path: str, mtime_ns: int) -> Font:
     """:func:`load` of a file as it was at `mtime_ns` (a changed file is read again)."""
     ttlib = _fonttools()
+    with open(path, "rb") as f:  # OSError as it is; and no file left open by fontTools
+        data = f.read()
     try:
-        font = ttlib.TTFont(path, lazy=True)
+        font = ttlib.TTFont(io.BytesIO(data), lazy=True)
         cmap = font.getBestCmap()
         glyph_set = font.getGlyphSet()
         hmtx, hhea = font["hmtx"], font["hhea"]
-    except OSError:
-        raise
     except Exception as e:  # fontTools raises many kinds on a file that is not a font
-        raise ValueError(f"font: {path} is not a TrueType or OpenType font ({e})") from None
+        raise ValueError(
+            f"text font: {path} cannot be read as a TrueType or OpenType font: {e}"
+        ) from None
     if not cmap:
-        raise ValueError(f"font: {path} maps no characters to glyphs (no usable cmap table)")
+        raise ValueError(f"text font: {path} maps no characters to glyphs (no usable cmap table)")
+    from fontTools.pens.reverseContourPen import ReverseContourPen  # type: ignore[import-untyped]
+
     reverse = "glyf" in font  # TrueType contours are clockwise around the ink
     contour_pen = _contour_pen()
     cap = _cap_height(font, glyph_set, cmap)
     if not cap > 0:
-        raise ValueError(f"font: {path} gives no cap height (OS/2, 'H' and ascender all <= 0)")
+        raise ValueError(
+            f"text font: {path} gives no cap height (OS/2, 'H' and ascender all <= 0)"
+        )
 
     @functools.cache
     def glyph(ch: str) -> Glyph | None:
@@ -112,15 +121,15 @@ def _load(path: str, mtime_ns: int) -> Font:
         if name is None:
             return None
         pen = contour_pen(glyph_set)
-        if reverse:
-            from fontTools.pens.reverseContourPen import (  # type: ignore[import-untyped]
-                ReverseContourPen,
-            )
-
-            glyph_set[name].draw(ReverseContourPen(pen))
-        else:
-            glyph_set[name].draw(pen)
-        return Glyph(float(hmtx[name][0]), tuple(pen.contours))
+        try:
+            # lazy=True: a damaged glyph shows only now, when it is drawn.
+            glyph_set[name].draw(ReverseContourPen(pen) if reverse else pen)
+            advance = float(hmtx[name][0])
+        except Exception as e:
+            raise ValueError(
+                f"text font: {path}: glyph {name!r} (for {ch!r}) cannot be read: {e}"
+            ) from None
+        return Glyph(advance, tuple(pen.contours))
 
     space_name = cmap.get(ord(" "))
     space = float(hmtx[space_name][0]) if space_name is not None else cap * 0.75
