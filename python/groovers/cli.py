@@ -9,6 +9,9 @@ Usage::
     groovers bake-maps SCENE.json -o DIR [--resolution N] [--quiet]
     groovers import-svg DRAWING.svg -o SCENE.json [--size SX [SY]] [--profile POINTS]
                    [--profiles TABLE.json] [--no-fit] [--quiet]
+    groovers text SCENE.json TEXT --at U V --height H --profile NAME [--font F] [-o OUT.json]
+                   [--material M] [--spacing S] [--line-spacing L] [--align A] [--angle DEG]
+                   [--missing {error,space}] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -22,6 +25,10 @@ normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
 stroke as drawn and half as deep.
 
+``text`` adds carved text (:func:`groovers.text`) to a scene's surface: the strokes of a Hershey
+font, or the outlines of a .ttf/.otf file, swept with a profile the scene has. It writes the
+scene back (or to ``-o``).
+
 Every output path is checked before any work starts (a known extension, an existing writable
 folder). Successful commands print what they wrote on stdout and nothing on stderr; ``--quiet``
 prints nothing. Work that takes longer than about a second shows a progress bar on stderr when
@@ -34,6 +41,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import json
 import os
 import secrets
@@ -132,6 +140,16 @@ def _scene_output(path: str) -> str:
     if os.path.splitext(path)[1].lower() != ".json":
         raise argparse.ArgumentTypeError(f"{path!r}: write the scene to a .json file")
     return path
+
+
+def _finite(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not abs(x) < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return x
 
 
 def _svg_size(text: str) -> float:
@@ -243,6 +261,7 @@ def _parser() -> argparse.ArgumentParser:
     _quiet(b)
 
     _import_svg_parser(commands)
+    _text_parser(commands)
 
     bench = commands.add_parser(
         "bench",
@@ -283,6 +302,48 @@ def _import_svg_parser(commands: Any) -> None:
                    help="use the profiles as given (texture units) instead of scaling each to "
                    "its stroke's width")
     _quiet(s)
+
+
+def _text_parser(commands: Any) -> None:
+    """The ``text`` subcommand's arguments."""
+    from groovers.fonts import DEFAULT_FONT
+
+    t = _epilog(commands.add_parser(
+        "text",
+        help="add carved text (a Hershey single-stroke font, or a .ttf/.otf file) to a scene",
+        description="Lay TEXT out from U V (the first line's baseline) with capitals H high and "
+        "add its strokes (a Hershey font) or outlines (a .ttf or .otf file, for a one-sided "
+        "profile: the ink is on each path's left) to SCENE.json's surface as paths swept with "
+        "the scene's profile NAME. Writes SCENE.json back, or OUT.json with -o. '\n' in TEXT "
+        "(as typed: backslash, n) starts a new line.",
+    ))
+    t.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    t.add_argument("text", metavar="TEXT", help="the text to carve")
+    t.add_argument("--at", type=_finite, nargs=2, metavar=("U", "V"), required=True,
+                   help="where the first line's baseline starts (texture units)")
+    t.add_argument("--height", type=_svg_size, metavar="H", required=True,
+                   help="the height of a capital letter (texture units)")
+    t.add_argument("--profile", metavar="NAME", required=True,
+                   help="a profile of the scene to sweep every stroke or outline with")
+    t.add_argument("--font", default=DEFAULT_FONT, metavar="F",
+                   help=f"a Hershey font ({DEFAULT_FONT}, rowmans, scripts, gothiceng, ...; see "
+                   "groovers.fonts.hershey_fonts()) or a .ttf/.otf file "
+                   f"(default: {DEFAULT_FONT})")
+    t.add_argument("-o", "--output", type=_scene_output, metavar="OUT.json",
+                   help="write the scene here instead of back to SCENE.json")
+    t.add_argument("--material", metavar="M",
+                   help="a material of the scene for the text (default: the base material)")
+    t.add_argument("--spacing", type=_finite, default=0.0, metavar="S",
+                   help="extra space after each character (texture units; default: 0)")
+    t.add_argument("--line-spacing", type=_svg_size, metavar="L",
+                   help="baseline to baseline (texture units; default: the font's)")
+    t.add_argument("--align", choices=("left", "center", "right"), default="left",
+                   help="which end (or the middle) of each line U V is (default: left)")
+    t.add_argument("--angle", type=_finite, default=0.0, metavar="DEG",
+                   help="turn the text about U V, degrees counter-clockwise (default: 0)")
+    t.add_argument("--missing", choices=("error", "space"), default="error",
+                   help="a character the font lacks: an error, or a gap (default: error)")
+    _quiet(t)
 
 
 def _check_file_output(path: str) -> None:
@@ -592,6 +653,45 @@ def _import_svg(args: argparse.Namespace) -> int:
     return 0
 
 
+def _text(args: argparse.Namespace) -> int:
+    from groovers.fonts import text
+
+    output = args.scene if args.output is None else args.output
+    _check_outputs([output])
+    scene = _load(args.scene)
+    if args.profile not in scene.surface.profiles:
+        have = ", ".join(repr(k) for k in scene.surface.profiles) or "none"
+        raise _Failure(f"--profile: {args.scene} has no profile {args.profile!r} (it has "
+                       f"{have})", 2)
+    if args.material is not None and args.material not in scene.surface.materials:
+        have = ", ".join(repr(k) for k in scene.surface.materials)
+        raise _Failure(f"--material: {args.scene} has no material {args.material!r} (it has "
+                       f"{have})", 2)
+    try:
+        paths = text(args.text.replace("\\n", "\n"), at=args.at, height=args.height,
+                     profile=args.profile, font=args.font, material=args.material,
+                     spacing=args.spacing, line_spacing=args.line_spacing, align=args.align,
+                     angle_deg=args.angle, missing=args.missing)
+    except OSError as e:
+        raise _Failure(f"cannot read {args.font}: {e.strerror or e}", 2) from None
+    except ValueError as e:  # an unknown font or character
+        raise _Failure(str(e).replace("pass missing='space'", "give --missing space"), 2) from None
+    if not paths:
+        raise _Failure(f"TEXT {args.text!r} has nothing to carve (only spaces)", 2)
+    surface = dataclasses.replace(scene.surface, paths=(*scene.surface.paths, *paths))
+    try:
+        scene = dataclasses.replace(scene, surface=surface)
+    except SceneError as e:  # e.g. a stroke too short for the plane's precision
+        raise _Failure(f"{args.scene}: {e}", 2) from None
+    try:
+        scene.to_json(output)
+    except OSError as e:
+        raise _Failure(f"cannot write {output}: {e.strerror or e}", 1) from None
+    _say(args, f"wrote {output} ({len(paths)} paths of text in {args.font} added to "
+         f"{args.scene})")
+    return 0
+
+
 def _error(message: str) -> None:
     print(f"{_PROG}: error: {message}", file=sys.stderr)
 
@@ -626,6 +726,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _bake_maps(args)
         if args.command == "import-svg":
             return _import_svg(args)
+        if args.command == "text":
+            return _text(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))
