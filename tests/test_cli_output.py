@@ -192,7 +192,7 @@ def test_a_terminal_gets_a_progress_bar_unless_quiet(
 
 
 def test_help_documents_the_exit_codes(capsys: pytest.CaptureFixture[str]) -> None:
-    for command in ([], ["render"], ["info"], ["bake-maps"], ["import-svg"]):
+    for command in ([], ["render"], ["info"], ["bake-maps"], ["import-svg"], ["text"]):
         with pytest.raises(SystemExit) as e:
             main([*command, "--help"])
         assert e.value.code == 0
