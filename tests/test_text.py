@@ -14,6 +14,7 @@ import json
 import math
 import pathlib
 import re
+import runpy
 import tarfile
 from collections.abc import Iterable, Sequence
 
@@ -24,6 +25,7 @@ import groovers
 from groovers.cli import main
 
 Point = tuple[float, float]
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 # -------------------------------------------------------------------------------------------
 # The Hershey data, read independently
@@ -596,3 +598,10 @@ def test_outline_text_is_cut_inside_the_letters(tmp_path: pathlib.Path) -> None:
     assert (h[outside] == 0).all()
     assert json.dumps([p.to_dict() for p in paths])  # plain data, as a scene file holds
     assert math.isclose(max(v for o in outline for _, v in o), 0.05 + 0.4)
+
+
+def test_the_example_is_what_its_script_makes() -> None:
+    made = runpy.run_path(str(ROOT / "examples" / "engraved-text.py"), run_name="example")
+    loaded = groovers.Scene.from_json(ROOT / "examples" / "engraved-text.json")
+    assert loaded == groovers.Scene.from_dict(made["scene"]().to_dict()), (
+        "examples/engraved-text.json is stale: run python examples/engraved-text.py")
