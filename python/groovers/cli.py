@@ -314,7 +314,7 @@ def _text_parser(commands: Any) -> None:
         description="Lay TEXT out from U V (the first line's baseline) with capitals H high and "
         "add its strokes (a Hershey font) or outlines (a .ttf or .otf file, for a one-sided "
         "profile: the ink is on each path's left) to SCENE.json's surface as paths swept with "
-        "the scene's profile NAME. Writes SCENE.json back, or OUT.json with -o. '\n' in TEXT "
+        "the scene's profile NAME. Writes SCENE.json back, or OUT.json with -o. '\\n' in TEXT "
         "(as typed: backslash, n) starts a new line.",
     ))
     t.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
