@@ -102,7 +102,7 @@ def test_hershey_paths_are_the_fonts_strokes_scaled_and_moved() -> None:
 
 
 def test_capitals_are_height_tall_on_the_baseline() -> None:
-    paths = groovers.text("H", at=(1.0, 2.0), height=0.5, profile="v")
+    paths = groovers.text("H", at=np.array([1.0, 2.0]), height=np.float32(0.5), profile="v")
     vs = [v for p in paths for _, v in p.points or ()]
     assert min(vs) == pytest.approx(2.0) and max(vs) == pytest.approx(2.5)
 
@@ -193,6 +193,7 @@ def test_missing_characters_raise_or_leave_a_gap() -> None:
         ({"height": float("nan")}, ValueError, r"text height: must be a finite number, got nan"),
         ({"at": (0.1, float("nan"))}, ValueError, r"text at\[1\]: must be a finite number"),
         ({"at": (0.1,)}, ValueError, r"text at: expected \(u, v\)"),
+        ({"at": 0.5}, TypeError, r"text at: expected \(u, v\), got float"),
         ({"spacing": float("inf")}, ValueError, r"text spacing: must be a finite number"),
         ({"line_spacing": 0.0}, ValueError, r"text line_spacing: must be positive"),
         ({"angle_deg": "90"}, TypeError, r"text angle_deg: expected a number, got str"),

@@ -21,11 +21,11 @@ import math
 import numbers
 import os
 import unicodedata
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Literal
 
 from groovers import _hershey
-from groovers._glyphs import Contour, Font
+from groovers._glyphs import Contour, Font, Glyph
 from groovers.scene import Cap, Path
 
 __all__ = ["DEFAULT_FONT", "OUTLINE_SUFFIXES", "hershey_fonts", "text"]
@@ -62,9 +62,13 @@ def _finite(value: object, what: str) -> float:
 
 
 def _point(value: object, what: str) -> tuple[float, float]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != 2:
-        raise ValueError(f"text {what}: expected (u, v), got {value!r}")
-    return _finite(value[0], f"{what}[0]"), _finite(value[1], f"{what}[1]")
+    # Any iterable of two numbers: a tuple, a list, a numpy array.
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"text {what}: expected (u, v), got {type(value).__name__}")
+    items = tuple(value)
+    if len(items) != 2:
+        raise ValueError(f"text {what}: expected (u, v), got {len(items)} numbers")
+    return _finite(items[0], f"{what}[0]"), _finite(items[1], f"{what}[1]")
 
 
 def _load(font: str | os.PathLike[str]) -> Font:
@@ -214,19 +218,7 @@ def text(
     paths: list[Path] = []
     offset = 0
     for row, line in enumerate(string.replace("\r\n", "\n").split("\n")):
-        glyphs = []
-        for i, ch in enumerate(line):
-            index = offset + i
-            if unicodedata.category(ch) == "Cc":
-                raise ValueError(f"text string: control character {ch!r} at index {index} "
-                                 "(only '\\n' is allowed, to start a new line)")
-            glyph = loaded.glyph(ch)
-            if glyph is None and missing == "error":
-                raise ValueError(
-                    f"text string: font {loaded.name} has no glyph for {ch!r} (U+{ord(ch):04X}) "
-                    f"at index {index}; pass missing='space' to leave a gap"
-                )
-            glyphs.append(glyph)
+        glyphs = _glyphs(line, offset, loaded, missing)
         offset += len(line) + 1
         advances = [(g.advance if g is not None else loaded.space) * scale for g in glyphs]
         width = sum(advances) + track * max(len(glyphs) - 1, 0)
@@ -242,6 +234,24 @@ def text(
                              for c in glyph.contours)
             pen += advance + track
     return paths
+
+
+def _glyphs(line: str, offset: int, font: Font, missing: Missing) -> list[Glyph | None]:
+    """The glyphs of one line (None: a gap of a space), its characters checked; `offset` is
+    the index of its first character in the text, for messages."""
+    glyphs = []
+    for i, ch in enumerate(line):
+        if unicodedata.category(ch) == "Cc":
+            raise ValueError(f"text string: control character {ch!r} at index {offset + i} "
+                             "(only '\\n' is allowed, to start a new line)")
+        glyph = font.glyph(ch)
+        if glyph is None and missing == "error":
+            raise ValueError(
+                f"text string: font {font.name} has no glyph for {ch!r} (U+{ord(ch):04X}) at "
+                f"index {offset + i}; pass missing='space' to leave a gap"
+            )
+        glyphs.append(glyph)
+    return glyphs
 
 
 def _path(
