@@ -2,14 +2,21 @@
 
 At least 99 % of the pixels away from discontinuities must agree in position (within 1e-3) and in
 material; normals and colour are held to the same 99 % (tolerances in agreement.py).
+
+Each scene is rendered three ways: with the renderer the surface chooses, and with each of the one-
+and two-pass renderers forced (`GROOVERS_PASSES`, docs/performance.md), so that both pipelines are
+held to the ground truth on every scene, not only on those that choose them.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import pytest
 
 import groovers
+from groovers import _render as render_module
 import groundtruth
 import scenes
 from agreement import compare
@@ -17,19 +24,39 @@ from agreement import compare
 AOVS = ("color", "position", "normal", "material", "depth")
 
 
+#: The ground truth of each scene, traced once for the three renders.
+_TRUTHS: dict[str, dict[str, Any]] = {}
+#: The renderers of each mode: the mode is read when a renderer uploads a surface, so each mode
+#: keeps renderers of its own.
+_RENDERERS: dict[str, dict[str, Any]] = {}
+
+
+@pytest.fixture(params=["chosen", "one", "two"])
+def passes(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    mode: str = request.param
+    if mode == "chosen":
+        monkeypatch.delenv("GROOVERS_PASSES", raising=False)
+    else:
+        monkeypatch.setenv("GROOVERS_PASSES", mode)
+    monkeypatch.setattr(render_module, "_renderers", _RENDERERS.setdefault(mode, {}))
+    return mode
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize("name", sorted(scenes.ALL))
-def test_render_agrees_with_ground_truth(name: str) -> None:
+def test_render_agrees_with_ground_truth(name: str, passes: str) -> None:
     scene = scenes.ALL[name]()
     frame = groovers.render(scene, aovs=AOVS)
-    truth = groundtruth.trace(scene)
+    if name not in _TRUTHS:
+        _TRUTHS[name] = groundtruth.trace(scene)
+    truth = _TRUTHS[name]
     render = {a: frame[a] for a in AOVS}
     result = compare(render, truth)
     assert result.compared > 0.5 * frame.width * frame.height, "most of the image must be compared"
     assert (truth["material"] >= 0).mean() > 0.3, "the scene must show the surface"
     assert result.feature_pixels >= 100, "the features must be seen"
     for aov in ("position", "material", "normal", "color", "feature"):
-        assert getattr(result, aov) >= 0.99, f"{name}: {aov} agrees in only {getattr(result, aov):.4f} ({result})"
+        assert getattr(result, aov) >= 0.99, f"{name} ({passes} passes): {aov} agrees in only {getattr(result, aov):.4f} ({result})"
 
 
 @pytest.mark.gpu
