@@ -6,14 +6,13 @@
 //!
 //! | file | what it holds |
 //! |---|---|
-//! | `common.wgsl` | bindings, packed-record loaders, the ray (paper §3.1) |
-//! | `shading.wgsl` | the camera ray and Blinn-Phong shading |
+//! | [`wgsl::FRAME`], [`wgsl::LIGHTING`] | shared with every renderer: the frame's type, the camera ray, the proxy's vertex stage, AOV writes, Blinn-Phong lighting |
+//! | `common.wgsl` | bindings, packed-record loaders (paper §3.1) |
 //! | `feature.wgsl` | one feature in its cross-section: classes and events (§4.2) |
 //! | `ends.wgsl` | round caps and the other ends (§4.4) |
 //! | `csg.wgsl` | several features in a cell, exactly (§4.3) |
 //! | `grid_walk.wgsl` | the cells under the ray (§4.1) |
 //! | `pixel.wgsl` | one pixel whole: primary ray, shadow rays, shading, AOVs |
-//! | `proxy.wgsl` | the proxy geometry the render passes rasterise |
 //! | `first_pass.wgsl` | two passes, 1: bare-base pixels finished, the rest queued |
 //! | `prepare.wgsl` | two passes: the trace pass's dispatch size from the queue |
 //! | `trace_pass.wgsl` | two passes, 2: the whole tracer over the queued pixels |
@@ -29,13 +28,11 @@ pub const TRACE_GROUP_SIZE: u32 = 64;
 pub const MAX_GROUPS_X: u32 = 32768;
 
 const COMMON: &str = include_str!("../shaders/surface/common.wgsl");
-const SHADING: &str = include_str!("../shaders/surface/shading.wgsl");
 const FEATURE: &str = include_str!("../shaders/surface/feature.wgsl");
 const ENDS: &str = include_str!("../shaders/surface/ends.wgsl");
 const CSG: &str = include_str!("../shaders/surface/csg.wgsl");
 const GRID_WALK: &str = include_str!("../shaders/surface/grid_walk.wgsl");
 const PIXEL: &str = include_str!("../shaders/surface/pixel.wgsl");
-const PROXY: &str = include_str!("../shaders/surface/proxy.wgsl");
 const FULL_PASS: &str = include_str!("../shaders/surface/full_pass.wgsl");
 const FIRST_PASS: &str = include_str!("../shaders/surface/first_pass.wgsl");
 const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
@@ -62,9 +59,9 @@ fn assemble(files: &[&str]) -> String {
     source
 }
 
-/// Pass 1: `vs_proxy` and `fs_first`.
+/// Pass 1: `vs_proxy` (wgsl::FRAME) and `fs_first`.
 pub fn first_pass() -> String {
-    assemble(&[COMMON, SHADING, PROXY, FIRST_PASS])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, FIRST_PASS])
 }
 
 /// Between the passes: `cs_prepare`.
@@ -73,7 +70,16 @@ pub fn prepare() -> String {
 }
 
 /// The tracer's stages, in order.
-const TRACER: [&str; 7] = [COMMON, SHADING, FEATURE, ENDS, CSG, GRID_WALK, PIXEL];
+const TRACER: [&str; 8] = [
+    wgsl::FRAME,
+    wgsl::LIGHTING,
+    COMMON,
+    FEATURE,
+    ENDS,
+    CSG,
+    GRID_WALK,
+    PIXEL,
+];
 
 /// Pass 2: `cs_trace`, the whole tracer over the queued pixels.
 pub fn trace_pass() -> String {
@@ -82,10 +88,10 @@ pub fn trace_pass() -> String {
     assemble(&files)
 }
 
-/// The one-pass renderer: `vs_proxy` and `fs_full`.
+/// The one-pass renderer: `vs_proxy` (wgsl::FRAME) and `fs_full`.
 pub fn full_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.extend([PROXY, FULL_PASS]);
+    files.push(FULL_PASS);
     assemble(&files)
 }
 

@@ -1,21 +1,29 @@
-//! The WGSL sources, and the code every shader shares, in one place.
+//! The WGSL every shader shares, written once: the surface shaders ([`crate::shaders`]) and
+//! the comparison baselines (crate `groovers-baselines`) include these.
 //!
-//! [`FRAME`] and [`SHADING`] are the frame uniform, camera ray, AOV output and shading that
-//! other renderers' shaders (the comparison baselines) share with the surface shaders
-//! ([`crate::shaders`], which hold their own copies: `tests/shaders.rs` keeps them equal);
-//! [`assemble`] puts a shader after them and after the limits Rust injects ([`limits`]), which
-//! the surface shaders start with too, so no limit is written twice across the two languages.
+//! [`FRAME`] is the frame uniform's type, the camera ray, sRGB encoding, the proxy's vertex
+//! stage and the AOV outputs; [`LIGHTING`] the Blinn-Phong lighting; [`FRAME_BINDINGS`] the
+//! bindings of the frame module's standard layout, for shaders that use it (the surface shaders
+//! bind the same resources at numbers of their own). [`limits`] writes the constants the
+//! shaders share with Rust, so no limit is written twice across the two languages, and
+//! [`assemble`] puts a shader together after them.
 
 use crate::uniforms::{MAX_LIGHTS, aov_bits};
 
-/// The `Frame` and `Light` structs (as [`crate::uniforms::FrameUniform`]), the camera ray,
-/// sRGB encoding, the proxy's vertex stage and the AOV outputs (bindings 0–4). Needs
-/// [`limits`] before it.
+/// The `Frame` and `Light` structs (as [`crate::uniforms::FrameUniform`]), the ray, the camera
+/// ray, sRGB encoding, the proxy's vertex stage, a fragment's pixel index and the AOV writes.
+/// Needs [`limits`], and bindings named `frame`, `out_position`, `out_normal`, `out_depth`
+/// and `out_material` (as [`FRAME_BINDINGS`] declares them).
 pub const FRAME: &str = include_str!("wgsl/frame.wgsl");
 
-/// Blinn-Phong shading from a material table (binding 5), as the surface shader shades. Needs
-/// [`FRAME`] before it; the includer defines `shadowed(i, x, n, ls)`.
-pub const SHADING: &str = include_str!("wgsl/shading.wgsl");
+/// Group 0's bindings 0 (the frame uniform) and 1–4 (the AOV buffers), as
+/// [`crate::frame::layout::frame_and_aovs`] lays them out and
+/// [`crate::frame::Targets::frame_entries`] binds them.
+pub const FRAME_BINDINGS: &str = include_str!("wgsl/frame_bindings.wgsl");
+
+/// `Material`, `LightSample`, `light_sample` and `light_term`: the Blinn-Phong lighting of
+/// docs/semantics.md "Shading". Needs [`FRAME`].
+pub const LIGHTING: &str = include_str!("wgsl/lighting.wgsl");
 
 /// The constants the shaders share with Rust, as WGSL: `MAX_LIGHTS` (the light array's
 /// length) and the AOV mask bits of the frame's `flags.z`, plus `extra` (name, value) pairs of

@@ -2,7 +2,7 @@
 // material; relief.wgsl adds the height map): texel (i, j) of a W × H map holds the surface at
 // its centre, u = (i + ½)·sx/W, v = sy − (j + ½)·sy/H (row 0 at the top of the image).
 //
-// Assembled after groovers-gpu's shared frame.wgsl and shading.wgsl (it reads the plane's size from frame.proxy.xy). The
+// Assembled after groovers-gpu's shared frame.wgsl and lighting.wgsl (it reads the plane's size from frame.proxy.xy). The
 // maps are 32-bit float textures, which are not filterable everywhere, so they are read with
 // textureLoad and filtered here: bilinearly from the 4 nearest texel centres (heights,
 // normals), or nearest (materials). Outside the texel centres' rectangle the edge texels

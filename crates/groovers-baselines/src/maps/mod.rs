@@ -9,6 +9,11 @@ use groovers_gpu::{GpuContext, GpuError};
 /// `maps.wgsl`: reading the normal and material maps (after the shared frame and shading).
 pub(crate) const WGSL: &str = include_str!("maps.wgsl");
 
+/// Shading from a material table (binding 5): `load_baseline_material` and `shade`, over
+/// groovers-gpu's shared lighting ([`groovers_gpu::wgsl::LIGHTING`]); the includer defines
+/// `shadowed(i, x, n, ls)`.
+pub(crate) const SHADE: &str = include_str!("shade.wgsl");
+
 /// A surface's height, normal and material maps, borrowed, in the layout of
 /// `groovers_core::maps::Maps`: `width` × `height` texels, row-major, row 0 at the top of the
 /// image; texel (i, j) holds the surface at its centre, u = (i + ½)·sx/width,

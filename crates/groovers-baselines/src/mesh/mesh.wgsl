@@ -1,6 +1,6 @@
 // mesh.wgsl — the real-geometry baseline (issue 4; docs/baselines.md): the surface as a triangle mesh
 // (an N × N vertex grid over the plane, z the height at each vertex), rasterised with a depth
-// buffer. Shaded exactly as the surface shaders (groovers-gpu's shared shading.wgsl), written to the same AOVs.
+// buffer. Shaded exactly as the surface shaders (groovers-gpu's shared lighting.wgsl, through maps/shade.wgsl), written to the same AOVs.
 //
 // Normals are per fragment, from the normal map filtered bilinearly: the map holds the exact
 // normals of the features (flat per profile edge, sharp at the creases), which per-vertex

@@ -25,7 +25,9 @@ pub fn shader() -> String {
         &[],
         &[
             wgsl::FRAME,
-            wgsl::SHADING,
+            wgsl::FRAME_BINDINGS,
+            wgsl::LIGHTING,
+            maps::SHADE,
             maps::WGSL,
             include_str!("mesh.wgsl"),
         ],

@@ -16,7 +16,11 @@ const AOV_MATERIAL: u32 = 8;
 pub fn shader() -> String {
     wgsl::assemble(
         &[("AOV_MATERIAL", AOV_MATERIAL)],
-        &[wgsl::FRAME, include_str!("plane.wgsl")],
+        &[
+            wgsl::FRAME,
+            wgsl::FRAME_BINDINGS,
+            include_str!("plane.wgsl"),
+        ],
     )
 }
 

@@ -3,7 +3,7 @@
 // Polygonal Surfaces" (2005) do, and as Bevy's relief method of parallax_mapping.wgsl does: a
 // linear search for the first sample below the height field, then a binary refinement between
 // the last sample above and the first below. Self-shadows by a second linear march towards
-// each light. Shaded exactly as the surface shaders (groovers-gpu's shared shading.wgsl), written to the same AOVs.
+// each light. Shaded exactly as the surface shaders (groovers-gpu's shared lighting.wgsl, through maps/shade.wgsl), written to the same AOVs.
 //
 // Spaces: on the plane, texture space is world space (u = x, v = y, h = z), so the camera ray
 // of docs/scene-format.md ("camera") is marched as it is. The proxy is the plane lifted to h_max (frame.proxy.z).

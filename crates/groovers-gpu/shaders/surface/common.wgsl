@@ -1,46 +1,19 @@
 // common.wgsl — what every stage of the surface tracer shares: the frame uniform, the baked
 // textures (paper §3.1: a grid of cells pointing into a data texture), the AOV buffers, the
-// packed records' loaders and the ray.
+// packed records' loaders. The Frame type, the ray and the camera come from the shared
+// wgsl::FRAME, the lighting from wgsl::LIGHTING (crates/groovers-gpu/src/wgsl/).
 //
 // Spaces: on a plane mesh texture space (u, v, h) *is* world space (x, y, z), so every vector
 // here is in both at once. A later mesh type adds the tangent-frame change around `trace`.
 //
 // The packed layout read here is documented in docs/baked-format.md and written by
 // crates/groovers-core/src/bake/pack.rs; the `Frame` uniform mirrors
-// crates/groovers-gpu/src/uniforms.rs. Keep the three in sync. `MAX_LIGHTS`, the AOV mask bits
+// crates/groovers-gpu/src/uniforms.rs (through the shared frame.wgsl). Keep them in sync. `MAX_LIGHTS`, the AOV mask bits
 // (`AOV_POSITION`, …) and `DATA_WIDTH_LOG2` come from Rust (the prelude
 // crates/groovers-gpu/src/shaders.rs writes before this file).
 
 // ---------------------------------------------------------------------------------------------
 // Bindings
-
-struct Light {
-    // x: 0 directional, 1 point.
-    kind: vec4<f32>,
-    // Directional: unit vector towards the light. Point: world position.
-    vector: vec4<f32>,
-    // Linear RGB colour × intensity.
-    radiance: vec4<f32>,
-};
-
-struct Frame {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    forward: vec4<f32>,
-    right: vec4<f32>,
-    up: vec4<f32>,
-    // Linear RGB ambient light.
-    ambient: vec4<f32>,
-    // Linear RGBA background (already sRGB-encoded in xyz for the colour target).
-    background: vec4<f32>,
-    // x: width, y: height, z: tan(fov/2) (perspective) or ortho_height/2, w: 0 persp, 1 ortho.
-    view: vec4<f32>,
-    // Proxy plane: x: size u, y: size v, z: h_top (the proxy's height), w: unused.
-    proxy: vec4<f32>,
-    // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: unused.
-    flags: vec4<u32>,
-    lights: array<Light, MAX_LIGHTS>,
-};
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 // Per cell: [list texel offset, count | flags << 24, bits(h_max), bits(h_min)].
@@ -67,8 +40,6 @@ const KIND_EDGE: u32 = 1u;
 const KIND_BASE: u32 = 2u;
 const KIND_CLIP: u32 = 3u;
 const KIND_NONE: u32 = 4u;
-
-const INF: f32 = 3.4e38;
 
 // ---------------------------------------------------------------------------------------------
 // Data texture access
@@ -165,11 +136,10 @@ fn opening_interval(p: Profile, i: u32) -> vec2<f32> {
 fn list_entry(at: u32, j: u32) -> u32 {
     return u32(packed(at, j));
 }
-struct Ray {
-    o: vec3<f32>,
-    d: vec3<f32>,
-};
 
-fn ray_at(r: Ray, t: f32) -> vec3<f32> {
-    return r.o + r.d * t;
+// A material of the data texture (docs/baked-format.md): (diffuse, shininess), (specular, 0).
+fn load_material(h: Header, m: u32) -> Material {
+    let m0 = texel(h.materials_at + 2u * m);
+    let m1 = texel(h.materials_at + 2u * m + 1u);
+    return Material(m0.xyz, m1.xyz, m0.w);
 }

@@ -69,16 +69,6 @@ fn fs_first(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
             color += light_term(m, n, -r.d, ls, frame.lights[i].radiance.xyz);
         }
     }
-    let mask = frame.flags.z;
-    if ((mask & AOV_POSITION) != 0u) {
-        out_position[index] = vec4<f32>(x, 1.0);
-    }
-    if ((mask & AOV_NORMAL) != 0u) {
-        out_normal[index] = vec4<f32>(n, 1.0);
-    }
-    if ((mask & AOV_DEPTH) != 0u) {
-        out_depth[index] = t0;
-    }
-    out_material[index] = i32(h.base_material) + 1;
+    write_aovs(index, x, n, t0, h.base_material);
     return vec4<f32>(srgb_encode(color), 1.0);
 }

@@ -5,6 +5,5 @@
 
 @fragment
 fn fs_full(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let pixel = vec2<u32>(frag.xy);
-    return shade_pixel(frag.xy, pixel.y * u32(frame.view.x) + pixel.x);
+    return shade_pixel(frag.xy, pixel_index(frag));
 }

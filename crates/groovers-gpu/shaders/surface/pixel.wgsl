@@ -82,17 +82,7 @@ fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
     }
     let hit = surface;
 
-    let mask = frame.flags.z;
-    if ((mask & AOV_POSITION) != 0u) {
-        out_position[index] = vec4<f32>(x, 1.0);
-    }
-    if ((mask & AOV_NORMAL) != 0u) {
-        out_normal[index] = vec4<f32>(hit.normal, 1.0);
-    }
-    if ((mask & AOV_DEPTH) != 0u) {
-        // From the eye (or the image plane), as docs/semantics.md defines depth.
-        out_depth[index] = t0 + hit.t;
-    }
-    out_material[index] = i32(hit.material) + 1;
+    // Depth from the eye (or the image plane), as docs/semantics.md defines it.
+    write_aovs(index, x, hit.normal, t0 + hit.t, hit.material);
     return vec4<f32>(srgb_encode(color), 1.0);
 }

@@ -1,16 +1,13 @@
-// frame.wgsl — what every renderer's shader shares with the surface shaders: the Frame uniform, the
-// AOV outputs, the camera ray (docs/scene-format.md "camera") and the sRGB output of the
-// shading (docs/semantics.md "Shading").
+// frame.wgsl — what every renderer's shader shares, the surface shaders and the comparison
+// baselines alike: the Frame uniform's type, the camera ray (docs/scene-format.md "camera"),
+// the sRGB output of the shading (docs/semantics.md "Shading"), the proxy's vertex stage and the
+// AOV outputs.
 //
-// Not a shader on its own: `groovers_gpu::wgsl::assemble` puts it after the limits that Rust
-// injects (`MAX_LIGHTS`, the AOV mask bits: `groovers_gpu::wgsl::limits`) and before the
-// includer's own code; tests/shaders.rs validates each assembled shader. The surface
-// shaders (crates/groovers-gpu/shaders/surface/) carry their own copies of the structs,
-// `ray_at`, `camera_ray`, `srgb_encode` and `vs_proxy` below (their bindings differ); the test
-// `shared_wgsl_matches_the_surface_shaders` fails when the two drift apart.
-//
-// Bindings of group 0 that every includer uses: 0 the frame, 1–4 the AOV storage buffers (the
-// same buffers, layout and encoding as the surface shaders' bindings 3–6).
+// Not a shader on its own: it comes after the limits that Rust injects (`MAX_LIGHTS`, the AOV
+// mask bits: `groovers_gpu::wgsl::limits`), and its includer declares the bindings it names:
+// `frame` (the uniform) and `out_position`, `out_normal`, `out_depth`, `out_material` (the AOV
+// storage buffers), at the binding numbers of its own layout (`wgsl::FRAME_BINDINGS` holds the
+// frame module's standard ones). tests/shaders.rs validates each assembled shader.
 
 struct Light {
     // x: 0 directional, 1 point.
@@ -39,13 +36,6 @@ struct Frame {
     flags: vec4<u32>,
     lights: array<Light, MAX_LIGHTS>,
 };
-
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<storage, read_write> out_position: array<vec4<f32>>;
-@group(0) @binding(2) var<storage, read_write> out_normal: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> out_depth: array<f32>;
-// Material index + 1 (0 = miss, so a cleared buffer reads as all misses).
-@group(0) @binding(4) var<storage, read_write> out_material: array<i32>;
 
 const INF: f32 = 3.4e38;
 
@@ -93,8 +83,8 @@ fn pixel_index(frag: vec4<f32>) -> u32 {
     return pixel.y * u32(frame.view.x) + pixel.x;
 }
 
-// Writes a hit's AOVs as the surface shaders' pixel.wgsl does: texture-space position (on the plane
-// world space) and 1, world normal and 1, distance along the ray, material index + 1.
+// Writes a hit's AOVs (docs/semantics.md "Frames and AOVs"): texture-space position (on the
+// plane world space) and 1, world normal and 1, distance from the eye, material index + 1.
 fn write_aovs(index: u32, x: vec3<f32>, n: vec3<f32>, t: f32, material: u32) {
     let mask = frame.flags.z;
     if ((mask & AOV_POSITION) != 0u) {
