@@ -204,7 +204,7 @@ fn exact_lists(
         for c in cells {
             let n = &mut counts[c as usize];
             // A list of n entries takes ceil(n / 4) texels: one more at 1, 5, 9, ...
-            if *n % 4 == 0 {
+            if n.is_multiple_of(4) {
                 texels += 1;
             }
             *n += 1;

@@ -70,6 +70,9 @@ pub enum PackError {
 }
 
 /// Packs segments, cell lists, profiles and materials.
+// Each argument is one product of the bake's earlier stages; a struct of them would only
+// rename the call.
+#[allow(clippy::too_many_arguments)]
 pub fn pack(
     surface: &Surface,
     grid: &GridLayout,

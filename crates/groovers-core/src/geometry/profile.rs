@@ -39,15 +39,14 @@ impl ProfileShape {
         let fold = |f: fn(f64, f64) -> f64, init: f64, g: fn(&DVec2) -> f64| {
             points.iter().map(g).fold(init, f)
         };
-        let shape = Self {
+        Self {
             x_min: fold(f64::min, f64::INFINITY, |p| p.x),
             x_max: fold(f64::max, f64::NEG_INFINITY, |p| p.x),
             y_min: fold(f64::min, 0.0, |p| p.y),
             y_max: fold(f64::max, 0.0, |p| p.y),
             opening: opening_intervals(&points),
             points,
-        };
-        shape
+        }
     }
 
     /// Width of the strip, x_max − x_min.

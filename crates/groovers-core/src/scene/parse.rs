@@ -300,7 +300,7 @@ fn parse_surface(node: &Node, scale: f64) -> SceneResult<(Surface, Vec<PathSourc
         Some(n) => n
             .array()?
             .iter()
-            .map(|p| parse_path(&p, &profiles, &material_index, base_material, scale))
+            .map(|p| parse_path(p, &profiles, &material_index, base_material, scale))
             .collect::<SceneResult<Vec<_>>>()?
             .into_iter()
             .unzip(),

@@ -40,11 +40,15 @@ pub(crate) fn wait_idle(ctx: &GpuContext) -> Result<(), GpuError> {
         })
 }
 
+/// A staging buffer to read and, for a texture's copy, its rows: (padded bytes, unpadded
+/// bytes, rows).
+type Readback<'a> = (&'a wgpu::Buffer, Option<(u32, u32, u32)>);
+
 /// Maps each of `buffers` (already filled by submitted copies) and returns their bytes, rows
 /// un-padded where `row` is `Some((padded, unpadded, rows))`.
 pub(crate) fn read_buffers(
     ctx: &GpuContext,
-    buffers: &[(&wgpu::Buffer, Option<(u32, u32, u32)>)],
+    buffers: &[Readback<'_>],
 ) -> Result<Vec<Vec<u8>>, GpuError> {
     let (tx, rx) = mpsc::channel();
     for (i, (buffer, _)) in buffers.iter().enumerate() {
@@ -131,7 +135,7 @@ pub(crate) fn submit_and_read(
     let material = copy(aovs.material || aovs.depth, &t.material, pixels * 4);
     ctx.queue().submit([encoder.finish()]);
 
-    let mut list: Vec<(&wgpu::Buffer, Option<(u32, u32, u32)>)> = Vec::new();
+    let mut list: Vec<Readback<'_>> = Vec::new();
     if let Some(b) = &color_stage {
         list.push((b, Some((color_row, w * 4, h))));
     }

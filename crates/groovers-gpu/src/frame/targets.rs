@@ -34,7 +34,9 @@ impl GpuContext {
     /// largest storage-buffer binding the device allows, and each side a texture.
     pub fn max_image_pixels(&self) -> u64 {
         let limits = self.limits();
-        let bytes = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+        let bytes = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
         let side = u64::from(self.max_texture_side());
         (bytes / WIDEST_AOV_BYTES).min(side * side)
     }
