@@ -26,6 +26,9 @@ __all__ = [
     "NoAdapterError",
     "RenderError",
     "normalize_scene",
+    "defaults",
+    "Scene",
+    "Surface",
     "encode_png",
     "write_exr",
     "write_png16",
@@ -44,6 +47,47 @@ def normalize_scene(scene_json: str, flatten: bool = False) -> str:
 
     With `flatten`, every path is written as the polyline it is rendered as (SVG `d` curves
     flattened within their tolerance)."""
+
+def defaults() -> dict[str, dict[str, Any]]:
+    """The defaults of scene v1 by object ("camera", "light", "material", "scene", "plane",
+    "path", "surface", "render") and field, as the core applies them."""
+
+@final
+class Surface:
+    """A mesh and surface, validated (limits included); bakes itself on first use."""
+
+    def __new__(cls, doc: dict[str, Any]) -> Self:
+        """Validate plain data {"mesh": ..., "surface": ...} (raises SceneError)."""
+    @property
+    def id(self) -> int:
+        """Unique per surface: equal ids mean the same surface and the same bake."""
+    @property
+    def path_count(self) -> int:
+        """How many paths the surface has."""
+    def to_dict(self, paths: bool = True) -> dict[str, Any]:
+        """The canonical {"mesh": ..., "surface": ...}; without "paths" when `paths` is False."""
+    def paths(self) -> list[dict[str, Any]]:
+        """The canonical paths."""
+    def baked(self) -> BakedSurface:
+        """The bake, made on first use and then always the same object."""
+
+@final
+class Scene:
+    """A validated view (camera, lights, ambient, background, render) on a Surface."""
+
+    def __new__(cls, surface: Surface, view: dict[str, Any]) -> Self:
+        """Validate plain view data {"camera": ..., "lights": ..., ...} (raises SceneError)."""
+    @staticmethod
+    def from_plain(doc: dict[str, Any]) -> Scene:
+        """Validate a whole scene document given as plain data (raises SceneError)."""
+    @staticmethod
+    def from_json(text: str, max_depth: int) -> Scene | None:
+        """Validate scene JSON text; None where it is not plain JSON data as Python reads it."""
+    @property
+    def surface(self) -> Surface:
+        """The surface."""
+    def view_dict(self) -> dict[str, Any]:
+        """The canonical camera, lights, ambient, background and render."""
 
 @type_check_only
 class _TextureInfo(TypedDict):
@@ -136,6 +180,15 @@ class Renderer:
 
         `view_json` is a scene document without its "mesh" and "surface": the camera, lights,
         ambient, background and render settings, which may change without re-baking."""
+    def render_scene(
+        self,
+        scene: Scene,
+        width: int,
+        height: int,
+        aovs: list[str],
+    ) -> dict[str, Any]:
+        """The AOVs of `scene` asked for, as numpy arrays, and "gpu_seconds" (float); bakes
+        and uploads its surface on first use."""
     def time_frames(
         self,
         surface: BakedSurface,

@@ -1,16 +1,12 @@
 """Rendering: :func:`render` a scene to a :class:`~groovers.Frame`, :func:`info` on its bake.
 
 Baking a surface (grid and data textures) and uploading it to the GPU are the slow steps, and
-they depend only on the surface and the mesh. So this module keeps
-
-- the last few :class:`~groovers.BakedSurface` objects, keyed by the canonical JSON of the
-  scene's ``surface`` and ``mesh``, and
-- one :class:`~groovers.Renderer` per backend, each of which uploads a surface once and reuses
-  it,
-
-and rendering the same scene again with another camera, other lights, background or image size
-re-bakes nothing and re-uploads nothing. The caches are shared by all threads; rendering itself
-releases the GIL.
+they depend only on the surface and the mesh. The bake belongs to the native surface a
+:class:`~groovers.Surface` holds (made on first use, then kept), and this module keeps one
+:class:`~groovers.Renderer` per backend, which uploads each native surface once (by its
+identity) and reuses it. So rendering a scene again with another camera, other lights,
+background or image size re-bakes nothing and re-uploads nothing: ``render`` hands the native
+scene to the renderer, and nothing crosses as text. Rendering releases the GIL.
 """
 
 from __future__ import annotations
@@ -20,10 +16,8 @@ import operator
 import os
 import threading
 import warnings
-from collections import OrderedDict
 from collections.abc import Iterable, Mapping
-from concurrent.futures import Future
-from typing import Any, Final, cast
+from typing import Any, Final
 
 from groovers._native import BakedSurface, Renderer
 from groovers.errors import AdapterWarning, RenderError
@@ -44,13 +38,7 @@ MAX_IMAGE_SIZE: Final = 16384
 #: normal AOVs), and :func:`adapter`'s ``max_image_pixels`` says how many that is.
 MAX_IMAGE_PIXELS: Final = 1 << 26
 
-#: How many baked surfaces are kept (least recently used ones are dropped first).
-_SURFACE_CACHE_SIZE: Final = 8
-
 _lock = threading.Lock()
-_surfaces: OrderedDict[str, BakedSurface] = OrderedDict()
-# Bakes under way, by key: other threads wanting the same surface wait for these.
-_baking: dict[str, Future[BakedSurface]] = {}
 _renderers: dict[str, Renderer] = {}
 
 SceneLike = Scene | Mapping[str, Any] | str | os.PathLike[str]
@@ -96,60 +84,17 @@ def _backend(backend: str) -> str:
     return backend
 
 
-def _surface_key(d: Mapping[str, Any]) -> str:
-    return json.dumps(
-        {"mesh": d["mesh"], "surface": d["surface"]},
-        separators=(",", ":"),
-        allow_nan=False,
-        ensure_ascii=False,
-    )
-
-
-def _baked(
-    scene: Scene, d: Mapping[str, Any] | None = None, scene_json: str | None = None
-) -> BakedSurface:
-    """The cached bake of `scene`'s surface and mesh, baking it on a miss (`d` and
-    `scene_json`, when given, are the scene's dict and JSON, to save making them again).
-
-    The lock guards the cache only: a bake runs outside it (with the GIL released), so
-    renders of warm surfaces never wait for another thread's bake. A thread that wants a
-    surface another thread is baking waits for that bake instead of baking it twice.
-    """
-    if d is None:
-        d = scene.to_dict()
-    key = _surface_key(d)
-    with _lock:
-        baked = _surfaces.get(key)
-        if baked is not None:
-            _surfaces.move_to_end(key)
-            return baked
-        pending = _baking.get(key)
-        mine = pending is None
-        if pending is None:
-            pending = _baking[key] = Future()
-    if not mine:
-        return cast(BakedSurface, pending.result())
-    try:
-        if scene_json is None:
-            scene_json = json.dumps(d, allow_nan=False, ensure_ascii=False)
-        baked = BakedSurface(scene_json)
-    except BaseException as e:
-        with _lock:
-            del _baking[key]
-        pending.set_exception(e)
-        raise
-    with _lock:
-        del _baking[key]
-        _surfaces[key] = baked
-        while len(_surfaces) > _SURFACE_CACHE_SIZE:
-            _surfaces.popitem(last=False)
-    pending.set_result(baked)
-    return baked
+def _baked(scene: Scene) -> BakedSurface:
+    """The bake of `scene`'s surface (on its mesh): made on first use by the native surface,
+    which keeps it, so every scene sharing that surface gets this same object. Threads that
+    want a bake another thread is making wait for it (without the GIL)."""
+    return scene._native.surface.baked()
 
 
 def _view_json(d: Mapping[str, Any]) -> str:
-    """The scene without its mesh and surface: all a frame needs beside the baked surface, so
-    a re-render parses only this (however many paths the surface has)."""
+    """The scene without its mesh and surface, as text: what the benchmarks'
+    ``Renderer.time_frames`` takes beside a baked surface (``render`` passes the native scene
+    instead)."""
     view = {k: v for k, v in d.items() if k not in ("mesh", "surface")}
     return json.dumps(view, allow_nan=False, ensure_ascii=False)
 
@@ -202,9 +147,9 @@ def adapter(backend: str = "auto") -> dict[str, Any]:
 
 
 def _clear_caches() -> None:
-    """Drop every cached bake and renderer (their GPU memory goes when nothing else holds them)."""
+    """Drop every renderer (their GPU memory goes when nothing else holds them; bakes belong
+    to the surfaces and go with them)."""
     with _lock:
-        _surfaces.clear()
         _renderers.clear()
 
 
@@ -284,10 +229,8 @@ def render(
             f"width x height must be at most {most} pixels on this adapter (its buffers hold "
             f"no more; see `groovers info --adapter`), got {w} x {h} = {w * h}"
         )
-    d = s.to_dict()
-    baked = _baked(s, d)
     try:
-        result = renderer.render(baked, _view_json(d), w, h, list(names))
+        result = renderer.render_scene(s._native, w, h, list(names))
     except RenderError:
         _forget_lost(backend, renderer)
         raise
@@ -300,7 +243,7 @@ def render(
 
 
 def info(scene: SceneLike) -> dict[str, Any]:
-    """Statistics of a scene's baked surface (the bake is cached, as for :func:`render`).
+    """Statistics of a scene's baked surface (the bake is kept, as for :func:`render`).
 
     Returns
     -------

@@ -4,9 +4,14 @@ A :class:`Scene` is a camera, lights and a :class:`Surface` (materials, profiles
 swept with them) on a mesh. Build one in Python, or load one with :meth:`Scene.from_json` /
 :meth:`Scene.from_dict`; :meth:`Scene.to_dict` and :meth:`Scene.to_json` give scene v1 back.
 
-Every scene is validated by the native core (``groovers._native.normalize_scene``) when it is
-made, so an invalid one raises :class:`~groovers.SceneError` whose message starts with the path
-of the offending field (``surface.paths[3].points[0]: expected a finite number, got NaN``).
+Every scene is validated once, by the native core, when it is made, so an invalid one raises
+:class:`~groovers.SceneError` whose message starts with the path of the offending field
+(``surface.paths[3].points[0]: expected a finite number, got NaN``). A :class:`Scene` holds the
+native scene (``groovers._native.Scene``) and a :class:`Surface` the native surface it was
+validated as (with its mesh), which owns the surface's bake: a scene made again with another
+camera checks only its view, and re-bakes nothing.
+
+Defaults are the core's (``groovers._native.defaults()``), not restated here.
 
 The dictionary form is *canonical*: keys in the order of docs/scene-format.md, every default written
 out, materials and profiles in the order they were given (which fixes the material indices of
@@ -44,10 +49,14 @@ import operator
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from types import MappingProxyType
-from typing import Any, Literal, TypeAlias, cast
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias, cast
 
 from groovers import _native
 from groovers.errors import SceneError
+
+if TYPE_CHECKING:
+    from groovers._native import Scene as _NativeScene
+    from groovers._native import Surface as _NativeSurface
 
 __all__ = [
     "SCENE_VERSION",
@@ -78,7 +87,11 @@ Projection: TypeAlias = Literal["perspective", "orthographic"]
 Cap: TypeAlias = Literal["round", "butt"]
 Grid: TypeAlias = Literal["auto"] | tuple[int, int]
 
-_DEFAULT_FOV_Y_DEG = 40.0
+#: The defaults of scene v1, by object and field, as the core applies them.
+_DEFAULTS: dict[str, dict[str, Any]] = _native.defaults()
+_D_CAMERA, _D_LIGHT, _D_MATERIAL = _DEFAULTS["camera"], _DEFAULTS["light"], _DEFAULTS["material"]
+_D_PATH, _D_RENDER = _DEFAULTS["path"], _DEFAULTS["render"]
+_DEFAULT_FOV_Y_DEG: float = _D_CAMERA["fov_y_deg"]
 
 
 # -------------------------------------------------------------------------------------------
@@ -179,8 +192,8 @@ class Material:
     def __init__(
         self,
         diffuse: Sequence[float],
-        specular: Sequence[float] = (0.0, 0.0, 0.0),
-        shininess: float = 1.0,
+        specular: Sequence[float] = _D_MATERIAL["specular"],
+        shininess: float = _D_MATERIAL["shininess"],
     ) -> None:
         object.__setattr__(self, "diffuse", _vec3(diffuse, "Material.diffuse"))
         object.__setattr__(self, "specular", _vec3(specular, "Material.specular"))
@@ -313,8 +326,8 @@ class Path:
         points: Iterable[Sequence[float]] | None,
         profile: str,
         material: str | None = None,
-        closed: bool = False,
-        cap: Cap = "round",
+        closed: bool = _D_PATH["closed"],
+        cap: Cap = _D_PATH["cap"],
         *,
         d: str | None = None,
         tolerance: float | None = None,
@@ -521,6 +534,9 @@ class Surface:
     profiles: Mapping[str, Profile]
     paths: tuple[Path, ...]
     grid: Grid
+    if TYPE_CHECKING:  # not fields: the native surfaces by mesh size, and the lazy source
+        _natives: dict[Vec2, _NativeSurface]
+        _lazy: _NativeSurface
 
     def __init__(
         self,
@@ -528,8 +544,10 @@ class Surface:
         materials: Mapping[str, Material],
         profiles: Mapping[str, Profile],
         paths: Iterable[Path] = (),
-        grid: Literal["auto"] | Sequence[int] = "auto",
+        grid: Literal["auto"] | Sequence[int] = _DEFAULTS["surface"]["grid"],
     ) -> None:
+        # The native surfaces this surface was validated as, by mesh size (Scene._validate).
+        object.__setattr__(self, "_natives", {})
         object.__setattr__(self, "base_material", _string(base_material, "Surface.base_material"))
         object.__setattr__(self, "materials", _named(materials, Material, "Surface.materials"))
         object.__setattr__(self, "profiles", _named(profiles, Profile, "Surface.profiles"))
@@ -547,6 +565,39 @@ class Surface:
             if len(g) != 2:
                 raise ValueError(f"Surface.grid: expected (nx, ny), got {len(g)} numbers")
             object.__setattr__(self, "grid", g)
+
+    @classmethod
+    def _from_native(
+        cls, native: _NativeSurface, head: Mapping[str, Any], mesh: Plane
+    ) -> Surface:
+        """The surface of a natively loaded scene: `head` is its canonical dict without the
+        paths, which are made into :class:`Path` objects only when first read."""
+        surface = cls.__new__(cls)
+        base = head["base_material"]
+        object.__setattr__(surface, "_natives", {mesh.size: native})
+        object.__setattr__(surface, "_lazy", native)
+        object.__setattr__(surface, "base_material", base)
+        object.__setattr__(surface, "materials", MappingProxyType({
+            name: Material(m["diffuse"], m["specular"], m["shininess"])
+            for name, m in head["materials"].items()
+        }))
+        object.__setattr__(surface, "profiles", MappingProxyType({
+            name: Profile(p["points"], p.get("facet_materials"))
+            for name, p in head["profiles"].items()
+        }))
+        grid = head["grid"]
+        object.__setattr__(surface, "grid", grid if grid == "auto" else tuple(grid))
+        return surface
+
+    def __getattr__(self, name: str) -> Any:
+        # Reached only for attributes not set: the paths of a natively loaded surface, made
+        # on first read (a scene of 100,000 paths loads without making 100,000 Paths).
+        lazy = self.__dict__.get("_lazy")
+        if name == "paths" and lazy is not None:
+            paths = tuple(_canonical_path(p) for p in lazy.paths())
+            object.__setattr__(self, "paths", paths)
+            return paths
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def material_index(self, name: str) -> int:
         """Index of material `name` in the ``material`` AOV (its position in `materials`)."""
@@ -568,6 +619,8 @@ class Surface:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Surface):
             return NotImplemented
+        if self is other:
+            return True
         return self._key() == other._key()
 
     def __hash__(self) -> int:
@@ -716,6 +769,10 @@ class Surface:
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this surface (paths' default material written out)."""
+        lazy = self.__dict__.get("_lazy")
+        if lazy is not None and "paths" not in self.__dict__:
+            # Loaded natively and its paths never read: the core's canonical form is this.
+            return cast(dict[str, Any], lazy.to_dict()["surface"])
         return {
             "base_material": self.base_material,
             "materials": {k: m.to_dict() for k, m in self.materials.items()},
@@ -753,6 +810,22 @@ def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
             raise TypeError(f"{what}[{k!r}]: expected a {kind.__name__}, got {type(v).__name__}")
         out[k] = v
     return MappingProxyType(out)
+
+
+def _canonical_path(p: Mapping[str, Any]) -> Path:
+    """A :class:`Path` of a canonical path dict from the core (valid, every key present), made
+    without re-checking it."""
+    path = Path.__new__(Path)
+    points = p.get("points")
+    set_ = object.__setattr__
+    set_(path, "points", None if points is None else tuple((x, y) for x, y in points))
+    set_(path, "profile", p["profile"])
+    set_(path, "material", p["material"])
+    set_(path, "closed", p["closed"])
+    set_(path, "cap", p["cap"])
+    set_(path, "d", p.get("d"))
+    set_(path, "tolerance", p.get("tolerance"))
+    return path
 
 
 # -------------------------------------------------------------------------------------------
@@ -794,8 +867,8 @@ class Camera:
         self,
         eye: Sequence[float],
         target: Sequence[float],
-        up: Sequence[float] = (0.0, 0.0, 1.0),
-        projection: Projection = "perspective",
+        up: Sequence[float] = _D_CAMERA["up"],
+        projection: Projection = _D_CAMERA["projection"],
         fov_y_deg: float = _DEFAULT_FOV_Y_DEG,
         ortho_height: float | None = None,
     ) -> None:
@@ -854,8 +927,8 @@ class DirectionalLight:
     def __init__(
         self,
         to_light: Sequence[float],
-        color: Sequence[float] = (1.0, 1.0, 1.0),
-        intensity: float = 1.0,
+        color: Sequence[float] = _D_LIGHT["color"],
+        intensity: float = _D_LIGHT["intensity"],
     ) -> None:
         object.__setattr__(self, "to_light", _vec3(to_light, "DirectionalLight.to_light"))
         object.__setattr__(self, "color", _vec3(color, "DirectionalLight.color"))
@@ -896,8 +969,8 @@ class PointLight:
     def __init__(
         self,
         position: Sequence[float],
-        color: Sequence[float] = (1.0, 1.0, 1.0),
-        intensity: float = 1.0,
+        color: Sequence[float] = _D_LIGHT["color"],
+        intensity: float = _D_LIGHT["intensity"],
     ) -> None:
         object.__setattr__(self, "position", _vec3(position, "PointLight.position"))
         object.__setattr__(self, "color", _vec3(color, "PointLight.color"))
@@ -935,7 +1008,7 @@ class Plane:
 
     size: Vec2
 
-    def __init__(self, size: Sequence[float] = (1.0, 1.0)) -> None:
+    def __init__(self, size: Sequence[float] = _DEFAULTS["plane"]["size"]) -> None:
         object.__setattr__(self, "size", _vec2(size, "Plane.size"))
 
     def to_dict(self) -> dict[str, Any]:
@@ -973,10 +1046,10 @@ class RenderSettings:
 
     def __init__(
         self,
-        width: int = 640,
-        height: int = 480,
-        shadows: bool = True,
-        antialias: str = "none",
+        width: int = _D_RENDER["width"],
+        height: int = _D_RENDER["height"],
+        shadows: bool = _D_RENDER["shadows"],
+        antialias: str = _D_RENDER["antialias"],
     ) -> None:
         object.__setattr__(self, "width", _integer(width, "RenderSettings.width"))
         object.__setattr__(self, "height", _integer(height, "RenderSettings.height"))
@@ -1043,19 +1116,50 @@ class Scene:
     background: Vec4
     mesh: Mesh
     render: RenderSettings
+    if TYPE_CHECKING:  # not a field: the validated native scene
+        _native: _NativeScene
 
     def __init__(
         self,
         camera: Camera,
         surface: Surface,
         lights: Iterable[Light] = (),
-        ambient: Sequence[float] = (0.0, 0.0, 0.0),
-        background: Sequence[float] = (0.0, 0.0, 0.0, 1.0),
+        ambient: Sequence[float] = _DEFAULTS["scene"]["ambient"],
+        background: Sequence[float] = _DEFAULTS["scene"]["background"],
         mesh: Mesh | None = None,
         render: RenderSettings | None = None,
     ) -> None:
         self._set(camera, surface, lights, ambient, background, mesh, render)
-        _normalize(self.to_dict())
+        self._validate()
+
+    def _validate(self) -> None:
+        """Validate through the core and keep the native scene.
+
+        The surface is validated once per Surface object and mesh (the native surface is kept
+        by the Surface); the view, small, every time. The checks run in the order a whole
+        scene's would: plain-data checks (non-finite numbers, ...) field by field in document
+        order (camera, lights, ambient, background, mesh, surface, render), then the core's
+        (mesh, surface, then the view), so the same scene gives the same first error.
+        """
+        view = _plain(
+            {
+                "camera": self.camera.to_dict(),
+                "lights": [light.to_dict() for light in self.lights],
+                "ambient": _list(self.ambient),
+                "background": _list(self.background),
+            },
+            "",
+        )
+        surface, size = self.surface, self.mesh.size
+        natives = surface._natives
+        native_surface = natives.get(size)
+        doc = None
+        if native_surface is None:
+            doc = _plain({"mesh": self.mesh.to_dict(), "surface": surface.to_dict()}, "")
+        view["render"] = _plain(self.render.to_dict(), "render")
+        if native_surface is None:
+            native_surface = natives[size] = _native.Surface(doc)
+        object.__setattr__(self, "_native", _native.Scene(native_surface, view))
 
     def _set(
         self,
@@ -1194,7 +1298,8 @@ class Scene:
         """
         if not isinstance(d, Mapping):
             raise TypeError(f"Scene.from_dict: expected a mapping, got {type(d).__name__}")
-        return cls._from_canonical(_normalize(d))
+        # _plain reports what is not plain data with its field path; the core walks the rest.
+        return cls._from_native(_native.Scene.from_plain(_plain(d, "")))
 
     @classmethod
     def from_json(cls, path_or_text: str | bytes | os.PathLike[str]) -> Scene:
@@ -1234,83 +1339,52 @@ class Scene:
             raise TypeError(
                 f"Scene.from_json: expected a path or JSON text, got {type(path_or_text).__name__}"
             )
+        # The core reads the text itself when it is plain JSON data; where it is not (a syntax
+        # error, NaN, a duplicate key, ...) Python's reader below reports it in its words.
+        try:
+            native = _native.Scene.from_json(text, _MAX_NESTING)
+        except UnicodeEncodeError:  # a lone surrogate in the str itself
+            native = None
+        if native is not None:
+            return cls._from_native(native)
         data = _loads(text)
         if not isinstance(data, dict):
             raise SceneError(f"expected an object, got {_describe(data)}")
         return cls.from_dict(data)
 
     @classmethod
-    def _from_canonical(cls, d: Mapping[str, Any]) -> Scene:
-        """Build from the core's canonical dict, which is valid already (no second check)."""
+    def _from_native(cls, native: _NativeScene) -> Scene:
+        """The scene of a native scene the core has validated (nothing is checked again):
+        the view's objects are made from its canonical dict, the surface's paths on demand."""
+        d = native.view_dict()
+        native_surface = native.surface
+        head = native_surface.to_dict(paths=False)
+        mesh = Plane(head["mesh"]["size"])
+        surface = Surface._from_native(native_surface, head["surface"], mesh)
         c = d["camera"]
         camera = Camera(
             eye=c["eye"],
             target=c["target"],
-            up=c.get("up", (0.0, 0.0, 1.0)),
-            projection=c.get("projection", "perspective"),
+            up=c["up"],
+            projection=c["projection"],
             fov_y_deg=c.get("fov_y_deg", _DEFAULT_FOV_Y_DEG),
             ortho_height=c.get("ortho_height"),
         )
         lights: list[Light] = []
-        for i, light in enumerate(d.get("lights", ())):
+        for i, light in enumerate(d["lights"]):
             kind = light["type"]
-            color = light.get("color", (1.0, 1.0, 1.0))
-            intensity = light.get("intensity", 1.0)
+            color, intensity = light["color"], light["intensity"]
             if kind == "directional":
                 lights.append(DirectionalLight(light["to_light"], color, intensity))
             elif kind == "point":
                 lights.append(PointLight(light["position"], color, intensity))
             else:  # the core rejects these; guard against a newer core
                 raise SceneError(f"lights[{i}].type: {kind!r} is not supported by this version")
-        m = d.get("mesh", {"type": "plane"})
-        if m.get("type") != "plane":
-            raise SceneError(f"mesh.type: {m.get('type')!r} is not supported yet")
-        mesh = Plane(m.get("size", (1.0, 1.0)))
-        s = d["surface"]
-        base = s["base_material"]
-        surface = Surface(
-            base_material=base,
-            materials={
-                name: Material(
-                    mat["diffuse"], mat.get("specular", (0.0, 0.0, 0.0)), mat.get("shininess", 1.0)
-                )
-                for name, mat in s["materials"].items()
-            },
-            profiles={
-                name: Profile(prof["points"], prof.get("facet_materials"))
-                for name, prof in s["profiles"].items()
-            },
-            paths=[
-                Path(
-                    p.get("points"),
-                    p["profile"],
-                    p.get("material", base),
-                    p.get("closed", False),
-                    p.get("cap", "round"),
-                    d=p.get("d"),
-                    tolerance=p.get("tolerance"),
-                )
-                for p in s.get("paths", ())
-            ],
-            grid=s.get("grid", "auto"),
-        )
-        r = d.get("render", {})
-        render = RenderSettings(
-            r.get("width", 640),
-            r.get("height", 480),
-            r.get("shadows", True),
-            r.get("antialias", "none"),
-        )
+        r = d["render"]
+        render = RenderSettings(r["width"], r["height"], r["shadows"], r["antialias"])
         scene = cls.__new__(cls)
-        scene._set(
-            camera,
-            surface,
-            lights,
-            d.get("ambient", (0.0, 0.0, 0.0)),
-            d.get("background", (0.0, 0.0, 0.0, 1.0)),
-            mesh,
-            render,
-        )
+        scene._set(camera, surface, lights, d["ambient"], d["background"], mesh, render)
+        object.__setattr__(scene, "_native", native)
         return scene
 
 
@@ -1465,12 +1539,3 @@ def _check_text(text: str, path: str, key: bool = False) -> None:
             f"{what} is not valid Unicode: a lone surrogate U+{ord(text[e.start]):04X} at "
             f"index {e.start}",
         ) from None
-
-
-def _normalize(d: Mapping[str, Any]) -> dict[str, Any]:
-    """Validate scene dict `d` through the core; return its canonical form."""
-    data = _plain(d, "")
-    if not isinstance(data, dict):  # pragma: no cover - callers pass mappings
-        raise SceneError(f"expected an object, got {_describe(data)}")
-    text = json.dumps(data, allow_nan=False, ensure_ascii=False)
-    return cast(dict[str, Any], json.loads(_native.normalize_scene(text)))

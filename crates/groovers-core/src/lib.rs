@@ -21,5 +21,5 @@ pub mod scene;
 
 pub use bake::BakedSurface;
 pub use error::{SceneError, SceneResult};
-pub use load::{parse_scene_json, parse_scene_value};
+pub use load::{parse_scene_json, parse_scene_value, parse_surface_value};
 pub use scene::{Scene, scene_to_json};

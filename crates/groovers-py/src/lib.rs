@@ -4,10 +4,13 @@
 
 #[cfg(feature = "baselines")]
 mod baselines;
+mod defaults;
 mod errors;
 mod images;
 mod maps;
+mod plain;
 mod renderer;
+mod scene;
 mod surface;
 
 use pyo3::prelude::*;
@@ -35,6 +38,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
     m.add_function(wrap_pyfunction!(maps::bake_maps, m)?)?;
     m.add_function(wrap_pyfunction!(maps::map_resolution, m)?)?;
+    m.add_function(wrap_pyfunction!(defaults::defaults, m)?)?;
+    m.add_class::<scene::Scene>()?;
+    m.add_class::<scene::Surface>()?;
     m.add_class::<surface::BakedSurface>()?;
     m.add_class::<renderer::Renderer>()?;
     #[cfg(feature = "baselines")]

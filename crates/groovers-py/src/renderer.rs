@@ -1,6 +1,7 @@
 //! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
 
 use crate::errors;
+use crate::scene::Scene;
 use crate::surface::BakedSurface;
 use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
 use numpy::{IntoPyArray, PyArrayMethods};
@@ -56,26 +57,31 @@ impl Renderer {
     /// so a holder that waited for the GIL in turn would deadlock with it (issue 14: four
     /// threads rendering cold surfaces hung). Two threads may thus upload one surface at the
     /// same time; the first upload to finish is kept and the other dropped.
-    fn gpu_surface(&self, py: Python<'_>, surface: &BakedSurface) -> PyResult<Arc<GpuSurface>> {
+    fn gpu_surface(
+        &self,
+        py: Python<'_>,
+        id: u64,
+        baked: &Arc<groovers_core::BakedSurface>,
+    ) -> PyResult<Arc<GpuSurface>> {
         let poisoned = |py| errors::groovers_error(py, "renderer state poisoned");
         {
             let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
             cache.clock += 1;
             let now = cache.clock;
-            if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+            if let Some((s, used)) = cache.by_id.get_mut(&id) {
                 *used = now;
                 return Ok(s.clone());
             }
         }
         let ctx = self.ctx.clone();
-        let baked = surface.baked.clone();
+        let baked = baked.clone();
         let uploaded = py
             .detach(|| GpuSurface::upload(&ctx, &baked))
             .map_err(|e| errors::from_gpu(py, &e))?;
         let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
         cache.clock += 1;
         let now = cache.clock;
-        if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+        if let Some((s, used)) = cache.by_id.get_mut(&id) {
             // Another thread's upload finished first.
             *used = now;
             return Ok(s.clone());
@@ -90,7 +96,7 @@ impl Renderer {
         {
             cache.by_id.remove(&oldest);
         }
-        cache.by_id.insert(surface.key(), (uploaded.clone(), now));
+        cache.by_id.insert(id, (uploaded.clone(), now));
         cache.uploads += 1;
         Ok(uploaded)
     }
@@ -163,8 +169,42 @@ impl Renderer {
         let aov_set = parse_aovs(&aovs)?;
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
         let ctx = self.ctx.clone();
+        let images = py
+            .detach(|| {
+                ctx.render(
+                    &gpu_surface,
+                    &FrameRequest {
+                        view: &view,
+                        width,
+                        height,
+                        aovs: aov_set,
+                    },
+                )
+            })
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        images_to_dict(py, images)
+    }
+
+    /// Renders `scene` (a native `Scene`: its surface, baked on first use, and its view) and
+    /// returns the AOVs asked for as numpy arrays (docs/semantics.md, "Frames and AOVs"),
+    /// plus "gpu_seconds". The surface is uploaded once per renderer, by its id. Releases
+    /// the GIL while baking and rendering.
+    fn render_scene<'py>(
+        &self,
+        py: Python<'py>,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let aov_set = parse_aovs(&aovs)?;
+        let surface = scene.native_surface();
+        let baked = surface.bake(py)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
+        let ctx = self.ctx.clone();
+        let view = scene.view.clone();
         let images = py
             .detach(|| {
                 ctx.render(
@@ -193,7 +233,7 @@ impl Renderer {
     ) -> PyResult<Vec<f64>> {
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
         let ctx = self.ctx.clone();
         let aovs = Aovs {
             color: true,

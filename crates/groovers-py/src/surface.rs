@@ -4,9 +4,6 @@ use crate::errors;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
-
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// A surface baked once; render it with any camera through `Renderer.render`.
 #[pyclass(frozen, module = "groovers._native")]
@@ -23,6 +20,16 @@ impl BakedSurface {
     pub(crate) fn key(&self) -> u64 {
         self.id
     }
+
+    /// The bake of a native `Surface`, under that surface's id (so that a renderer uploads
+    /// the two as one).
+    pub(crate) fn from_parts(
+        baked: Arc<groovers_core::BakedSurface>,
+        surface: Arc<groovers_core::scene::Surface>,
+        id: u64,
+    ) -> Self {
+        Self { baked, surface, id }
+    }
 }
 
 #[pymethods]
@@ -38,7 +45,7 @@ impl BakedSurface {
         Ok(Self {
             baked: Arc::new(baked),
             surface: Arc::new(scene.surface),
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            id: crate::scene::next_id(),
         })
     }
 

@@ -6,13 +6,14 @@
 //! profiles are simple polygons. Names (materials, profiles) keep the order the file lists them,
 //! which is the order of the `material` AOV.
 
+pub mod defaults;
 mod json_text;
 mod parse;
 mod to_json;
 
-pub use parse::{MAX_DIMENSION, MAX_LIGHTS, parse_view_json};
-pub(crate) use parse::{parse_fields_json, parse_fields_value};
-pub use to_json::scene_to_json;
+pub use parse::{MAX_DIMENSION, MAX_LIGHTS, parse_view_json, parse_view_value};
+pub(crate) use parse::{parse_fields_json, parse_fields_value, parse_surface_fields_value};
+pub use to_json::{scene_to_json, surface_to_json, view_to_json};
 
 use glam::{DVec2, DVec3};
 

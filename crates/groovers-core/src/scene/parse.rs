@@ -68,7 +68,13 @@ pub(crate) fn parse_fields_value(value: &Value) -> SceneResult<Scene> {
 pub fn parse_view_json(text: &str) -> SceneResult<View> {
     let value: Value = serde_json::from_str(&quote_non_finite_tokens(text))
         .map_err(|e| SceneError::new("", format!("not valid JSON: {e}")))?;
-    let root = Node::root(&value);
+    parse_view_value(&value)
+}
+
+/// Validates an already parsed view document (as [`parse_view_json`]): the camera, lights,
+/// ambient, background and render settings of a scene, with the same field paths.
+pub fn parse_view_value(value: &Value) -> SceneResult<View> {
+    let root = Node::root(value);
     let top = root.object(&[
         "groovers_scene",
         "camera",
@@ -79,6 +85,19 @@ pub fn parse_view_json(text: &str) -> SceneResult<View> {
     ])?;
     check_version(&top)?;
     parse_view(&top)
+}
+
+/// Validates the fields of a document holding a scene's `mesh` and `surface` only (not the
+/// resource limits: see [`crate::load`]). Field paths are those of the whole scene file
+/// (`surface.paths[3].points[0]`), so a surface validated alone reports what a scene would.
+pub(crate) fn parse_surface_fields_value(
+    value: &Value,
+) -> SceneResult<(Mesh, Surface, Vec<PathSource>)> {
+    let root = Node::root(value);
+    let top = root.object(&["mesh", "surface"])?;
+    let mesh = parse_mesh(&top.required("mesh")?)?;
+    let (surface, sources) = parse_surface(&top.required("surface")?, mesh.scale())?;
+    Ok((mesh, surface, sources))
 }
 
 fn check_version(top: &Obj) -> SceneResult<()> {
@@ -110,19 +129,14 @@ fn parse_view(top: &Obj) -> SceneResult<View> {
         },
         ambient: top
             .optional("ambient")
-            .map_or(Ok(DVec3::ZERO), |n| n.color3())?,
+            .map_or(Ok(DVec3::from(defaults::AMBIENT)), |n| n.color3())?,
         background: match top.optional("background") {
             Some(n) => n.color4()?,
-            None => [0.0, 0.0, 0.0, 1.0],
+            None => defaults::BACKGROUND,
         },
         render: match top.optional("render") {
             Some(n) => parse_render(&n)?,
-            None => RenderSettings {
-                width: 640,
-                height: 480,
-                shadows: true,
-                antialias: Antialias::None,
-            },
+            None => defaults::RENDER,
         },
     })
 }
@@ -152,7 +166,7 @@ fn parse_camera(node: &Node) -> SceneResult<Camera> {
             up
         }
         None => {
-            let up = DVec3::Z;
+            let up = DVec3::from(defaults::CAMERA_UP);
             if forward.normalize().cross(up).length() < 1e-9 {
                 return Err(obj.path_error(
                     "up",
@@ -203,10 +217,10 @@ fn parse_light(node: &Node) -> SceneResult<Light> {
                 to_light: obj.required("to_light")?.nonzero_vec3()?.normalize(),
                 color: obj
                     .optional("color")
-                    .map_or(Ok(DVec3::ONE), |n| n.color3())?,
+                    .map_or(Ok(DVec3::from(defaults::LIGHT_COLOR)), |n| n.color3())?,
                 intensity: obj
                     .optional("intensity")
-                    .map_or(Ok(1.0), |n| n.non_negative())?,
+                    .map_or(Ok(defaults::LIGHT_INTENSITY), |n| n.non_negative())?,
             })
         }
         "point" => {
@@ -215,10 +229,10 @@ fn parse_light(node: &Node) -> SceneResult<Light> {
                 position: obj.required("position")?.position()?,
                 color: obj
                     .optional("color")
-                    .map_or(Ok(DVec3::ONE), |n| n.color3())?,
+                    .map_or(Ok(DVec3::from(defaults::LIGHT_COLOR)), |n| n.color3())?,
                 intensity: obj
                     .optional("intensity")
-                    .map_or(Ok(1.0), |n| n.non_negative())?,
+                    .map_or(Ok(defaults::LIGHT_INTENSITY), |n| n.non_negative())?,
             })
         }
         other => Err(kind_node.error(format!(
@@ -251,7 +265,7 @@ fn parse_mesh(node: &Node) -> SceneResult<Mesh> {
                     }
                     size
                 }
-                None => DVec2::ONE,
+                None => DVec2::from(defaults::PLANE_SIZE),
             };
             Ok(Mesh::Plane { size })
         }
@@ -359,10 +373,10 @@ fn parse_material(node: &Node) -> SceneResult<Material> {
         diffuse: obj.required("diffuse")?.color3()?,
         specular: obj
             .optional("specular")
-            .map_or(Ok(DVec3::ZERO), |n| n.color3())?,
+            .map_or(Ok(DVec3::from(defaults::MATERIAL_SPECULAR)), |n| n.color3())?,
         shininess: obj
             .optional("shininess")
-            .map_or(Ok(1.0), |n| n.non_negative())?,
+            .map_or(Ok(defaults::MATERIAL_SHININESS), |n| n.non_negative())?,
     })
 }
 
@@ -486,7 +500,9 @@ fn parse_path(
         (p, d) => (p, d),
     };
     let closed_node = obj.optional("closed");
-    let closed = closed_node.as_ref().map_or(Ok(false), |n| n.boolean())?;
+    let closed = closed_node
+        .as_ref()
+        .map_or(Ok(defaults::PATH_CLOSED), |n| n.boolean())?;
     let cap = match obj.optional("cap") {
         None => Cap::Round,
         Some(n) => match n.string()? {
@@ -710,11 +726,13 @@ fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
     Ok(RenderSettings {
         width: obj
             .optional("width")
-            .map_or(Ok(640), |n| n.positive_int(MAX_DIMENSION))?,
+            .map_or(Ok(defaults::RENDER.width), |n| n.positive_int(MAX_DIMENSION))?,
         height: obj
             .optional("height")
-            .map_or(Ok(480), |n| n.positive_int(MAX_DIMENSION))?,
-        shadows: obj.optional("shadows").map_or(Ok(true), |n| n.boolean())?,
+            .map_or(Ok(defaults::RENDER.height), |n| n.positive_int(MAX_DIMENSION))?,
+        shadows: obj
+            .optional("shadows")
+            .map_or(Ok(defaults::RENDER.shadows), |n| n.boolean())?,
         antialias,
     })
 }

@@ -14,7 +14,21 @@ fn v3(v: DVec3) -> Value {
 /// The scene as a scene v1 document with every default filled in and directions normalised;
 /// parsing it gives back the same scene.
 pub fn scene_to_json(scene: &Scene) -> Value {
-    let cam = &scene.camera;
+    let mut doc = view_to_json(&scene.view());
+    let (mesh, surface) = surface_to_json(&scene.mesh, &scene.surface, &scene.path_sources);
+    // The file's key order (docs/scene-format.md): the view's keys, with mesh and surface
+    // before render.
+    let render = doc.remove("render").unwrap_or(Value::Null);
+    doc.insert("mesh".into(), mesh);
+    doc.insert("surface".into(), surface);
+    doc.insert("render".into(), render);
+    Value::Object(doc)
+}
+
+/// A view as the canonical view document: `groovers_scene`, `camera`, `lights`, `ambient`,
+/// `background` and `render`, every default written out.
+pub fn view_to_json(view: &View) -> Map<String, Value> {
+    let cam = &view.camera;
     let mut camera = Map::new();
     camera.insert("eye".into(), v3(cam.eye));
     camera.insert("target".into(), v3(cam.target));
@@ -29,7 +43,7 @@ pub fn scene_to_json(scene: &Scene) -> Value {
             camera.insert("ortho_height".into(), json!(ortho_height));
         }
     }
-    let lights: Vec<Value> = scene
+    let lights: Vec<Value> = view
         .lights
         .iter()
         .map(|l| match l {
@@ -41,8 +55,29 @@ pub fn scene_to_json(scene: &Scene) -> Value {
             }),
         })
         .collect();
-    let Mesh::Plane { size } = scene.mesh;
-    let s = &scene.surface;
+    let bg = view.background;
+    let mut doc = Map::new();
+    doc.insert("groovers_scene".into(), json!(SCENE_VERSION));
+    doc.insert("camera".into(), Value::Object(camera));
+    doc.insert("lights".into(), Value::Array(lights));
+    doc.insert("ambient".into(), v3(view.ambient));
+    doc.insert("background".into(), json!([bg[0], bg[1], bg[2], bg[3]]));
+    doc.insert(
+        "render".into(),
+        json!({
+            "width": view.render.width,
+            "height": view.render.height,
+            "shadows": view.render.shadows,
+            "antialias": match view.render.antialias { Antialias::None => defaults::ANTIALIAS },
+        }),
+    );
+    doc
+}
+
+/// A mesh and its surface as the canonical `mesh` and `surface` values; `sources` says how
+/// each path was given (missing entries: as points).
+pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Value, Value) {
+    let Mesh::Plane { size } = *mesh;
     let material_name = |i: usize| json!(s.materials[i].0);
     let materials: Map<String, Value> = s
         .materials
@@ -77,7 +112,7 @@ pub fn scene_to_json(scene: &Scene) -> Value {
         .enumerate()
         .map(|(i, p)| {
             let mut obj = Map::new();
-            match scene.path_sources.get(i).unwrap_or(&PathSource::Points) {
+            match sources.get(i).unwrap_or(&PathSource::Points) {
                 PathSource::Points => {
                     obj.insert(
                         "points".into(),
@@ -106,26 +141,14 @@ pub fn scene_to_json(scene: &Scene) -> Value {
         GridSpec::Auto => json!("auto"),
         GridSpec::Fixed { nx, ny } => json!([nx, ny]),
     };
-    let bg = scene.background;
-    json!({
-        "groovers_scene": SCENE_VERSION,
-        "camera": Value::Object(camera),
-        "lights": lights,
-        "ambient": v3(scene.ambient),
-        "background": [bg[0], bg[1], bg[2], bg[3]],
-        "mesh": {"type": "plane", "size": v2(size)},
-        "surface": {
+    (
+        json!({"type": "plane", "size": v2(size)}),
+        json!({
             "base_material": s.materials[s.base_material].0,
             "materials": materials,
             "profiles": profiles,
             "paths": paths,
             "grid": grid,
-        },
-        "render": {
-            "width": scene.render.width,
-            "height": scene.render.height,
-            "shadows": scene.render.shadows,
-            "antialias": match scene.render.antialias { Antialias::None => "none" },
-        },
-    })
+        }),
+    )
 }
