@@ -9,7 +9,10 @@ Rust bake of it, and the Python overhead of a re-render where only the camera ch
   new ``Scene`` from the old one's parts and renders it 16 x 16; the whole call is timed and
   its GPU part (``Frame.gpu_seconds``: submit to readback) subtracted, so what is left is
   what Python and the bindings add. Median and p90 over ``--calls`` calls, after a warm-up
-  render that bakes, uploads and compiles once.
+  render that bakes, uploads and compiles once. Beside it, the Python part alone: the call
+  minus the native renderer call it makes (timed around it by a stand-in for the shared
+  renderer), which leaves out wgpu's per-frame work on the CPU (encoding, bind groups,
+  readback mapping) that wall - GPU counts.
 
 Run from a checkout: .venv/bin/python benches/scene_overhead.py [--paths N] [--calls N]
 """
@@ -25,6 +28,7 @@ import time
 from typing import Any
 
 import groovers
+from groovers import _render
 
 
 def scene_dict(paths: int, seed: int = 1) -> dict[str, Any]:
@@ -71,10 +75,33 @@ def from_json(paths: int, repeat: int) -> None:
           f"{repeat}); Rust bake {bake:.3f} s; ratio {best / bake:.2f}")
 
 
+class _TimedRenderer:
+    """The shared renderer, with each native render call timed (`last`, seconds)."""
+
+    def __init__(self, inner: Any) -> None:
+        self.inner, self.last = inner, 0.0
+
+    def __getattr__(self, name: str) -> Any:
+        attr = getattr(self.inner, name)
+        if name not in ("render", "render_scene"):
+            return attr
+
+        def timed(*args: Any) -> Any:
+            t = time.perf_counter()
+            try:
+                return attr(*args)
+            finally:
+                self.last = time.perf_counter() - t
+
+        return timed
+
+
 def rerender(paths: int, calls: int) -> None:
     scene = groovers.Scene.from_dict(scene_dict(paths))
     groovers.render(scene, 16, 16)  # bake, upload, compile: once
-    overhead = []
+    timed = _TimedRenderer(_render._renderer("auto"))
+    _render._renderers["auto"] = timed  # type: ignore[assignment]
+    overhead, python = [], []
     for i in range(calls):
         a = 2 * math.pi * i / calls
         t = time.perf_counter()
@@ -85,10 +112,15 @@ def rerender(paths: int, calls: int) -> None:
         frame = groovers.render(moved, 16, 16)
         wall = time.perf_counter() - t
         overhead.append(wall - (frame.gpu_seconds or 0.0))
+        python.append(wall - timed.last)
+    _render._renderers["auto"] = timed.inner
     overhead.sort()
-    print(f"re-render: {paths} paths, camera only: Python overhead (wall - GPU) median "
-          f"{1e3 * statistics.median(overhead):.3f} ms, p90 "
-          f"{1e3 * overhead[int(0.9 * len(overhead))]:.3f} ms over {calls} calls")
+    python.sort()
+    print(f"re-render: {paths} paths, camera only, over {calls} calls: wall - GPU median "
+          f"{1e3 * statistics.median(overhead):.3f} ms (p90 "
+          f"{1e3 * overhead[int(0.9 * len(overhead))]:.3f}); Python part (wall - native "
+          f"render call) median {1e3 * statistics.median(python):.3f} ms (p90 "
+          f"{1e3 * python[int(0.9 * len(python))]:.3f})")
 
 
 def main() -> None:

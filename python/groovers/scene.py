@@ -103,6 +103,12 @@ _DEFAULT_FOV_Y_DEG: float = _D_CAMERA["fov_y_deg"]
 
 
 def _number(value: object, what: str) -> float:
+    # The common kinds first, without the ABC checks (a camera per frame is made of these).
+    kind = type(value)
+    if kind is float:
+        return cast(float, value)
+    if kind is int:
+        return float(cast(int, value))
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{what}: expected a number, got {type(value).__name__}")
     return float(value)
@@ -131,9 +137,12 @@ def _string(value: object, what: str) -> str:
 
 
 def _vector(value: object, n: int, what: str) -> tuple[float, ...]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+    if type(value) is tuple or type(value) is list:
+        items = tuple(cast(Sequence[object], value))
+    elif isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise TypeError(f"{what}: expected {n} numbers, got {type(value).__name__}")
-    items = tuple(value)
+    else:
+        items = tuple(value)
     if len(items) != n:
         raise ValueError(f"{what}: expected {n} numbers, got {len(items)}")
     return tuple(_number(x, what) for x in items)
@@ -1141,25 +1150,31 @@ class Scene:
         order (camera, lights, ambient, background, mesh, surface, render), then the core's
         (mesh, surface, then the view), so the same scene gives the same first error.
         """
-        view = _plain(
-            {
-                "camera": self.camera.to_dict(),
-                "lights": [light.to_dict() for light in self.lights],
-                "ambient": _list(self.ambient),
-                "background": _list(self.background),
-            },
-            "",
-        )
+        view: dict[str, Any] = {
+            "camera": self.camera.to_dict(),
+            "lights": [light.to_dict() for light in self.lights],
+            "ambient": _list(self.ambient),
+            "background": _list(self.background),
+        }
         surface, size = self.surface, self.mesh.size
         natives = surface._natives
         native_surface = natives.get(size)
-        doc = None
         if native_surface is None:
+            view = _plain(view, "")
             doc = _plain({"mesh": self.mesh.to_dict(), "surface": surface.to_dict()}, "")
-        view["render"] = _plain(self.render.to_dict(), "render")
-        if native_surface is None:
+            view["render"] = _plain(self.render.to_dict(), "render")
             native_surface = natives[size] = _native.Surface(doc)
-        object.__setattr__(self, "_native", _native.Scene(native_surface, view))
+        else:
+            # The surface is valid already, so only the view can be wrong. The core takes it
+            # as it is, refusing (TypeError) what is not plain data (a NaN, a lone surrogate,
+            # a huge integer), which _plain then reports with its field path.
+            view["render"] = self.render.to_dict()
+        try:
+            native = _native.Scene(native_surface, view)
+        except TypeError:
+            _plain(view, "")
+            raise
+        object.__setattr__(self, "_native", native)
 
     def _set(
         self,

@@ -12,57 +12,74 @@ use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visit
 use serde_json::{Map, Number, Value};
 use std::fmt;
 
-/// `obj` as a `Value`. The caller has checked it is plain data (`groovers.scene._plain`):
-/// finite floats, integers within 64 bits, strings that are valid Unicode, no cycles.
+/// `obj` as a `Value`, or a `TypeError` for anything that is not plain data: non-finite
+/// floats, integers beyond f64, strings that are not valid Unicode, other types (the caller's
+/// `groovers.scene._plain` then names the field). Python-made containers are trees (JSON-like
+/// data from the builders), so there is no cycle check here.
 pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    // Dispatch on cheap type checks (a failed cast makes an error object), the commonest
+    // kinds of scene data first.
+    if let Ok(f) = obj.cast_exact::<PyFloat>() {
+        return finite(f.value());
+    }
+    if let Ok(list) = obj.cast_exact::<PyList>() {
+        return list.iter().map(|x| from_py(&x)).collect::<PyResult<_>>().map(Value::Array);
+    }
     if obj.is_none() {
         return Ok(Value::Null);
     }
-    if let Ok(b) = obj.cast::<PyBool>() {
-        return Ok(Value::Bool(b.is_true()));
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(Value::Bool(obj.is_truthy()?));
     }
-    if let Ok(i) = obj.cast::<PyInt>() {
+    if obj.is_instance_of::<PyInt>() {
         // As serde_json reads JSON text: non-negative integers as u64, negative ones as i64.
-        if let Ok(u) = i.extract::<u64>() {
+        if let Ok(u) = obj.extract::<u64>() {
             return Ok(Value::from(u));
         }
-        if let Ok(n) = i.extract::<i64>() {
+        if let Ok(n) = obj.extract::<i64>() {
             return Ok(Value::from(n));
         }
-        return finite(i.extract::<f64>()?);
+        let x = obj.extract::<f64>().map_err(|_| not_plain("an integer beyond f64"))?;
+        return finite(x);
     }
-    if let Ok(f) = obj.cast::<PyFloat>() {
-        return finite(f.value());
+    if obj.is_instance_of::<PyFloat>() {
+        return finite(obj.extract::<f64>()?);
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        return Ok(Value::String(s.to_str()?.to_owned()));
+        let text = s.to_str().map_err(|_| not_plain("a string that is not valid Unicode"))?;
+        return Ok(Value::String(text.to_owned()));
     }
-    if let Ok(list) = obj.cast::<PyList>() {
-        return list.iter().map(|x| from_py(&x)).collect::<PyResult<_>>().map(Value::Array);
-    }
-    if let Ok(tuple) = obj.cast::<PyTuple>() {
-        return tuple.iter().map(|x| from_py(&x)).collect::<PyResult<_>>().map(Value::Array);
-    }
-    if let Ok(dict) = obj.cast::<PyDict>() {
+    if obj.is_instance_of::<PyDict>() {
+        let dict = obj.cast::<PyDict>()?;
         let mut map = Map::new();
         for (k, v) in dict.iter() {
-            let key = k.cast::<PyString>().map_err(|_| {
-                PyTypeError::new_err("scene data: keys must be strings")
-            })?;
-            map.insert(key.to_str()?.to_owned(), from_py(&v)?);
+            let key = k
+                .cast::<PyString>()
+                .map_err(|_| not_plain("a key that is not a string"))?
+                .to_str()
+                .map_err(|_| not_plain("a key that is not valid Unicode"))?;
+            map.insert(key.to_owned(), from_py(&v)?);
         }
         return Ok(Value::Object(map));
     }
-    Err(PyTypeError::new_err(format!(
-        "scene data: expected dict, list, str, number, bool or None, got {}",
-        obj.get_type().name()?
-    )))
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj.try_iter()?;
+        return items
+            .map(|x| from_py(&x?))
+            .collect::<PyResult<_>>()
+            .map(Value::Array);
+    }
+    Err(not_plain(&format!("a {}", obj.get_type().name()?)))
 }
 
 fn finite(x: f64) -> PyResult<Value> {
     Number::from_f64(x)
         .map(Value::Number)
-        .ok_or_else(|| PyTypeError::new_err(format!("scene data: non-finite number {x}")))
+        .ok_or_else(|| not_plain("a non-finite number"))
+}
+
+fn not_plain(what: &str) -> PyErr {
+    PyTypeError::new_err(format!("scene data: not plain data ({what})"))
 }
 
 /// `value` as Python data: dicts (in order), lists, strings, ints, floats, bools and None.
