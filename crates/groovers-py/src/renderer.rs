@@ -3,6 +3,7 @@
 use crate::errors;
 use crate::scene::Scene;
 use crate::surface::BakedSurface;
+use groovers_core::scene::View;
 use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
@@ -102,6 +103,32 @@ impl Renderer {
     }
 }
 
+impl Renderer {
+    /// Renders one frame of an uploaded surface with `view` (the GIL released) and returns
+    /// its AOVs as a dict of numpy arrays, plus "gpu_seconds".
+    fn frame<'py>(
+        &self,
+        py: Python<'py>,
+        gpu_surface: &GpuSurface,
+        view: &View,
+        width: u32,
+        height: u32,
+        aovs: Aovs,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let ctx = self.ctx.clone();
+        let request = FrameRequest {
+            view,
+            width,
+            height,
+            aovs,
+        };
+        let images = py
+            .detach(|| ctx.render(gpu_surface, &request))
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        images_to_dict(py, images)
+    }
+}
+
 #[pymethods]
 impl Renderer {
     /// Opens a GPU adapter for `backend` ("auto", "vulkan", "metal", "dx12" or "gl").
@@ -170,21 +197,7 @@ impl Renderer {
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
         let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
-        let ctx = self.ctx.clone();
-        let images = py
-            .detach(|| {
-                ctx.render(
-                    &gpu_surface,
-                    &FrameRequest {
-                        view: &view,
-                        width,
-                        height,
-                        aovs: aov_set,
-                    },
-                )
-            })
-            .map_err(|e| errors::from_gpu(py, &e))?;
-        images_to_dict(py, images)
+        self.frame(py, &gpu_surface, &view, width, height, aov_set)
     }
 
     /// Renders `scene` (a native `Scene`: its surface, baked on first use, and its view) and
@@ -203,22 +216,7 @@ impl Renderer {
         let surface = scene.native_surface();
         let baked = surface.bake(py)?;
         let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
-        let ctx = self.ctx.clone();
-        let view = scene.view.clone();
-        let images = py
-            .detach(|| {
-                ctx.render(
-                    &gpu_surface,
-                    &FrameRequest {
-                        view: &view,
-                        width,
-                        height,
-                        aovs: aov_set,
-                    },
-                )
-            })
-            .map_err(|e| errors::from_gpu(py, &e))?;
-        images_to_dict(py, images)
+        self.frame(py, &gpu_surface, &scene.view, width, height, aov_set)
     }
 
     /// Renders `count` frames without readback and returns each one's GPU seconds (benches).

@@ -9,21 +9,13 @@
 
 use crate::errors;
 use crate::plain::{from_py, strict_json, to_py};
-use crate::surface::BakedSurface;
+use crate::surface::{BakedSurface, next_id};
 use groovers_core::scene::{Mesh, PathSource, Surface as CoreSurface, View};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 use serde_json::Value;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
-
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-
-/// A new surface id: unique in the process, so that a renderer can key its uploads by it.
-pub(crate) fn next_id() -> u64 {
-    NEXT_ID.fetch_add(1, Ordering::Relaxed)
-}
 
 /// A validated mesh and surface, baked on first use (the bake is kept).
 #[pyclass(frozen, module = "groovers._native")]

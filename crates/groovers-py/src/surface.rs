@@ -4,6 +4,15 @@ use crate::errors;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// A new surface id, unique in the process (a bake's, or a native surface's, which its bake
+/// shares), so that a renderer can key its uploads by it.
+pub(crate) fn next_id() -> u64 {
+    NEXT_ID.fetch_add(1, Ordering::Relaxed)
+}
 
 /// A surface baked once; render it with any camera through `Renderer.render`.
 #[pyclass(frozen, module = "groovers._native")]
@@ -45,7 +54,7 @@ impl BakedSurface {
         Ok(Self {
             baked: Arc::new(baked),
             surface: Arc::new(scene.surface),
-            id: crate::scene::next_id(),
+            id: next_id(),
         })
     }
 
