@@ -1,7 +1,9 @@
 //! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
 
 use crate::errors;
+use crate::scene::Scene;
 use crate::surface::BakedSurface;
+use groovers_core::scene::View;
 use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
@@ -56,26 +58,31 @@ impl Renderer {
     /// so a holder that waited for the GIL in turn would deadlock with it (issue 14: four
     /// threads rendering cold surfaces hung). Two threads may thus upload one surface at the
     /// same time; the first upload to finish is kept and the other dropped.
-    fn gpu_surface(&self, py: Python<'_>, surface: &BakedSurface) -> PyResult<Arc<GpuSurface>> {
+    fn gpu_surface(
+        &self,
+        py: Python<'_>,
+        id: u64,
+        baked: &Arc<groovers_core::BakedSurface>,
+    ) -> PyResult<Arc<GpuSurface>> {
         let poisoned = |py| errors::groovers_error(py, "renderer state poisoned");
         {
             let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
             cache.clock += 1;
             let now = cache.clock;
-            if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+            if let Some((s, used)) = cache.by_id.get_mut(&id) {
                 *used = now;
                 return Ok(s.clone());
             }
         }
         let ctx = self.ctx.clone();
-        let baked = surface.baked.clone();
+        let baked = baked.clone();
         let uploaded = py
             .detach(|| GpuSurface::upload(&ctx, &baked))
             .map_err(|e| errors::from_gpu(py, &e))?;
         let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
         cache.clock += 1;
         let now = cache.clock;
-        if let Some((s, used)) = cache.by_id.get_mut(&surface.key()) {
+        if let Some((s, used)) = cache.by_id.get_mut(&id) {
             // Another thread's upload finished first.
             *used = now;
             return Ok(s.clone());
@@ -90,9 +97,35 @@ impl Renderer {
         {
             cache.by_id.remove(&oldest);
         }
-        cache.by_id.insert(surface.key(), (uploaded.clone(), now));
+        cache.by_id.insert(id, (uploaded.clone(), now));
         cache.uploads += 1;
         Ok(uploaded)
+    }
+}
+
+impl Renderer {
+    /// Renders one frame of an uploaded surface with `view` (the GIL released) and returns
+    /// its AOVs as a dict of numpy arrays, plus "gpu_seconds".
+    fn frame<'py>(
+        &self,
+        py: Python<'py>,
+        gpu_surface: &GpuSurface,
+        view: &View,
+        width: u32,
+        height: u32,
+        aovs: Aovs,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let ctx = self.ctx.clone();
+        let request = FrameRequest {
+            view,
+            width,
+            height,
+            aovs,
+        };
+        let images = py
+            .detach(|| ctx.render(gpu_surface, &request))
+            .map_err(|e| errors::from_gpu(py, &e))?;
+        images_to_dict(py, images)
     }
 }
 
@@ -163,22 +196,27 @@ impl Renderer {
         let aov_set = parse_aovs(&aovs)?;
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface)?;
-        let ctx = self.ctx.clone();
-        let images = py
-            .detach(|| {
-                ctx.render(
-                    &gpu_surface,
-                    &FrameRequest {
-                        view: &view,
-                        width,
-                        height,
-                        aovs: aov_set,
-                    },
-                )
-            })
-            .map_err(|e| errors::from_gpu(py, &e))?;
-        images_to_dict(py, images)
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
+        self.frame(py, &gpu_surface, &view, width, height, aov_set)
+    }
+
+    /// Renders `scene` (a native `Scene`: its surface, baked on first use, and its view) and
+    /// returns the AOVs asked for as numpy arrays (docs/semantics.md, "Frames and AOVs"),
+    /// plus "gpu_seconds". The surface is uploaded once per renderer, by its id. Releases
+    /// the GIL while baking and rendering.
+    fn render_scene<'py>(
+        &self,
+        py: Python<'py>,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        aovs: Vec<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let aov_set = parse_aovs(&aovs)?;
+        let surface = scene.native_surface();
+        let baked = surface.bake(py)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
+        self.frame(py, &gpu_surface, &scene.view, width, height, aov_set)
     }
 
     /// Renders `count` frames without readback and returns each one's GPU seconds (benches).
@@ -193,7 +231,7 @@ impl Renderer {
     ) -> PyResult<Vec<f64>> {
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
         let ctx = self.ctx.clone();
         let aovs = Aovs {
             color: true,

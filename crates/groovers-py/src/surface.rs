@@ -8,6 +8,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
+/// A new surface id, unique in the process (a bake's, or a native surface's, which its bake
+/// shares), so that a renderer can key its uploads by it.
+pub(crate) fn next_id() -> u64 {
+    NEXT_ID.fetch_add(1, Ordering::Relaxed)
+}
+
 /// A surface baked once; render it with any camera through `Renderer.render`.
 #[pyclass(frozen, module = "groovers._native")]
 pub struct BakedSurface {
@@ -22,6 +28,16 @@ impl BakedSurface {
     /// The id, for Rust callers (the getter is a Python method).
     pub(crate) fn key(&self) -> u64 {
         self.id
+    }
+
+    /// The bake of a native `Surface`, under that surface's id (so that a renderer uploads
+    /// the two as one).
+    pub(crate) fn from_parts(
+        baked: Arc<groovers_core::BakedSurface>,
+        surface: Arc<groovers_core::scene::Surface>,
+        id: u64,
+    ) -> Self {
+        Self { baked, surface, id }
     }
 }
 
@@ -38,7 +54,7 @@ impl BakedSurface {
         Ok(Self {
             baked: Arc::new(baked),
             surface: Arc::new(scene.surface),
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            id: next_id(),
         })
     }
 
