@@ -23,6 +23,12 @@ pub enum ImageError {
     /// Encoding failed.
     #[error("could not encode the image: {0}")]
     Encode(#[from] image::ImageError),
+    /// PNG encoding (with colour-space chunks) failed.
+    #[error("could not encode the PNG: {0}")]
+    Png(String),
+    /// OpenEXR encoding (single channel) failed.
+    #[error("could not encode the OpenEXR image: {0}")]
+    Exr(String),
     /// Writing failed.
     #[error("could not write {path}: {source}")]
     Io {
@@ -123,6 +129,110 @@ pub fn encode_exr(
     Ok(out.into_inner())
 }
 
+/// How a PNG's samples are to be read: the colour-space chunks [`encode_png_tagged`] writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColourSpace {
+    /// Colour for display (sRGB): an `sRGB` chunk (perceptual intent) with the `gAMA` (1/2.2)
+    /// and `cHRM` (BT.709 primaries, D65) fallback that the PNG specification recommends.
+    Srgb,
+    /// Data, not colour (normals, heights, occlusion, indices): `gAMA` 1.0 — the samples are
+    /// linear, to be used as they are — and `cHRM` of the sRGB primaries; no `sRGB` chunk.
+    Linear,
+}
+
+/// 8- or 16-bit samples for [`encode_png_tagged`] (16-bit as plain `u16` values).
+#[derive(Debug, Clone, Copy)]
+pub enum PngSamples<'a> {
+    /// 8 bits a sample.
+    U8(&'a [u8]),
+    /// 16 bits a sample.
+    U16(&'a [u16]),
+}
+
+/// Encodes 1 (grayscale), 3 (RGB) or 4 (RGBA) channels of 8- or 16-bit samples, row 0 at the
+/// top, as PNG bytes with the colour-space chunks of `space` (the `png` crate directly: the
+/// `image` crate's encoder writes none).
+pub fn encode_png_tagged(
+    samples: PngSamples<'_>,
+    width: u32,
+    height: u32,
+    channels: u32,
+    space: ColourSpace,
+) -> Result<Vec<u8>, ImageError> {
+    let (len, depth, bytes): (usize, _, Vec<u8>) = match samples {
+        PngSamples::U8(v) => (v.len(), png::BitDepth::Eight, v.to_vec()),
+        // PNG stores 16-bit samples big-endian.
+        PngSamples::U16(v) => (
+            v.len(),
+            png::BitDepth::Sixteen,
+            v.iter().flat_map(|x| x.to_be_bytes()).collect(),
+        ),
+    };
+    let color = match channels {
+        1 => png::ColorType::Grayscale,
+        3 => png::ColorType::Rgb,
+        4 => png::ColorType::Rgba,
+        _ => {
+            return Err(ImageError::Shape {
+                expected: 0,
+                got: len,
+                width,
+                height,
+                channels,
+            });
+        }
+    };
+    check_len(len, width, height, channels)?;
+    let encode = |e: png::EncodingError| ImageError::Png(e.to_string());
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(color);
+        encoder.set_depth(depth);
+        let bt709 = png::SourceChromaticities::new(
+            (0.3127, 0.329),
+            (0.64, 0.33),
+            (0.30, 0.60),
+            (0.15, 0.06),
+        );
+        encoder.set_source_chromaticities(bt709);
+        match space {
+            ColourSpace::Srgb => {
+                // 1/2.2 as the specification writes it (45455 / 100000).
+                encoder.set_source_gamma(png::ScaledFloat::from_scaled(45455));
+                encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+            }
+            ColourSpace::Linear => encoder.set_source_gamma(png::ScaledFloat::new(1.0)),
+        }
+        let mut writer = encoder.write_header().map_err(encode)?;
+        writer.write_image_data(&bytes).map_err(encode)?;
+        writer.finish().map_err(encode)?;
+    }
+    Ok(out)
+}
+
+/// Encodes one channel of floats as an OpenEXR file with a single channel "Y" (32-bit float,
+/// ZIP compression), row 0 at the top: what readers take as a grayscale image, a third of the
+/// RGB copy's size (the `exr` crate directly: the `image` crate's encoder writes RGB(A) only).
+pub fn encode_exr_y(pixels: &[f32], width: u32, height: u32) -> Result<Vec<u8>, ImageError> {
+    use exr::prelude::*;
+    check_len(pixels.len(), width, height, 1)?;
+    let size = (width as usize, height as usize);
+    let channel = AnyChannel::new("Y", FlatSamples::F32(pixels.to_vec()));
+    let layer = Layer::new(
+        size,
+        LayerAttributes::default(),
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(smallvec::smallvec![channel]),
+    );
+    let mut out = std::io::Cursor::new(Vec::new());
+    Image::from_layer(layer)
+        .write()
+        .to_buffered(&mut out)
+        .map_err(|e| ImageError::Exr(e.to_string()))?;
+    Ok(out.into_inner())
+}
+
 /// Writes `bytes` to `path` atomically: into a temporary file beside it (a hidden name unique
 /// to this write), synced, then renamed over `path` (`tempfile`'s persist). On any failure the
 /// temporary file is removed and `path` is untouched.
@@ -218,5 +328,47 @@ mod tests {
                 .starts_with(&[0x76, 0x2f, 0x31, 0x01])
         );
         assert!(encode_exr(&px, 2, 2, 3).is_err());
+    }
+
+    #[test]
+    fn tagged_png_chunks_and_round_trip() {
+        let chunk = |png: &[u8], name: &[u8; 4]| png.windows(4).any(|w| w == name);
+        let gray: Vec<u16> = vec![0, 1, 256, 65535, 12345, 54321];
+        let png = encode_png_tagged(PngSamples::U16(&gray), 3, 2, 1, ColourSpace::Linear).unwrap();
+        assert!(chunk(&png, b"gAMA") && chunk(&png, b"cHRM") && !chunk(&png, b"sRGB"));
+        assert_eq!(
+            image::load_from_memory(&png).unwrap().to_luma16().as_raw(),
+            &gray
+        );
+        let rgb: Vec<u8> = (0..12).map(|v| v as u8 * 20).collect();
+        let png = encode_png_tagged(PngSamples::U8(&rgb), 2, 2, 3, ColourSpace::Srgb).unwrap();
+        assert!(chunk(&png, b"sRGB") && chunk(&png, b"gAMA"));
+        assert_eq!(
+            image::load_from_memory(&png).unwrap().to_rgb8().as_raw(),
+            &rgb
+        );
+        assert!(encode_png_tagged(PngSamples::U8(&rgb), 2, 2, 2, ColourSpace::Srgb).is_err());
+        assert!(encode_png_tagged(PngSamples::U8(&rgb), 3, 2, 3, ColourSpace::Srgb).is_err());
+    }
+
+    #[test]
+    fn single_channel_exr_round_trip() {
+        let px: Vec<f32> = (0..6).map(|v| v as f32 * -0.25).collect();
+        let bytes = encode_exr_y(&px, 3, 2).unwrap();
+        assert!(bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+        use exr::prelude::*;
+        let image = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .all_channels()
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(std::io::Cursor::new(&bytes))
+            .unwrap();
+        let channels = &image.layer_data.channel_data.list;
+        assert_eq!(channels.len(), 1);
+        assert_eq!(channels[0].name, Text::from("Y"));
+        assert_eq!(channels[0].sample_data, FlatSamples::F32(px.clone()));
+        assert!(encode_exr_y(&px, 2, 2).is_err());
     }
 }
