@@ -128,9 +128,9 @@ def test_bake_maps_checks_its_folder_first(
     (tmp_path / "file").write_text("")
     assert main(["bake-maps", str(scene), "-o", str(tmp_path / "file")]) == 2
     assert "it is not a folder" in capsys.readouterr().err
-    (tmp_path / "maps" / "height.png").mkdir(parents=True)
+    (tmp_path / "maps" / "scene_height.png").mkdir(parents=True)  # scene.json: prefix "scene"
     assert main(["bake-maps", str(scene), "-o", str(tmp_path / "maps")]) == 2
-    assert "height.png: it is a folder" in capsys.readouterr().err
+    assert "scene_height.png: it is a folder" in capsys.readouterr().err
     # A folder that does not exist yet is fine (it is made): the scene's error comes next.
     assert main(["bake-maps", str(scene), "-o", str(tmp_path / "new" / "maps")]) == 2
     assert "surface.paths[1].profile" in capsys.readouterr().err

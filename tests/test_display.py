@@ -70,11 +70,12 @@ def test_maps_show_height_beside_normals() -> None:
 def test_the_exr_maps_read_back_exactly(tmp_path: pathlib.Path) -> None:
     OpenEXR = pytest.importorskip("OpenEXR", reason="OpenEXR (the maps extra) reads EXR files")
     maps = groovers.bake_maps(grooved(), 128)
-    paths = maps.save(tmp_path)
-    with OpenEXR.File(paths["height.exr"]) as f:
-        rgb = f.channels()["RGB"].pixels
-    assert rgb.dtype == np.float32 and rgb.shape == (*maps.shape, 3)
-    for k in range(3):
-        assert np.array_equal(rgb[..., k], maps.height)
-    with OpenEXR.File(paths["normal.exr"]) as f:
+    paths = maps.save(tmp_path, "g")
+    with OpenEXR.File(paths["g_height.exr"]) as f:
+        channels = f.channels()
+        assert list(channels) == ["Y"], "one channel, not an RGB copy"
+        y = np.array(channels["Y"].pixels)
+    assert y.dtype == np.float32 and y.shape == maps.shape
+    assert np.array_equal(y, maps.height)
+    with OpenEXR.File(paths["g_normal_gl.exr"]) as f:
         assert np.array_equal(f.channels()["RGB"].pixels, maps.normal)

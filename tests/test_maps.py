@@ -192,40 +192,186 @@ def test_an_undercut_shows_its_top_surface() -> None:
 # Files
 
 
-def test_save_writes_exr_and_16_bit_png(tmp_path: Path) -> None:
-    maps = groovers.bake_maps(_surface_scene([
+def _pypng(path: str | os.PathLike[str]) -> tuple[np.ndarray, dict[str, Any], set[bytes]]:
+    """A PNG read with pypng (independent of the core's encoder): its samples ((H, W) or
+    (H, W, C)), pypng's info (bit depth, gamma, ...) and the chunk types it holds."""
+    import png  # pypng
+
+    with open(path, "rb") as f:
+        kinds = {kind for kind, _ in png.Reader(file=f).chunks()}
+    with open(path, "rb") as f:
+        width, height, rows, info = png.Reader(file=f).read()
+        values = np.vstack([np.asarray(r) for r in rows])
+    planes = info["planes"]
+    values = values.reshape(height, width, planes) if planes > 1 else values.reshape(height, width)
+    return values, info, kinds
+
+
+def _exr_channels(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    OpenEXR = pytest.importorskip("OpenEXR", reason="OpenEXR (the maps extra) reads EXR files")
+    with OpenEXR.File(os.fspath(path)) as f:
+        return {k: np.array(c.pixels) for k, c in f.channels().items()}
+
+
+def _two_feature_maps(size: int | tuple[int, int] = 40, **kw: Any) -> groovers.Maps:
+    return groovers.bake_maps(_surface_scene([
         scenes._path([[0.1, 0.3], [0.9, 0.35]], "ridge", "ridge"),
         scenes._path([[0.2, 0.9], [0.7, 0.1]], "v", cap="round"),
-    ]), 40)
+    ]), size, **kw)
+
+
+def test_save_writes_named_tagged_files(tmp_path: Path) -> None:
+    maps = _two_feature_maps(ao_samples=8)
     out = tmp_path / "maps"
-    paths = maps.save(out)
-    assert list(paths) == list(groovers.maps.MAP_FILES)
-    assert sorted(os.listdir(out)) == sorted(groovers.maps.MAP_FILES), "no temporary files"
+    paths = maps.save(out, "wall")
+    assert list(paths) == groovers.maps.map_files("wall")
+    assert paths["wall_normal_gl.png"] == str(out / "wall_normal_gl.png")
+    assert sorted(os.listdir(out)) == sorted(paths), "no temporary files"
     lo, hi = maps.h_range
     assert (lo, hi) == (-0.04, 0.04)
 
-    height16 = _read_png16(out / "height.png")
+    # Data maps: 16-bit, tagged linear (gAMA 1.0), no sRGB chunk.
+    height16, info, kinds = _pypng(out / "wall_height.png")
+    assert info["bitdepth"] == 16 and info["greyscale"] and info["gamma"] == 1.0
+    assert b"sRGB" not in kinds and b"cHRM" in kinds
     np.testing.assert_array_equal(height16, maps.height_png16())
+    np.testing.assert_array_equal(height16, _read_png16(out / "wall_height.png"))
     decoded = lo + (hi - lo) * height16.astype(np.float64) / 65535
     assert np.abs(decoded - maps.height).max() <= 0.5 * (hi - lo) / 65535 + 1e-9
     assert np.all(height16[maps.height == 0] == 32768), "the base: (0 - h_min) / (h_max - h_min) = 1/2"
 
-    normal16 = _read_png16(out / "normal.png")
-    assert normal16.shape == (40, 40, 3)
+    normal16, info, kinds = _pypng(out / "wall_normal_gl.png")
+    assert normal16.shape == (40, 40, 3) and info["bitdepth"] == 16 and info["gamma"] == 1.0
     np.testing.assert_array_equal(normal16, maps.normal_png16())
     assert np.abs(normal16 / 65535 * 2 - 1 - maps.normal).max() <= 1.0 / 65535 + 1e-6
 
-    from PIL import Image  # reads 16-bit gray as mode "I;16" (16-bit RGB it cannot keep)
+    # The material index (8-bit, linear) and the colour ID (8-bit RGB, sRGB).
+    index, info, kinds = _pypng(out / "wall_material.png")
+    assert info["bitdepth"] == 8 and info["greyscale"] and info["gamma"] == 1.0
+    np.testing.assert_array_equal(index, maps.material)
+    assert set(np.unique(index)) == {0, 1, 2}, "stone, groove, ridge"
+    colour, info, kinds = _pypng(out / "wall_material_id.png")
+    assert info["bitdepth"] == 8 and colour.shape == (40, 40, 3) and b"sRGB" in kinds
+    assert abs(info["gamma"] - 1 / 2.2) < 1e-4, "the sRGB chunk's gAMA fallback"
+    meta = json.loads((out / "wall_maps.json").read_text())
+    palette = {p["index"]: p for p in meta["palette"]}
+    assert [palette[k]["name"] for k in sorted(palette)] == [m[0] for m in maps.materials]
+    for k in np.unique(index):
+        np.testing.assert_array_equal(colour[index == k], np.tile(palette[int(k)]["id_colour"], ((index == k).sum(), 1)))
+    assert len({tuple(p["id_colour"]) for p in meta["palette"]}) == len(palette), "distinct colours"
 
-    with Image.open(out / "height.png") as im:
-        assert im.mode == "I;16" and im.size == (40, 40)
-        np.testing.assert_array_equal(np.asarray(im, dtype=np.uint16), height16)
+    ao16, info, _ = _pypng(out / "wall_ao.png")
+    assert info["bitdepth"] == 16 and info["gamma"] == 1.0
+    assert maps.ao is not None and np.abs(ao16 / 65535 - maps.ao).max() <= 0.5 / 65535 + 1e-7
+    curvature16, info, _ = _pypng(out / "wall_curvature.png")
+    assert np.abs(curvature16 / 65535 - maps.curvature).max() <= 0.5 / 65535 + 1e-7
 
-    for name in ("height.exr", "normal.exr"):
-        assert (out / name).read_bytes()[:4] == EXR_MAGIC
-    meta = json.loads((out / "maps.json").read_text())
+    # Single-channel height EXR, RGB normal EXR, read with OpenEXR.
+    channels = _exr_channels(out / "wall_height.exr")
+    assert list(channels) == ["Y"]
+    np.testing.assert_array_equal(channels["Y"], maps.height)
+    np.testing.assert_array_equal(_exr_channels(out / "wall_normal_gl.exr")["RGB"], maps.normal)
+
     assert (meta["h_min"], meta["h_max"], meta["width"], meta["height"]) == (lo, hi, 40, 40)
-    assert "green up" in meta["normal_png"]
+    assert meta["maps"]["normal"]["convention"] == "opengl" and "green up" in meta["maps"]["normal"]["tangent_space"]
+    assert meta["maps"]["ao"]["samples"] == 8 and meta["maps"]["ao"]["max_distance"] == pytest.approx(8 * (hi - lo))
+    blender = meta["displacement"]["blender"]["png"]
+    assert (blender["midlevel"], blender["scale"]) == (pytest.approx(0.5), pytest.approx(0.08))
+    unreal = meta["displacement"]["unreal"]["png"]
+    assert (unreal["center"], unreal["magnitude"]) == (blender["midlevel"], blender["scale"])
+    # The displacement settings decode the PNG: (value - midlevel) * scale = h.
+    np.testing.assert_allclose((height16 / 65535 - blender["midlevel"]) * blender["scale"],
+                               maps.height, atol=1e-6)
+
+
+def test_directx_normals_flip_green(tmp_path: Path) -> None:
+    maps = _two_feature_maps(24)
+    paths = maps.save(tmp_path, "m", maps=("normal",), normal="directx")
+    assert list(paths) == ["m_normal_dx.png", "m_normal_dx.exr", "m_maps.json"]
+    dx, _, _ = _pypng(tmp_path / "m_normal_dx.png")
+    gl = maps.normal_png16("opengl").astype(np.int64)
+    np.testing.assert_array_equal(dx[..., [0, 2]], gl[..., [0, 2]])
+    assert np.abs(dx[..., 1].astype(np.int64) - (65535 - gl[..., 1])).max() <= 1
+    np.testing.assert_array_equal(_exr_channels(tmp_path / "m_normal_dx.exr")["RGB"][..., 1],
+                                  -maps.normal[..., 1])
+    meta = json.loads((tmp_path / "m_maps.json").read_text())
+    assert "green down" in meta["maps"]["normal"]["tangent_space"] and "displacement" not in meta
+    with pytest.raises(ValueError, match="normal"):
+        maps.save(tmp_path, "m", normal="vulkan")
+    with pytest.raises(ValueError, match="'ao' was not baked"):
+        maps.save(tmp_path, "m", maps=("ao",))
+    with pytest.raises(ValueError, match="name"):
+        maps.save(tmp_path, "a/b")
+
+
+def test_mip_chain_is_area_filtered_and_renormalised(tmp_path: Path) -> None:
+    maps = _two_feature_maps((40, 25), ao_samples=4)
+    levels = maps.mips()
+    assert [m.shape for m in levels] == [(12, 20), (6, 10), (3, 5), (1, 2), (1, 1)]
+    # An even side averages pairs; the odd 25 rows fold into 12 with three-texel footprints.
+    first = levels[0]
+    h = maps.height.astype(np.float64)
+    w = 25 / 12
+    rows = np.zeros((12, 25))
+    for i in range(12):
+        for k in range(25):
+            rows[i, k] = max(0.0, min((i + 1) * w, k + 1) - max(i * w, k)) / w
+    cols = np.kron(np.eye(20), [0.5, 0.5])
+    np.testing.assert_allclose(first.height, rows @ h @ cols.T, atol=1e-6)
+    assert np.isclose(levels[-1].height[0, 0], h.mean(), atol=1e-6), "1x1 is the mean"
+    for level in levels:
+        np.testing.assert_allclose(np.linalg.norm(level.normal, axis=-1), 1.0, atol=1e-6)
+        assert level.ao is not None and level.ao.shape == level.shape
+    paths = maps.save(tmp_path, "w", mips=True)
+    assert len(paths) == 1 + 6 * 8
+    y = _exr_channels(tmp_path / "w_height_mip1.exr")["Y"]
+    np.testing.assert_array_equal(y, first.height)
+    index, _, _ = _pypng(tmp_path / "w_material_mip2.png")
+    np.testing.assert_array_equal(index, levels[1].material)
+    assert json.loads((tmp_path / "w_maps.json").read_text())["mip_levels"] == 6
+
+
+def test_curvature_marks_creases_and_rims() -> None:
+    # A V along u at v = 0.5 (half-width 0.05): its floor crease is concave, its rims convex.
+    maps = groovers.bake_maps(_surface_scene([scenes._path([[0.0, 0.5], [1.0, 0.5]], "v", cap="butt")]), 200)
+    c = maps.curvature[:, 100]
+    v = 1 - (np.arange(200) + 0.5) / 200
+    assert np.all(c[np.abs(v - 0.5) > 0.06] == 0.5), "flat base"
+    assert c[np.abs(v - 0.5) < 0.006].max() < 0.4, "the floor crease: 0.5 - 0.25 * 0.625"
+    assert c[np.abs(np.abs(v - 0.5) - 0.05) < 0.005].min() > 0.55, "the rims: 0.5 + 0.25 * 0.3125"
+    assert np.all((maps.curvature >= 0) & (maps.curvature <= 1))
+
+
+def test_ambient_occlusion_agrees_with_an_independent_estimate() -> None:
+    """A slot's floor: the closed form a / sqrt(a^2 + d^2) on its centre line (both walls, for
+    a texel off it), and texels checked against rays marched through the ground-truth tracer's
+    solid() (tests/groundtruth.py) in random cosine-weighted directions."""
+    scene = _surface_scene([{"points": [[0.0, 0.5], [1.0, 0.5]], "profile": "square", "cap": "butt"}])
+    maps = groovers.bake_maps(scene, 50, ao_samples=256, ao_distance=10.0)
+    assert maps.ao is not None and maps.ao_samples == 256 and maps.ao_distance == 10.0
+    square = scene["surface"]["profiles"]["square"]["points"]
+    a = max(x for x, _ in square)
+    d = -min(y for _, y in square)
+    row = 24  # v = 1 - 24.5 / 50 = 0.51
+    off = 1 - (row + 0.5) / 50 - 0.5
+    assert off < a
+    expected = 0.5 * ((a - off) / np.hypot(a - off, d) + (a + off) / np.hypot(a + off, d))
+    assert np.abs(maps.ao[row, 15:35] - expected).max() < 0.03
+    assert np.all(maps.ao[5] == 1.0), "the open base"
+
+    surf = groundtruth._Surface(scene)
+    rng = np.random.default_rng(3)
+    for i, j in ((25, row), (25, 20), (10, 26)):
+        x = np.array([(i + 0.5) / 50, 1 - (j + 0.5) / 50, float(maps.height[j, i])])
+        n = maps.normal[j, i].astype(np.float64)
+        r, phi = np.sqrt(rng.random(400)), 2 * np.pi * rng.random(400)
+        local = np.stack([r * np.cos(phi), r * np.sin(phi), np.sqrt(1 - r * r)], axis=-1)
+        assert np.allclose(n, (0, 0, 1)), "the floor and the base face up"
+        steps = np.linspace(1e-4, 0.5, 2000)
+        points = x + 1e-6 * n + local[:, None, :] * steps[None, :, None]
+        blocked = surf.solid(points.reshape(-1, 3)).reshape(400, -1).any(axis=1)
+        marched = 1 - blocked.mean()
+        assert abs(marched - maps.ao[j, i]) < 0.08, ((i, j), marched, maps.ao[j, i])
 
 
 def test_write_png16_checks_its_input(tmp_path: Path) -> None:
@@ -245,15 +391,34 @@ def test_write_png16_checks_its_input(tmp_path: Path) -> None:
 
 
 def test_cli_bake_maps(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = tmp_path / "scene.json"
+    path = tmp_path / "groove.json"
     path.write_text(json.dumps(_v_groove_scene()))
     out = tmp_path / "out"
-    assert main(["bake-maps", str(path), "-o", str(out), "--resolution", "32"]) == 0
-    text = capsys.readouterr().out
-    assert "32x32" in text and "-0.04" in text and "green up" in text
-    for name in groovers.maps.MAP_FILES:
-        assert (out / name).is_file(), name
-    assert _read_png16(out / "height.png").shape == (32, 32)
+    assert main(["bake-maps", str(path), "-o", str(out), "--resolution", "32", "--ao-samples", "4"]) == 0
+    captured = capsys.readouterr()
+    text = captured.out
+    assert captured.err == ""
+    assert "32x32" in text and "-0.04" in text and "green up" in text and "4 rays a texel" in text
+    names = groovers.maps.map_files("groove")
+    assert sorted(os.listdir(out)) == sorted(names), "named after the scene file"
+    assert _read_png16(out / "groove_height.png").shape == (32, 32)
+    # --name, --normal, --maps, --mips, --quiet.
+    assert main(["bake-maps", str(path), "-o", str(out), "--resolution", "16", "--name", "g",
+                 "--normal", "directx", "--maps", "height,normal", "--mips", "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == captured.err == ""
+    expected = groovers.maps.map_files("g", maps=("height", "normal"), normal="directx", levels=5)
+    assert set(expected) <= set(os.listdir(out)) and "g_ao.png" not in os.listdir(out)
+    meta = json.loads((out / "g_maps.json").read_text())
+    assert meta["maps"]["normal"]["convention"] == "directx" and meta["mip_levels"] == 5
+    for bad, words in ((["--maps", "height,shine"], "unknown map 'shine'"),
+                       (["--ao-samples", "0"], "between 1 and"),
+                       (["--normal", "vulkan"], "invalid choice")):
+        with pytest.raises(SystemExit) as e:
+            main(["bake-maps", str(path), "-o", str(out), *bad])
+        assert e.value.code == 2 and words in capsys.readouterr().err
+    assert main(["bake-maps", str(path), "-o", str(out), "--name", "a/b"]) == 2
+    assert "--name" in capsys.readouterr().err
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({**_v_groove_scene(), "groovers_scene": 7}))
     assert main(["bake-maps", str(bad), "-o", str(out)]) == 2

@@ -31,6 +31,8 @@ __all__ = [
     "write_png16",
     "bake_maps",
     "map_resolution",
+    "write_map_png",
+    "write_exr_y",
     "BakedSurface",
     "Renderer",
     "FORMAT_VERSION",
@@ -92,19 +94,43 @@ class BakedSurface:
     def info(self) -> _SurfaceInfo: ...
 
 @type_check_only
-class _Maps(TypedDict):
+class _Maps(TypedDict, total=False):
     height: npt.NDArray[np.float32]
     normal: npt.NDArray[np.float32]
     material: npt.NDArray[np.int32]
+    materials: list[tuple[str, tuple[float, float, float]]]
     slab: tuple[float, float]
     seconds: float
+    ao: npt.NDArray[np.float32]
+    ao_distance: float
+    ao_seconds: float
 
-def bake_maps(surface: BakedSurface, width: int, height: int) -> _Maps:
+def bake_maps(
+    surface: BakedSurface,
+    width: int,
+    height: int,
+    ao_samples: int = 0,
+    ao_distance: float | None = None,
+    ao_seed: int = 0,
+) -> _Maps:
     """Bake `width` x `height` maps of `surface` on the CPU (GIL released).
 
     "height" (H, W) float32, "normal" (H, W, 3) float32 (tangent space, OpenGL convention:
-    +x = +u, +y = +v, green up), "material" (H, W) int32; "slab" (h_min, h_max) of the
-    surface and "seconds" the bake took. Row 0 is the top: v = sy - (j + 1/2) * sy / H."""
+    +x = +u, +y = +v, green up), "material" (H, W) int32, "materials" (name, diffuse) in index
+    order; "slab" (h_min, h_max) of the surface and "seconds" the bake took. With
+    `ao_samples` > 0 also "ao" (H, W) float32 (1 = open), "ao_distance" (default 8 x the
+    height range) and "ao_seconds". Row 0 is the top: v = sy - (j + 1/2) * sy / H."""
+
+def write_map_png(
+    path: str | os.PathLike[str],
+    array: npt.NDArray[np.uint8] | npt.NDArray[np.uint16],
+    colour_space: Literal["srgb", "linear"],
+) -> None:
+    """Write a uint8 or uint16 (H, W), (H, W, 3) or (H, W, 4) array as PNG, atomically, tagged
+    sRGB (an sRGB chunk) or linear (gAMA 1.0)."""
+
+def write_exr_y(path: str | os.PathLike[str], array: npt.NDArray[np.float32]) -> None:
+    """Write an (H, W) float32 array as a single-channel ("Y") OpenEXR file, atomically."""
 
 def map_resolution(surface: BakedSurface, longest_side: int) -> tuple[int, int]:
     """(width, height) with `longest_side` texels on the surface's longer side."""

@@ -6,7 +6,9 @@ Usage::
                    [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B] [--quiet]
     groovers info SCENE.json [--json] [--adapter]
     groovers info --adapter
-    groovers bake-maps SCENE.json -o DIR [--resolution N] [--quiet]
+    groovers bake-maps SCENE.json -o DIR [--resolution N] [--name NAME] [--maps LIST]
+                   [--normal {opengl,directx}] [--ao-samples N] [--ao-distance D] [--mips]
+                   [--quiet]
     groovers import-svg DRAWING.svg -o SCENE.json [--size SX [SY]] [--profile POINTS]
                    [--profiles TABLE.json] [--no-fit] [--quiet]
     groovers text SCENE.json TEXT --at U V --height H --profile NAME [--font F] [-o OUT.json]
@@ -17,9 +19,14 @@ Usage::
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
 written atomically.
 
-``bake-maps`` writes height and normal maps for engines without groovers' shader into DIR:
-height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL convention: green up),
-normal.exr and maps.json (the height range the PNG spans); see docs/maps.md.
+``bake-maps`` writes maps for engines without groovers' shader into DIR, each file named
+``NAME_<map>...`` (NAME: the scene file's name without .json unless --name): the height
+(NAME_height.exr, one float channel, and a 16-bit PNG), the normals (NAME_normal_gl.png or
+_dx.png, 16-bit RGB, and .exr), the material index and colour ID (NAME_material.png,
+NAME_material_id.png), the ambient occlusion (NAME_ao.png, rays traced through the exact
+features) and the curvature (NAME_curvature.png), with NAME_maps.json (ranges, conventions,
+palette, displacement settings for Blender and Unreal); --mips adds each map's mip chain.
+See docs/maps.md.
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -53,7 +60,15 @@ from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
-from groovers.maps import MAP_FILES, MAX_MAP_SIZE, bake_maps
+from groovers.maps import (
+    DEFAULT_AO_SAMPLES,
+    MAP_KINDS,
+    MAX_AO_SAMPLES,
+    MAX_MAP_SIZE,
+    NORMAL_CONVENTIONS,
+    bake_maps,
+    map_files,
+)
 from groovers.scene import (
     Camera,
     DirectionalLight,
@@ -108,6 +123,34 @@ def _map_size(text: str) -> int:
     if n > MAX_MAP_SIZE:
         raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_MAP_SIZE}, got {n}")
     return n
+
+
+def _map_list(text: str) -> tuple[str, ...]:
+    kinds = tuple(k.strip() for k in text.split(",") if k.strip())
+    for kind in kinds:
+        if kind not in MAP_KINDS:
+            raise argparse.ArgumentTypeError(
+                f"unknown map {kind!r}; expected some of {','.join(MAP_KINDS)}")
+    if not kinds:
+        raise argparse.ArgumentTypeError("expected at least one map")
+    return kinds
+
+
+def _ao_samples(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of rays, got {text!r}") from None
+    if not 1 <= n <= MAX_AO_SAMPLES:
+        raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_AO_SAMPLES}, got {n}")
+    return n
+
+
+def _positive(text: str) -> float:
+    value = _finite(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
 
 
 def _aov_output(text: str) -> tuple[str, str]:
@@ -248,16 +291,33 @@ def _parser() -> argparse.ArgumentParser:
 
     b = _epilog(commands.add_parser(
         "bake-maps",
-        help="bake height and normal maps (EXR and 16-bit PNG) for engines without the shader",
-        description="Bake SCENE.json's surface into height, normal and material maps seen from "
-        "above, and write height.exr, height.png (16-bit), normal.png (16-bit RGB, OpenGL "
-        "convention: green up), normal.exr and maps.json into DIR.",
+        help="bake height, normal, material, occlusion and curvature maps for engines",
+        description="Bake SCENE.json's surface into maps seen from above and write them into "
+        "DIR as NAME_height.exr (one float channel), NAME_height.png (16-bit), "
+        "NAME_normal_gl.png (16-bit RGB; _dx with --normal directx), NAME_normal_gl.exr, "
+        "NAME_material.png (index), NAME_material_id.png (colour ID, sRGB), NAME_ao.png, "
+        "NAME_curvature.png and NAME_maps.json (docs/maps.md).",
     ))
     b.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
     b.add_argument("-o", "--output", metavar="DIR", required=True,
                    help="folder to write the maps into (created if missing)")
     b.add_argument("--resolution", type=_map_size, default=2048, metavar="N",
                    help=f"texels on the surface's longer side, 1 to {MAX_MAP_SIZE} (default: 2048)")
+    b.add_argument("--name", metavar="NAME",
+                   help="prefix of every file name (default: the scene file's name without .json)")
+    b.add_argument("--maps", type=_map_list, default=MAP_KINDS, metavar="LIST",
+                   help=f"comma-separated maps to bake and write (default: {','.join(MAP_KINDS)})")
+    b.add_argument("--normal", choices=tuple(NORMAL_CONVENTIONS), default="opengl",
+                   help="normal-map convention: opengl (green up: Blender, glTF, Unity, Godot) or "
+                   "directx (green down: Unreal); default: opengl")
+    b.add_argument("--ao-samples", type=_ao_samples, default=DEFAULT_AO_SAMPLES, metavar="N",
+                   help=f"ambient-occlusion rays a texel, 1 to {MAX_AO_SAMPLES} "
+                   f"(default: {DEFAULT_AO_SAMPLES})")
+    b.add_argument("--ao-distance", type=_positive, metavar="D",
+                   help="how far an occlusion ray looks, in texture units (default: 8 x the "
+                   "surface's height range)")
+    b.add_argument("--mips", action="store_true",
+                   help="also write each map's mip chain down to 1x1 (NAME_<map>_mip<k>.<ext>)")
     _quiet(b)
 
     _import_svg_parser(commands)
@@ -361,15 +421,15 @@ def _check_outputs(paths: Sequence[str]) -> None:
         _check_file_output(path)
 
 
-def _check_output_folder(folder: str) -> None:
-    """A folder to write into: an existing writable one, or one that can be created (its
-    nearest existing parent is a writable folder)."""
+def _check_output_folder(folder: str, files: Sequence[str]) -> None:
+    """A folder to write `files` into: an existing writable one (where none of them is a
+    folder), or one that can be created (its nearest existing parent is a writable folder)."""
     if os.path.exists(folder):
         if not os.path.isdir(folder):
             raise _Failure(f"cannot write into {folder}: it is not a folder", 2)
         if not os.access(folder, os.W_OK | os.X_OK):
             raise _Failure(f"cannot write into {folder}: it is not writable", 2)
-        for name in MAP_FILES:
+        for name in files:
             if os.path.isdir(os.path.join(folder, name)):
                 raise _Failure(f"cannot write {os.path.join(folder, name)}: it is a folder", 2)
         return
@@ -531,34 +591,57 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _map_names(args: argparse.Namespace) -> tuple[str, list[str]]:
+    """The file-name prefix and every file bake-maps may write (each mip level's too, as the
+    level count is known only once the size is)."""
+    name = args.name
+    if name is None:
+        name = os.path.basename(args.scene)
+        name = name[:-5] if name.lower().endswith(".json") else name
+    try:
+        files = map_files(name, maps=args.maps, normal=args.normal, levels=14 if args.mips else 1)
+    except ValueError as e:
+        raise _Failure(f"--name: {e}", 2) from None
+    return name, files
+
+
 def _bake_maps(args: argparse.Namespace) -> int:
-    _check_output_folder(args.output)
+    name, files = _map_names(args)
+    _check_output_folder(args.output, files)
+    ao = "ao" in args.maps
     with _progress(args, 3) as progress:
         with progress.stage(f"reading {args.scene}"):
             scene = _load(args.scene)
-        with progress.stage("baking maps"):
+        what = f"baking maps (occlusion: {args.ao_samples} rays a texel)" if ao else "baking maps"
+        with progress.stage(what):
             try:
-                maps = bake_maps(scene, args.resolution)
+                maps = bake_maps(scene, args.resolution, ao_samples=args.ao_samples if ao else 0,
+                                 ao_distance=args.ao_distance)
             except (SceneError, ValueError) as e:
                 raise _Failure(f"{args.scene}: {e}", 2) from None
             except GrooversError as e:
                 raise _Failure(f"baking maps failed: {e}", 1) from None
-        with progress.stage("writing"):
+        with progress.stage("writing" + (" (and mip chains)" if args.mips else "")):
             try:
-                paths = maps.save(args.output)
+                paths = maps.save(args.output, name, maps=args.maps, normal=args.normal,
+                                  mips=args.mips)
             except (OSError, GrooversError) as e:
                 detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
                 raise _Failure(f"cannot write the maps to {args.output}: {detail}", 1) from None
     rows, cols = maps.shape
     seconds = f" in {maps.seconds:.3g} s" if maps.seconds is not None else ""
-    _say(args, f"baked {cols}x{rows} maps of {args.scene}{seconds}")
+    occlusion = f" (ambient occlusion: {maps.ao_samples} rays a texel)" if ao else ""
+    _say(args, f"baked {cols}x{rows} maps of {args.scene}{seconds}{occlusion}")
     for path in paths.values():
         _say(args, f"wrote {path}")
     lo, hi = maps.h_range
-    _say(args, f"height.png: h = {lo:.6g} + {hi - lo:.6g} * value / 65535 (h_min {lo:.6g} -> "
-         f"0, h_max {hi:.6g} -> 65535)")
-    _say(args, "normal.png: tangent space, OpenGL convention (+x = +u, +y = +v: green up), "
-         "n = value / 65535 * 2 - 1")
+    if "height" in args.maps:
+        _say(args, f"{name}_height.png: h = {lo:.6g} + {hi - lo:.6g} * value / 65535 (h_min "
+             f"{lo:.6g} -> 0, h_max {hi:.6g} -> 65535)")
+    if "normal" in args.maps:
+        green = "+y = +v: green up" if args.normal == "opengl" else "+y = -v: green down"
+        _say(args, f"normals: tangent space, {args.normal} convention (+x = +u, {green}), "
+             "n = value / 65535 * 2 - 1")
     return 0
 
 

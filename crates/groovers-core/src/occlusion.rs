@@ -30,9 +30,11 @@ pub struct AoOptions {
 
 impl AoOptions {
     /// The default maximum distance for a surface of height range `(h_min, h_max)`: 8 × its
-    /// depth range, past which an occluder no taller than the range subtends under 7°.
+    /// depth range, past which an occluder no taller than the range subtends under 7°; 1 for a
+    /// flat surface (nothing occludes there, but the distance must be positive).
     pub fn default_distance(slab: (f64, f64)) -> f64 {
-        8.0 * (slab.1 - slab.0)
+        let range = slab.1 - slab.0;
+        if range > 0.0 { 8.0 * range } else { 1.0 }
     }
 }
 

@@ -33,8 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(images::encode_png, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_exr, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
-    m.add_function(wrap_pyfunction!(maps::bake_maps, m)?)?;
-    m.add_function(wrap_pyfunction!(maps::map_resolution, m)?)?;
+    maps::register(m)?;
     m.add_class::<surface::BakedSurface>()?;
     m.add_class::<renderer::Renderer>()?;
     #[cfg(feature = "baselines")]
