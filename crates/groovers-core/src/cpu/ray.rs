@@ -11,8 +11,9 @@
 //! and squaring turns each crossing into a quadratic. Every root is an *event*; extra events
 //! only split an interval that has one class, so the set is taken generously (both roots, the
 //! cap equations for every round-capped segment wherever the ray is). The interval between two
-//! events is classified at its midpoint with [`crate::cpu::classify`] over every segment the
-//! grid lists in the cells the ray passes over; the first solid one is the hit.
+//! events is classified at its midpoint with [`crate::cpu::classify`] over the segments its
+//! grid cell lists (the events come from every segment listed in the cells under the ray); the
+//! first solid one is the hit.
 //!
 //! Outside the surface's rectangle there is nothing: a ray that leaves it escapes. Below the
 //! slab (the lowest profile point) everything is solid, above it everything is air.
@@ -101,6 +102,15 @@ fn segment_events(
     events: &mut Vec<f64>,
 ) {
     let (oxy, dxy) = (o.truncate(), d.truncate());
+    let (x0, x1) = ((oxy - s.a).dot(s.left), dxy.dot(s.left));
+    // A segment without round caps has a say only inside its strip x_min ≤ lateral ≤ x_max: a
+    // ray that stays outside it over (t0, t1) meets nothing of it (lateral is linear in t).
+    if !is_round(s.start.kind) && !is_round(s.end.kind) {
+        let (l0, l1) = (x0 + x1 * t0, x0 + x1 * t1);
+        if l0.max(l1) < p.x_min || l0.min(l1) > p.x_max {
+            return;
+        }
+    }
     // End lines: a linear crossing each.
     for clip in [&s.start.clip, &s.end.clip] {
         push_quadratic(
@@ -113,7 +123,6 @@ fn segment_events(
         );
     }
     // Between the end lines: x(t) = lateral, linear.
-    let (x0, x1) = ((oxy - s.a).dot(s.left), dxy.dot(s.left));
     push_quadratic(events, 0.0, x1, x0, t0, t1); // lateral = 0
     for v in &p.points {
         push_quadratic(events, 0.0, x1, x0 - v.x, t0, t1);
@@ -233,7 +242,12 @@ pub fn first_hit(
                 continue;
             }
             let mid = o + d * (0.5 * (w[0] + w[1]));
-            if solid_at(&baked.segments, &baked.shapes, segments, mid) {
+            // The midpoint's own cell list is enough (it names every segment whose footprint
+            // overlaps the cell; the others classify NONE there) and much shorter than the
+            // union under the whole ray.
+            let (i, j) = (cell(mid.x, g.cell.x, g.nx), cell(mid.y, g.cell.y, g.ny));
+            let list = baked.lists.cell(g.index(i, j));
+            if solid_at(&baked.segments, &baked.shapes, list, mid) {
                 return Some(w[0]);
             }
         }
