@@ -479,3 +479,15 @@ def test_maps_agree_with_ground_truth(name: str) -> None:
         assert feature_frac >= 0.99, f"{name}: {what} agrees on only {feature_frac:.4f} of the feature pixels"
         # Even at the discontinuities (where the tracer itself may step over a sliver).
         assert ok.mean() >= 0.99, f"{name}: {what} agrees on only {ok.mean():.4f} of all pixels"
+
+
+def test_bad_occlusion_arguments_are_named() -> None:
+    scene = _v_groove_scene()
+    for kw, error in (({"ao_samples": True}, TypeError), ({"ao_samples": -1}, ValueError),
+                      ({"ao_samples": 5000}, ValueError), ({"ao_samples": 2.0}, TypeError),
+                      ({"ao_samples": 4, "ao_distance": 0.0}, ValueError),
+                      ({"ao_samples": 4, "ao_distance": float("nan")}, ValueError)):
+        with pytest.raises(error, match="ao_"):
+            groovers.bake_maps(scene, 8, **kw)
+    flat = groovers.bake_maps(_surface_scene([]), 8, ao_samples=4)
+    assert flat.ao is not None and np.all(flat.ao == 1.0), "nothing occludes a bare plane"

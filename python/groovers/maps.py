@@ -138,7 +138,7 @@ def id_colours(count: int) -> npt.NDArray[np.uint8]:
     Examples
     --------
     >>> id_colours(2).tolist()
-    [[242, 60, 60], [60, 118, 242]]
+    [[242, 61, 61], [61, 114, 242]]
     """
     golden = (math.sqrt(5.0) - 1.0) / 2.0
     rgb = [colorsys.hsv_to_rgb((k * golden) % 1.0, 0.75, 0.95) for k in range(count)]
@@ -156,8 +156,8 @@ def curvature_of(normal: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
     --------
     >>> n = np.zeros((1, 3, 3), np.float32); n[..., 2] = 1
     >>> n[0, 0] = (-0.6, 0, 0.8); n[0, 2] = (0.6, 0, 0.8)  # facets facing away: convex
-    >>> curvature_of(n).round(3).tolist()
-    [[0.5, 0.65, 0.5]]
+    >>> [round(float(c), 3) for c in curvature_of(n)[0]]  # the border repeats its edge texel
+    [0.575, 0.65, 0.575]
     """
     pad = np.pad(normal.astype(np.float64), ((1, 1), (1, 1), (0, 0)), mode="edge")
     du = (pad[1:-1, 2:, 0] - pad[1:-1, :-2, 0]) / 2.0
@@ -601,13 +601,18 @@ class Maps:
 MAX_MAP_SIZE: Final = 8192
 
 
-def _map_size(value: object, name: str) -> int:
+def _integer(value: object, name: str) -> int:
+    """`value` as an int (a bool is not one), or a TypeError naming `name`."""
     if isinstance(value, bool):
         raise TypeError(f"{name} must be an integer, got bool")
     try:
-        n = operator.index(value)  # type: ignore[arg-type]
+        return operator.index(value)  # type: ignore[arg-type]
     except TypeError:
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}") from None
+
+
+def _map_size(value: object, name: str) -> int:
+    n = _integer(value, name)
     if not 1 <= n <= MAX_MAP_SIZE:
         raise ValueError(f"{name} must be between 1 and {MAX_MAP_SIZE} texels, got {n}")
     return n
@@ -631,12 +636,7 @@ def _resolution(surface: BakedSurface, resolution: int | Sequence[int]) -> tuple
 
 
 def _ao_samples(value: object) -> int:
-    if isinstance(value, bool):
-        raise TypeError("ao_samples must be an integer, got bool")
-    try:
-        n = operator.index(value)  # type: ignore[arg-type]
-    except TypeError:
-        raise TypeError(f"ao_samples must be an integer, got {type(value).__name__}") from None
+    n = _integer(value, "ao_samples")
     if not 0 <= n <= MAX_AO_SAMPLES:
         raise ValueError(f"ao_samples must be between 0 and {MAX_AO_SAMPLES}, got {n}")
     return n
