@@ -23,7 +23,11 @@ pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
         return finite(f.value());
     }
     if let Ok(list) = obj.cast_exact::<PyList>() {
-        return list.iter().map(|x| from_py(&x)).collect::<PyResult<_>>().map(Value::Array);
+        return list
+            .iter()
+            .map(|x| from_py(&x))
+            .collect::<PyResult<_>>()
+            .map(Value::Array);
     }
     if obj.is_none() {
         return Ok(Value::Null);
@@ -39,14 +43,18 @@ pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
         if let Ok(n) = obj.extract::<i64>() {
             return Ok(Value::from(n));
         }
-        let x = obj.extract::<f64>().map_err(|_| not_plain("an integer beyond f64"))?;
+        let x = obj
+            .extract::<f64>()
+            .map_err(|_| not_plain("an integer beyond f64"))?;
         return finite(x);
     }
     if obj.is_instance_of::<PyFloat>() {
         return finite(obj.extract::<f64>()?);
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        let text = s.to_str().map_err(|_| not_plain("a string that is not valid Unicode"))?;
+        let text = s
+            .to_str()
+            .map_err(|_| not_plain("a string that is not valid Unicode"))?;
         return Ok(Value::String(text.to_owned()));
     }
     if obj.is_instance_of::<PyDict>() {

@@ -53,7 +53,10 @@ impl Surface {
         // Both the wait for the lock and the bake run without the GIL: a thread that held the
         // GIL while waiting would block the baker when it takes the GIL back (issue 14).
         let result = py.detach(|| {
-            let _guard = self.bake_lock.lock().map_err(|_| "bake state poisoned".to_string())?;
+            let _guard = self
+                .bake_lock
+                .lock()
+                .map_err(|_| "bake state poisoned".to_string())?;
             if let Some(b) = self.baked.get() {
                 return Ok(b.clone());
             }

@@ -726,10 +726,14 @@ fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
     Ok(RenderSettings {
         width: obj
             .optional("width")
-            .map_or(Ok(defaults::RENDER.width), |n| n.positive_int(MAX_DIMENSION))?,
+            .map_or(Ok(defaults::RENDER.width), |n| {
+                n.positive_int(MAX_DIMENSION)
+            })?,
         height: obj
             .optional("height")
-            .map_or(Ok(defaults::RENDER.height), |n| n.positive_int(MAX_DIMENSION))?,
+            .map_or(Ok(defaults::RENDER.height), |n| {
+                n.positive_int(MAX_DIMENSION)
+            })?,
         shadows: obj
             .optional("shadows")
             .map_or(Ok(defaults::RENDER.shadows), |n| n.boolean())?,
