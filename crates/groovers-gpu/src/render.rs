@@ -284,17 +284,12 @@ impl GpuContext {
                     encoder.clear_buffer(&two.queue_info, 0, None);
                 }
                 {
-                    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("groovers surface"),
-                        color_attachments: &[Some(frame::clear_to_background(
-                            targets,
-                            uniform.background,
-                        ))],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
+                    let mut pass = frame::begin_shading_pass(
+                        encoder,
+                        "groovers surface",
+                        targets,
+                        uniform.background,
+                    );
                     pass.set_pipeline(if bound.two.is_some() {
                         &p.first
                     } else {

@@ -585,17 +585,12 @@ impl MeshSurface {
                     &f.depth_passes[0],
                     surface.index_count,
                 );
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("groovers mesh shading"),
-                    color_attachments: &[Some(frame::clear_to_background(
-                        targets,
-                        uniform.background,
-                    ))],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
+                let mut pass = frame::begin_shading_pass(
+                    encoder,
+                    "groovers mesh shading",
+                    targets,
+                    uniform.background,
+                );
                 pass.set_pipeline(&p.shade_pipeline);
                 pass.set_bind_group(0, &f.shading, &[]);
                 pass.set_vertex_buffer(0, surface.vertices.slice(..));

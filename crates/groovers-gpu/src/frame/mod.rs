@@ -16,5 +16,7 @@ pub use pipeline::{
     pipeline_layout_of, storage_buffer, uniform_buffer, upload_texture,
 };
 pub use readback::GPU_TIMEOUT;
-pub use run::{aov_mask, clear_to_background, draw_quad, first, run_frames, seconds};
+pub use run::{
+    aov_mask, begin_shading_pass, clear_to_background, draw_quad, first, run_frames, seconds,
+};
 pub use targets::{Targets, WIDEST_AOV_BYTES};

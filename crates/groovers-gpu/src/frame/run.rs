@@ -45,6 +45,24 @@ pub fn clear_to_background(
     }
 }
 
+/// Begins a render pass that clears the colour target of `targets` to `background` (as
+/// [`clear_to_background`]), with no depth attachment: every shading pass starts this way.
+pub fn begin_shading_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    targets: &'e Targets,
+    background: [f32; 4],
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(clear_to_background(targets, background))],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// Records a pass that clears the colour target of `targets` to `background` (as
 /// [`clear_to_background`]) and draws six vertices with `pipeline` and `bind_group`: the two
 /// triangles of the plane's quad, as `vs_proxy` (frame.wgsl) and the textured plane's vertex
@@ -57,14 +75,7 @@ pub fn draw_quad(
     pipeline: &wgpu::RenderPipeline,
     bind_group: &wgpu::BindGroup,
 ) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(clear_to_background(targets, background))],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
+    let mut pass = begin_shading_pass(encoder, label, targets, background);
     pass.set_pipeline(pipeline);
     pass.set_bind_group(0, bind_group, &[]);
     pass.draw(0..6, 0..1);
