@@ -20,7 +20,7 @@
 
 use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
-use groovers_core::bake::pack::DATA_TEXTURE_WIDTH;
+use groovers_core::bake::pack::{DATA_TEXTURE_WIDTH, cell_flags};
 
 /// Invocations per workgroup of the trace pass.
 pub const TRACE_GROUP_SIZE: u32 = 64;
@@ -47,6 +47,7 @@ fn prelude() -> String {
         ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
         ("MAX_GROUPS_X", MAX_GROUPS_X),
         ("SUB_CELLS", SUB_CELLS),
+        ("COUNT_MASK", cell_flags::COUNT_MASK),
     ]) + "\n"
 }
 

@@ -4,6 +4,7 @@
 //! exactly into the grid once (see [`cells`]), and everything is packed (see [`pack`]).
 
 pub mod cells;
+pub mod end_cells;
 pub mod occupancy;
 pub mod pack;
 
@@ -84,6 +85,7 @@ impl BakedSurface {
             flags,
             heights: cell_heights,
         } = cells::rasterise(&grid, &segments, &shapes, epsilon);
+        let near_ends = end_cells::near_end_entries(&grid, &segments, &shapes, &lists, epsilon);
         let slab = segments.iter().fold((0.0f64, 0.0f64), |(lo, hi), s| {
             let shape = &shapes[s.profile];
             (lo.min(shape.y_min), hi.max(shape.y_max))
@@ -94,6 +96,7 @@ impl BakedSurface {
             &segments,
             &shapes,
             &lists,
+            &near_ends,
             &cell_heights,
             &flags,
             slab,

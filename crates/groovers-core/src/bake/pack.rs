@@ -8,7 +8,7 @@ use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::{Cap, Surface};
 
 /// Version of the packed layout; bump on any change to it.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Width in texels of the data texture, always (its height grows with the content): a power of
 /// two, so the shader turns a texel index into coordinates with a mask and a shift instead of
@@ -79,6 +79,7 @@ pub fn pack(
     segments: &[Segment],
     shapes: &[ProfileShape],
     lists: &CellLists,
+    near_ends: &[bool],
     cell_heights: &[(f32, f32)],
     cell_flag_bits: &[u32],
     slab: (f64, f64),
@@ -160,7 +161,8 @@ pub fn pack(
         }
     }
 
-    // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding.
+    // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding; an
+    // entry whose segment has an end near the cell (super::end_cells) is stored as −(k + 1).
     let lists_offset = data.len();
     let mut grid_texels = Vec::with_capacity(grid.cell_count());
     for (c, &(h_max, h_min)) in cell_heights.iter().enumerate() {
@@ -170,7 +172,14 @@ pub fn pack(
         } else {
             data.len() as u32
         };
-        push_packed(&mut data, items.iter().map(|&k| k as f32));
+        let near = &near_ends[lists.offsets[c] as usize..lists.offsets[c + 1] as usize];
+        push_packed(
+            &mut data,
+            items
+                .iter()
+                .zip(near)
+                .map(|(&k, &near)| if near { -(k as f32) - 1.0 } else { k as f32 }),
+        );
         let count = items.len() as u32 | cell_flag_bits[c];
         grid_texels.push([offset, count, h_max.to_bits(), h_min.to_bits()]);
     }

@@ -9,7 +9,8 @@
 // The packed layout read here is documented in docs/baked-format.md and written by
 // crates/groovers-core/src/bake/pack.rs; the `Frame` uniform mirrors
 // crates/groovers-gpu/src/uniforms.rs (through the shared frame.wgsl). Keep them in sync. `MAX_LIGHTS`, the AOV mask bits
-// (`AOV_POSITION`, …) and `DATA_WIDTH_LOG2` come from Rust (the prelude
+// (`AOV_POSITION`, …), `DATA_WIDTH_LOG2`, and the grid texel's `COUNT_MASK` (its count channel
+// carries flags above bit 24) come from Rust (the prelude
 // crates/groovers-gpu/src/shaders.rs writes before this file).
 
 // ---------------------------------------------------------------------------------------------
@@ -30,8 +31,6 @@
 const SEGMENT_TEXELS: u32 = 4u;
 // End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
 const END_ROUND: f32 = 1.0;
-// The count channel of a grid texel carries flags above bit 24.
-const COUNT_MASK: u32 = 0xffffffu;
 
 // Event kinds, in the order that wins ties between coincident surfaces (DESIGN §3 "Which
 // surface is seen": the wedge-cut wall first, then profile edges, the base, other walls).
@@ -132,9 +131,18 @@ fn opening_interval(p: Profile, i: u32) -> vec2<f32> {
     return select(t.zw, t.xy, (i & 1u) == 0u);
 }
 
-// Segment index j of a cell list starting at texel `at`.
-fn list_entry(at: u32, j: u32) -> u32 {
-    return u32(packed(at, j));
+// Entry j of a cell list: a segment, and whether one of its ends is near the cell (stored as
+// −(k + 1), docs/baked-format.md). Without `ends` the segment is an infinite prism in the cell.
+struct Entry {
+    seg: u32,
+    ends: bool,
+};
+
+// Entry j of the cell list starting at texel `at`.
+fn list_entry(at: u32, j: u32) -> Entry {
+    let v = packed(at, j);
+    let ends = v < 0.0;
+    return Entry(u32(abs(v)) - select(0u, 1u, ends), ends);
 }
 
 // A material of the data texture (docs/baked-format.md): (diffuse, shininess), (specular, 0).

@@ -21,8 +21,9 @@ const NO_MATERIAL: u32 = 0xffffffffu;
 fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> Solidity {
     var add_material = NO_MATERIAL;
     for (var j = 0u; j < count; j++) {
-        let s = load_segment(h, list_entry(list_at, j));
-        let c = classify(s, x);
+        let entry = list_entry(list_at, j);
+        let s = load_segment(h, entry.seg);
+        let c = classify(s, x, entry.ends);
         if (c == CLASS_SUB) {
             return Solidity(false, NO_MATERIAL);
         }
@@ -71,8 +72,8 @@ fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32) -> Even
         }
     }
     for (var j = 0u; j < count; j++) {
-        let k = list_entry(list_at, j);
-        best = segment_event(h, load_segment(h, k), k, r, t_after, best);
+        let entry = list_entry(list_at, j);
+        best = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after, best);
     }
     return best;
 }

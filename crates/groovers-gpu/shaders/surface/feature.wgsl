@@ -73,9 +73,14 @@ fn segment_end(s: Segment) -> vec2<f32> {
     return s.a + s.dir * s.length;
 }
 
-// How segment s classifies the point x (ADD, SUB or NONE).
-fn classify(s: Segment, x: vec3<f32>) -> u32 {
-    let sp = section_point(s, x);
+// How segment s classifies the point x (ADD, SUB or NONE). Without `ends` (none of its ends near
+// the cell: a plain list entry) x lies between the end lines, and the section point is the
+// lateral offset and height.
+fn classify(s: Segment, x: vec3<f32>, ends: bool) -> u32 {
+    var sp = vec3<f32>(dot(x.xy - s.a, s.left), x.z, 1.0);
+    if (ends) {
+        sp = section_point(s, x);
+    }
     if (sp.z == 0.0) {
         return CLASS_NONE;
     }
@@ -94,8 +99,11 @@ fn classify(s: Segment, x: vec3<f32>) -> u32 {
     return CLASS_NONE;
 }
 
-// The earliest event of segment s (global index k) strictly after t_after.
-fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: Event) -> Event {
+// The earliest event of segment s (global index k) strictly after t_after. Without `ends` (none of
+// its ends near the cell: a plain list entry) the segment is an infinite prism there: its events
+// are the profile edges' and the wedge walls', and every point of them in the cell lies
+// between the end lines (crates/groovers-core/src/bake/end_cells.rs).
+fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32, best_in: Event) -> Event {
     var best = best_in;
     let p = load_profile(s.profile);
     let tol = h.epsilon;
@@ -115,7 +123,7 @@ fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: E
             let t = (w.x * e.y - w.y * e.x) / denom;
             let u = (w.x * qd.y - w.y * qd.x) / denom;
             if (t > t_after && t < best.t + tol && u >= 0.0 && u <= 1.0
-                && within_ends_tol(s, ray_at(r, t).xy, tol)) {
+                && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
                 best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
             }
         }
@@ -129,13 +137,16 @@ fn segment_event(h: Header, s: Segment, k: u32, r: Ray, t_after: f32, best_in: E
             for (var side = 0u; side < 2u; side++) {
                 let t = (iv[side] - q0.x) / qd.x;
                 if (t > t_after && t < best.t + tol && q0.y + t * qd.y >= -tol
-                    && within_ends_tol(s, ray_at(r, t).xy, tol)) {
+                    && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
                     best = earlier(best, Event(t, KIND_WEDGE, k, 0u), tol);
                 }
             }
         }
     }
 
+    if (!ends) {
+        return best;
+    }
     // The end lines, where they bound the strip. Not a round end's line: there the straight
     // part and the revolved cap meet without a step, so nothing changes on crossing it.
     for (var side = 0u; side < 2u; side++) {

@@ -1,0 +1,244 @@
+//! The cell-list entries whose segment has an end near the cell (docs/baked-format.md: such an
+//! entry is stored negated).
+//!
+//! Between its two end lines a straight segment is an infinite prism: a point's class depends on
+//! its cross-section coordinates alone, and a ray's events are the profile edges' and the
+//! opening walls' (paper §4.2). Only near an end do the end lines, the round caps (§4.4) and the
+//! "past the end" tests come in. A segment whose ends are all far from a cell is traced there by
+//! that cheaper form of the tests (`feature.wgsl`), which gives the same answers in the cell.
+//!
+//! What makes it exact: a cell (grown by a margin) lists segment s, and its part inside s's
+//! lateral strip is convex. If that part had points on both sides of one of s's end lines, it
+//! would cross the line's chord across the strip; if it lay wholly past an end line it could not
+//! meet the footprint (which lies inside both lines). So in a cell that no end chord and no round
+//! cap of s touches, every point of s's strip lies between both end lines, by at least the
+//! margin. Marked here, per segment: each end's chord across the strip (grown laterally by the
+//! margin) and, for a round end, the bounding square of the disc its cap revolves in.
+
+use crate::geometry::cell_lists::CellLists;
+use crate::geometry::grid::GridLayout;
+use crate::geometry::profile::ProfileShape;
+use crate::geometry::segments::{EndKind, Segment, footprint};
+use crate::scene::Cap;
+use glam::DVec2;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// How far beyond an end a cell still counts as near it, as a multiple of ε: far more than the
+/// tracer's ε-sized tolerances and its rounding (a few ulps of the surface's size).
+pub const MARGIN_EPSILONS: f64 = 16.0;
+
+/// Per entry of `lists` (parallel to `lists.items`), whether the entry's segment has an end
+/// near the entry's cell.
+pub fn near_end_entries(
+    grid: &GridLayout,
+    segments: &[Segment],
+    shapes: &[ProfileShape],
+    lists: &CellLists,
+    eps: f64,
+) -> Vec<bool> {
+    let near: Vec<AtomicBool> = (0..lists.items.len())
+        .map(|_| AtomicBool::new(false))
+        .collect();
+    segments
+        .par_iter()
+        .enumerate()
+        .for_each_init(Vec::new, |cells, (k, s)| {
+            cells.clear();
+            cells_near_ends(grid, s, &shapes[s.profile], eps, cells);
+            for &c in cells.iter() {
+                let c = c as usize;
+                // Lists are ascending; a cell near an end need not list the segment.
+                if let Ok(at) = lists.cell(c).binary_search(&(k as u32)) {
+                    near[lists.offsets[c] as usize + at].store(true, Ordering::Relaxed);
+                }
+            }
+        });
+    near.into_iter().map(AtomicBool::into_inner).collect()
+}
+
+/// Appends to `out` the cells near an end of `s` (a cell may come more than once).
+pub fn cells_near_ends(
+    grid: &GridLayout,
+    s: &Segment,
+    shape: &ProfileShape,
+    eps: f64,
+    out: &mut Vec<u32>,
+) {
+    let margin = MARGIN_EPSILONS * eps;
+    for (which, end) in [(0, &s.start), (1, &s.end)] {
+        match chord(s, end.clip.normal, end.clip.offset, shape, margin) {
+            Some(quad) => grid.cells_touching(&quad, margin, out),
+            // A line (nearly) along the segment bounds it everywhere: every cell of the
+            // footprint is near it.
+            None => {
+                grid.cells_touching(&footprint(s, shape.x_min, shape.x_max).polygon, margin, out)
+            }
+        }
+        if end.kind == EndKind::Free(Cap::Round) {
+            let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
+            let c = s.endpoint(which);
+            let square = [
+                c + DVec2::new(-r, -r),
+                c + DVec2::new(r, -r),
+                c + DVec2::new(r, r),
+                c + DVec2::new(-r, r),
+            ];
+            grid.cells_touching(&square, margin, out);
+        }
+    }
+}
+
+/// The chord of the end line `normal · p = offset` across s's lateral strip grown by `margin`,
+/// as a thin quad (convex, `margin` thick); `None` when the line runs (nearly) along the
+/// segment, so that the chord has no bounded length.
+fn chord(
+    s: &Segment,
+    normal: DVec2,
+    offset: f64,
+    shape: &ProfileShape,
+    margin: f64,
+) -> Option<[DVec2; 4]> {
+    let along = normal.dot(s.dir);
+    if along.abs() < 1e-9 {
+        return None;
+    }
+    let on_line = |x: f64| {
+        let p = s.a + s.left * x;
+        p + s.dir * ((offset - normal.dot(p)) / along)
+    };
+    let (p, q) = (on_line(shape.x_min - margin), on_line(shape.x_max + margin));
+    let n = normal * margin;
+    Some([p - n, q - n, q + n, p + n])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::clip::ClipLine;
+    use crate::geometry::segments::End;
+    use crate::scene::GridSpec;
+
+    /// Per cell, whether it is near an end of `s`.
+    fn flags(grid: &GridLayout, s: &Segment, shape: &ProfileShape, eps: f64) -> Vec<bool> {
+        let mut cells = Vec::new();
+        cells_near_ends(grid, s, shape, eps, &mut cells);
+        let mut near = vec![false; grid.cell_count()];
+        for c in cells {
+            near[c as usize] = true;
+        }
+        near
+    }
+
+    fn shape() -> ProfileShape {
+        ProfileShape::new(&crate::scene::Profile {
+            points: vec![
+                DVec2::new(-0.01, 0.0),
+                DVec2::new(0.0, -0.01),
+                DVec2::new(0.01, 0.0),
+            ],
+            facet_materials: vec![None, None],
+        })
+    }
+
+    fn segment(a: DVec2, b: DVec2, start: EndKind, end: EndKind) -> Segment {
+        let dir = (b - a).normalize();
+        Segment {
+            path: 0,
+            a,
+            b,
+            dir,
+            left: dir.perp(),
+            length: (b - a).length(),
+            start: End {
+                kind: start,
+                clip: ClipLine::through(a, dir),
+            },
+            end: End {
+                kind: end,
+                clip: ClipLine::through(b, -dir),
+            },
+            profile: 0,
+            material: 0,
+        }
+    }
+
+    /// Brute force over a dense sampling of each cell: a cell must be flagged where it holds a
+    /// point of the footprint (so that it lists the segment) and a point of the strip within
+    /// the margin of being past an end line, or a point within the cap radius of a round end.
+    fn near_an_end(grid: &GridLayout, s: &Segment, shape: &ProfileShape, margin: f64) -> Vec<bool> {
+        let r = shape.x_min.abs().max(shape.x_max.abs());
+        let in_cap = |p: DVec2| {
+            [(0, &s.start), (1, &s.end)].iter().any(|(w, e)| {
+                e.kind == EndKind::Free(Cap::Round) && (p - s.endpoint(*w)).length() <= r
+            })
+        };
+        let in_strip = |p: DVec2| {
+            let x = s.lateral(p);
+            x >= shape.x_min - margin && x <= shape.x_max + margin
+        };
+        let inside = |p: DVec2| s.start.clip.distance(p) >= 0.0 && s.end.clip.distance(p) >= 0.0;
+        let mut near = vec![false; grid.cell_count()];
+        for j in 0..grid.ny {
+            for i in 0..grid.nx {
+                let (lo, hi) = grid.cell_bounds(i, j, 0.0);
+                let samples = (0..=40)
+                    .flat_map(|a| (0..=40).map(move |b| DVec2::new(a as f64, b as f64) / 40.0))
+                    .map(|f| lo + (hi - lo) * f);
+                let (mut listed, mut by_an_end) = (false, false);
+                for p in samples {
+                    listed |= in_cap(p) || (in_strip(p) && inside(p));
+                    by_an_end |= in_cap(p)
+                        || (in_strip(p)
+                            && (s.start.clip.distance(p) < margin
+                                || s.end.clip.distance(p) < margin));
+                }
+                near[grid.index(i, j)] = listed && by_an_end;
+            }
+        }
+        near
+    }
+
+    #[test]
+    fn every_cell_near_an_end_is_flagged() {
+        let grid = GridLayout::resolve(GridSpec::Fixed { nx: 16, ny: 16 }, DVec2::ONE, None);
+        let shapes = [shape()];
+        let eps = 1e-6;
+        for (k, (a, b, cap)) in [
+            (DVec2::new(0.1, 0.2), DVec2::new(0.9, 0.75), Cap::Round),
+            (DVec2::new(0.5, 0.05), DVec2::new(0.5, 0.95), Cap::Butt),
+            (DVec2::new(0.93, 0.11), DVec2::new(0.07, 0.4), Cap::Butt),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let s = segment(a, b, EndKind::Free(cap), EndKind::Free(cap));
+            let flags = flags(&grid, &s, &shapes[0], eps);
+            let near = near_an_end(&grid, &s, &shapes[0], MARGIN_EPSILONS * eps);
+            for c in 0..grid.cell_count() {
+                if near[c] {
+                    assert!(flags[c], "case {k}: cell {c} is near an end");
+                }
+            }
+            // And the flag stays local: most of the segment's cells are not near an end.
+            let flagged = flags.iter().filter(|&&f| f).count();
+            assert!(flagged < 24, "case {k}: {flagged} cells flagged");
+        }
+    }
+
+    #[test]
+    fn a_line_along_the_segment_flags_its_whole_footprint() {
+        let grid = GridLayout::resolve(GridSpec::Fixed { nx: 8, ny: 8 }, DVec2::ONE, None);
+        let shapes = [shape()];
+        let mut s = segment(
+            DVec2::new(0.1, 0.5),
+            DVec2::new(0.9, 0.5),
+            EndKind::Mitre,
+            EndKind::Mitre,
+        );
+        s.start.clip = ClipLine::through(s.a, s.left);
+        let flags = flags(&grid, &s, &shapes[0], 1e-6);
+        let row: Vec<bool> = (1..7).map(|i| flags[grid.index(i, 4)]).collect();
+        assert!(row.iter().all(|&f| f), "{row:?}");
+    }
+}
