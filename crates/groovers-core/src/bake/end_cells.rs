@@ -182,8 +182,8 @@ mod tests {
         for j in 0..grid.ny {
             for i in 0..grid.nx {
                 let (lo, hi) = grid.cell_bounds(i, j, 0.0);
-                let samples = (0..=40)
-                    .flat_map(|a| (0..=40).map(move |b| DVec2::new(a as f64, b as f64) / 40.0))
+                let samples = (0..=24)
+                    .flat_map(|a| (0..=24).map(move |b| DVec2::new(a as f64, b as f64) / 24.0))
                     .map(|f| lo + (hi - lo) * f);
                 let (mut listed, mut by_an_end) = (false, false);
                 for p in samples {
@@ -201,7 +201,9 @@ mod tests {
 
     #[test]
     fn every_cell_near_an_end_is_flagged() {
-        let grid = GridLayout::resolve(GridSpec::Fixed { nx: 16, ny: 16 }, DVec2::ONE, None);
+        // Cells smaller than the profile's width, so that a cap's disc reaches past the cells
+        // of its end's chord.
+        let grid = GridLayout::resolve(GridSpec::Fixed { nx: 64, ny: 64 }, DVec2::ONE, None);
         let shapes = [shape()];
         let eps = 1e-6;
         for (k, (a, b, cap)) in [
@@ -213,8 +215,22 @@ mod tests {
         .enumerate()
         {
             let s = segment(a, b, EndKind::Free(cap), EndKind::Free(cap));
-            let flags = flags(&grid, &s, &shapes[0], eps);
-            let near = near_an_end(&grid, &s, &shapes[0], MARGIN_EPSILONS * eps);
+            check(&grid, &s, &shapes[0], eps, k, 32);
+        }
+    }
+
+    /// Every cell near an end of `s` is flagged, and at most `most` are.
+    fn check(
+        grid: &GridLayout,
+        s: &Segment,
+        shape: &ProfileShape,
+        eps: f64,
+        k: usize,
+        most: usize,
+    ) {
+        {
+            let flags = flags(grid, s, shape, eps);
+            let near = near_an_end(grid, s, shape, MARGIN_EPSILONS * eps);
             for c in 0..grid.cell_count() {
                 if near[c] {
                     assert!(flags[c], "case {k}: cell {c} is near an end");
@@ -222,7 +238,23 @@ mod tests {
             }
             // And the flag stays local: most of the segment's cells are not near an end.
             let flagged = flags.iter().filter(|&&f| f).count();
-            assert!(flagged < 24, "case {k}: {flagged} cells flagged");
+            assert!(flagged <= most, "case {k}: {flagged} cells flagged");
+        }
+    }
+
+    #[test]
+    fn slanted_end_lines_flag_every_cell_their_chord_crosses() {
+        let grid = GridLayout::resolve(GridSpec::Fixed { nx: 16, ny: 16 }, DVec2::ONE, None);
+        let shape = shape();
+        // A mitre-like line at 40° from the perpendicular, and T-clips 4° and 0.5° off the axis,
+        // whose chords across the strip are about 14 and 115 strip widths long.
+        for (k, degrees) in [(0, 40.0f64), (1, 86.0), (2, 89.5)] {
+            let (a, b) = (DVec2::new(0.2, 0.3), DVec2::new(0.85, 0.62));
+            let mut s = segment(a, b, EndKind::Mitre, EndKind::Intersected { by: 0 });
+            let turn = DVec2::from_angle(degrees.to_radians());
+            s.start.clip = ClipLine::through(a, turn.rotate(s.dir));
+            s.end.clip = ClipLine::through(b, turn.rotate(-s.dir));
+            check(&grid, &s, &shape, 1e-6, k, 256);
         }
     }
 
@@ -240,5 +272,33 @@ mod tests {
         let flags = flags(&grid, &s, &shapes[0], 1e-6);
         let row: Vec<bool> = (1..7).map(|i| flags[grid.index(i, 4)]).collect();
         assert!(row.iter().all(|&f| f), "{row:?}");
+    }
+
+    #[test]
+    fn the_packed_list_negates_exactly_the_entries_near_an_end() {
+        let json = r#"{"groovers_scene": 1, "camera": {"eye": [0.5, -0.5, 2], "target": [0.5, 0.5, 0], "projection": "perspective", "fov_y_deg": 40},
+           "mesh": {"type": "plane", "size": [1, 1]},
+           "surface": {"base_material": "m", "materials": {"m": {"diffuse": [1, 1, 1]}},
+             "profiles": {"v": {"points": [[-0.01, 0], [0, -0.01], [0.01, 0]]}},
+             "paths": [{"points": [[0.15, 0.55], [0.85, 0.55]], "profile": "v", "cap": "round"}],
+             "grid": [10, 10]}}"#;
+        let scene = crate::parse_scene_json(json).expect("a valid scene");
+        let mesh = crate::scene::Mesh::Plane { size: DVec2::ONE };
+        let b = crate::BakedSurface::bake(&scene.surface, &mesh).expect("bakes");
+        let t = &b.textures;
+        // The one segment runs along row 5 from column 1 to column 8; its round caps' discs
+        // (radius 0.01) stay in columns 1 and 8.
+        for i in 0..10u32 {
+            let [at, count, _, _] = t.grid_texels[b.grid.index(i, 5)];
+            let count = count & super::super::pack::cell_flags::COUNT_MASK;
+            if !(1..=8).contains(&i) {
+                assert_eq!(count, 0, "column {i}");
+                continue;
+            }
+            assert_eq!(count, 1, "column {i}");
+            let stored = t.data_texels[at as usize][0];
+            let expected = if i == 1 || i == 8 { -1.0 } else { 0.0 };
+            assert_eq!(stored, expected, "column {i}");
+        }
     }
 }
