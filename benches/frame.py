@@ -20,8 +20,9 @@ Five scenes × two camera distances (far, close) at 1024×1024:
 Methods: groovers; relief mapping of 512² and 2048² maps at 64 linear + 8 binary steps, and
 of the 512² map at 32 + 8 (Bevy's default: "relief 512² (32+8)"); real geometry of 257² and
 1025² vertices; a textured plane. For every method: the median frame time over ``frames``
-frames after warm-up (submission to completion, no readback), the bytes it needs on the GPU
-(textures, geometry), and its error against the tests' ground-truth tracer on a downscaled
+frames after warm-up (submission to completion, no readback; the methods' frames interleaved,
+one of each in turn, so that a change in the machine's load falls on all alike), the bytes it
+needs on the GPU (textures, geometry), and its error against the tests' ground-truth tracer on a downscaled
 frame (position agreement within 1e-3 away from discontinuities, and colour PSNR). Every figure
 is also given as a ratio to groovers in the same run and scene.
 
@@ -292,10 +293,17 @@ def run(*, quick: bool = False, frames: int = 20, warmup: int = 2, size: int = 1
                 small = json.loads(json.dumps(d))
                 truth = groundtruth.trace(small, error_size, error_size)
                 mask = groundtruth.discontinuity_mask(truth, radius=1)
-            for m in methods:
-                prepared = m.prepare(scene)
+            prepared_all = [m.prepare(scene) for m in methods]
+            for m, prepared in zip(methods, prepared_all):
                 m.time(prepared, view, size, size, warmup)
-                times = m.time(prepared, view, size, size, frames)
+            # The methods' frames interleaved, one frame of each in turn, so that a change of
+            # the machine's load during the run falls on all of them alike and the ratios
+            # hold.
+            frame_times: list[list[float]] = [[] for _ in methods]
+            for _ in range(frames):
+                for times, m, prepared in zip(frame_times, methods, prepared_all):
+                    times.extend(m.time(prepared, view, size, size, 1))
+            for m, prepared, times in zip(methods, prepared_all, frame_times):
                 agreement = feature = mean_error = psnr = None
                 if truth is not None and mask is not None:
                     frame = m.render(prepared, view, error_size, error_size)
@@ -350,7 +358,8 @@ def markdown(results: Sequence[Result], meta: dict[str, Any]) -> str:
     a = meta["adapter"]
     lines = [
         f"Measured on {a['name']} ({a['backend']}, {a['device_type']}), {meta['machine']['cpus']} CPU cores, "
-        f"{meta['frame_size'][0]}×{meta['frame_size'][1]}, median of {meta['frames']} frames after warm-up.",
+        f"{meta['frame_size'][0]}×{meta['frame_size'][1]}, median of {meta['frames']} frames after warm-up, "
+        "the methods' frames interleaved.",
         "Error against the ground-truth tracer on a downscaled frame: position agreement within 1e-3 "
         "away from discontinuities (all pixels / pixels showing a feature), mean position error "
         "(texture units), colour PSNR. ×: ratio to groovers in the same run.",
