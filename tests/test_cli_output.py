@@ -191,6 +191,24 @@ def test_a_terminal_gets_a_progress_bar_unless_quiet(
     assert plain.getvalue() == ""
 
 
+def test_the_occlusion_stage_shows_how_much_is_done(
+    tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scene = write_scene(tmp_path, grooved(width=16, height=12))
+    monkeypatch.setattr(cli, "_PROGRESS_DELAY", 0.0)
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    # Enough occlusion work (a few seconds) for the bar's redraws to see it under way.
+    assert main(["bake-maps", str(scene), "-o", str(tmp_path / "maps"), "--resolution", "256",
+                 "--ao-samples", "256", "--maps", "ao"]) == 0
+    drawn = terminal.getvalue()
+    shares = [int(part.split(" %")[0].rsplit(" ", 1)[-1])
+              for part in drawn.split("rays a texel)")[1:] if part.startswith(" ") and " %" in part]
+    assert shares, drawn
+    assert shares == sorted(shares) and all(0 <= p <= 100 for p in shares), shares
+    capsys.readouterr()
+
+
 def test_help_documents_the_exit_codes(capsys: pytest.CaptureFixture[str]) -> None:
     for command in ([], ["render"], ["info"], ["bake-maps"], ["import-svg"], ["text"]):
         with pytest.raises(SystemExit) as e:

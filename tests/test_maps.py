@@ -169,6 +169,17 @@ def test_a_baked_surface_is_taken_as_is() -> None:
         _native.bake_maps(baked, 0, 16)
 
 
+def test_the_occlusion_counts_its_rows_as_they_finish() -> None:
+    baked = groovers.BakedSurface(json.dumps(_v_groove_scene()))
+    rows = _native.WorkCounter()
+    assert (rows.done, rows.total) == (0, 0)
+    _native.bake_maps(baked, 20, 16, 2, None, 0, rows)
+    assert (rows.done, rows.total) == (16, 16)
+    # No occlusion: nothing to count, and a counter used before starts again at 0.
+    _native.bake_maps(baked, 20, 16, 0, None, 0, rows)
+    assert (rows.done, rows.total) == (0, 0)
+
+
 def test_a_bare_surface_is_flat() -> None:
     maps = groovers.bake_maps(_surface_scene([]), 8)
     assert np.all(maps.height == 0) and np.all(maps.material == 0)

@@ -37,6 +37,7 @@ __all__ = [
     "write_map_png",
     "write_exr_y",
     "BakedSurface",
+    "WorkCounter",
     "Renderer",
     "FORMAT_VERSION",
 ]
@@ -149,6 +150,17 @@ class _Maps(TypedDict, total=False):
     ao_distance: float
     ao_seconds: float
 
+@final
+class WorkCounter:
+    """How much of a long native computation is done, readable from another thread while it
+    runs: `done` units of `total` (0 until it has started)."""
+
+    def __new__(cls) -> Self: ...
+    @property
+    def done(self) -> int: ...
+    @property
+    def total(self) -> int: ...
+
 def bake_maps(
     surface: BakedSurface,
     width: int,
@@ -156,6 +168,7 @@ def bake_maps(
     ao_samples: int = 0,
     ao_distance: float | None = None,
     ao_seed: int = 0,
+    ao_progress: WorkCounter | None = None,
 ) -> _Maps:
     """Bake `width` x `height` maps of `surface` on the CPU (GIL released).
 
@@ -163,7 +176,8 @@ def bake_maps(
     +x = +u, +y = +v, green up), "material" (H, W) int32, "materials" (name, diffuse) in index
     order; "slab" (h_min, h_max) of the surface and "seconds" the bake took. With
     `ao_samples` > 0 also "ao" (H, W) float32 (1 = open), "ao_distance" (default 8 x the
-    height range) and "ao_seconds". Row 0 is the top: v = sy - (j + 1/2) * sy / H."""
+    height range) and "ao_seconds". Row 0 is the top: v = sy - (j + 1/2) * sy / H.
+    `ao_progress` counts the occlusion's rows as they finish."""
 
 def write_map_png(
     path: str | os.PathLike[str],

@@ -12,7 +12,7 @@ from __future__ import annotations
 import contextlib
 import shutil
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Final, TextIO
 
 if TYPE_CHECKING:
@@ -51,6 +51,10 @@ class Progress:
     def __init__(self, stages: int, *, enabled: bool, file: TextIO, delay: float = 1.0) -> None:
         self._bar: tqdm[None] | None = None
         self._delay = delay
+        # The current stage's description and share-done measure, read by the redraw thread.
+        self._lock = threading.Lock()
+        self._description = ""
+        self._measure: Callable[[], float | None] | None = None
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if not enabled:
@@ -79,20 +83,39 @@ class Progress:
         while not self._stop.wait(_REDRAW):
             # tqdm draws on update() only; refresh() here keeps the elapsed time moving.
             if self._shown():
+                with self._lock:
+                    measure, description = self._measure, self._description
+                if measure is not None:
+                    share = measure()
+                    if share is not None:
+                        bar.set_description_str(f"{description} {100 * share:.0f} %",
+                                                refresh=False)
                 bar.refresh()
 
     def _shown(self) -> bool:
         return self._bar is not None and self._bar.format_dict["elapsed"] >= self._delay
 
     @contextlib.contextmanager
-    def stage(self, description: str) -> Iterator[None]:
-        """Show `description` while the block runs; count the step when it ends."""
+    def stage(self, description: str,
+              measure: Callable[[], float | None] | None = None) -> Iterator[None]:
+        """Show `description` while the block runs; count the step when it ends.
+
+        `measure`, when given, tells the share of the stage done (0 to 1, or None while it
+        cannot tell), and the bar shows it as a percentage after the description; it is called
+        from the bar's own thread.
+        """
         if self._bar is None:
             yield
             return
+        with self._lock:
+            self._measure, self._description = measure, description
         # Redrawn at once only once the bar shows (before that, tqdm's delay rules).
         self._bar.set_description_str(description, refresh=self._shown())
-        yield
+        try:
+            yield
+        finally:
+            with self._lock:
+                self._measure = None
         self._bar.update(1)
 
     def close(self) -> None:

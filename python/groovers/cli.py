@@ -39,7 +39,8 @@ scene back (or to ``-o``).
 Every output path is checked before any work starts (a known extension, an existing writable
 folder). Successful commands print what they wrote on stdout and nothing on stderr; ``--quiet``
 prints nothing. Work that takes longer than about a second shows a progress bar on stderr when
-stderr is a terminal (never with ``--quiet``).
+stderr is a terminal (never with ``--quiet``); ``bake-maps`` shows the share of its ambient
+occlusion done.
 
 Exit status (also in ``groovers --help``): see :data:`EXIT_STATUS`.
 """
@@ -56,6 +57,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, Final, NoReturn
 
+from groovers import _native
 from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
@@ -66,9 +68,9 @@ from groovers.maps import (
     MAX_AO_SAMPLES,
     MAX_MAP_SIZE,
     NORMAL_CONVENTIONS,
-    bake_maps,
     map_files,
 )
+from groovers.maps import _bake_maps as _bake_maps_counted
 from groovers.scene import (
     Camera,
     DirectionalLight,
@@ -613,10 +615,16 @@ def _bake_maps(args: argparse.Namespace) -> int:
         with progress.stage(f"reading {args.scene}"):
             scene = _load(args.scene)
         what = f"baking maps (occlusion: {args.ao_samples} rays a texel)" if ao else "baking maps"
-        with progress.stage(what):
+        ao_rows = _native.WorkCounter()
+
+        def share() -> float | None:
+            return ao_rows.done / ao_rows.total if ao_rows.total else None
+
+        with progress.stage(what, measure=share):
             try:
-                maps = bake_maps(scene, args.resolution, ao_samples=args.ao_samples if ao else 0,
-                                 ao_distance=args.ao_distance)
+                maps = _bake_maps_counted(scene, args.resolution,
+                                          ao_samples=args.ao_samples if ao else 0,
+                                          ao_distance=args.ao_distance, ao_progress=ao_rows)
             except (SceneError, ValueError) as e:
                 raise _Failure(f"{args.scene}: {e}", 2) from None
             except GrooversError as e:

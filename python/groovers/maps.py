@@ -710,6 +710,21 @@ def bake_maps(
     >>> float(maps.ao.min()) < 1.0 == float(maps.ao.max())
     True
     """
+    return _bake_maps(scene, resolution, ao_samples=ao_samples, ao_distance=ao_distance,
+                      ao_seed=ao_seed)
+
+
+def _bake_maps(
+    scene: SceneLike | BakedSurface,
+    resolution: int | Sequence[int],
+    *,
+    ao_samples: int,
+    ao_distance: float | None,
+    ao_seed: int = 0,
+    ao_progress: _native.WorkCounter | None = None,
+) -> Maps:
+    """:func:`bake_maps`, with the occlusion's finished rows counted in `ao_progress` while it
+    runs (the command line's progress bar reads it from its own thread)."""
     _check_resolution(resolution)
     samples = _ao_samples(ao_samples)
     distance = None
@@ -719,7 +734,7 @@ def bake_maps(
             raise ValueError(f"ao_distance must be a positive finite number, got {ao_distance!r}")
     surface = scene if isinstance(scene, BakedSurface) else _baked(_scene(scene))
     w, h = _resolution(surface, resolution)
-    result = _native.bake_maps(surface, w, h, samples, distance, int(ao_seed))
+    result = _native.bake_maps(surface, w, h, samples, distance, int(ao_seed), ao_progress)
     lo, hi = result["slab"]
     seconds = result["seconds"] + result.get("ao_seconds", 0.0)
     return Maps(

@@ -16,6 +16,7 @@ use crate::cpu::ray::{RayScratch, first_hit};
 use crate::maps::Maps;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// How an ambient-occlusion map is sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,8 +85,14 @@ pub fn direction(normal: DVec3, texel: u64, k: u32, n: u32, seed: u64) -> DVec3 
 /// maps, 1 where every ray is open, rows in parallel.
 ///
 /// A ray starts 4 ε above the texel's top surface along its normal (ε: the bake's tolerance),
-/// so that it does not meet the surface it leaves.
-pub fn bake_occlusion(baked: &BakedSurface, maps: &Maps, options: &AoOptions) -> Vec<f32> {
+/// so that it does not meet the surface it leaves. `rows_done` counts the rows finished, for a
+/// progress display that reads it from another thread.
+pub fn bake_occlusion(
+    baked: &BakedSurface,
+    maps: &Maps,
+    options: &AoOptions,
+    rows_done: &AtomicUsize,
+) -> Vec<f32> {
     let (w, h) = (maps.width as usize, maps.height as usize);
     let n = options.samples.max(1);
     let extent = baked.grid.extent;
@@ -109,6 +116,7 @@ pub fn bake_occlusion(baked: &BakedSurface, maps: &Maps, options: &AoOptions) ->
                     .count();
                 *value = (open as f64 / n as f64) as f32;
             }
+            rows_done.fetch_add(1, Ordering::Relaxed);
         });
     out
 }
@@ -163,7 +171,9 @@ mod tests {
             max_distance: 100.0,
             seed: 1,
         };
-        let ao = bake_occlusion(&b, &maps, &options);
+        let rows = AtomicUsize::new(0);
+        let ao = bake_occlusion(&b, &maps, &options, &rows);
+        assert_eq!(rows.into_inner(), maps.height as usize);
         // Row 31's centre is v = 1 − 31.5/64 = 0.5078: 0.0078 off the centre line, well
         // inside the 0.04-wide floor; the closed form for an off-centre point sums both walls:
         // ½ (a₁/√(a₁² + d²) + a₂/√(a₂² + d²)).

@@ -41,6 +41,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<scene::Surface>()?;
     m.add_class::<surface::BakedSurface>()?;
+    m.add_class::<maps::WorkCounter>()?;
     m.add_class::<renderer::Renderer>()?;
     #[cfg(feature = "baselines")]
     baselines::register(m)?;

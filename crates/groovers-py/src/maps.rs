@@ -11,6 +11,8 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// The largest width or height of a map (groovers.maps.MAX_MAP_SIZE: 2 GiB of arrays).
@@ -32,13 +34,47 @@ fn check_size(name: &str, n: u32) -> PyResult<()> {
     Ok(())
 }
 
+/// How much of a long native computation is done, readable from another thread while it runs
+/// (the command line's progress bar polls it): a count of finished units out of `total`.
+#[pyclass(frozen, module = "groovers._native")]
+pub struct WorkCounter {
+    done: Arc<AtomicUsize>,
+    total: Arc<AtomicUsize>,
+}
+
+#[pymethods]
+impl WorkCounter {
+    /// A counter at 0 of 0.
+    #[new]
+    fn new() -> Self {
+        Self {
+            done: Arc::new(AtomicUsize::new(0)),
+            total: Arc::new(AtomicUsize::new(0)),
+        }
+    }
+
+    /// The units finished so far.
+    #[getter]
+    fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+
+    /// The units the computation has (0 until it has started).
+    #[getter]
+    fn total(&self) -> usize {
+        self.total.load(Ordering::Relaxed)
+    }
+}
+
 /// Bakes `width × height` maps of `surface`: "height" (H, W) float32, "normal" (H, W, 3)
 /// float32 (tangent space, OpenGL: +y = +v), "material" (H, W) int32, "materials" (the names
 /// and diffuse colours in index order), "slab" (h_min, h_max) and "seconds"; with
 /// `ao_samples` > 0 also "ao" (H, W) float32, "ao_distance" and "ao_seconds". Row 0 is the top
-/// (v = sy); the GIL is released while baking.
+/// (v = sy); the GIL is released while baking. `ao_progress` counts the occlusion's rows.
 #[pyfunction]
-#[pyo3(signature = (surface, width, height, ao_samples = 0, ao_distance = None, ao_seed = 0))]
+#[pyo3(signature = (surface, width, height, ao_samples = 0, ao_distance = None, ao_seed = 0, ao_progress = None))]
+// The Python signature's parameters, one for one.
+#[allow(clippy::too_many_arguments)]
 pub fn bake_maps<'py>(
     py: Python<'py>,
     surface: &BakedSurface,
@@ -47,6 +83,7 @@ pub fn bake_maps<'py>(
     ao_samples: u32,
     ao_distance: Option<f64>,
     ao_seed: u64,
+    ao_progress: Option<&WorkCounter>,
 ) -> PyResult<Bound<'py, PyDict>> {
     check_size("width", width)?;
     check_size("height", height)?;
@@ -62,6 +99,14 @@ pub fn bake_maps<'py>(
             "ao_distance must be a positive finite number, got {distance}"
         )));
     }
+    let rows_done = ao_progress.map_or_else(|| Arc::new(AtomicUsize::new(0)), |c| c.done.clone());
+    if let Some(c) = ao_progress {
+        c.done.store(0, Ordering::Relaxed);
+        c.total.store(
+            if ao_samples > 0 { height as usize } else { 0 },
+            Ordering::Relaxed,
+        );
+    }
     let (maps, seconds, ao) = py.detach(|| {
         let started = Instant::now();
         let maps = groovers_core::maps::bake_maps(&baked, &scene_surface, width, height);
@@ -73,7 +118,7 @@ pub fn bake_maps<'py>(
                 max_distance: distance,
                 seed: ao_seed,
             };
-            let ao = bake_occlusion(&baked, &maps, &options);
+            let ao = bake_occlusion(&baked, &maps, &options, &rows_done);
             (ao, started.elapsed().as_secs_f64())
         });
         let normals: Vec<f32> = maps.normals.iter().flatten().copied().collect();
