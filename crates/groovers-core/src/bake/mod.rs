@@ -7,6 +7,9 @@ pub mod cells;
 pub mod occupancy;
 pub mod pack;
 
+#[cfg(test)]
+mod golden;
+
 use crate::geometry::cell_lists::CellLists;
 use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
