@@ -89,7 +89,7 @@ fn digest(baked: &BakedSurface) -> u64 {
     d.0
 }
 
-fn surface(paths: Vec<PathFeature>, grid: GridSpec) -> Surface {
+pub(super) fn surface(paths: Vec<PathFeature>, grid: GridSpec) -> Surface {
     let material = |d: f64| Material {
         diffuse: glam::DVec3::splat(d),
         specular: glam::DVec3::ZERO,
@@ -153,7 +153,7 @@ fn path(rng: &mut StdRng, points: Vec<DVec2>, closed: bool) -> PathFeature {
 }
 
 /// Straight scratches over [0, side]², as the benches' workload.
-fn scratches(n: usize, seed: u64, side: f64) -> Vec<PathFeature> {
+pub(super) fn scratches(n: usize, seed: u64, side: f64) -> Vec<PathFeature> {
     let mut rng = StdRng::seed_from_u64(seed);
     (0..n)
         .map(|_| {
@@ -171,7 +171,7 @@ fn scratches(n: usize, seed: u64, side: f64) -> Vec<PathFeature> {
 
 /// Polylines with joins, closed paths, ends on other paths' endpoints (within ε and not) and
 /// ends inside other paths' strips (T-junctions), a little beyond the unit square.
-fn polylines(n: usize, seed: u64) -> Vec<PathFeature> {
+pub(super) fn polylines(n: usize, seed: u64) -> Vec<PathFeature> {
     let mut rng = StdRng::seed_from_u64(seed);
     let mut out: Vec<PathFeature> = Vec::new();
     for _ in 0..n {
@@ -208,7 +208,7 @@ fn polylines(n: usize, seed: u64) -> Vec<PathFeature> {
 
 /// A running-bond brick wall over the unit square: every vertical joint ends in two
 /// T-junctions on the horizontal ones.
-fn brick_wall(courses: usize, per_course: usize) -> Vec<PathFeature> {
+pub(super) fn brick_wall(courses: usize, per_course: usize) -> Vec<PathFeature> {
     let mut rng = StdRng::seed_from_u64(0);
     let (w, h) = (1.0 / per_course as f64, 1.0 / courses as f64);
     let mut paths = Vec::new();

@@ -16,6 +16,7 @@ use crate::geometry::profile::ProfileShape;
 use crate::geometry::segments::{Segment, build_segments};
 use crate::scene::{Mesh, Surface};
 use pack::{PackError, PackedTextures};
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// A surface baked into textures, ready to upload.
@@ -58,13 +59,15 @@ pub struct BakeStats {
 /// The grid a bake of `surface` on `mesh` uses: `surface.grid` as given, or for "auto" cells
 /// about the mean feature width (shared with [`crate::limits`], which checks it first).
 pub fn layout_for(surface: &Surface, mesh: &Mesh) -> GridLayout {
+    // Each profile's width derived once, then summed per path in path order, as the mean
+    // has always been (so the grid does not move).
+    let widths: Vec<f64> = surface
+        .profiles
+        .iter()
+        .map(|(_, p)| ProfileShape::new(p).width())
+        .collect();
     let mean_width = (!surface.paths.is_empty()).then(|| {
-        surface
-            .paths
-            .iter()
-            .map(|p| ProfileShape::new(&surface.profiles[p.profile].1).width())
-            .sum::<f64>()
-            / surface.paths.len() as f64
+        surface.paths.iter().map(|p| widths[p.profile]).sum::<f64>() / surface.paths.len() as f64
     });
     GridLayout::resolve(surface.grid, mesh.uv_extent(), mean_width)
 }
@@ -103,18 +106,27 @@ impl BakedSurface {
             epsilon,
         )?;
 
-        let lengths: Vec<usize> = (0..grid.cell_count())
+        // (non-empty cells, longest list, entries): integer counts, so any order sums alike.
+        let (nonempty, longest, entries) = (0..grid.cell_count())
+            .into_par_iter()
             .map(|c| lists.cell(c).len())
             .filter(|&n| n > 0)
-            .collect();
+            .fold(
+                || (0usize, 0usize, 0usize),
+                |(k, m, t), n| (k + 1, m.max(n), t + n),
+            )
+            .reduce(
+                || (0, 0, 0),
+                |(k, m, t), (k2, m2, t2)| (k + k2, m.max(m2), t + t2),
+            );
         let stats = BakeStats {
             segments: segments.len(),
-            nonempty_cells: lengths.len(),
-            longest_list: lengths.iter().copied().max().unwrap_or(0),
-            mean_list: if lengths.is_empty() {
+            nonempty_cells: nonempty,
+            longest_list: longest,
+            mean_list: if nonempty == 0 {
                 0.0
             } else {
-                lengths.iter().sum::<usize>() as f64 / lengths.len() as f64
+                entries as f64 / nonempty as f64
             },
             seconds: started.elapsed().as_secs_f64(),
         };

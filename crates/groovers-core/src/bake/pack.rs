@@ -6,6 +6,7 @@ use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
 use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::{Cap, Surface};
+use rayon::prelude::*;
 
 /// Version of the packed layout; bump on any change to it.
 pub const FORMAT_VERSION: u32 = 2;
@@ -135,47 +136,71 @@ pub fn pack(
         ]);
     }
 
+    // Segments and cell lists take nearly all the texels; both are filled in parallel, into
+    // texels allocated at once.
     let segments_offset = data.len();
-    for s in segments {
-        data.push([s.a.x as f32, s.a.y as f32, s.dir.x as f32, s.dir.y as f32]);
-        data.push([
-            s.length as f32,
-            profile_offsets[s.profile],
-            s.material as f32,
-            s.path as f32,
-        ]);
-        for end in [&s.start, &s.end] {
-            let kind = match end.kind {
-                EndKind::Free(Cap::Butt) => end_kind::BUTT,
-                EndKind::Free(Cap::Round) => end_kind::ROUND,
-                EndKind::Mitre => end_kind::MITRE,
-                EndKind::Intersected { .. } => end_kind::INTERSECTED,
-            };
-            data.push([
-                end.clip.normal.x as f32,
-                end.clip.normal.y as f32,
-                end.clip.offset as f32,
-                kind,
-            ]);
-        }
-    }
+    data.resize(
+        segments_offset + SEGMENT_TEXELS as usize * segments.len(),
+        [0.0; 4],
+    );
+    data[segments_offset..]
+        .par_chunks_mut(SEGMENT_TEXELS as usize)
+        .zip(segments.par_iter())
+        .for_each(|(texels, s)| texels.copy_from_slice(&segment_texels(s, &profile_offsets)));
 
     // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding.
     let lists_offset = data.len();
-    let mut grid_texels = Vec::with_capacity(grid.cell_count());
-    for (c, &(h_max, h_min)) in cell_heights.iter().enumerate() {
-        let items = lists.cell(c);
-        let offset = if items.is_empty() {
-            0
-        } else {
-            data.len() as u32
-        };
-        push_packed(&mut data, items.iter().map(|&k| k as f32));
-        let count = items.len() as u32 | cell_flag_bits[c];
-        grid_texels.push([offset, count, h_max.to_bits(), h_min.to_bits()]);
+    let cells = grid.cell_count();
+    let list_texels = |c: usize| lists.cell(c).len().div_ceil(4);
+    // Per block of cells, where its texels start (blocks so that the serial scan is short).
+    let blocks = cells.div_ceil(LIST_BLOCK);
+    let block_texels: Vec<usize> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells))
+                .map(list_texels)
+                .sum()
+        })
+        .collect();
+    let total: usize = block_texels.iter().sum();
+    data.resize(lists_offset + total, [-1.0; 4]);
+    let mut pieces = Vec::with_capacity(blocks);
+    {
+        let mut rest = &mut data[lists_offset..];
+        let mut start = lists_offset;
+        for (b, &n) in block_texels.iter().enumerate() {
+            let (piece, r) = rest.split_at_mut(n);
+            pieces.push((b, start, piece));
+            rest = r;
+            start += n;
+        }
     }
+    let grid_texels: Vec<[u32; 4]> = pieces
+        .into_par_iter()
+        .flat_map_iter(|(b, start, piece)| {
+            let mut at = 0usize;
+            (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells)).map(move |c| {
+                let items = lists.cell(c);
+                let offset = if items.is_empty() {
+                    0
+                } else {
+                    (start + at) as u32
+                };
+                for (texel, four) in piece[at..].iter_mut().zip(items.chunks(4)) {
+                    for (channel, &k) in texel.iter_mut().zip(four) {
+                        *channel = k as f32;
+                    }
+                }
+                at += items.len().div_ceil(4);
+                let (h_max, h_min) = cell_heights[c];
+                let count = items.len() as u32 | cell_flag_bits[c];
+                [offset, count, h_max.to_bits(), h_min.to_bits()]
+            })
+        })
+        .collect();
 
-    let longest = (0..grid.cell_count())
+    let longest = (0..cells)
+        .into_par_iter()
         .map(|c| lists.cell(c).len())
         .max()
         .unwrap_or(0);
@@ -219,6 +244,39 @@ pub fn pack(
     })
 }
 
+/// Cells per block of the list packing: each block is filled by one task.
+const LIST_BLOCK: usize = 4096;
+
+/// The texels of a segment's record: start and direction; length, profile offset, material
+/// and path; the two ends' clip lines and kinds.
+fn segment_texels(s: &Segment, profile_offsets: &[f32]) -> [[f32; 4]; SEGMENT_TEXELS as usize] {
+    let end = |end: &crate::geometry::segments::End| {
+        let kind = match end.kind {
+            EndKind::Free(Cap::Butt) => end_kind::BUTT,
+            EndKind::Free(Cap::Round) => end_kind::ROUND,
+            EndKind::Mitre => end_kind::MITRE,
+            EndKind::Intersected { .. } => end_kind::INTERSECTED,
+        };
+        [
+            end.clip.normal.x as f32,
+            end.clip.normal.y as f32,
+            end.clip.offset as f32,
+            kind,
+        ]
+    };
+    [
+        [s.a.x as f32, s.a.y as f32, s.dir.x as f32, s.dir.y as f32],
+        [
+            s.length as f32,
+            profile_offsets[s.profile],
+            s.material as f32,
+            s.path as f32,
+        ],
+        end(&s.start),
+        end(&s.end),
+    ]
+}
+
 /// Appends `values` four to a texel, padding the last texel with −1.
 fn push_packed(data: &mut Vec<[f32; 4]>, values: impl Iterator<Item = f32>) {
     let mut texel = [-1.0f32; 4];
@@ -234,5 +292,201 @@ fn push_packed(data: &mut Vec<[f32; 4]>, values: impl Iterator<Item = f32>) {
     }
     if filled > 0 {
         data.push(texel);
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod reference {
+    //! The packing as it was before it was parallel, to test against.
+
+    use super::*;
+
+    /// Packs segments, cell lists, profiles and materials.
+    // Each argument is one product of the bake's earlier stages; a struct of them would only
+    // rename the call.
+    #[allow(clippy::too_many_arguments)]
+    pub fn pack(
+        surface: &Surface,
+        grid: &GridLayout,
+        segments: &[Segment],
+        shapes: &[ProfileShape],
+        lists: &CellLists,
+        cell_heights: &[(f32, f32)],
+        cell_flag_bits: &[u32],
+        slab: (f64, f64),
+        epsilon: f64,
+    ) -> Result<PackedTextures, PackError> {
+        let mut data: Vec<[f32; 4]> = vec![[0.0; 4]; HEADER_TEXELS as usize];
+
+        // Profiles first: segments refer to their offsets.
+        let profiles_offset = data.len();
+        let mut profile_offsets = Vec::with_capacity(shapes.len());
+        for (shape, (_, profile)) in shapes.iter().zip(&surface.profiles) {
+            profile_offsets.push(data.len() as f32);
+            let n = shape.points.len();
+            data.push([
+                n as f32,
+                shape.opening.len() as f32,
+                shape.x_min as f32,
+                shape.x_max as f32,
+            ]);
+            data.push([shape.y_min as f32, shape.y_max as f32, 0.0, 0.0]);
+            push_packed(
+                &mut data,
+                shape.points.iter().flat_map(|p| [p.x as f32, p.y as f32]),
+            );
+            push_packed(
+                &mut data,
+                shape
+                    .opening
+                    .iter()
+                    .flat_map(|&(lo, hi)| [lo as f32, hi as f32]),
+            );
+            push_packed(
+                &mut data,
+                profile
+                    .facet_materials
+                    .iter()
+                    .map(|m| m.map_or(-1.0, |i| i as f32)),
+            );
+        }
+
+        let materials_offset = data.len();
+        for (_, m) in &surface.materials {
+            data.push([
+                m.diffuse.x as f32,
+                m.diffuse.y as f32,
+                m.diffuse.z as f32,
+                m.shininess as f32,
+            ]);
+            data.push([
+                m.specular.x as f32,
+                m.specular.y as f32,
+                m.specular.z as f32,
+                0.0,
+            ]);
+        }
+
+        let segments_offset = data.len();
+        for s in segments {
+            data.push([s.a.x as f32, s.a.y as f32, s.dir.x as f32, s.dir.y as f32]);
+            data.push([
+                s.length as f32,
+                profile_offsets[s.profile],
+                s.material as f32,
+                s.path as f32,
+            ]);
+            for end in [&s.start, &s.end] {
+                let kind = match end.kind {
+                    EndKind::Free(Cap::Butt) => end_kind::BUTT,
+                    EndKind::Free(Cap::Round) => end_kind::ROUND,
+                    EndKind::Mitre => end_kind::MITRE,
+                    EndKind::Intersected { .. } => end_kind::INTERSECTED,
+                };
+                data.push([
+                    end.clip.normal.x as f32,
+                    end.clip.normal.y as f32,
+                    end.clip.offset as f32,
+                    kind,
+                ]);
+            }
+        }
+
+        // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding.
+        let lists_offset = data.len();
+        let mut grid_texels = Vec::with_capacity(grid.cell_count());
+        for (c, &(h_max, h_min)) in cell_heights.iter().enumerate() {
+            let items = lists.cell(c);
+            let offset = if items.is_empty() {
+                0
+            } else {
+                data.len() as u32
+            };
+            push_packed(&mut data, items.iter().map(|&k| k as f32));
+            let count = items.len() as u32 | cell_flag_bits[c];
+            grid_texels.push([offset, count, h_max.to_bits(), h_min.to_bits()]);
+        }
+
+        let longest = (0..grid.cell_count())
+            .map(|c| lists.cell(c).len())
+            .max()
+            .unwrap_or(0);
+        if data.len() >= MAX_FLOAT_INDEX as usize || longest > cell_flags::COUNT_MASK as usize {
+            return Err(PackError::TooLarge(data.len()));
+        }
+        data[0] = [
+            FORMAT_VERSION as f32,
+            segments.len() as f32,
+            shapes.len() as f32,
+            surface.materials.len() as f32,
+        ];
+        data[1] = [
+            segments_offset as f32,
+            profiles_offset as f32,
+            materials_offset as f32,
+            lists_offset as f32,
+        ];
+        data[2] = [
+            grid.nx as f32,
+            grid.ny as f32,
+            grid.cell.x as f32,
+            grid.cell.y as f32,
+        ];
+        data[3] = [
+            grid.extent.x as f32,
+            grid.extent.y as f32,
+            slab.0 as f32,
+            slab.1 as f32,
+        ];
+        data[4] = [surface.base_material as f32, epsilon as f32, 0.0, 0.0];
+
+        let data_width = DATA_TEXTURE_WIDTH;
+        let data_height = (data.len() as u32).div_ceil(data_width);
+        data.resize((data_width * data_height) as usize, [0.0; 4]);
+        Ok(PackedTextures {
+            grid_texels,
+            data_texels: data,
+            data_width,
+            data_height,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bake::BakedSurface;
+    use crate::bake::cells;
+    use crate::bake::golden::{brick_wall, polylines, scratches, surface};
+    use crate::scene::{GridSpec, Mesh};
+
+    /// The parallel packing gives the serial one's textures on random bakes (more cells than
+    /// a block holds, empty cells between full ones).
+    #[test]
+    fn parallel_packing_matches_the_serial_one() {
+        let mesh = Mesh::Plane {
+            size: glam::DVec2::ONE,
+        };
+        for s in [
+            surface(scratches(5000, 11, 1.0), GridSpec::Auto),
+            surface(polylines(1500, 12), GridSpec::Fixed { nx: 97, ny: 61 }),
+            surface(brick_wall(10, 10), GridSpec::Auto),
+            surface(Vec::new(), GridSpec::Auto),
+        ] {
+            let baked = BakedSurface::bake(&s, &mesh).expect("bakes");
+            let c = cells::rasterise(&baked.grid, &baked.segments, &baked.shapes, baked.epsilon);
+            let expected = reference::pack(
+                &s,
+                &baked.grid,
+                &baked.segments,
+                &baked.shapes,
+                &c.lists,
+                &c.heights,
+                &c.flags,
+                baked.slab,
+                baked.epsilon,
+            );
+            assert_eq!(Ok(baked.textures), expected);
+        }
     }
 }

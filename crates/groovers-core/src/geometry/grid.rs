@@ -5,7 +5,7 @@
 //! a footprint that ends exactly on a cell line appear in both cells, so rounding in the
 //! shader's cell walk can never drop a wall that lies on it.
 
-use super::clip::{CapSector, ClipLine, bounds, clip_polygon, sector_meets_rect};
+use super::clip::{CapSector, ClipLine, bounds, clipped_x_range, sector_meets_rect};
 use crate::scene::GridSpec;
 use glam::DVec2;
 
@@ -84,7 +84,8 @@ impl GridLayout {
     /// ascending.
     ///
     /// Row by row: the polygon clipped to the row's band is convex, so the cells it touches in
-    /// that row are exactly those whose x-range meets the clipped polygon's x-range.
+    /// that row are exactly those whose x-range meets the clipped polygon's x-range (found
+    /// without building the clipped polygon, see [`clipped_x_range`]).
     pub fn polygon_spans(&self, polygon: &[DVec2], eps: f64, mut emit: impl FnMut(u32, u32, u32)) {
         if polygon.is_empty() {
             return;
@@ -93,25 +94,20 @@ impl GridLayout {
         for j in self.rows(lo, hi, eps) {
             let band_lo = j as f64 * self.cell.y - eps;
             let band_hi = (j + 1) as f64 * self.cell.y + eps;
-            let clipped = clip_polygon(
+            let Some((a, b)) = clipped_x_range(
                 polygon,
                 &ClipLine {
                     normal: DVec2::Y,
                     offset: band_lo,
                 },
-            );
-            let clipped = clip_polygon(
-                &clipped,
                 &ClipLine {
                     normal: -DVec2::Y,
                     offset: -band_hi,
                 },
-            );
-            if clipped.is_empty() {
+            ) else {
                 continue;
-            }
-            let (a, b) = bounds(&clipped);
-            let columns = self.columns(a.x, b.x, eps);
+            };
+            let columns = self.columns(a, b, eps);
             if !columns.is_empty() {
                 emit(j as u32, *columns.start() as u32, *columns.end() as u32);
             }
@@ -152,6 +148,53 @@ impl GridLayout {
 }
 
 #[cfg(test)]
+pub(crate) mod reference {
+    //! The rasterisation as it was before its clips were streamed, to test against.
+
+    use super::*;
+    use crate::geometry::clip::reference::clip_polygon;
+
+    /// [`GridLayout::polygon_spans`] with both clips of each row built as polygons.
+    pub fn polygon_spans(
+        grid: &GridLayout,
+        polygon: &[DVec2],
+        eps: f64,
+        mut emit: impl FnMut(u32, u32, u32),
+    ) {
+        if polygon.is_empty() {
+            return;
+        }
+        let (lo, hi) = bounds(polygon);
+        for j in grid.rows(lo, hi, eps) {
+            let band_lo = j as f64 * grid.cell.y - eps;
+            let band_hi = (j + 1) as f64 * grid.cell.y + eps;
+            let clipped = clip_polygon(
+                polygon,
+                &ClipLine {
+                    normal: DVec2::Y,
+                    offset: band_lo,
+                },
+            );
+            let clipped = clip_polygon(
+                &clipped,
+                &ClipLine {
+                    normal: -DVec2::Y,
+                    offset: -band_hi,
+                },
+            );
+            if clipped.is_empty() {
+                continue;
+            }
+            let (a, b) = bounds(&clipped);
+            let columns = grid.columns(a.x, b.x, eps);
+            if !columns.is_empty() {
+                emit(j as u32, *columns.start() as u32, *columns.end() as u32);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -179,5 +222,53 @@ mod tests {
         assert_eq!((g.nx, g.ny), (20, 10));
         let g = GridLayout::resolve(GridSpec::Auto, DVec2::new(2.0, 1.0), None);
         assert_eq!((g.nx, g.ny), (1, 1));
+    }
+
+    /// The streamed rasterisation gives the built one's runs on random footprints-like
+    /// polygons (thin rotated strips, cut by random lines) over random grids, with and without ε.
+    #[test]
+    fn polygon_spans_match_the_built_clips() {
+        use crate::geometry::clip::clip_polygon;
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(5);
+        for round in 0..20_000 {
+            let grid = GridLayout::resolve(
+                GridSpec::Fixed {
+                    nx: rng.random_range(1..60),
+                    ny: rng.random_range(1..60),
+                },
+                DVec2::new(rng.random_range(0.5..2.0), rng.random_range(0.5..2.0)),
+                None,
+            );
+            let a = DVec2::new(rng.random_range(-0.2..2.2), rng.random_range(-0.2..2.2));
+            let d = DVec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize_or(DVec2::X);
+            let (l, w) = (rng.random_range(0.0..0.6), rng.random_range(0.0..0.1));
+            let mut polygon: crate::geometry::clip::Polygon = [
+                a - d.perp() * w,
+                a + d * l - d.perp() * w,
+                a + d * l + d.perp() * w,
+                a + d.perp() * w,
+            ]
+            .into_iter()
+            .collect();
+            for _ in 0..rng.random_range(0..3) {
+                let n = DVec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                    .normalize_or(DVec2::Y);
+                let through = a + d * rng.random_range(-0.1..0.7);
+                polygon = clip_polygon(&polygon, &ClipLine::through(through, n));
+            }
+            // Polygons on cell lines, where ε decides.
+            if round % 5 == 0 {
+                for p in &mut polygon {
+                    *p = (*p / grid.cell).round() * grid.cell;
+                }
+            }
+            let eps = [0.0, 1e-6, 1e-3][round % 3];
+            let (mut got, mut expected) = (Vec::new(), Vec::new());
+            grid.polygon_spans(&polygon, eps, |j, lo, hi| got.push((j, lo, hi)));
+            reference::polygon_spans(&grid, &polygon, eps, |j, lo, hi| expected.push((j, lo, hi)));
+            assert_eq!(got, expected, "round {round}");
+        }
     }
 }
