@@ -110,92 +110,126 @@ pub fn mitre_bisector(d1: DVec2, d2: DVec2) -> Option<DVec2> {
 /// ends, then free ends. `epsilon` is the ε of docs/semantics.md; `strips[p]` the lateral extent
 /// (x_min, x_max) of profile p.
 pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) -> Vec<Segment> {
-    let mut segs = Vec::new();
     // Per path: its segment index range.
     let mut ranges = Vec::with_capacity(surface.paths.len());
-    for (path_index, path) in surface.paths.iter().enumerate() {
+    let mut total = 0;
+    for path in &surface.paths {
         let n = path.points.len();
         let count = if path.closed { n } else { n - 1 };
-        let first = segs.len();
-        for k in 0..count {
-            let (a, b) = (path.points[k], path.points[(k + 1) % n]);
-            let length = a.distance(b);
-            let dir = (b - a) / length;
-            let free = EndKind::Free(path.cap);
-            segs.push(Segment {
-                path: path_index,
-                a,
-                b,
-                dir,
-                left: dir.perp(),
-                length,
-                start: End {
-                    kind: free,
-                    clip: ClipLine::through(a, dir),
-                },
-                end: End {
-                    kind: free,
-                    clip: ClipLine::through(b, -dir),
-                },
-                profile: path.profile,
-                material: path.material,
-            });
-        }
-        ranges.push(first..segs.len());
+        ranges.push(total..total + count);
+        total += count;
     }
+    let mut segs: Vec<Segment> = surface
+        .paths
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(path_index, path)| {
+            let n = path.points.len();
+            let count = if path.closed { n } else { n - 1 };
+            (0..count).map(move |k| {
+                let (a, b) = (path.points[k], path.points[(k + 1) % n]);
+                let length = a.distance(b);
+                let dir = (b - a) / length;
+                let free = EndKind::Free(path.cap);
+                Segment {
+                    path: path_index,
+                    a,
+                    b,
+                    dir,
+                    left: dir.perp(),
+                    length,
+                    start: End {
+                        kind: free,
+                        clip: ClipLine::through(a, dir),
+                    },
+                    end: End {
+                        kind: free,
+                        clip: ClipLine::through(b, -dir),
+                    },
+                    profile: path.profile,
+                    material: path.material,
+                }
+            })
+        })
+        .collect();
     // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
     // reach `pending` below.
-    // Per path, its free endpoints (T-junctions must lie farther than ε from them).
-    let mut free_points: Vec<(usize, DVec2)> = Vec::new();
+    // Per path, its free endpoints (T-junctions must lie farther than ε from them), in any
+    // order (they are only ever searched).
 
-    // Joins at interior vertices, and at every vertex of a closed path.
-    for (path, range) in surface.paths.iter().zip(&ranges) {
-        let count = range.len();
-        let joins = if path.closed { count } else { count - 1 };
-        for k in 0..joins {
-            let (i, o) = (range.start + k, range.start + (k + 1) % count);
-            let vertex = segs[i].b;
-            if !join(&mut segs, (i, 1), (o, 0), vertex) {
-                free_points.push((segs[i].path, vertex));
+    // Joins at interior vertices, and at every vertex of a closed path: each path's own
+    // segments only, so paths are joined in parallel, each on its own slice.
+    let mut slices = Vec::with_capacity(surface.paths.len());
+    {
+        let mut rest = &mut segs[..];
+        for (path, range) in surface.paths.iter().zip(&ranges) {
+            let (mine, r) = rest.split_at_mut(range.len());
+            if range.len() > 1 || path.closed {
+                slices.push((path.closed, mine));
             }
+            rest = r;
         }
     }
+    let mut free_points: Vec<(usize, DVec2)> = slices
+        .into_par_iter()
+        .flat_map_iter(|(closed, mine)| {
+            let count = mine.len();
+            let joins = if closed { count } else { count - 1 };
+            let mut failed = Vec::new();
+            for k in 0..joins {
+                let (i, o) = (k, (k + 1) % count);
+                let vertex = mine[i].b;
+                if !join(mine, (i, 1), (o, 0), vertex) {
+                    failed.push((mine[i].path, vertex));
+                }
+            }
+            failed
+        })
+        .collect();
 
     // Joins where exactly two open-path endpoints coincide within ε.
-    let mut endpoints: Vec<(usize, usize)> = Vec::new();
-    for (path, range) in surface.paths.iter().zip(&ranges) {
-        if !path.closed {
-            endpoints.push((range.start, 0));
-            endpoints.push((range.end - 1, 1));
-        }
-    }
+    let endpoints: Vec<(usize, usize)> = surface
+        .paths
+        .par_iter()
+        .zip(&ranges)
+        .filter(|(path, _)| !path.closed)
+        .flat_map_iter(|(_, range)| [(range.start, 0), (range.end - 1, 1)])
+        .collect();
     let neighbours = coincident(
         &endpoints
-            .iter()
+            .par_iter()
             .map(|&(k, e)| segs[k].endpoint(e))
             .collect::<Vec<_>>(),
         epsilon,
     );
-    let mut pending = Vec::new();
-    for (i, &near) in neighbours.iter().enumerate() {
-        let (k, e) = endpoints[i];
-        if let Near::One(j) = near
-            && neighbours[j as usize] == Near::One(i as u32)
-        {
-            let j = j as usize;
-            if i < j {
-                let (kj, ej) = endpoints[j];
-                let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
-                if !join(&mut segs, (k, e), (kj, ej), p) {
-                    free_points.push((segs[k].path, p));
-                    free_points.push((segs[kj].path, p));
-                }
-            }
-            continue;
+    // The other end of endpoint i's join, when it has one.
+    let partner = |i: usize| match neighbours[i] {
+        Near::One(j) if neighbours[j as usize] == Near::One(i as u32) => Some(j as usize),
+        _ => None,
+    };
+    // Each join once, from its lower end (in order, though no join touches another's ends).
+    let joined: Vec<(usize, usize)> = (0..endpoints.len())
+        .into_par_iter()
+        .filter_map(|i| partner(i).filter(|&j| i < j).map(|j| (i, j)))
+        .collect();
+    for (i, j) in joined {
+        let ((k, e), (kj, ej)) = (endpoints[i], endpoints[j]);
+        let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
+        if !join(&mut segs, (k, e), (kj, ej), p) {
+            free_points.push((segs[k].path, p));
+            free_points.push((segs[kj].path, p));
         }
-        free_points.push((segs[k].path, segs[k].endpoint(e)));
-        pending.push((k, e));
     }
+    let pending: Vec<(usize, usize)> = (0..endpoints.len())
+        .into_par_iter()
+        .filter(|&i| partner(i).is_none())
+        .map(|i| endpoints[i])
+        .collect();
+    free_points.par_extend(
+        pending
+            .par_iter()
+            .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e))),
+    );
     let free_points = FreePoints::new(surface.paths.len(), &free_points);
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
@@ -229,7 +263,8 @@ fn t_junctions(
 ) -> Vec<(usize, usize)> {
     let records: Vec<Strip> = segs
         .par_iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             let (x_min, x_max) = strips[s.profile];
             Strip {
                 a: s.a,
@@ -239,6 +274,7 @@ fn t_junctions(
                 x_min,
                 x_max,
                 path: s.path as u32,
+                segment: k as u32,
             }
         })
         .collect();
@@ -260,8 +296,8 @@ fn t_junctions(
         .filter_map(|&(cell, q, path, end_point)| {
             let mut best: Option<(u32, f64)> = None;
             // Ascending, as the tie rule needs.
-            for &o in index.candidates(cell as usize) {
-                let other = &records[o as usize];
+            for other in index.candidates(cell as usize) {
+                let o = other.segment;
                 let Some(x) = other.lateral_within(end_point, epsilon) else {
                     continue;
                 };
@@ -357,6 +393,19 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
         .map(|(i, &p)| (p.x, i as u32, p))
         .collect();
     order.par_sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    // The pairs are found in parallel; what each point ends with (none, one, several) does
+    // not depend on the order they are added in.
+    let pairs: Vec<(u32, u32)> = order
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(rank, &(_, i, pi))| {
+            order[rank + 1..]
+                .iter()
+                .take_while(move |&&(_, _, pj)| !(pj.x - pi.x > epsilon))
+                .filter(move |&&(_, _, pj)| pi.distance(pj) <= epsilon)
+                .map(move |&(_, j, _)| (i, j))
+        })
+        .collect();
     let mut out = vec![Near::Nothing; points.len()];
     let mut add = |i: u32, j: u32| {
         let n = &mut out[i as usize];
@@ -365,16 +414,9 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
             _ => Near::Several,
         };
     };
-    for (rank, &(_, i, pi)) in order.iter().enumerate() {
-        for &(_, j, pj) in &order[rank + 1..] {
-            if pj.x - pi.x > epsilon {
-                break;
-            }
-            if pi.distance(pj) <= epsilon {
-                add(i, j);
-                add(j, i);
-            }
-        }
+    for (i, j) in pairs {
+        add(i, j);
+        add(j, i);
     }
     out
 }

@@ -5,6 +5,11 @@
 //! are rasterised exactly into a uniform grid over their bounding box (cells about the mean
 //! strip width, as the render grid's), so a point's candidates are its cell's list: a superset
 //! of the strips that hold it, ascending.
+//!
+//! The index keeps its own copy of the strips, ordered by the cell of their midpoints, and the
+//! lists name strips by their place in that copy (still in ascending order of segment): a
+//! search that visits the cells in order then reads strips that lie together in memory, where
+//! reading them in segment order would miss the cache on nearly every candidate.
 
 use super::cell_lists::{self, CellLists};
 use super::grid::{GridLayout, MAX_AUTO_CELLS};
@@ -16,12 +21,16 @@ use rayon::prelude::*;
 pub struct StripIndex {
     origin: DVec2,
     grid: GridLayout,
+    /// Per cell, places in `ordered`.
     lists: CellLists,
+    /// The strips, ordered by the cell of their midpoints.
+    ordered: Vec<Strip>,
 }
 
-/// A segment's strip, all the search needs of it in one place (a cache line and a bit, where
-/// the segment itself takes three).
+/// A segment's strip, all the search needs of it in one place (one cache line, where the
+/// segment itself takes three).
 #[derive(Debug, Clone, Copy)]
+#[repr(align(64))]
 pub struct Strip {
     /// Start point.
     pub a: DVec2,
@@ -37,6 +46,8 @@ pub struct Strip {
     pub x_max: f64,
     /// The segment's path.
     pub path: u32,
+    /// The segment's index.
+    pub segment: u32,
 }
 
 impl Strip {
@@ -97,11 +108,37 @@ impl StripIndex {
             let polygon = rect(&strips[k]).map(|p| p - lo);
             grid.polygon_spans(&polygon, 0.0, |j, a, b| spans.list(k, j, a, b));
         });
-        Self {
+        let mut index = Self {
             origin: lo,
             grid,
             lists,
+            ordered: Vec::new(),
+        };
+        // (cell of the midpoint, segment) in one word: sorted, the order of the copy.
+        let mut keys: Vec<u64> = strips
+            .par_iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let mid = s.a + s.dir * (0.5 * s.length);
+                let cell = index.cell_of(mid).unwrap_or(0) as u64;
+                (cell << 32) | k as u64
+            })
+            .collect();
+        keys.par_sort_unstable();
+        let mut place = vec![0u32; strips.len()];
+        for (p, &key) in keys.iter().enumerate() {
+            place[(key & 0xffff_ffff) as usize] = p as u32;
         }
+        index.ordered = keys
+            .par_iter()
+            .map(|&key| strips[(key & 0xffff_ffff) as usize])
+            .collect();
+        index
+            .lists
+            .items
+            .par_iter_mut()
+            .for_each(|k| *k = place[*k as usize]);
+        index
     }
 
     /// The cell of the index holding `p`, or `None` when `p` lies outside every strip's
@@ -117,8 +154,12 @@ impl StripIndex {
         })
     }
 
-    /// Segments whose strip rectangle may contain a point of cell `c`, ascending.
-    pub fn candidates(&self, c: usize) -> &[u32] {
-        self.lists.cell(c)
+    /// The strips whose rectangle may contain a point of cell `c`, in ascending order of
+    /// segment.
+    pub fn candidates(&self, c: usize) -> impl Iterator<Item = &Strip> {
+        self.lists
+            .cell(c)
+            .iter()
+            .map(|&p| &self.ordered[p as usize])
     }
 }
