@@ -153,9 +153,8 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         })
         .collect();
     // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
-    // reach `pending` below.
-    // Per path, its free endpoints (T-junctions must lie farther than ε from them), in any
-    // order (they are only ever searched).
+    // reach `pending` below. `free_points` gathers every path's free points (T-junctions must
+    // lie farther than ε from them), in any order: they are only ever searched.
 
     // Joins at interior vertices, and at every vertex of a closed path: each path's own
     // segments only, so paths are joined in parallel, each on its own slice.
@@ -230,7 +229,6 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
             .par_iter()
             .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e))),
     );
-    let free_points = FreePoints::new(surface.paths.len(), &free_points);
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
     for (q, o) in t_junctions(&segs, &pending, strips, &free_points, epsilon) {
@@ -258,7 +256,7 @@ fn t_junctions(
     segs: &[Segment],
     pending: &[(usize, usize)],
     strips: &[(f64, f64)],
-    free_points: &FreePoints,
+    free_points: &[(usize, DVec2)],
     epsilon: f64,
 ) -> Vec<(usize, usize)> {
     let records: Vec<Strip> = segs
@@ -279,6 +277,7 @@ fn t_junctions(
         })
         .collect();
     let index = StripIndex::new(&records, epsilon);
+    let free_points = FreePoints::new(&index, free_points);
     // Each end with what the search reads of it, grouped by the cell it falls in, so that
     // consecutive ends read the same strips.
     let mut queries: Vec<(u32, u32, u32, DVec2)> = pending
@@ -294,6 +293,9 @@ fn t_junctions(
     queries
         .par_iter()
         .filter_map(|&(cell, q, path, end_point)| {
+            // The other paths with a free point within ε: usually none, so the exclusion
+            // below rarely has anything to test.
+            let excluded = free_points.paths_near(&index, end_point, path, epsilon);
             let mut best: Option<(u32, f64)> = None;
             // Ascending, as the tie rule needs.
             for other in index.candidates(cell as usize) {
@@ -301,12 +303,10 @@ fn t_junctions(
                 let Some(x) = other.lateral_within(end_point, epsilon) else {
                     continue;
                 };
-                // A candidate that would not replace the best is skipped whether or not it is
-                // excluded, so the (scattered) exclusion tests run only for those that would.
                 if best.is_some_and(|(_, d)| x.abs() >= d - epsilon) {
                     continue;
                 }
-                if other.path == path || free_points.near(other.path as usize, end_point, epsilon) {
+                if other.path == path || excluded.contains(&other.path) {
                     continue;
                 }
                 best = Some((o, x.abs()));
@@ -316,37 +316,67 @@ fn t_junctions(
         .collect()
 }
 
-/// Per path, its free endpoints, in compressed-row form.
+/// The free points (T-junctions must lie farther than ε from those of the path they end
+/// on) by the cell of the T-junction index they fall in (clamped to its grid), in
+/// compressed-row form: the search visits the cells in order, so it reads them together.
 struct FreePoints {
-    /// `paths + 1` offsets into `points`.
+    /// `cells + 1` offsets into `points`.
     offsets: Vec<u32>,
-    points: Vec<DVec2>,
+    /// (point, path), grouped by cell.
+    points: Vec<(DVec2, u32)>,
 }
 
 impl FreePoints {
     /// From (path, point) pairs.
-    fn new(paths: usize, pairs: &[(usize, DVec2)]) -> Self {
-        let mut offsets = vec![0u32; paths + 1];
-        for &(p, _) in pairs {
-            offsets[p + 1] += 1;
+    fn new(index: &StripIndex, pairs: &[(usize, DVec2)]) -> Self {
+        let cells: Vec<u32> = pairs
+            .par_iter()
+            .map(|&(_, p)| index.clamped_cell(p) as u32)
+            .collect();
+        let mut offsets = vec![0u32; index.cell_count() + 1];
+        for &c in &cells {
+            offsets[c as usize + 1] += 1;
         }
-        for p in 1..offsets.len() {
-            offsets[p] += offsets[p - 1];
+        for c in 1..offsets.len() {
+            offsets[c] += offsets[c - 1];
         }
         let mut cursor = offsets.clone();
-        let mut points = vec![DVec2::ZERO; pairs.len()];
-        for &(p, point) in pairs {
-            points[cursor[p] as usize] = point;
-            cursor[p] += 1;
+        let mut points = vec![(DVec2::ZERO, 0u32); pairs.len()];
+        for (&(path, p), &c) in pairs.iter().zip(&cells) {
+            points[cursor[c as usize] as usize] = (p, path as u32);
+            cursor[c as usize] += 1;
         }
         Self { offsets, points }
     }
 
-    /// Whether `p` lies within `epsilon` of a free endpoint of `path`.
-    fn near(&self, path: usize, p: DVec2, epsilon: f64) -> bool {
-        self.points[self.offsets[path] as usize..self.offsets[path + 1] as usize]
-            .iter()
-            .any(|f| f.distance(p) <= epsilon)
+    /// The paths other than `own` with a free point within `epsilon` of `p` (the test is
+    /// `f.distance(p) <= epsilon`, as ever): every cell that a box well beyond ε around `p`
+    /// meets is read, so none is missed.
+    fn paths_near(
+        &self,
+        index: &StripIndex,
+        p: DVec2,
+        own: u32,
+        epsilon: f64,
+    ) -> SmallVec<[u32; 4]> {
+        let mut out = SmallVec::new();
+        // Twice ε, and more than the rounding of p ± it wherever p lies.
+        let reach = DVec2::splat(2.0 * epsilon + 1e-12 * p.abs().max_element());
+        let (lo, hi) = (
+            index.clamped_cell_xy(p - reach),
+            index.clamped_cell_xy(p + reach),
+        );
+        for j in lo.1..=hi.1 {
+            let (first, last) = (index.cell_index(lo.0, j), index.cell_index(hi.0, j));
+            let points =
+                &self.points[self.offsets[first] as usize..self.offsets[last + 1] as usize];
+            for &(f, path) in points {
+                if path != own && f.distance(p) <= epsilon && !out.contains(&path) {
+                    out.push(path);
+                }
+            }
+        }
+        out
     }
 }
 
@@ -687,26 +717,51 @@ mod end_tests {
             .filter(|_| rng.random_bool(0.3))
             .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e)))
             .collect();
-        let free = FreePoints::new(surface.paths.len(), &pairs);
-        let mut got = t_junctions(&segs, &pending, &strips, &free, EPS);
+        // Free points of the paths that ends run into, at and about ε from the ends, so that
+        // the exclusion decides often.
+        let mut pairs = pairs;
+        for &(k, e) in &pending {
+            let p = segs[k].endpoint(e);
+            if !rng.random_bool(0.2) {
+                continue;
+            }
+            let holders: Vec<usize> = (0..segs.len())
+                .filter(|&o| {
+                    let (s, x) = (segs[o].along(p), segs[o].lateral(p));
+                    segs[o].path != segs[k].path
+                        && (-EPS..=segs[o].length + EPS).contains(&s)
+                        && (strips[0].0 - EPS..=strips[0].1 + EPS).contains(&x)
+                })
+                .collect();
+            if let Some(&o) = holders.get(rng.random_range(0..holders.len().max(1))) {
+                let jitter = DVec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                pairs.push((segs[o].path, p + jitter * EPS * rng.random_range(0.0..1.5)));
+            }
+        }
+        let mut got = t_junctions(&segs, &pending, &strips, &pairs, EPS);
         got.sort_unstable();
         let mut expected = Vec::new();
+        // Strips that held an end but were excluded by a free point.
+        let mut exclusions = 0;
         for (q, &(k, e)) in pending.iter().enumerate() {
             let p = segs[k].endpoint(e);
             let mut best: Option<(usize, f64)> = None;
             for (o, other) in segs.iter().enumerate() {
-                if other.path == segs[k].path
-                    || pairs
-                        .iter()
-                        .any(|&(path, f)| path == other.path && f.distance(p) <= EPS)
-                {
-                    continue;
-                }
                 let (s, x) = (other.along(p), other.lateral(p));
                 let within = s >= -EPS
                     && s <= other.length + EPS
                     && x >= strips[0].0 - EPS
                     && x <= strips[0].1 + EPS;
+                if other.path == segs[k].path {
+                    continue;
+                }
+                if pairs
+                    .iter()
+                    .any(|&(path, f)| path == other.path && f.distance(p) <= EPS)
+                {
+                    exclusions += within as usize;
+                    continue;
+                }
                 if within && best.is_none_or(|(_, d)| x.abs() < d - EPS) {
                     best = Some((o, x.abs()));
                 }
@@ -719,6 +774,7 @@ mod end_tests {
             expected.len() > 500,
             "the lines end inside each other often"
         );
+        assert!(exclusions > 200, "free points exclude often: {exclusions}");
         assert_eq!(got, expected);
     }
 }

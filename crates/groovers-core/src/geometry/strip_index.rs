@@ -154,6 +154,33 @@ impl StripIndex {
         })
     }
 
+    /// Number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.grid.cell_count()
+    }
+
+    /// Index of cell (i, j).
+    pub fn cell_index(&self, i: u32, j: u32) -> usize {
+        self.grid.index(i, j)
+    }
+
+    /// The cell (i, j) holding `p`, or the nearest one when `p` lies outside the grid:
+    /// non-decreasing in each coordinate of `p`, so the cells of a box's corners bound those
+    /// of every point in it.
+    pub fn clamped_cell_xy(&self, p: DVec2) -> (u32, u32) {
+        let q = (p - self.origin) / self.grid.cell;
+        (
+            (q.x.max(0.0) as u32).min(self.grid.nx - 1),
+            (q.y.max(0.0) as u32).min(self.grid.ny - 1),
+        )
+    }
+
+    /// The index of [`Self::clamped_cell_xy`].
+    pub fn clamped_cell(&self, p: DVec2) -> usize {
+        let (i, j) = self.clamped_cell_xy(p);
+        self.grid.index(i, j)
+    }
+
     /// The strips whose rectangle may contain a point of cell `c`, in ascending order of
     /// segment.
     pub fn candidates(&self, c: usize) -> impl Iterator<Item = &Strip> {
