@@ -119,19 +119,38 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         ranges.push(total..total + count);
         total += count;
     }
-    let mut segs: Vec<Segment> = surface
-        .paths
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(path_index, path)| {
+    // Made in place, path by path in parallel, each into its own slice (collecting a flat map
+    // would build the vector in pieces and copy them together).
+    let unset = Segment {
+        path: 0,
+        a: DVec2::ZERO,
+        b: DVec2::ZERO,
+        dir: DVec2::ZERO,
+        left: DVec2::ZERO,
+        length: 0.0,
+        start: End {
+            kind: EndKind::Mitre,
+            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
+        },
+        end: End {
+            kind: EndKind::Mitre,
+            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
+        },
+        profile: 0,
+        material: 0,
+    };
+    let mut segs = vec![unset; total];
+    per_path(&mut segs, &ranges)
+        .into_par_iter()
+        .for_each(|(path_index, mine)| {
+            let path = &surface.paths[path_index];
             let n = path.points.len();
-            let count = if path.closed { n } else { n - 1 };
-            (0..count).map(move |k| {
+            for (k, seg) in mine.iter_mut().enumerate() {
                 let (a, b) = (path.points[k], path.points[(k + 1) % n]);
                 let length = a.distance(b);
                 let dir = (b - a) / length;
                 let free = EndKind::Free(path.cap);
-                Segment {
+                *seg = Segment {
                     path: path_index,
                     a,
                     b,
@@ -148,30 +167,20 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
                     },
                     profile: path.profile,
                     material: path.material,
-                }
-            })
-        })
-        .collect();
+                };
+            }
+        });
     // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
     // reach `pending` below. `free_points` gathers every path's free points (T-junctions must
     // lie farther than ε from them), in any order: they are only ever searched.
 
     // Joins at interior vertices, and at every vertex of a closed path: each path's own
     // segments only, so paths are joined in parallel, each on its own slice.
-    let mut slices = Vec::with_capacity(surface.paths.len());
-    {
-        let mut rest = &mut segs[..];
-        for (path, range) in surface.paths.iter().zip(&ranges) {
-            let (mine, r) = rest.split_at_mut(range.len());
-            if range.len() > 1 || path.closed {
-                slices.push((path.closed, mine));
-            }
-            rest = r;
-        }
-    }
-    let mut free_points: Vec<(usize, DVec2)> = slices
+    let mut free_points: Vec<(usize, DVec2)> = per_path(&mut segs, &ranges)
         .into_par_iter()
-        .flat_map_iter(|(closed, mine)| {
+        .filter(|(p, mine)| mine.len() > 1 || surface.paths[*p].closed)
+        .flat_map_iter(|(p, mine)| {
+            let closed = surface.paths[p].closed;
             let count = mine.len();
             let joins = if closed { count } else { count - 1 };
             let mut failed = Vec::new();
@@ -246,6 +255,21 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
     }
     // Every other end stays free with the path's cap, as made above.
     segs
+}
+
+/// Each path's index and its segments, `ranges[path]` of `segs`, as disjoint slices.
+fn per_path<'a>(
+    segs: &'a mut [Segment],
+    ranges: &[std::ops::Range<usize>],
+) -> Vec<(usize, &'a mut [Segment])> {
+    let mut out = Vec::with_capacity(ranges.len());
+    let mut rest = segs;
+    for (p, range) in ranges.iter().enumerate() {
+        let (mine, r) = std::mem::take(&mut rest).split_at_mut(range.len());
+        out.push((p, mine));
+        rest = r;
+    }
+    out
 }
 
 /// For each end in `pending` (segment, end) that lies within another path's strip, the segment
