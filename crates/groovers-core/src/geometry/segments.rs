@@ -240,18 +240,29 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
     );
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
-    for (q, o) in t_junctions(&segs, &pending, strips, &free_points, epsilon) {
-        let (k, e) = pending[q];
-        let across = segs[k].into_end(e).dot(segs[o].left);
-        // An ending segment parallel to that line gets a free end instead.
-        if across.abs() > 1e-6 {
-            let normal = -segs[o].left * across.signum();
-            let clip = ClipLine::through(segs[o].a, normal);
-            *segs[k].end_mut(e) = End {
-                kind: EndKind::Intersected { by: o },
-                clip,
-            };
-        }
+    // The new ends are worked out in parallel (each reads the segment it ends on, anywhere),
+    // then written in the order of the ends, which is the segments' order.
+    let mut found = t_junctions(&segs, &pending, strips, &free_points, epsilon);
+    found.par_sort_unstable();
+    let ends: Vec<(usize, usize, End)> = found
+        .par_iter()
+        .filter_map(|&(q, o)| {
+            let (k, e) = pending[q];
+            let across = segs[k].into_end(e).dot(segs[o].left);
+            // An ending segment parallel to that line gets a free end instead.
+            (across.abs() > 1e-6).then(|| {
+                let normal = -segs[o].left * across.signum();
+                let clip = ClipLine::through(segs[o].a, normal);
+                let end = End {
+                    kind: EndKind::Intersected { by: o },
+                    clip,
+                };
+                (k, e, end)
+            })
+        })
+        .collect();
+    for (k, e, end) in ends {
+        *segs[k].end_mut(e) = end;
     }
     // Every other end stays free with the path's cap, as made above.
     segs
@@ -353,23 +364,17 @@ struct FreePoints {
 impl FreePoints {
     /// From (path, point) pairs.
     fn new(index: &StripIndex, pairs: &[(usize, DVec2)]) -> Self {
-        let cells: Vec<u32> = pairs
+        // (cell, point, path), sorted by cell (in parallel: a counting sort would scatter).
+        let mut placed: Vec<(u32, DVec2, u32)> = pairs
             .par_iter()
-            .map(|&(_, p)| index.clamped_cell(p) as u32)
+            .map(|&(path, p)| (index.clamped_cell(p) as u32, p, path as u32))
             .collect();
-        let mut offsets = vec![0u32; index.cell_count() + 1];
-        for &c in &cells {
-            offsets[c as usize + 1] += 1;
-        }
-        for c in 1..offsets.len() {
-            offsets[c] += offsets[c - 1];
-        }
-        let mut cursor = offsets.clone();
-        let mut points = vec![(DVec2::ZERO, 0u32); pairs.len()];
-        for (&(path, p), &c) in pairs.iter().zip(&cells) {
-            points[cursor[c as usize] as usize] = (p, path as u32);
-            cursor[c as usize] += 1;
-        }
+        placed.par_sort_unstable_by_key(|&(c, _, _)| c);
+        let offsets = (0..=index.cell_count())
+            .into_par_iter()
+            .map(|c| placed.partition_point(|&(pc, _, _)| (pc as usize) < c) as u32)
+            .collect();
+        let points = placed.par_iter().map(|&(_, p, path)| (p, path)).collect();
         Self { offsets, points }
     }
 
