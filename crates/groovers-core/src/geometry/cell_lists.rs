@@ -33,35 +33,98 @@ struct Span {
     hi: u32,
 }
 
-/// What a chunk of items reported, by row.
+/// What a chunk of items reported: while rasterising, every span in one vector each (one
+/// growing vector, where one a row would reallocate thousands of small ones); then grouped by
+/// row, in report order within each row, by [`RowSpans::by_row`].
 pub struct RowSpans {
-    /// Per row, the spans of cells that list an item, in item order.
-    list: Vec<Vec<Span>>,
-    /// Per row, the spans of cells an item marks: (first column, last column).
-    mark: Vec<Vec<(u32, u32)>>,
+    /// (row, span) of the cells that list an item, in report order.
+    list: Vec<(u32, Span)>,
+    /// (row, first column, last column) of the cells an item marks.
+    mark: Vec<(u32, u32, u32)>,
+}
+
+/// A chunk's spans grouped by row, in compressed-row form.
+struct ByRow {
+    /// `rows + 1` offsets into `list`.
+    list_offsets: Vec<u32>,
+    /// The listing spans, grouped by row, in report order within each.
+    list: Vec<Span>,
+    /// `rows + 1` offsets into `mark`.
+    mark_offsets: Vec<u32>,
+    /// The marked spans (first column, last column), grouped by row.
+    mark: Vec<(u32, u32)>,
+}
+
+impl ByRow {
+    fn list(&self, row: usize) -> &[Span] {
+        &self.list[self.list_offsets[row] as usize..self.list_offsets[row + 1] as usize]
+    }
+
+    fn mark(&self, row: usize) -> &[(u32, u32)] {
+        &self.mark[self.mark_offsets[row] as usize..self.mark_offsets[row + 1] as usize]
+    }
+}
+
+/// A stable counting sort of `(row, value)` pairs by row: (offsets, values).
+fn group_by_row<T: Copy>(rows: u32, pairs: &[(u32, T)]) -> (Vec<u32>, Vec<T>) {
+    let mut offsets = vec![0u32; rows as usize + 1];
+    for &(j, _) in pairs {
+        offsets[j as usize + 1] += 1;
+    }
+    for j in 1..offsets.len() {
+        offsets[j] += offsets[j - 1];
+    }
+    let mut cursor = offsets.clone();
+    let mut values = Vec::with_capacity(pairs.len());
+    // Every slot is written exactly once below; filled with the first value until then.
+    if let Some(&(_, first)) = pairs.first() {
+        values.resize(pairs.len(), first);
+    }
+    for &(j, v) in pairs {
+        values[cursor[j as usize] as usize] = v;
+        cursor[j as usize] += 1;
+    }
+    (offsets, values)
 }
 
 impl RowSpans {
-    fn new(rows: u32) -> Self {
+    fn new() -> Self {
         Self {
-            list: vec![Vec::new(); rows as usize],
-            mark: vec![Vec::new(); rows as usize],
+            list: Vec::new(),
+            mark: Vec::new(),
         }
     }
 
     /// Lists `item` in columns `lo..=hi` of `row`. An item's spans must not overlap (each cell
     /// lists an item once), and items must report in ascending order.
     pub fn list(&mut self, item: usize, row: u32, lo: u32, hi: u32) {
-        self.list[row as usize].push(Span {
-            item: item as u32,
-            lo,
-            hi,
-        });
+        self.list.push((
+            row,
+            Span {
+                item: item as u32,
+                lo,
+                hi,
+            },
+        ));
     }
 
     /// Marks columns `lo..=hi` of `row` (overlaps allowed).
     pub fn mark(&mut self, row: u32, lo: u32, hi: u32) {
-        self.mark[row as usize].push((lo, hi));
+        self.mark.push((row, lo, hi));
+    }
+
+    /// The spans grouped by row.
+    fn by_row(self, rows: u32) -> ByRow {
+        let (list_offsets, list) = group_by_row(rows, &self.list);
+        let marks: Vec<(u32, (u32, u32))> =
+            self.mark.iter().map(|&(j, lo, hi)| (j, (lo, hi))).collect();
+        let (mark_offsets, mark) = group_by_row(rows, &marks);
+        ByRow {
+            list_offsets,
+            list,
+            mark_offsets,
+            mark,
+        }
     }
 }
 
@@ -76,14 +139,14 @@ pub fn build(
     count: usize,
     rasterise: impl Fn(usize, &mut RowSpans) + Sync,
 ) -> (CellLists, Vec<bool>) {
-    let chunks: Vec<RowSpans> = (0..count.div_ceil(CHUNK))
+    let chunks: Vec<ByRow> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            let mut spans = RowSpans::new(grid.ny);
+            let mut spans = RowSpans::new();
             for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
                 rasterise(k, &mut spans);
             }
-            spans
+            spans.by_row(grid.ny)
         })
         .collect();
 
@@ -93,7 +156,7 @@ pub fn build(
         .map(|j| {
             chunks
                 .iter()
-                .flat_map(|c| &c.list[j])
+                .flat_map(|c| c.list(j))
                 .map(|s| (s.hi - s.lo + 1) as usize)
                 .sum()
         })
@@ -121,7 +184,7 @@ pub fn build(
     rows.into_par_iter()
         .for_each(|(j, base, row_items, row_ends, row_marks)| {
             let mut cursor = vec![0u32; nx];
-            for s in chunks.iter().flat_map(|c| &c.list[j]) {
+            for s in chunks.iter().flat_map(|c| c.list(j)) {
                 for i in s.lo..=s.hi {
                     cursor[i as usize] += 1;
                 }
@@ -133,13 +196,13 @@ pub fn build(
                 start += n;
                 row_ends[i] = (base as u32) + start;
             }
-            for s in chunks.iter().flat_map(|c| &c.list[j]) {
+            for s in chunks.iter().flat_map(|c| c.list(j)) {
                 for i in s.lo..=s.hi {
                     row_items[cursor[i as usize] as usize] = s.item;
                     cursor[i as usize] += 1;
                 }
             }
-            for &(lo, hi) in chunks.iter().flat_map(|c| &c.mark[j]) {
+            for &(lo, hi) in chunks.iter().flat_map(|c| c.mark(j)) {
                 row_marks[lo as usize..=hi as usize].fill(true);
             }
         });
