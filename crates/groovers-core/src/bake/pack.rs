@@ -85,7 +85,36 @@ pub fn pack(
     slab: (f64, f64),
     epsilon: f64,
 ) -> Result<PackedTextures, PackError> {
-    let mut data: Vec<[f32; 4]> = vec![[0.0; 4]; HEADER_TEXELS as usize];
+    // Per block of cells, how many texels its lists take (blocks so that the serial scan
+    // below is short): with it the data texture's size is known, and allocated once.
+    let cells = grid.cell_count();
+    let list_texels = |c: usize| lists.cell(c).len().div_ceil(4);
+    let blocks = cells.div_ceil(LIST_BLOCK);
+    let block_texels: Vec<usize> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells))
+                .map(list_texels)
+                .sum()
+        })
+        .collect();
+    let total: usize = block_texels.iter().sum();
+    let fixed: usize = HEADER_TEXELS as usize
+        + 2 * surface.materials.len()
+        + shapes
+            .iter()
+            .map(|s| 2 + (2 * s.points.len()).div_ceil(4) + (2 * s.opening.len()).div_ceil(4))
+            .sum::<usize>()
+        + surface
+            .profiles
+            .iter()
+            .map(|(_, p)| p.facet_materials.len().div_ceil(4))
+            .sum::<usize>();
+    let texels = fixed + SEGMENT_TEXELS as usize * segments.len() + total;
+    let mut data: Vec<[f32; 4]> = Vec::with_capacity(
+        texels.div_ceil(DATA_TEXTURE_WIDTH as usize) * DATA_TEXTURE_WIDTH as usize,
+    );
+    data.resize(HEADER_TEXELS as usize, [0.0; 4]);
 
     // Profiles first: segments refer to their offsets.
     let profiles_offset = data.len();
@@ -150,19 +179,6 @@ pub fn pack(
 
     // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding.
     let lists_offset = data.len();
-    let cells = grid.cell_count();
-    let list_texels = |c: usize| lists.cell(c).len().div_ceil(4);
-    // Per block of cells, where its texels start (blocks so that the serial scan is short).
-    let blocks = cells.div_ceil(LIST_BLOCK);
-    let block_texels: Vec<usize> = (0..blocks)
-        .into_par_iter()
-        .map(|b| {
-            (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells))
-                .map(list_texels)
-                .sum()
-        })
-        .collect();
-    let total: usize = block_texels.iter().sum();
     data.resize(lists_offset + total, [-1.0; 4]);
     let mut pieces = Vec::with_capacity(blocks);
     {
@@ -316,7 +332,36 @@ pub(crate) mod reference {
         slab: (f64, f64),
         epsilon: f64,
     ) -> Result<PackedTextures, PackError> {
-        let mut data: Vec<[f32; 4]> = vec![[0.0; 4]; HEADER_TEXELS as usize];
+        // Per block of cells, how many texels its lists take (blocks so that the serial scan
+        // below is short): with it the data texture's size is known, and allocated once.
+        let cells = grid.cell_count();
+        let list_texels = |c: usize| lists.cell(c).len().div_ceil(4);
+        let blocks = cells.div_ceil(LIST_BLOCK);
+        let block_texels: Vec<usize> = (0..blocks)
+            .into_par_iter()
+            .map(|b| {
+                (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells))
+                    .map(list_texels)
+                    .sum()
+            })
+            .collect();
+        let total: usize = block_texels.iter().sum();
+        let fixed: usize = HEADER_TEXELS as usize
+            + 2 * surface.materials.len()
+            + shapes
+                .iter()
+                .map(|s| 2 + (2 * s.points.len()).div_ceil(4) + (2 * s.opening.len()).div_ceil(4))
+                .sum::<usize>()
+            + surface
+                .profiles
+                .iter()
+                .map(|(_, p)| p.facet_materials.len().div_ceil(4))
+                .sum::<usize>();
+        let texels = fixed + SEGMENT_TEXELS as usize * segments.len() + total;
+        let mut data: Vec<[f32; 4]> = Vec::with_capacity(
+            texels.div_ceil(DATA_TEXTURE_WIDTH as usize) * DATA_TEXTURE_WIDTH as usize,
+        );
+        data.resize(HEADER_TEXELS as usize, [0.0; 4]);
 
         // Profiles first: segments refer to their offsets.
         let profiles_offset = data.len();
