@@ -191,29 +191,29 @@ pub fn pack(
             start += n;
         }
     }
-    let grid_texels: Vec<[u32; 4]> = pieces
-        .into_par_iter()
-        .flat_map_iter(|(b, start, piece)| {
+    let mut grid_texels = vec![[0u32; 4]; cells];
+    grid_texels.par_chunks_mut(LIST_BLOCK).zip(pieces).for_each(
+        |(block_texels, (b, start, piece))| {
             let mut at = 0usize;
-            (b * LIST_BLOCK..((b + 1) * LIST_BLOCK).min(cells)).map(move |c| {
+            for (texel, c) in block_texels.iter_mut().zip(b * LIST_BLOCK..) {
                 let items = lists.cell(c);
                 let offset = if items.is_empty() {
                     0
                 } else {
                     (start + at) as u32
                 };
-                for (texel, four) in piece[at..].iter_mut().zip(items.chunks(4)) {
-                    for (channel, &k) in texel.iter_mut().zip(four) {
+                for (list_texel, four) in piece[at..].iter_mut().zip(items.chunks(4)) {
+                    for (channel, &k) in list_texel.iter_mut().zip(four) {
                         *channel = k as f32;
                     }
                 }
                 at += items.len().div_ceil(4);
                 let (h_max, h_min) = cell_heights[c];
                 let count = items.len() as u32 | cell_flag_bits[c];
-                [offset, count, h_max.to_bits(), h_min.to_bits()]
-            })
-        })
-        .collect();
+                *texel = [offset, count, h_max.to_bits(), h_min.to_bits()];
+            }
+        },
+    );
 
     let longest = (0..cells)
         .into_par_iter()

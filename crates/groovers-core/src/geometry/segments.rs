@@ -196,13 +196,13 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         .collect();
 
     // Joins where exactly two open-path endpoints coincide within ε.
-    let endpoints: Vec<(usize, usize)> = surface
-        .paths
-        .par_iter()
-        .zip(&ranges)
-        .filter(|(path, _)| !path.closed)
-        .flat_map_iter(|(_, range)| [(range.start, 0), (range.end - 1, 1)])
-        .collect();
+    let mut endpoints: Vec<(usize, usize)> = Vec::with_capacity(2 * surface.paths.len());
+    for (path, range) in surface.paths.iter().zip(&ranges) {
+        if !path.closed {
+            endpoints.push((range.start, 0));
+            endpoints.push((range.end - 1, 1));
+        }
+    }
     let neighbours = coincident(
         &endpoints
             .par_iter()
@@ -370,10 +370,12 @@ impl FreePoints {
             .map(|&(path, p)| (index.clamped_cell(p) as u32, p, path as u32))
             .collect();
         placed.par_sort_unstable_by_key(|&(c, _, _)| c);
-        let offsets = (0..=index.cell_count())
-            .into_par_iter()
-            .map(|c| placed.partition_point(|&(pc, _, _)| (pc as usize) < c) as u32)
-            .collect();
+        // One pass over the sorted points and the cells together.
+        let mut offsets = Vec::with_capacity(index.cell_count() + 1);
+        for (i, &(c, _, _)) in placed.iter().enumerate() {
+            offsets.resize(c as usize + 1, i as u32);
+        }
+        offsets.resize(index.cell_count() + 1, placed.len() as u32);
         let points = placed.par_iter().map(|&(_, p, path)| (p, path)).collect();
         Self { offsets, points }
     }
