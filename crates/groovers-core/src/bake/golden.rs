@@ -244,13 +244,10 @@ pub(super) fn brick_wall(courses: usize, per_course: usize) -> Vec<PathFeature> 
 fn digests() -> (Vec<u64>, [usize; 4]) {
     let unit = Mesh::Plane { size: DVec2::ONE };
     let cases: Vec<(Surface, Mesh)> = vec![
-        (
-            surface(scratches(500, 1, 1.0), GridSpec::Auto),
-            unit.clone(),
-        ),
+        (surface(scratches(500, 1, 1.0), GridSpec::Auto), unit),
         (
             surface(scratches(3000, 2, 1.0), GridSpec::Fixed { nx: 37, ny: 23 }),
-            unit.clone(),
+            unit,
         ),
         // More segments than a rasterisation chunk holds, on a larger square.
         (
@@ -259,20 +256,20 @@ fn digests() -> (Vec<u64>, [usize; 4]) {
                 size: DVec2::splat(1.5),
             },
         ),
-        (surface(polylines(300, 4), GridSpec::Auto), unit.clone()),
+        (surface(polylines(300, 4), GridSpec::Auto), unit),
         (
             surface(polylines(2000, 5), GridSpec::Fixed { nx: 50, ny: 70 }),
-            unit.clone(),
+            unit,
         ),
-        (surface(polylines(4000, 6), GridSpec::Auto), unit.clone()),
+        (surface(polylines(4000, 6), GridSpec::Auto), unit),
         (
             surface(polylines(40, 7), GridSpec::Fixed { nx: 1, ny: 1 }),
-            unit.clone(),
+            unit,
         ),
-        (surface(brick_wall(20, 30), GridSpec::Auto), unit.clone()),
+        (surface(brick_wall(20, 30), GridSpec::Auto), unit),
         (
             surface(brick_wall(30, 20), GridSpec::Fixed { nx: 64, ny: 64 }),
-            unit.clone(),
+            unit,
         ),
         (surface(Vec::new(), GridSpec::Auto), unit),
     ];

@@ -230,7 +230,9 @@ mod tests {
         for round in 0..20_000 {
             let n = [1, 2, 3, 4, 5, 6, 8][round % 7];
             let centre = DVec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-            let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..6.28)).collect();
+            let mut angles: Vec<f64> = (0..n)
+                .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
+                .collect();
             angles.sort_by(f64::total_cmp);
             let r = rng.random_range(0.001..0.5);
             let polygon: Vec<DVec2> = angles

@@ -462,7 +462,11 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
         .flat_map_iter(|(rank, &(_, i, pi))| {
             order[rank + 1..]
                 .iter()
-                .take_while(move |&&(_, _, pj)| !(pj.x - pi.x > epsilon))
+                // Stops where the serial scan broke off (`pj.x - pi.x > epsilon`).
+                .take_while(move |&&(_, _, pj)| {
+                    let dx = pj.x - pi.x;
+                    dx <= epsilon || dx.is_nan()
+                })
                 .filter(move |&&(_, _, pj)| pi.distance(pj) <= epsilon)
                 .map(move |&(_, j, _)| (i, j))
         })
