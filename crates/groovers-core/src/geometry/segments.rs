@@ -110,59 +110,93 @@ pub fn mitre_bisector(d1: DVec2, d2: DVec2) -> Option<DVec2> {
 /// ends, then free ends. `epsilon` is the ε of docs/semantics.md; `strips[p]` the lateral extent
 /// (x_min, x_max) of profile p.
 pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) -> Vec<Segment> {
-    let mut segs = Vec::new();
     // Per path: its segment index range.
     let mut ranges = Vec::with_capacity(surface.paths.len());
-    for (path_index, path) in surface.paths.iter().enumerate() {
+    let mut total = 0;
+    for path in &surface.paths {
         let n = path.points.len();
         let count = if path.closed { n } else { n - 1 };
-        let first = segs.len();
-        for k in 0..count {
-            let (a, b) = (path.points[k], path.points[(k + 1) % n]);
-            let length = a.distance(b);
-            let dir = (b - a) / length;
-            let free = EndKind::Free(path.cap);
-            segs.push(Segment {
-                path: path_index,
-                a,
-                b,
-                dir,
-                left: dir.perp(),
-                length,
-                start: End {
-                    kind: free,
-                    clip: ClipLine::through(a, dir),
-                },
-                end: End {
-                    kind: free,
-                    clip: ClipLine::through(b, -dir),
-                },
-                profile: path.profile,
-                material: path.material,
-            });
-        }
-        ranges.push(first..segs.len());
+        ranges.push(total..total + count);
+        total += count;
     }
-    // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
-    // reach `pending` below.
-    // Per path, its free endpoints (T-junctions must lie farther than ε from them).
-    let mut free_points: Vec<(usize, DVec2)> = Vec::new();
-
-    // Joins at interior vertices, and at every vertex of a closed path.
-    for (path, range) in surface.paths.iter().zip(&ranges) {
-        let count = range.len();
-        let joins = if path.closed { count } else { count - 1 };
-        for k in 0..joins {
-            let (i, o) = (range.start + k, range.start + (k + 1) % count);
-            let vertex = segs[i].b;
-            if !join(&mut segs, (i, 1), (o, 0), vertex) {
-                free_points.push((segs[i].path, vertex));
+    // Made in place, path by path in parallel, each into its own slice (collecting a flat map
+    // would build the vector in pieces and copy them together).
+    let unset = Segment {
+        path: 0,
+        a: DVec2::ZERO,
+        b: DVec2::ZERO,
+        dir: DVec2::ZERO,
+        left: DVec2::ZERO,
+        length: 0.0,
+        start: End {
+            kind: EndKind::Mitre,
+            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
+        },
+        end: End {
+            kind: EndKind::Mitre,
+            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
+        },
+        profile: 0,
+        material: 0,
+    };
+    let mut segs = vec![unset; total];
+    per_path(&mut segs, &ranges)
+        .into_par_iter()
+        .for_each(|(path_index, mine)| {
+            let path = &surface.paths[path_index];
+            let n = path.points.len();
+            for (k, seg) in mine.iter_mut().enumerate() {
+                let (a, b) = (path.points[k], path.points[(k + 1) % n]);
+                let length = a.distance(b);
+                let dir = (b - a) / length;
+                let free = EndKind::Free(path.cap);
+                *seg = Segment {
+                    path: path_index,
+                    a,
+                    b,
+                    dir,
+                    left: dir.perp(),
+                    length,
+                    start: End {
+                        kind: free,
+                        clip: ClipLine::through(a, dir),
+                    },
+                    end: End {
+                        kind: free,
+                        clip: ClipLine::through(b, -dir),
+                    },
+                    profile: path.profile,
+                    material: path.material,
+                };
             }
-        }
-    }
+        });
+    // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
+    // reach `pending` below. `free_points` gathers every path's free points (T-junctions must
+    // lie farther than ε from them), in any order: they are only ever searched.
+
+    // Joins at interior vertices, and at every vertex of a closed path: each path's own
+    // segments only, so paths are joined in parallel, each on its own slice.
+    let mut free_points: Vec<(usize, DVec2)> = per_path(&mut segs, &ranges)
+        .into_par_iter()
+        .filter(|(p, mine)| mine.len() > 1 || surface.paths[*p].closed)
+        .flat_map_iter(|(p, mine)| {
+            let closed = surface.paths[p].closed;
+            let count = mine.len();
+            let joins = if closed { count } else { count - 1 };
+            let mut failed = Vec::new();
+            for k in 0..joins {
+                let (i, o) = (k, (k + 1) % count);
+                let vertex = mine[i].b;
+                if !join(mine, (i, 1), (o, 0), vertex) {
+                    failed.push((mine[i].path, vertex));
+                }
+            }
+            failed
+        })
+        .collect();
 
     // Joins where exactly two open-path endpoints coincide within ε.
-    let mut endpoints: Vec<(usize, usize)> = Vec::new();
+    let mut endpoints: Vec<(usize, usize)> = Vec::with_capacity(2 * surface.paths.len());
     for (path, range) in surface.paths.iter().zip(&ranges) {
         if !path.closed {
             endpoints.push((range.start, 0));
@@ -171,49 +205,82 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
     }
     let neighbours = coincident(
         &endpoints
-            .iter()
+            .par_iter()
             .map(|&(k, e)| segs[k].endpoint(e))
             .collect::<Vec<_>>(),
         epsilon,
     );
-    let mut pending = Vec::new();
-    for (i, &near) in neighbours.iter().enumerate() {
-        let (k, e) = endpoints[i];
-        if let Near::One(j) = near
-            && neighbours[j as usize] == Near::One(i as u32)
-        {
-            let j = j as usize;
-            if i < j {
-                let (kj, ej) = endpoints[j];
-                let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
-                if !join(&mut segs, (k, e), (kj, ej), p) {
-                    free_points.push((segs[k].path, p));
-                    free_points.push((segs[kj].path, p));
-                }
-            }
-            continue;
+    // The other end of endpoint i's join, when it has one.
+    let partner = |i: usize| match neighbours[i] {
+        Near::One(j) if neighbours[j as usize] == Near::One(i as u32) => Some(j as usize),
+        _ => None,
+    };
+    // Each join once, from its lower end (in order, though no join touches another's ends).
+    let joined: Vec<(usize, usize)> = (0..endpoints.len())
+        .into_par_iter()
+        .filter_map(|i| partner(i).filter(|&j| i < j).map(|j| (i, j)))
+        .collect();
+    for (i, j) in joined {
+        let ((k, e), (kj, ej)) = (endpoints[i], endpoints[j]);
+        let p = 0.5 * (segs[k].endpoint(e) + segs[kj].endpoint(ej));
+        if !join(&mut segs, (k, e), (kj, ej), p) {
+            free_points.push((segs[k].path, p));
+            free_points.push((segs[kj].path, p));
         }
-        free_points.push((segs[k].path, segs[k].endpoint(e)));
-        pending.push((k, e));
     }
-    let free_points = FreePoints::new(surface.paths.len(), &free_points);
+    let pending: Vec<(usize, usize)> = (0..endpoints.len())
+        .into_par_iter()
+        .filter(|&i| partner(i).is_none())
+        .map(|i| endpoints[i])
+        .collect();
+    free_points.par_extend(
+        pending
+            .par_iter()
+            .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e))),
+    );
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
-    for (q, o) in t_junctions(&segs, &pending, strips, &free_points, epsilon) {
-        let (k, e) = pending[q];
-        let across = segs[k].into_end(e).dot(segs[o].left);
-        // An ending segment parallel to that line gets a free end instead.
-        if across.abs() > 1e-6 {
-            let normal = -segs[o].left * across.signum();
-            let clip = ClipLine::through(segs[o].a, normal);
-            *segs[k].end_mut(e) = End {
-                kind: EndKind::Intersected { by: o },
-                clip,
-            };
-        }
+    // The new ends are worked out in parallel (each reads the segment it ends on, anywhere),
+    // then written in the order of the ends, which is the segments' order.
+    let mut found = t_junctions(&segs, &pending, strips, &free_points, epsilon);
+    found.par_sort_unstable();
+    let ends: Vec<(usize, usize, End)> = found
+        .par_iter()
+        .filter_map(|&(q, o)| {
+            let (k, e) = pending[q];
+            let across = segs[k].into_end(e).dot(segs[o].left);
+            // An ending segment parallel to that line gets a free end instead.
+            (across.abs() > 1e-6).then(|| {
+                let normal = -segs[o].left * across.signum();
+                let clip = ClipLine::through(segs[o].a, normal);
+                let end = End {
+                    kind: EndKind::Intersected { by: o },
+                    clip,
+                };
+                (k, e, end)
+            })
+        })
+        .collect();
+    for (k, e, end) in ends {
+        *segs[k].end_mut(e) = end;
     }
     // Every other end stays free with the path's cap, as made above.
     segs
+}
+
+/// Each path's index and its segments, `ranges[path]` of `segs`, as disjoint slices.
+fn per_path<'a>(
+    segs: &'a mut [Segment],
+    ranges: &[std::ops::Range<usize>],
+) -> Vec<(usize, &'a mut [Segment])> {
+    let mut out = Vec::with_capacity(ranges.len());
+    let mut rest = segs;
+    for (p, range) in ranges.iter().enumerate() {
+        let (mine, r) = std::mem::take(&mut rest).split_at_mut(range.len());
+        out.push((p, mine));
+        rest = r;
+    }
+    out
 }
 
 /// For each end in `pending` (segment, end) that lies within another path's strip, the segment
@@ -224,12 +291,13 @@ fn t_junctions(
     segs: &[Segment],
     pending: &[(usize, usize)],
     strips: &[(f64, f64)],
-    free_points: &FreePoints,
+    free_points: &[(usize, DVec2)],
     epsilon: f64,
 ) -> Vec<(usize, usize)> {
     let records: Vec<Strip> = segs
         .par_iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             let (x_min, x_max) = strips[s.profile];
             Strip {
                 a: s.a,
@@ -239,10 +307,12 @@ fn t_junctions(
                 x_min,
                 x_max,
                 path: s.path as u32,
+                segment: k as u32,
             }
         })
         .collect();
     let index = StripIndex::new(&records, epsilon);
+    let free_points = FreePoints::new(&index, free_points);
     // Each end with what the search reads of it, grouped by the cell it falls in, so that
     // consecutive ends read the same strips.
     let mut queries: Vec<(u32, u32, u32, DVec2)> = pending
@@ -258,19 +328,20 @@ fn t_junctions(
     queries
         .par_iter()
         .filter_map(|&(cell, q, path, end_point)| {
+            // The other paths with a free point within ε: usually none, so the exclusion
+            // below rarely has anything to test.
+            let excluded = free_points.paths_near(&index, end_point, path, epsilon);
             let mut best: Option<(u32, f64)> = None;
             // Ascending, as the tie rule needs.
-            for &o in index.candidates(cell as usize) {
-                let other = &records[o as usize];
+            for other in index.candidates(cell as usize) {
+                let o = other.segment;
                 let Some(x) = other.lateral_within(end_point, epsilon) else {
                     continue;
                 };
-                // A candidate that would not replace the best is skipped whether or not it is
-                // excluded, so the (scattered) exclusion tests run only for those that would.
                 if best.is_some_and(|(_, d)| x.abs() >= d - epsilon) {
                     continue;
                 }
-                if other.path == path || free_points.near(other.path as usize, end_point, epsilon) {
+                if other.path == path || excluded.contains(&other.path) {
                     continue;
                 }
                 best = Some((o, x.abs()));
@@ -280,37 +351,63 @@ fn t_junctions(
         .collect()
 }
 
-/// Per path, its free endpoints, in compressed-row form.
+/// The free points (T-junctions must lie farther than ε from those of the path they end
+/// on) by the cell of the T-junction index they fall in (clamped to its grid), in
+/// compressed-row form: the search visits the cells in order, so it reads them together.
 struct FreePoints {
-    /// `paths + 1` offsets into `points`.
+    /// `cells + 1` offsets into `points`.
     offsets: Vec<u32>,
-    points: Vec<DVec2>,
+    /// (point, path), grouped by cell.
+    points: Vec<(DVec2, u32)>,
 }
 
 impl FreePoints {
     /// From (path, point) pairs.
-    fn new(paths: usize, pairs: &[(usize, DVec2)]) -> Self {
-        let mut offsets = vec![0u32; paths + 1];
-        for &(p, _) in pairs {
-            offsets[p + 1] += 1;
+    fn new(index: &StripIndex, pairs: &[(usize, DVec2)]) -> Self {
+        // (cell, point, path), sorted by cell (in parallel: a counting sort would scatter).
+        let mut placed: Vec<(u32, DVec2, u32)> = pairs
+            .par_iter()
+            .map(|&(path, p)| (index.clamped_cell(p) as u32, p, path as u32))
+            .collect();
+        placed.par_sort_unstable_by_key(|&(c, _, _)| c);
+        // One pass over the sorted points and the cells together.
+        let mut offsets = Vec::with_capacity(index.cell_count() + 1);
+        for (i, &(c, _, _)) in placed.iter().enumerate() {
+            offsets.resize(c as usize + 1, i as u32);
         }
-        for p in 1..offsets.len() {
-            offsets[p] += offsets[p - 1];
-        }
-        let mut cursor = offsets.clone();
-        let mut points = vec![DVec2::ZERO; pairs.len()];
-        for &(p, point) in pairs {
-            points[cursor[p] as usize] = point;
-            cursor[p] += 1;
-        }
+        offsets.resize(index.cell_count() + 1, placed.len() as u32);
+        let points = placed.par_iter().map(|&(_, p, path)| (p, path)).collect();
         Self { offsets, points }
     }
 
-    /// Whether `p` lies within `epsilon` of a free endpoint of `path`.
-    fn near(&self, path: usize, p: DVec2, epsilon: f64) -> bool {
-        self.points[self.offsets[path] as usize..self.offsets[path + 1] as usize]
-            .iter()
-            .any(|f| f.distance(p) <= epsilon)
+    /// The paths other than `own` with a free point within `epsilon` of `p` (the test is
+    /// `f.distance(p) <= epsilon`, as ever): every cell that a box well beyond ε around `p`
+    /// meets is read, so none is missed.
+    fn paths_near(
+        &self,
+        index: &StripIndex,
+        p: DVec2,
+        own: u32,
+        epsilon: f64,
+    ) -> SmallVec<[u32; 4]> {
+        let mut out = SmallVec::new();
+        // Twice ε, and more than the rounding of p ± it wherever p lies.
+        let reach = DVec2::splat(2.0 * epsilon + 1e-12 * p.abs().max_element());
+        let (lo, hi) = (
+            index.clamped_cell_xy(p - reach),
+            index.clamped_cell_xy(p + reach),
+        );
+        for j in lo.1..=hi.1 {
+            let (first, last) = (index.cell_index(lo.0, j), index.cell_index(hi.0, j));
+            let points =
+                &self.points[self.offsets[first] as usize..self.offsets[last + 1] as usize];
+            for &(f, path) in points {
+                if path != own && f.distance(p) <= epsilon && !out.contains(&path) {
+                    out.push(path);
+                }
+            }
+        }
+        out
     }
 }
 
@@ -357,6 +454,23 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
         .map(|(i, &p)| (p.x, i as u32, p))
         .collect();
     order.par_sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    // The pairs are found in parallel; what each point ends with (none, one, several) does
+    // not depend on the order they are added in.
+    let pairs: Vec<(u32, u32)> = order
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(rank, &(_, i, pi))| {
+            order[rank + 1..]
+                .iter()
+                // Stops where the serial scan broke off (`pj.x - pi.x > epsilon`).
+                .take_while(move |&&(_, _, pj)| {
+                    let dx = pj.x - pi.x;
+                    dx <= epsilon || dx.is_nan()
+                })
+                .filter(move |&&(_, _, pj)| pi.distance(pj) <= epsilon)
+                .map(move |&(_, j, _)| (i, j))
+        })
+        .collect();
     let mut out = vec![Near::Nothing; points.len()];
     let mut add = |i: u32, j: u32| {
         let n = &mut out[i as usize];
@@ -365,16 +479,9 @@ fn coincident(points: &[DVec2], epsilon: f64) -> Vec<Near> {
             _ => Near::Several,
         };
     };
-    for (rank, &(_, i, pi)) in order.iter().enumerate() {
-        for &(_, j, pj) in &order[rank + 1..] {
-            if pj.x - pi.x > epsilon {
-                break;
-            }
-            if pi.distance(pj) <= epsilon {
-                add(i, j);
-                add(j, i);
-            }
-        }
+    for (i, j) in pairs {
+        add(i, j);
+        add(j, i);
     }
     out
 }
@@ -645,26 +752,51 @@ mod end_tests {
             .filter(|_| rng.random_bool(0.3))
             .map(|&(k, e)| (segs[k].path, segs[k].endpoint(e)))
             .collect();
-        let free = FreePoints::new(surface.paths.len(), &pairs);
-        let mut got = t_junctions(&segs, &pending, &strips, &free, EPS);
+        // Free points of the paths that ends run into, at and about ε from the ends, so that
+        // the exclusion decides often.
+        let mut pairs = pairs;
+        for &(k, e) in &pending {
+            let p = segs[k].endpoint(e);
+            if !rng.random_bool(0.2) {
+                continue;
+            }
+            let holders: Vec<usize> = (0..segs.len())
+                .filter(|&o| {
+                    let (s, x) = (segs[o].along(p), segs[o].lateral(p));
+                    segs[o].path != segs[k].path
+                        && (-EPS..=segs[o].length + EPS).contains(&s)
+                        && (strips[0].0 - EPS..=strips[0].1 + EPS).contains(&x)
+                })
+                .collect();
+            if let Some(&o) = holders.get(rng.random_range(0..holders.len().max(1))) {
+                let jitter = DVec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                pairs.push((segs[o].path, p + jitter * EPS * rng.random_range(0.0..1.5)));
+            }
+        }
+        let mut got = t_junctions(&segs, &pending, &strips, &pairs, EPS);
         got.sort_unstable();
         let mut expected = Vec::new();
+        // Strips that held an end but were excluded by a free point.
+        let mut exclusions = 0;
         for (q, &(k, e)) in pending.iter().enumerate() {
             let p = segs[k].endpoint(e);
             let mut best: Option<(usize, f64)> = None;
             for (o, other) in segs.iter().enumerate() {
-                if other.path == segs[k].path
-                    || pairs
-                        .iter()
-                        .any(|&(path, f)| path == other.path && f.distance(p) <= EPS)
-                {
-                    continue;
-                }
                 let (s, x) = (other.along(p), other.lateral(p));
                 let within = s >= -EPS
                     && s <= other.length + EPS
                     && x >= strips[0].0 - EPS
                     && x <= strips[0].1 + EPS;
+                if other.path == segs[k].path {
+                    continue;
+                }
+                if pairs
+                    .iter()
+                    .any(|&(path, f)| path == other.path && f.distance(p) <= EPS)
+                {
+                    exclusions += within as usize;
+                    continue;
+                }
                 if within && best.is_none_or(|(_, d)| x.abs() < d - EPS) {
                     best = Some((o, x.abs()));
                 }
@@ -677,6 +809,7 @@ mod end_tests {
             expected.len() > 500,
             "the lines end inside each other often"
         );
+        assert!(exclusions > 200, "free points exclude often: {exclusions}");
         assert_eq!(got, expected);
     }
 }
