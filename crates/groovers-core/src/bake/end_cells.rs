@@ -12,21 +12,27 @@
 //! would cross the line's chord across the strip; if it lay wholly past an end line it could not
 //! meet the footprint (which lies inside both lines). So in a cell that no end chord and no round
 //! cap of s touches, every point of s's strip lies between both end lines, by at least the
-//! margin. Marked here, per segment: each end's chord across the strip (grown laterally by the
-//! margin) and, for a round end, the bounding square of the disc its cap revolves in.
+//! margin. What is tested, per entry: whether the cell, grown by the margin, touches an end's
+//! chord across the strip (the strip grown laterally by the margin, the chord `margin` thick) or,
+//! at a round end, the square around the disc its cap revolves in, grown by the margin. A cheap
+//! test first: the cell must overlap, along s's axis, the span of an end (the chord's and the
+//! square's extent along the axis), which touching needs. A marked entry that need not be (a
+//! rounding at the margin's edge) is safe: it takes the full tests.
 
 use crate::geometry::cell_lists::CellLists;
 use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
-use crate::geometry::segments::{EndKind, Segment, footprint};
+use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::Cap;
 use glam::DVec2;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How far beyond an end a cell still counts as near it, as a multiple of ε: far more than the
 /// tracer's ε-sized tolerances and its rounding (a few ulps of the surface's size).
 pub const MARGIN_EPSILONS: f64 = 16.0;
+
+/// Cells per block of the per-entry pass: each block is one task.
+const BLOCK: usize = 4096;
 
 /// Per entry of `lists` (parallel to `lists.items`), whether the entry's segment has an end
 /// near the entry's cell.
@@ -37,56 +43,134 @@ pub fn near_end_entries(
     lists: &CellLists,
     eps: f64,
 ) -> Vec<bool> {
-    let near: Vec<AtomicBool> = (0..lists.items.len())
-        .map(|_| AtomicBool::new(false))
-        .collect();
-    segments
+    let margin = MARGIN_EPSILONS * eps;
+    let spans: Vec<EndSpans> = segments
         .par_iter()
-        .enumerate()
-        .for_each_init(Vec::new, |cells, (k, s)| {
-            cells.clear();
-            cells_near_ends(grid, s, &shapes[s.profile], eps, cells);
-            for &c in cells.iter() {
-                let c = c as usize;
-                // Lists are ascending; a cell near an end need not list the segment.
-                if let Ok(at) = lists.cell(c).binary_search(&(k as u32)) {
-                    near[lists.offsets[c] as usize + at].store(true, Ordering::Relaxed);
-                }
+        .map(|s| end_spans(s, &shapes[s.profile], margin))
+        .collect();
+    let mut near = vec![false; lists.items.len()];
+    // Consecutive cells' entries are contiguous: each block of cells fills its own slice.
+    let cells = grid.cell_count();
+    let mut pieces = Vec::with_capacity(cells.div_ceil(BLOCK));
+    let mut rest = &mut near[..];
+    for c0 in (0..cells).step_by(BLOCK) {
+        let c1 = (c0 + BLOCK).min(cells);
+        let n = (lists.offsets[c1] - lists.offsets[c0]) as usize;
+        let (piece, r) = rest.split_at_mut(n);
+        pieces.push((c0, c1, piece));
+        rest = r;
+    }
+    pieces.into_par_iter().for_each(|(c0, c1, piece)| {
+        let base = lists.offsets[c0] as usize;
+        for c in c0..c1 {
+            let (i, j) = ((c % grid.nx as usize) as u32, (c / grid.nx as usize) as u32);
+            let (lo, hi) = grid.cell_bounds(i, j, margin);
+            let at = lists.offsets[c] as usize - base;
+            for (flag, &k) in piece[at..].iter_mut().zip(lists.cell(c)) {
+                let s = &segments[k as usize];
+                // The spans along the axis reject most entries at the cost of a dot product;
+                // the few left are tested against the chords and squares themselves.
+                *flag = spans[k as usize].meet(s, lo, hi)
+                    && touches_an_end(s, &shapes[s.profile], margin, lo, hi);
             }
-        });
-    near.into_iter().map(AtomicBool::into_inner).collect()
+        }
+    });
+    near
 }
 
-/// Appends to `out` the cells near an end of `s` (a cell may come more than once).
-pub fn cells_near_ends(
-    grid: &GridLayout,
-    s: &Segment,
-    shape: &ProfileShape,
-    eps: f64,
-    out: &mut Vec<u32>,
-) {
-    let margin = MARGIN_EPSILONS * eps;
+/// Along a segment's axis (`dir · (p − a)`), the span near each of its ends: [lo, hi].
+#[derive(Debug, Clone, Copy)]
+pub struct EndSpans([(f64, f64); 2]);
+
+impl EndSpans {
+    /// Whether the rectangle [lo, hi] overlaps, along `s`'s axis, the span of either end.
+    pub fn meet(&self, s: &Segment, lo: DVec2, hi: DVec2) -> bool {
+        let centre = s.dir.dot(0.5 * (lo + hi) - s.a);
+        let half = 0.5 * (hi - lo);
+        let reach = s.dir.x.abs() * half.x + s.dir.y.abs() * half.y;
+        self.0
+            .iter()
+            .any(|&(a, b)| centre + reach >= a && centre - reach <= b)
+    }
+}
+
+/// The spans of `s`'s ends (see the module's text), grown by `margin`.
+pub fn end_spans(s: &Segment, shape: &ProfileShape, margin: f64) -> EndSpans {
+    let along = |p: DVec2| s.dir.dot(p - s.a);
+    let mut spans = [(f64::INFINITY, f64::NEG_INFINITY); 2];
     for (which, end) in [(0, &s.start), (1, &s.end)] {
+        let span = &mut spans[which];
+        let mut cover = |t: f64| *span = (span.0.min(t), span.1.max(t));
         match chord(s, end.clip.normal, end.clip.offset, shape, margin) {
-            Some(quad) => grid.cells_touching(&quad, margin, out),
-            // A line (nearly) along the segment bounds it everywhere: every cell of the
-            // footprint is near it.
+            Some(quad) => quad.iter().for_each(|&p| cover(along(p))),
+            // A line (nearly) along the segment bounds it everywhere.
             None => {
-                grid.cells_touching(&footprint(s, shape.x_min, shape.x_max).polygon, margin, out)
+                cover(f64::NEG_INFINITY);
+                cover(f64::INFINITY);
             }
         }
         if end.kind == EndKind::Free(Cap::Round) {
             let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
-            let c = s.endpoint(which);
-            let square = [
-                c + DVec2::new(-r, -r),
-                c + DVec2::new(r, -r),
-                c + DVec2::new(r, r),
-                c + DVec2::new(-r, r),
-            ];
-            grid.cells_touching(&square, margin, out);
+            let c = along(s.endpoint(which));
+            let e = r * (s.dir.x.abs() + s.dir.y.abs());
+            cover(c - e);
+            cover(c + e);
         }
+        *span = (span.0 - margin, span.1 + margin);
     }
+    EndSpans(spans)
+}
+
+/// Whether the rectangle [lo, hi] touches one of `s`'s end chords (grown by `margin`) or, at a
+/// round end, the square around its cap's disc: the separating-axis test of two convex shapes
+/// (the rectangle's axes, and the chord's normal and direction).
+pub fn touches_an_end(
+    s: &Segment,
+    shape: &ProfileShape,
+    margin: f64,
+    lo: DVec2,
+    hi: DVec2,
+) -> bool {
+    let centre = 0.5 * (lo + hi);
+    let half = 0.5 * (hi - lo);
+    for (which, end) in [(0, &s.start), (1, &s.end)] {
+        if end.kind == EndKind::Free(Cap::Round) {
+            let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
+            let d = (s.endpoint(which) - centre).abs();
+            if d.x <= half.x + r && d.y <= half.y + r {
+                return true;
+            }
+        }
+        // The chord is the segment p–q of the end line, `margin` thick on either side: on its
+        // normal it spans offset ± margin, along the line p to q, and its box is p–q's grown
+        // by |n|·margin.
+        let n = end.clip.normal;
+        let along = n.dot(s.dir);
+        if along.abs() < 1e-9 {
+            // A line (nearly) along the segment bounds it everywhere.
+            return true;
+        }
+        let reach = |axis: DVec2| axis.x.abs() * half.x + axis.y.abs() * half.y;
+        if (n.dot(centre) - end.clip.offset).abs() > reach(n) + margin {
+            continue;
+        }
+        let on_line = |x: f64| {
+            let p = s.a + s.left * x;
+            p + s.dir * ((end.clip.offset - n.dot(p)) / along)
+        };
+        let (p, q) = (on_line(shape.x_min - margin), on_line(shape.x_max + margin));
+        let t = n.perp();
+        let (tp, tq) = (t.dot(p), t.dot(q));
+        if tp.max(tq) < t.dot(centre) - reach(t) || tp.min(tq) > t.dot(centre) + reach(t) {
+            continue;
+        }
+        let grow = n.abs() * margin;
+        if (p.max(q) + grow).cmplt(lo).any() || (p.min(q) - grow).cmpgt(hi).any() {
+            continue;
+        }
+        return true;
+    }
+    false
 }
 
 /// The chord of the end line `normal · p = offset` across s's lateral strip grown by `margin`,
@@ -119,13 +203,22 @@ mod tests {
     use crate::geometry::segments::End;
     use crate::scene::GridSpec;
 
-    /// Per cell, whether it is near an end of `s`.
+    /// Per cell, whether it lists `s` (its footprint or caps come within ε) and is marked near
+    /// an end of `s`.
     fn flags(grid: &GridLayout, s: &Segment, shape: &ProfileShape, eps: f64) -> Vec<bool> {
-        let mut cells = Vec::new();
-        cells_near_ends(grid, s, shape, eps, &mut cells);
+        let f = crate::geometry::segments::footprint(s, shape.x_min, shape.x_max);
+        let mut listing = Vec::new();
+        grid.cells_touching(&f.polygon, eps, &mut listing);
+        for cap in &f.caps {
+            grid.cells_touching_cap(cap, eps, &mut listing);
+        }
+        let spans = end_spans(s, shape, MARGIN_EPSILONS * eps);
         let mut near = vec![false; grid.cell_count()];
-        for c in cells {
-            near[c as usize] = true;
+        for c in listing {
+            let (i, j) = (c % grid.nx, c / grid.nx);
+            let (lo, hi) = grid.cell_bounds(i, j, MARGIN_EPSILONS * eps);
+            near[c as usize] =
+                spans.meet(s, lo, hi) && touches_an_end(s, shape, MARGIN_EPSILONS * eps, lo, hi);
         }
         near
     }
