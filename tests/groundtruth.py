@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["trace", "discontinuity_mask"]
+__all__ = ["trace", "reference", "discontinuity_mask"]
 
 _MAX_SAMPLES_PER_CHUNK = 1_500_000
 
@@ -726,7 +726,9 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
     miss), "material" (H, W) int32 (index in the scene's `materials` order, -1 on a miss),
     "depth" (H, W) float32 (distance along the ray from its origin, +inf on a miss), "lit"
     (H, W, n_lights) bool (N·L > 0 and, with `render.shadows`, unshadowed) and "surface_id"
-    (H, W) int64 (which primitive was hit, -1 on a miss; see `discontinuity_mask`).
+    (H, W) int64 (which primitive was hit, -1 on a miss; see `discontinuity_mask`), and
+    "linear" (H, W, 4) float64, each ray's colour before encoding: linear RGB clamped to [0, 1]
+    and alpha (the background's on a miss; what `reference` averages).
     width/height default to scene["render"].  Only plane meshes are supported.
     """
     surf = _Surface(scene)
@@ -800,6 +802,13 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
         lit[hits, li] = reach
 
     bg = np.asarray(scene.get("background", [0, 0, 0, 1]), dtype=float)
+    # Each ray's colour before encoding, "clamped to [0, 1] before averaging" (docs/semantics.md
+    # "Antialiasing"): what `reference` box-filters.
+    linear = np.empty((npix, 4))
+    linear[:, :3] = np.clip(bg[:3], 0, 1)
+    linear[:, 3] = np.clip(bg[3], 0, 1)
+    linear[hits, :3] = np.clip(rgb, 0, 1)
+    linear[hits, 3] = 1
     color = np.empty((npix, 4), dtype=np.uint8)
     color[:, :3] = srgb_encode(bg[:3])
     color[:, 3] = np.floor(255 * np.clip(bg[3], 0, 1) + 0.5)
@@ -826,7 +835,31 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
         "depth": depth.reshape(H, W),
         "lit": lit.reshape(H, W, len(lights)),
         "surface_id": surface_id.reshape(H, W),
+        "linear": linear.reshape(H, W, 4),
     }
+
+
+def reference(scene: dict, width: int | None = None, height: int | None = None,
+              samples: int = 16) -> np.ndarray:
+    """The antialiased colour (H, W, 4) uint8 of docs/semantics.md "Antialiasing": the box-filtered
+    mean of `samples` x `samples` stratified rays a pixel, each clamped in linear RGBA first, then
+    sRGB-encoded (alpha as floor(255·a + 0.5)).
+
+    Sample (a, b) of pixel (i, j) lies at (i + (a + 1/2)/n, j + (b + 1/2)/n) in pixel units,
+    which is the centre of pixel (n·i + a, n·j + b) of the image n times larger each way (the
+    camera's aspect ratio is the same), so the rays are `trace`'s at that size, and so is the
+    sample spacing along them: fine enough for every sample, not only for every pixel.
+    """
+    render = {"width": 640, "height": 480, **scene.get("render", {})}
+    W = int(width if width is not None else render["width"])
+    H = int(height if height is not None else render["height"])
+    n = int(samples)
+    fine = trace(scene, W * n, H * n)["linear"]
+    mean = fine.reshape(H, n, W, n, 4).mean(axis=(1, 3))
+    out = np.empty((H, W, 4), dtype=np.uint8)
+    out[..., :3] = srgb_encode(mean[..., :3])
+    out[..., 3] = np.floor(255 * mean[..., 3] + 0.5)
+    return out
 
 
 def discontinuity_mask(aovs: dict, radius: int = 1) -> np.ndarray:

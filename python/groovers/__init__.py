@@ -42,7 +42,7 @@ from groovers.errors import (
     SceneError,
 )
 from groovers.frame import AOVS, Frame
-from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
+from groovers._render import BACKENDS, MAX_IMAGE_SIZE, MAX_SUPERSAMPLING, adapter, info, render
 from groovers.fonts import text
 from groovers.maps import Maps, bake_maps
 from groovers.scene import (
@@ -71,6 +71,7 @@ __all__ = [
     "AdapterWarning",
     "BACKENDS",
     "MAX_IMAGE_SIZE",
+    "MAX_SUPERSAMPLING",
     "SCENE_VERSION",
     "BakedSurface",
     "Camera",

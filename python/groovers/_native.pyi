@@ -26,6 +26,7 @@ __all__ = [
     "NoAdapterError",
     "RenderError",
     "normalize_scene",
+    "check_antialias",
     "defaults",
     "Scene",
     "Surface",
@@ -40,10 +41,18 @@ __all__ = [
     "WorkCounter",
     "Renderer",
     "FORMAT_VERSION",
+    "MAX_SUPERSAMPLING",
 ]
 
 #: Version of the baked texture layout (also in BakedSurface.info()["format_version"]).
 FORMAT_VERSION: int
+
+#: Most samples per pixel side of ``render.antialias`` = n (n x n rays a pixel).
+MAX_SUPERSAMPLING: int
+
+def check_antialias(value: object, field: str) -> None:
+    """Check an antialiasing mode as ``render.antialias`` takes it: "none" or a whole number n
+    of samples per pixel side, 1 to MAX_SUPERSAMPLING; SceneError naming `field` otherwise."""
 
 def normalize_scene(scene_json: str, flatten: bool = False) -> str:
     """Validate scene v1 JSON; return it canonical (defaults filled in, directions unit).
@@ -226,9 +235,11 @@ class Renderer:
         width: int,
         height: int,
         aovs: list[str],
+        antialias: str | int | None = None,
     ) -> dict[str, Any]:
         """The AOVs of `scene` asked for, as numpy arrays, and "gpu_seconds" (float); bakes
-        and uploads its surface on first use."""
+        and uploads its surface on first use. `antialias` replaces the scene's
+        ``render.antialias`` ("none" or n)."""
     def time_frames(
         self,
         surface: BakedSurface,

@@ -19,12 +19,14 @@ import warnings
 from collections.abc import Iterable, Mapping
 from typing import Any, Final
 
+from groovers import _native
 from groovers._native import BakedSurface, Renderer
 from groovers.errors import AdapterWarning, RenderError
 from groovers.frame import AOVS, Frame
 from groovers.scene import Scene
 
-__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_PIXELS", "MAX_IMAGE_SIZE", "adapter", "info", "render"]
+__all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_PIXELS", "MAX_IMAGE_SIZE", "MAX_SUPERSAMPLING", "adapter",
+           "info", "render"]
 
 #: The backends :func:`render` accepts ("auto" lets wgpu choose).
 BACKENDS: Final = ("auto", "vulkan", "metal", "dx12", "gl")
@@ -37,6 +39,10 @@ MAX_IMAGE_SIZE: Final = 16384
 #: adapter may allow fewer: its largest buffer must hold 16 bytes a pixel (the position and
 #: normal AOVs), and :func:`adapter`'s ``max_image_pixels`` says how many that is.
 MAX_IMAGE_PIXELS: Final = 1 << 26
+
+#: Most samples per pixel side of antialiasing by supersampling (``render.antialias`` = n, n x n
+#: rays a pixel): the core's limit.
+MAX_SUPERSAMPLING: Final[int] = _native.MAX_SUPERSAMPLING
 
 _lock = threading.Lock()
 _renderers: dict[str, Renderer] = {}
@@ -159,6 +165,7 @@ def render(
     height: int | None = None,
     aovs: str | Iterable[str] = ("color",),
     backend: str = "auto",
+    antialias: str | int | None = None,
 ) -> Frame:
     """Render a scene on the GPU.
 
@@ -174,6 +181,12 @@ def render(
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
         (docs/semantics.md, "Frames and AOVs"). Rendering fewer is faster.
     backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
+    antialias : "none" or int, optional
+        How a pixel's colour is sampled (docs/semantics.md, "Antialiasing"): ``"none"``, one
+        ray through its centre, or a number n, the mean of n x n stratified rays over the
+        pixel (1 to :data:`MAX_SUPERSAMPLING`; n x n times the work). The
+        other AOVs stay point-sampled at the centre. Default the scene's
+        ``render.antialias``.
 
     Returns
     -------
@@ -183,7 +196,8 @@ def render(
     Raises
     ------
     SceneError
-        If the scene is invalid (the message names the field path).
+        If the scene is invalid (the message names the field path), or `antialias` is (the
+        message starts with ``antialias``).
     NoAdapterError
         If wgpu finds no adapter for `backend`.
     RenderError
@@ -211,6 +225,8 @@ def render(
     """
     names = _aovs(aovs)
     backend = _backend(backend)
+    if antialias is not None:
+        _native.check_antialias(antialias, "antialias")
     w = None if width is None else _size(width, "width")
     h = None if height is None else _size(height, "height")
     s = _scene(scene)
@@ -230,7 +246,7 @@ def render(
             f"no more; see `groovers info --adapter`), got {w} x {h} = {w * h}"
         )
     try:
-        result = renderer.render_scene(s._native, w, h, list(names))
+        result = renderer.render_scene(s._native, w, h, list(names), antialias)
     except RenderError:
         _forget_lost(backend, renderer)
         raise

@@ -2,7 +2,7 @@
 
 Usage::
 
-    groovers render SCENE.json -o out.png [--width W] [--height H]
+    groovers render SCENE.json -o out.png [--width W] [--height H] [--antialias MODE]
                    [--aov position=pos.npy] [--aov depth=depth.exr] ... [--backend B] [--quiet]
     groovers info SCENE.json [--json] [--adapter]
     groovers info --adapter
@@ -118,6 +118,17 @@ def _image_size(text: str) -> int:
     if not 1 <= n <= MAX_IMAGE_SIZE:
         raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_IMAGE_SIZE}, got {n}")
     return n
+
+
+def _antialias(text: str) -> str | int:
+    """``render --antialias``: "none", or a whole number n of samples per pixel side, as the
+    scene file's ``render.antialias`` takes them (the core checks the range)."""
+    mode: str | int = int(text) if text.strip().lstrip("+-").isdigit() else text
+    try:
+        _native.check_antialias(mode, "antialias")
+    except SceneError as e:
+        raise argparse.ArgumentTypeError(str(e).removeprefix("antialias: ")) from None
+    return mode
 
 
 def _map_size(text: str) -> int:
@@ -276,6 +287,12 @@ def _parser() -> argparse.ArgumentParser:
         default=[],
         metavar="NAME=PATH",
         help=f"also write AOV NAME ({', '.join(AOVS)}) to PATH (.npy or .exr); repeatable",
+    )
+    r.add_argument(
+        "--antialias",
+        type=_antialias,
+        metavar="MODE",
+        help='"none" (one ray a pixel) or n: the mean of n x n rays a pixel (default: the scene\'s)',
     )
     r.add_argument("--backend", choices=BACKENDS, default="auto", help="wgpu backend (default: auto)")
     _quiet(r)
@@ -492,7 +509,8 @@ def _render(args: argparse.Namespace) -> int:
 
 def _render_frame(args: argparse.Namespace, scene: Scene, aovs: tuple[str, ...]) -> Any:
     try:
-        return render(scene, args.width, args.height, aovs=aovs, backend=args.backend)
+        return render(scene, args.width, args.height, aovs=aovs, backend=args.backend,
+                      antialias=args.antialias)
     except NoAdapterError as e:
         raise _Failure(str(e), 2) from None
     except SceneError as e:

@@ -1040,7 +1040,10 @@ class RenderSettings:
         Pixels; :func:`groovers.render` may override them.
     shadows : bool, default True
         Trace shadow rays.
-    antialias : str, default "none"
+    antialias : "none" or int, default "none"
+        How a pixel's colour is sampled (docs/semantics.md, "Antialiasing"): "none", one ray
+        through its centre, or a number n, the mean of n x n stratified rays over the pixel (1
+        to :data:`groovers.MAX_SUPERSAMPLING`). The core checks it when the scene is made.
 
     Examples
     --------
@@ -1051,19 +1054,20 @@ class RenderSettings:
     width: int
     height: int
     shadows: bool
-    antialias: str
+    antialias: str | int
 
     def __init__(
         self,
         width: int = _D_RENDER["width"],
         height: int = _D_RENDER["height"],
         shadows: bool = _D_RENDER["shadows"],
-        antialias: str = _D_RENDER["antialias"],
+        antialias: str | int = _D_RENDER["antialias"],
     ) -> None:
         object.__setattr__(self, "width", _integer(width, "RenderSettings.width"))
         object.__setattr__(self, "height", _integer(height, "RenderSettings.height"))
         object.__setattr__(self, "shadows", _boolean(shadows, "RenderSettings.shadows"))
-        object.__setattr__(self, "antialias", _string(antialias, "RenderSettings.antialias"))
+        object.__setattr__(self, "antialias", antialias if isinstance(antialias, str)
+                           else _integer(antialias, "RenderSettings.antialias (\"none\" or n)"))
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of these settings."""

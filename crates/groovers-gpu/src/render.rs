@@ -15,7 +15,8 @@ use std::sync::Mutex;
 /// A frame is one pass or two ([`Passes`], chosen per surface). Two: the first rasterises the
 /// proxy and finishes every pixel whose ray certainly sees bare base, queueing the others; the
 /// second traces the queued pixels, one compute invocation each, after a one-invocation pass
-/// that sizes its dispatch from the queue.
+/// that sizes its dispatch from the queue. A supersampled frame (`render.antialias` = n) is one
+/// compute pass over every pixel instead, n × n rays each.
 struct SurfacePipeline {
     /// Group 0 of both passes: frame uniform, grid and data textures, AOV buffers.
     layout: wgpu::BindGroupLayout,
@@ -25,11 +26,15 @@ struct SurfacePipeline {
     prepare_layout: wgpu::BindGroupLayout,
     /// Group 1 of the trace pass: the queue, its length and the colour target.
     trace_layout: wgpu::BindGroupLayout,
+    /// Group 1 of both supersampling passes: the accumulator and the colour target.
+    supersample_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]).
     full: wgpu::RenderPipeline,
     prepare: wgpu::ComputePipeline,
     trace: wgpu::ComputePipeline,
+    supersample: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
     uniform: wgpu::Buffer,
 }
 
@@ -89,6 +94,13 @@ impl SurfacePipeline {
                 layout::storage_texture(2, compute, frame::COLOR_FORMAT),
             ],
         );
+        let supersample_layout = group(
+            "groovers supersample pass",
+            &[
+                layout::storage_in(0, compute, false),
+                layout::storage_texture(1, compute, frame::COLOR_FORMAT),
+            ],
+        );
         let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
             frame::build_pipeline(device, label, &source, |module| {
                 let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
@@ -134,10 +146,23 @@ impl SurfacePipeline {
                 &[&group0, &trace_layout],
                 "cs_trace",
             )?,
+            supersample: compute_pass(
+                "groovers supersample pass",
+                shaders::supersample_pass(),
+                &[&group0, &supersample_layout],
+                "cs_supersample",
+            )?,
+            resolve: compute_pass(
+                "groovers supersample resolve",
+                shaders::supersample_resolve(),
+                &[&group0, &supersample_layout],
+                "cs_resolve",
+            )?,
             layout: group0,
             first_layout,
             prepare_layout,
             trace_layout,
+            supersample_layout,
             uniform: frame::uniform_buffer(
                 device,
                 "groovers frame",
@@ -202,7 +227,15 @@ struct TwoPass {
 struct Bound {
     surface: wgpu::BindGroup,
     two: Option<TwoPass>,
+    /// The supersampling passes' group 1 and accumulator, when the frame is supersampled (it
+    /// then has no other pass).
+    supersample: Option<(wgpu::BindGroup, wgpu::Buffer)>,
 }
+
+/// The supersampling accumulator of the last image size (16 bytes a pixel: three colour sums
+/// and a hit count), shared as [`SharedQueue`] is.
+#[derive(Default)]
+struct SharedAccumulator(Mutex<Option<(u64, wgpu::Buffer)>>);
 
 impl GpuContext {
     /// Renders one frame of `surface` and reads back the AOVs `request` asks for.
@@ -236,6 +269,7 @@ impl GpuContext {
     ) -> Result<Vec<FrameImages>, GpuError> {
         let p = self.resource(|ctx| SurfacePipeline::new(ctx.device()))?;
         let queues = self.resource(|_| Ok(SharedQueue::default()))?;
+        let accumulators = self.resource(|_| Ok(SharedAccumulator::default()))?;
         let uniform = FrameUniform::new(
             request.view,
             surface.extent,
@@ -252,7 +286,13 @@ impl GpuContext {
             |targets| {
                 self.queue()
                     .write_buffer(&p.uniform, 0, bytemuck::bytes_of(&uniform));
-                let two = if surface.passes == Passes::Two {
+                // One sample a side is the pixel centre: point sampling, as "none".
+                let supersample = if request.view.render.antialias.samples_per_side() > 1 {
+                    Some(self.supersample_group(&p, &accumulators, targets)?)
+                } else {
+                    None
+                };
+                let two = if surface.passes == Passes::Two && supersample.is_none() {
                     Some(self.two_pass_groups(&p, &queues, surface, targets)?)
                 } else {
                     None
@@ -277,9 +317,33 @@ impl GpuContext {
                     layout: &p.layout,
                     entries: &entries,
                 });
-                Ok(Bound { surface, two })
+                Ok(Bound {
+                    surface,
+                    two,
+                    supersample,
+                })
             },
             |bound, targets, encoder| {
+                if let Some((group, accumulator)) = &bound.supersample {
+                    encoder.clear_buffer(accumulator, 0, None);
+                    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some("groovers supersample"),
+                        timestamp_writes: None,
+                    });
+                    let side = shaders::SUPERSAMPLE_GROUP_SIDE;
+                    let (gx, gy) = (targets.width.div_ceil(side), targets.height.div_ceil(side));
+                    // One z slice a sample, and one more for the centre's AOVs when n is even
+                    // (supersample_pass.wgsl).
+                    let n = request.view.render.antialias.samples_per_side();
+                    let slices = n * n + u32::from(n % 2 == 0);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, group, &[]);
+                    pass.set_pipeline(&p.supersample);
+                    pass.dispatch_workgroups(gx, gy, slices);
+                    pass.set_pipeline(&p.resolve);
+                    pass.dispatch_workgroups(gx, gy, 1);
+                    return;
+                }
                 if let Some(two) = &bound.two {
                     encoder.clear_buffer(&two.queue_info, 0, None);
                 }
@@ -316,6 +380,46 @@ impl GpuContext {
                 }
             },
         )
+    }
+
+    /// The supersampling passes' group 1 over the accumulator of `targets`' size (made or
+    /// remade here), and the accumulator.
+    fn supersample_group(
+        &self,
+        p: &SurfacePipeline,
+        accumulators: &SharedAccumulator,
+        targets: &Targets,
+    ) -> Result<(wgpu::BindGroup, wgpu::Buffer), GpuError> {
+        let pixels = u64::from(targets.width) * u64::from(targets.height);
+        let mut slot = accumulators
+            .0
+            .lock()
+            .map_err(|_| GpuError::Wgpu("a previous frame failed mid-way".into()))?;
+        if slot.as_ref().is_none_or(|(size, _)| *size != pixels) {
+            let buffer = frame::storage_buffer(
+                self.device(),
+                "groovers supersample accumulator",
+                pixels * 16,
+                wgpu::BufferUsages::COPY_DST,
+            );
+            *slot = Some((pixels, buffer));
+        }
+        let (_, accumulator) = slot.as_ref().expect("the accumulator was just made");
+        let group = self.device().create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("groovers supersample passes"),
+            layout: &p.supersample_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: accumulator.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&targets.color_view),
+                },
+            ],
+        });
+        Ok((group, accumulator.clone()))
     }
 
     /// The two-pass frame's groups over the queue of `targets`' size (made or remade here).

@@ -17,6 +17,8 @@
 //! | `prepare.wgsl` | two passes: the trace pass's dispatch size from the queue |
 //! | `trace_pass.wgsl` | two passes, 2: the whole tracer over the queued pixels |
 //! | `full_pass.wgsl` | one pass: every pixel traced whole in the fragment stage |
+//! | `supersample_pass.wgsl` | antialiasing, 1: each of a pixel's n × n sample rays, summed |
+//! | `supersample_resolve.wgsl` | antialiasing, 2: each pixel's mean, encoded |
 
 use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
@@ -26,6 +28,16 @@ use groovers_core::bake::pack::{DATA_TEXTURE_WIDTH, cell_flags};
 pub const TRACE_GROUP_SIZE: u32 = 64;
 /// Workgroups per row of the trace pass's dispatch (within WebGPU's default limit of 65535).
 pub const MAX_GROUPS_X: u32 = 32768;
+/// Pixels a side of the supersampling passes' square workgroups.
+pub const SUPERSAMPLE_GROUP_SIDE: u32 = 8;
+/// Fixed-point one of the supersampling accumulator (a sample's clamped linear colour × this,
+/// rounded): [`MAX_SAMPLES`] samples of 1 stay within a u32, and the rounding (2⁻¹⁷ a sample)
+/// stays far below an 8-bit level.
+pub const ACCUMULATOR_ONE: u32 = 1 << 16;
+/// Most samples a pixel ([`groovers_core::scene::MAX_SUPERSAMPLING`]²).
+pub const MAX_SAMPLES: u32 =
+    (groovers_core::scene::MAX_SUPERSAMPLING * groovers_core::scene::MAX_SUPERSAMPLING) as u32;
+const _: () = assert!((MAX_SAMPLES as u64) * (ACCUMULATOR_ONE as u64) < u32::MAX as u64);
 
 const COMMON: &str = include_str!("../shaders/surface/common.wgsl");
 const FEATURE: &str = include_str!("../shaders/surface/feature.wgsl");
@@ -37,6 +49,8 @@ const FULL_PASS: &str = include_str!("../shaders/surface/full_pass.wgsl");
 const FIRST_PASS: &str = include_str!("../shaders/surface/first_pass.wgsl");
 const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
 const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
+const SUPERSAMPLE_PASS: &str = include_str!("../shaders/surface/supersample_pass.wgsl");
+const SUPERSAMPLE_RESOLVE: &str = include_str!("../shaders/surface/supersample_resolve.wgsl");
 
 /// The constants every module starts with: the shared limits ([`wgsl::limits`]) and the
 /// surface renderer's own.
@@ -46,6 +60,8 @@ fn prelude() -> String {
         ("DATA_WIDTH_LOG2", DATA_TEXTURE_WIDTH.trailing_zeros()),
         ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
         ("MAX_GROUPS_X", MAX_GROUPS_X),
+        ("SUPERSAMPLE_GROUP_SIDE", SUPERSAMPLE_GROUP_SIDE),
+        ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
         ("COUNT_MASK", cell_flags::COUNT_MASK),
     ]) + "\n"
@@ -96,6 +112,18 @@ pub fn full_pass() -> String {
     assemble(&files)
 }
 
+/// Antialiasing by supersampling, 1: `cs_supersample`, the whole tracer for each sample ray.
+pub fn supersample_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.push(SUPERSAMPLE_PASS);
+    assemble(&files)
+}
+
+/// Antialiasing by supersampling, 2: `cs_resolve`, each pixel's mean encoded.
+pub fn supersample_resolve() -> String {
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SUPERSAMPLE_RESOLVE])
+}
+
 /// Every module of the surface renderer, named (for validation in the tests).
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
@@ -103,5 +131,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("prepare", prepare()),
         ("trace_pass", trace_pass()),
         ("full_pass", full_pass()),
+        ("supersample_pass", supersample_pass()),
+        ("supersample_resolve", supersample_resolve()),
     ]
 }

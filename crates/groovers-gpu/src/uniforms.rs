@@ -46,7 +46,7 @@ pub struct FrameUniform {
     pub view: [f32; 4],
     /// Plane size u, v, proxy height h_top, unused.
     pub proxy: [f32; 4],
-    /// Light count, shadows on, AOV mask, unused.
+    /// Light count, shadows on, AOV mask, samples per pixel side (`render.antialias`).
     pub flags: [u32; 4],
     /// The lights; the first `flags[0]` are used.
     pub lights: [LightUniform; MAX_LIGHTS],
@@ -145,7 +145,7 @@ impl FrameUniform {
                 scene.lights.len().min(MAX_LIGHTS) as u32,
                 scene.render.shadows as u32,
                 aov_mask,
-                0,
+                scene.render.antialias.samples_per_side(),
             ],
             lights,
         }

@@ -29,10 +29,19 @@ fn normalize_scene(py: Python<'_>, scene_json: &str, flatten: bool) -> PyResult<
     Ok(groovers_core::scene_to_json(&scene).to_string())
 }
 
+/// Checks an antialiasing mode given on its own (a render call's or the command line's) as the
+/// scene file's `render.antialias` takes it: "none" or a number n of samples per pixel side, 1
+/// to `MAX_SUPERSAMPLING`; a SceneError naming `field` otherwise.
+#[pyfunction]
+fn check_antialias(py: Python<'_>, value: Bound<'_, PyAny>, field: &str) -> PyResult<()> {
+    renderer::antialias_mode(py, &value, field).map(|_| ())
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_function(wrap_pyfunction!(normalize_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(check_antialias, m)?)?;
     m.add_function(wrap_pyfunction!(images::encode_png, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_exr, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
@@ -46,5 +55,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     #[cfg(feature = "baselines")]
     baselines::register(m)?;
     m.add("FORMAT_VERSION", groovers_core::bake::pack::FORMAT_VERSION)?;
+    m.add("MAX_SUPERSAMPLING", groovers_core::scene::MAX_SUPERSAMPLING)?;
     Ok(())
 }

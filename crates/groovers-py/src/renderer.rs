@@ -1,9 +1,10 @@
 //! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
 
 use crate::errors;
+use crate::plain;
 use crate::scene::Scene;
 use crate::surface::BakedSurface;
-use groovers_core::scene::View;
+use groovers_core::scene::{Antialias, View};
 use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
@@ -203,7 +204,10 @@ impl Renderer {
     /// Renders `scene` (a native `Scene`: its surface, baked on first use, and its view) and
     /// returns the AOVs asked for as numpy arrays (docs/semantics.md, "Frames and AOVs"),
     /// plus "gpu_seconds". The surface is uploaded once per renderer, by its id. Releases
-    /// the GIL while baking and rendering.
+    /// the GIL while baking and rendering. `antialias`, when given, replaces the scene's
+    /// `render.antialias` (as the file gives it: "none" or n; a SceneError naming
+    /// `antialias` otherwise).
+    #[pyo3(signature = (scene, width, height, aovs, antialias=None))]
     fn render_scene<'py>(
         &self,
         py: Python<'py>,
@@ -211,12 +215,17 @@ impl Renderer {
         width: u32,
         height: u32,
         aovs: Vec<String>,
+        antialias: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let aov_set = parse_aovs(&aovs)?;
+        let mut view = scene.view.clone();
+        if let Some(value) = antialias {
+            Arc::make_mut(&mut view).render.antialias = antialias_mode(py, &value, "antialias")?;
+        }
         let surface = scene.native_surface();
         let baked = surface.bake(py)?;
         let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
-        self.frame(py, &gpu_surface, &scene.view, width, height, aov_set)
+        self.frame(py, &gpu_surface, &view, width, height, aov_set)
     }
 
     /// Renders `count` frames without readback and returns each one's GPU seconds (benches).
@@ -251,6 +260,17 @@ impl Renderer {
         })
         .map_err(|e| errors::from_gpu(py, &e))
     }
+}
+
+/// `value` as an antialiasing mode, as the scene file's `render.antialias` takes it ("none" or
+/// n), or a SceneError naming `field`.
+pub(crate) fn antialias_mode(
+    py: Python<'_>,
+    value: &Bound<'_, PyAny>,
+    field: &str,
+) -> PyResult<Antialias> {
+    groovers_core::scene::parse_antialias_value(&plain::from_py(value)?, field)
+        .map_err(|e| errors::from_scene(py, &e))
 }
 
 pub(crate) fn images_to_dict(py: Python<'_>, f: FrameImages) -> PyResult<Bound<'_, PyDict>> {

@@ -11,7 +11,10 @@ mod json_text;
 mod parse;
 mod to_json;
 
-pub use parse::{MAX_DIMENSION, MAX_LIGHTS, parse_view_json, parse_view_value};
+pub use parse::{
+    MAX_DIMENSION, MAX_LIGHTS, MAX_SUPERSAMPLING, parse_antialias_value, parse_view_json,
+    parse_view_value,
+};
 pub(crate) use parse::{parse_fields_json, parse_fields_value, parse_surface_fields_value};
 pub use to_json::{scene_to_json, surface_to_json, view_to_json};
 
@@ -237,11 +240,25 @@ pub struct Surface {
     pub grid: GridSpec,
 }
 
-/// Antialiasing mode. Only point sampling exists in this version.
+/// Antialiasing mode (`render.antialias`, docs/scene-format.md): how many rays a pixel's colour
+/// is the mean of. The paper's approximate method (§4.6, `"auto"`) is not built yet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Antialias {
-    /// One ray through each pixel centre.
+    /// One ray through each pixel centre (`"none"`).
     None,
+    /// n × n stratified samples a pixel (the number n, 1 to [`MAX_SUPERSAMPLING`]), box-filtered:
+    /// the brute-force reference of docs/semantics.md "Antialiasing".
+    Supersample(u32),
+}
+
+impl Antialias {
+    /// Samples per pixel side: 1 for point sampling.
+    pub fn samples_per_side(self) -> u32 {
+        match self {
+            Antialias::None => 1,
+            Antialias::Supersample(n) => n,
+        }
+    }
 }
 
 /// Default output settings of a scene.

@@ -25,6 +25,10 @@ pub const MIN_SIZE: f64 = 1e-18;
 /// Most lights a scene may have (the shader's fixed light array).
 pub const MAX_LIGHTS: usize = 8;
 
+/// Most samples per pixel side of `render.antialias` = n (n × n a pixel): the reference's 16 of
+/// docs/semantics.md "Antialiasing".
+pub const MAX_SUPERSAMPLING: u64 = 16;
+
 /// Parses a scene file's text and validates its fields (not its resource limits: see
 /// [`crate::load`]).
 pub(crate) fn parse_fields_json(text: &str) -> SceneResult<Scene> {
@@ -713,15 +717,8 @@ fn default_tolerance(profiles: &[(String, Profile)]) -> f64 {
 fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
     let obj = node.object(&["width", "height", "shadows", "antialias"])?;
     let antialias = match obj.optional("antialias") {
-        None => Antialias::None,
-        Some(n) => match n.string()? {
-            "none" => Antialias::None,
-            other => {
-                return Err(n.error(format!(
-                    "antialias {other:?} is not supported yet; this version does \"none\""
-                )));
-            }
-        },
+        None => defaults::RENDER.antialias,
+        Some(n) => parse_antialias(&n)?,
     };
     Ok(RenderSettings {
         width: obj
@@ -738,6 +735,39 @@ fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
             .optional("shadows")
             .map_or(Ok(defaults::RENDER.shadows), |n| n.boolean())?,
         antialias,
+    })
+}
+
+/// `render.antialias`: `"none"` or a whole number of samples per pixel side.
+fn parse_antialias(n: &Node) -> SceneResult<Antialias> {
+    match n.value {
+        Value::String(_) => match n.string()? {
+            "none" => Ok(Antialias::None),
+            "auto" => Err(n.error(
+                "\"auto\" (the paper's method) is not supported yet; this version does \
+                 \"none\" or a number n of samples per pixel side"
+                    .to_string(),
+            )),
+            other => Err(n.error(format!(
+                "expected \"none\" or a number n of samples per pixel side (1 to \
+                 {MAX_SUPERSAMPLING}), got {other:?}"
+            ))),
+        },
+        Value::Number(_) => n
+            .positive_int(MAX_SUPERSAMPLING)
+            .map(Antialias::Supersample),
+        _ => Err(n.wrong_type(&format!(
+            "\"none\" or a number n of samples per pixel side (1 to {MAX_SUPERSAMPLING})"
+        ))),
+    }
+}
+
+/// Parses an antialiasing mode given on its own (a render call's override), with errors naming
+/// `field`.
+pub fn parse_antialias_value(value: &Value, field: &str) -> SceneResult<Antialias> {
+    parse_antialias(&Node {
+        value,
+        path: field.to_string(),
     })
 }
 

@@ -68,7 +68,10 @@ pub fn view_to_json(view: &View) -> Map<String, Value> {
             "width": view.render.width,
             "height": view.render.height,
             "shadows": view.render.shadows,
-            "antialias": match view.render.antialias { Antialias::None => defaults::ANTIALIAS },
+            "antialias": match view.render.antialias {
+                Antialias::None => json!(defaults::ANTIALIAS),
+                Antialias::Supersample(n) => json!(n),
+            },
         }),
     );
     doc

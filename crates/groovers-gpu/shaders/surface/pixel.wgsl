@@ -1,20 +1,39 @@
 // pixel.wgsl — one pixel, whole: the primary ray traced through the grid (grid_walk.wgsl), a
 // shadow ray towards each light (§4.2's hard shadows, through the same data), Blinn-Phong
 // shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
-// (full_pass.wgsl) both call `shade_pixel`, each from one call site.
+// (full_pass.wgsl) both call `shade_pixel`, each from one call site; the supersampling pass
+// (supersample_pass.wgsl) calls `shade_sample` from one.
+
+// What one ray through the image shows: whether it hits, and the hit's linear RGB colour
+// (before clamping).
+struct Sample {
+    hit: bool,
+    color: vec3<f32>,
+};
 
 // The whole tracer for the pixel whose centre is `centre` (pixel units) and whose AOVs sit at
 // `index`: its colour, sRGB-encoded, and its AOVs written.
 fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
+    let s = shade_sample(centre, index, true);
+    if (!s.hit) {
+        return frame.background;
+    }
+    return vec4<f32>(srgb_encode(s.color), 1.0);
+}
+
+// The whole tracer for the ray through `pos` (pixel units) of the pixel whose AOVs sit at
+// `index`: its linear colour, and with `aovs` its AOVs written.
+fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
+    let miss = Sample(false, vec3<f32>(0.0));
     let h = load_header();
-    let eye_ray = camera_ray(centre);
+    let eye_ray = camera_ray(pos);
 
     // Enter at the proxy (the plane lifted to h_top); an eye inside the slab starts at itself.
     var t0 = 0.0;
     var r = eye_ray;
     if (eye_ray.o.z > frame.proxy.z) {
         if (eye_ray.d.z >= 0.0) {
-            return frame.background;
+            return miss;
         }
         t0 = (frame.proxy.z - eye_ray.o.z) / eye_ray.d.z;
         // Trace from the entry point, not from the eye: in f32, z = o.z + d.z·t near the slab
@@ -70,7 +89,7 @@ fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
         }
         if (ray_index == 0u) {
             if (!hit.found) {
-                return frame.background;
+                return miss;
             }
             surface = hit;
             x = ray_at(r, hit.t);
@@ -83,6 +102,8 @@ fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
     let hit = surface;
 
     // Depth from the eye (or the image plane), as docs/semantics.md defines it.
-    write_aovs(index, x, hit.normal, t0 + hit.t, hit.material);
-    return vec4<f32>(srgb_encode(color), 1.0);
+    if (aovs) {
+        write_aovs(index, x, hit.normal, t0 + hit.t, hit.material);
+    }
+    return Sample(true, color);
 }

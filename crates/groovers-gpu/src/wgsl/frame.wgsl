@@ -32,7 +32,8 @@ struct Frame {
     view: vec4<f32>,
     // Proxy plane: x: size u, y: size v, z: h_top (the proxy's height), w: unused.
     proxy: vec4<f32>,
-    // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: unused.
+    // x: light count, y: shadows on, z: AOV mask (1 position, 2 normal, 4 depth), w: samples per
+    // pixel side (render.antialias; the supersampling pass reads it).
     flags: vec4<u32>,
     lights: array<Light, MAX_LIGHTS>,
 };

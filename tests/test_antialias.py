@@ -1,0 +1,178 @@
+"""Antialiasing by supersampling (`render.antialias` = n; issue 9 items 1 and 4): the renderer's
+n x n samples against the ground-truth tracer's reference (docs/semantics.md "Antialiasing";
+`groundtruth.reference`), the AOVs that stay point-sampled, and the setting in the scene file,
+in `groovers.render` and on the command line.
+
+Tolerances, and why: each of a supersampled pixel's samples is a point sample, on which the
+renderer and the tracer agree except for rays within a small fraction of a sample's spacing of an
+edge or a shadow boundary (tests/groundtruth.py's accuracy argument, at the sample's scale), and
+such a sample weighs 1 / n² of its pixel. So at n = 16 a disagreement moves a pixel by a few
+levels at most, at a few pixels an image: colour PSNR >= 50 dB and at most 0.5 % of the pixels
+off by more than 8 levels in any channel (issue 9's bar for "auto" is 42 dB and 0.5 %). Point
+sampling, held to the same reference, scores 18-26 dB with 13-26 % of the pixels off, so the
+comparison can tell an antialiased image from an aliased one.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import pathlib
+from typing import Any
+
+import numpy as np
+import pytest
+from test_cli import write_scene
+
+import groovers
+import groundtruth
+import scenes
+from groovers.cli import main
+
+#: Small images: the reference traces 16 x 16 rays a pixel.
+WIDTH, HEIGHT = 32, 24
+REFERENCE_SAMPLES = 16
+MIN_PSNR_DB = 50.0
+MAX_OFF_SHARE = 0.005
+OFF_LEVELS = 8
+
+_REFERENCES: dict[str, np.ndarray] = {}
+
+
+def colour_psnr(a: np.ndarray, b: np.ndarray) -> float:
+    """PSNR in dB of the RGB channels of two uint8 images (inf where they are equal)."""
+    mse = float(np.mean((a[..., :3].astype(float) - b[..., :3].astype(float)) ** 2))
+    return float("inf") if mse == 0 else 10 * np.log10(255.0**2 / mse)
+
+
+def off_share(a: np.ndarray, b: np.ndarray) -> float:
+    """Share of the pixels whose RGB differs by more than OFF_LEVELS in some channel."""
+    diff = np.abs(a[..., :3].astype(int) - b[..., :3].astype(int)).max(axis=-1)
+    return float((diff > OFF_LEVELS).mean())
+
+
+def reference(name: str) -> np.ndarray:
+    if name not in _REFERENCES:
+        _REFERENCES[name] = groundtruth.reference(scenes.ALL[name](), WIDTH, HEIGHT,
+                                                  REFERENCE_SAMPLES)
+    return _REFERENCES[name]
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("name", sorted(scenes.ALL))
+def test_supersampling_agrees_with_the_reference(name: str) -> None:
+    ref = reference(name)
+    frame = groovers.render(scenes.ALL[name](), WIDTH, HEIGHT, antialias=REFERENCE_SAMPLES)
+    psnr, off = colour_psnr(frame.color, ref), off_share(frame.color, ref)
+    assert psnr >= MIN_PSNR_DB and off <= MAX_OFF_SHARE, f"{name}: {psnr:.1f} dB, {off:.2%} off"
+    # The comparison has teeth: the point-sampled image of the same scene is far from it.
+    point = groovers.render(scenes.ALL[name](), WIDTH, HEIGHT).color
+    assert colour_psnr(point, ref) < MIN_PSNR_DB - 15, f"{name}: point sampling is not aliased?"
+
+
+@pytest.mark.gpu
+def test_coverage_of_the_plane_edge_is_antialiased() -> None:
+    """Alpha averages too (1 on a hit, the background's on a miss): where the plane's edge crosses
+    a pixel, its alpha is the share of its samples on the plane, as in the reference."""
+    scene = scenes.ALL["oblique_crossing"]()
+    scene["background"] = [0.2, 0.3, 0.4, 0.0]
+    n = 4
+    ref = groundtruth.reference(scene, WIDTH, HEIGHT, n)
+    alpha = groovers.render(scene, WIDTH, HEIGHT, antialias=n).color[..., 3].astype(int)
+    partial = (ref[..., 3] > 0) & (ref[..., 3] < 255)
+    assert partial.sum() >= 10, "the plane's edge must cross some pixels"
+    assert np.abs(alpha - ref[..., 3]).max() <= 1
+    assert np.array_equal(alpha == 0, ref[..., 3] == 0)
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("n", [2, 3])
+def test_the_other_aovs_stay_point_sampled(n: int) -> None:
+    """position, normal, material and depth are the centre's (for odd n the centre is a sample,
+    for even n it is traced again for them alone)."""
+    scene = scenes.ALL["ridge_cut_by_groove"]()
+    aovs = ("color", "position", "normal", "material", "depth")
+    point = groovers.render(scene, WIDTH, HEIGHT, aovs=aovs)
+    smooth = groovers.render(scene, WIDTH, HEIGHT, aovs=aovs, antialias=n)
+    for aov in aovs[1:]:
+        assert np.array_equal(point[aov], smooth[aov]), aov
+    assert not np.array_equal(point.color, smooth.color)
+
+
+@pytest.mark.gpu
+def test_one_sample_a_side_is_point_sampling() -> None:
+    scene = scenes.ALL["oblique_crossing"]()
+    point = groovers.render(scene, WIDTH, HEIGHT, aovs=("color", "depth"))
+    one = groovers.render(scene, WIDTH, HEIGHT, aovs=("color", "depth"), antialias=1)
+    assert np.array_equal(point.color, one.color) and np.array_equal(point.depth, one.depth)
+
+
+@pytest.mark.gpu
+def test_the_scene_setting_is_used_and_the_argument_overrides_it() -> None:
+    d = scenes.ALL["oblique_crossing"]()
+    d["render"]["antialias"] = 3
+    from_file = groovers.render(d, WIDTH, HEIGHT).color
+    assert np.array_equal(from_file, groovers.render(scenes.ALL["oblique_crossing"](), WIDTH,
+                                                     HEIGHT, antialias=3).color)
+    assert np.array_equal(groovers.render(d, WIDTH, HEIGHT, antialias="none").color,
+                          groovers.render(scenes.ALL["oblique_crossing"](), WIDTH, HEIGHT).color)
+
+
+def test_the_setting_round_trips_through_the_scene() -> None:
+    d = scenes.ALL["oblique_crossing"]()
+    d["render"]["antialias"] = 4
+    scene = groovers.Scene.from_dict(d)
+    assert scene.render.antialias == 4
+    assert scene.to_dict()["render"]["antialias"] == 4
+    assert groovers.Scene.from_json(scene.to_json()).render.antialias == 4
+    assert groovers.Scene.from_dict(scenes.ALL["oblique_crossing"]()).render.antialias == "none"
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("auto", "not supported yet"),
+    (0, "between 1 and 16, got 0"),
+    (17, "between 1 and 16, got 17"),
+    (2.5, "positive whole number"),
+    (True, "got a boolean"),
+    ("smooth", 'expected "none" or a number n'),
+    (None, 'expected "none" or a number n'),
+])
+def test_bad_settings_name_the_field(value: Any, message: str) -> None:
+    d = scenes.ALL["oblique_crossing"]()
+    d["render"]["antialias"] = value
+    with pytest.raises(groovers.SceneError, match=f"^render.antialias: .*{message}"):
+        groovers.Scene.from_dict(d)
+    with pytest.raises(groovers.SceneError, match=f"^antialias: .*{message}"):
+        groovers.render(scenes.ALL["oblique_crossing"](), 8, 8, antialias=value if value is not None else [])
+
+
+def test_the_limit_is_the_cores() -> None:
+    assert groovers.MAX_SUPERSAMPLING == 16
+
+
+@pytest.mark.gpu
+def test_the_command_line_overrides_the_scene(tmp_path: pathlib.Path) -> None:
+    d = copy.deepcopy(scenes.ALL["oblique_crossing"]())
+    d["render"].update(width=WIDTH, height=HEIGHT)
+    path = write_scene(tmp_path, d)
+    assert main(["render", str(path), "-o", str(tmp_path / "aa.png"), "--antialias", "2",
+                 "--quiet"]) == 0
+    expected = groovers.render(d, antialias=2).color
+    from PIL import Image
+
+    with Image.open(tmp_path / "aa.png") as image:
+        written = np.asarray(image.convert("RGBA"))
+    assert np.array_equal(written, expected)
+
+
+@pytest.mark.parametrize("text", ["0", "17", "auto", "smooth", "2.5"])
+def test_a_bad_command_line_value_is_a_usage_error(tmp_path: pathlib.Path, text: str,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    path = write_scene(tmp_path, scenes.ALL["oblique_crossing"]())
+    with pytest.raises(SystemExit) as exit_info:
+        main(["render", str(path), "-o", str(tmp_path / "x.png"), "--antialias", text])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert "--antialias" in err
+    assert not (tmp_path / "x.png").exists()
+    assert json.loads(path.read_text())  # the scene is untouched
