@@ -44,6 +44,7 @@ from groovers.errors import (
 from groovers.frame import AOVS, Frame
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.fonts import text
+from groovers.gltf import export_gltf
 from groovers.maps import Maps, bake_maps
 from groovers.scene import (
     SCENE_VERSION,
@@ -96,6 +97,7 @@ __all__ = [
     "__version__",
     "adapter",
     "bake_maps",
+    "export_gltf",
     "info",
     "render",
     "text",
