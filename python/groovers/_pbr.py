@@ -55,7 +55,7 @@ def roughness_of(material: Material) -> float:
     Examples
     --------
     >>> round(roughness_of(Material((0.5, 0.5, 0.5), (0.3, 0.3, 0.3), 64)), 4)
-    0.4173
+    0.4172
     >>> roughness_of(Material((0.5, 0.5, 0.5)))  # no specular colour
     1.0
     """

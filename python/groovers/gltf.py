@@ -4,7 +4,8 @@ base colour, normal and occlusion maps (docs/gltf.md).
 :func:`export_gltf` bakes the maps (:func:`groovers.bake_maps`) and writes ``.glb`` (binary glTF)
 or a self-contained ``.gltf`` (JSON, the buffer in a ``data:`` URI); :func:`gltf_document` builds
 the document from maps already baked. The document is assembled and serialised with
-`pygltflib <https://pypi.org/project/pygltflib/>`_; the PNGs are encoded by the core.
+`pygltflib <https://pypi.org/project/pygltflib/>`_ (:mod:`groovers._gltf_file`, imported on
+first use); the PNGs are encoded by the core.
 
 Axes: texture space (u, v, h) has h up (the plane is world z = 0, u = x, v = y); glTF is
 Y-up, so ``(u, v, h) -> (X, Y, Z) = (u, h, -v)`` (:data:`TEXTURE_TO_GLTF`, a rotation: still
@@ -14,21 +15,23 @@ the top (v = sy), so a point (u, v) gets ``TEXCOORD_0 = (u / sx, 1 - v / sy)``.
 
 from __future__ import annotations
 
-import base64
-import copy
 import os
 from collections.abc import Sequence
-from typing import Final
+from typing import TYPE_CHECKING, Final
 
 import numpy as np
 import numpy.typing as npt
-import pygltflib
 
-from groovers import _native, _pbr
+from groovers import _pbr
 from groovers._render import SceneLike, _scene
 from groovers.frame import _atomic_write
 from groovers.maps import DEFAULT_AO_SAMPLES, Maps, bake_maps
 from groovers.scene import Scene
+
+if TYPE_CHECKING:
+    import pygltflib
+
+    from groovers import _gltf_file
 
 __all__ = [
     "GLTF_EXTENSIONS",
@@ -39,28 +42,24 @@ __all__ = [
     "write_gltf",
 ]
 
-#: The file kinds :func:`export_gltf` writes, by extension.
+#: The file kinds :func:`write_gltf` writes, by extension.
 GLTF_EXTENSIONS: Final = {
     ".glb": "binary glTF (one file: JSON and buffer chunks)",
     ".gltf": "glTF JSON, self-contained (the buffer, textures included, in a data: URI)",
 }
 
-#: (u, v, h) in texture space -> (X, Y, Z) in glTF: X = u, Y = h (up), Z = -v.
+#: (u, v, h) in texture space -> (X, Y, Z) in glTF: X = u, Y = h (up), Z = -v. A rotation
+#: (determinant +1) of a quarter turn about the x axis, so handedness is kept.
 TEXTURE_TO_GLTF: Final = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
-# glTF enumerations (glTF 2.0 specification, 5.1 accessor, 5.11 bufferView, 5.26 sampler).
-_FLOAT: Final = 5126
-_UNSIGNED_SHORT: Final = 5123
-_ARRAY_BUFFER: Final = 34962
-_ELEMENT_ARRAY_BUFFER: Final = 34963
-_LINEAR: Final = 9729
-_LINEAR_MIPMAP_LINEAR: Final = 9987
-_CLAMP_TO_EDGE: Final = 33071
-
 #: The quad's corners in texture space (u, v as fractions of the plane's size), counter-clockwise
-#: seen from above, and its two triangles (front faces up: +Y in glTF).
+#: seen from above, and its two triangles (so front faces look up: +Y in glTF).
 _CORNERS: Final = ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0))
 _TRIANGLES: Final = (0, 1, 2, 0, 2, 3)
+
+#: The tangent's w: the bitangent cross(N, T) * w must be +v, the direction of the normal map's
+#: +y (green up): cross(+Y, +X) = -Z, which is +v, so w = +1.
+_HANDEDNESS: Final = 1.0
 
 
 def gltf_uv(u: npt.ArrayLike, v: npt.ArrayLike, size: Sequence[float]) -> npt.NDArray[np.float64]:
@@ -85,67 +84,23 @@ def _extension(path: str | os.PathLike[str]) -> str:
     return ext
 
 
-class _Buffer:
-    """The document's one buffer, filled view by view (each 4-byte aligned)."""
-
-    def __init__(self, document: pygltflib.GLTF2) -> None:
-        self._document = document
-        self._blob = bytearray()
-
-    def view(self, data: bytes, target: int | None = None) -> int:
-        """Append `data` as a new bufferView; its index."""
-        self._blob += b"\0" * (-len(self._blob) % 4)
-        self._document.bufferViews.append(pygltflib.BufferView(
-            buffer=0, byteOffset=len(self._blob), byteLength=len(data), target=target))
-        self._blob += data
-        return len(self._document.bufferViews) - 1
-
-    def accessor(self, array: npt.NDArray[np.generic], kind: str, *, bounds: bool = False) -> int:
-        """Append `array` (float32 rows, or uint16 indices) as a bufferView and accessor of type
-        `kind` (``"VEC3"``, ``"SCALAR"``, ...); `bounds` adds its min and max."""
-        indices = array.dtype == np.uint16
-        view = self.view(np.ascontiguousarray(array).astype("<u2" if indices else "<f4").tobytes(),
-                         _ELEMENT_ARRAY_BUFFER if indices else _ARRAY_BUFFER)
-        rows = array.reshape(len(array), -1)
-        self._document.accessors.append(pygltflib.Accessor(
-            bufferView=view, byteOffset=0, componentType=_UNSIGNED_SHORT if indices else _FLOAT,
-            count=len(array), type=kind,
-            min=[float(x) for x in rows.min(axis=0)] if bounds else None,
-            max=[float(x) for x in rows.max(axis=0)] if bounds else None,
-        ))
-        return len(self._document.accessors) - 1
-
-    def image(self, rgba: npt.NDArray[np.uint8], name: str) -> int:
-        """Append `rgba` as an embedded PNG image and a texture of it (sampler 0); the texture's
-        index."""
-        view = self.view(_native.encode_png(rgba))
-        self._document.images.append(pygltflib.Image(bufferView=view, mimeType="image/png",
-                                                     name=name))
-        self._document.textures.append(pygltflib.Texture(
-            sampler=0, source=len(self._document.images) - 1, name=name))
-        return len(self._document.textures) - 1
-
-    def close(self) -> None:
-        """Attach the blob as the document's buffer 0 (the GLB's binary chunk)."""
-        self._blob += b"\0" * (-len(self._blob) % 4)
-        self._document.buffers = [pygltflib.Buffer(byteLength=len(self._blob))]
-        self._document.set_binary_blob(bytes(self._blob))
+def _check_name(name: object) -> None:
+    """`name` (of the node, mesh and material) must be a non-empty string."""
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError(f"name: expected a non-empty string, got {name!r}")
 
 
-def _quad(buffer: _Buffer, size: tuple[float, float]) -> pygltflib.Attributes:
-    """The plane's quad: positions, normals, tangents (w = +1) and UVs, in glTF's axes."""
+def _quad(size: tuple[float, float]) -> _gltf_file.Geometry:
+    """The plane's quad in glTF's axes: positions, normals (+h), tangents (+u) and UVs."""
+    from groovers import _gltf_file
+
     sx, sy = size
-    uv_tex = np.array([(a * sx, b * sy) for a, b in _CORNERS])
-    texture = np.column_stack([uv_tex, np.zeros(4)])
-    position = texture @ TEXTURE_TO_GLTF.T
-    normal = np.tile(TEXTURE_TO_GLTF @ (0.0, 0.0, 1.0), (4, 1))  # +h: +Y
-    tangent = np.tile([*(TEXTURE_TO_GLTF @ (1.0, 0.0, 0.0)), 1.0], (4, 1))  # +u; w: see docs
-    return pygltflib.Attributes(
-        POSITION=buffer.accessor(position, "VEC3", bounds=True),
-        NORMAL=buffer.accessor(normal, "VEC3"),
-        TANGENT=buffer.accessor(tangent, "VEC4"),
-        TEXCOORD_0=buffer.accessor(gltf_uv(uv_tex[:, 0], uv_tex[:, 1], size), "VEC2"),
-    )
+    uv = np.array([(a * sx, b * sy) for a, b in _CORNERS])
+    position = np.column_stack([uv, np.zeros(4)]) @ TEXTURE_TO_GLTF.T
+    normal = np.tile(TEXTURE_TO_GLTF @ (0.0, 0.0, 1.0), (4, 1))
+    tangent = np.tile([*(TEXTURE_TO_GLTF @ (1.0, 0.0, 0.0)), _HANDEDNESS], (4, 1))
+    return _gltf_file.Geometry(position, normal, tangent, gltf_uv(uv[:, 0], uv[:, 1], size),
+                               np.array(_TRIANGLES, np.uint16))
 
 
 def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pygltflib.GLTF2:
@@ -172,47 +127,22 @@ def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pyg
     ValueError
         If `maps` names a material that the scene lacks.
     """
+    from groovers import __version__, _gltf_file
+
     s = _scene(scene)
     if not isinstance(maps, Maps):
         raise TypeError(f"maps: expected groovers.Maps, got {type(maps).__name__}")
+    _check_name(name)
     roughness = _pbr.material_roughness(maps, s.surface.materials)
-    document = pygltflib.GLTF2(
-        asset=pygltflib.Asset(generator=f"groovers {_version()} (pygltflib {pygltflib.__version__})"),
-        scene=0,
-        scenes=[pygltflib.Scene(nodes=[0])],
-        nodes=[pygltflib.Node(mesh=0, name=name)],
-        samplers=[pygltflib.Sampler(magFilter=_LINEAR, minFilter=_LINEAR_MIPMAP_LINEAR,
-                                    wrapS=_CLAMP_TO_EDGE, wrapT=_CLAMP_TO_EDGE)],
-    )
-    buffer = _Buffer(document)
-    attributes = _quad(buffer, s.mesh.size)
-    indices = buffer.accessor(np.array(_TRIANGLES, np.uint16), "SCALAR")
-    base = buffer.image(_pbr.base_colour_texels(maps), f"{name}_base_colour")
-    normal = buffer.image(_pbr.normal_texels(maps), f"{name}_normal_gl")
-    orm = buffer.image(_pbr.orm_texels(maps, roughness), f"{name}_occlusion_roughness_metallic")
-    buffer.close()
-    document.materials = [pygltflib.Material(
-        name=name,
-        pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=1.0,
-            baseColorTexture=pygltflib.TextureInfo(index=base),
-            metallicRoughnessTexture=pygltflib.TextureInfo(index=orm)),
-        normalTexture=pygltflib.NormalMaterialTexture(index=normal, scale=1.0),
-        occlusionTexture=None if maps.ao is None else pygltflib.OcclusionTextureInfo(
-            index=orm, strength=1.0),
-        alphaMode="OPAQUE",
-        doubleSided=False,
+    textures = _gltf_file.Textures(
+        base_colour=_pbr.base_colour_texels(maps),
+        normal=_pbr.normal_texels(maps),
+        orm=_pbr.orm_texels(maps, roughness),
+        occlusion=maps.ao is not None,
         extras={"groovers": _extras(s, maps, roughness)},
-    )]
-    document.meshes = [pygltflib.Mesh(name=name, primitives=[pygltflib.Primitive(
-        attributes=attributes, indices=indices, material=0, mode=pygltflib.TRIANGLES)])]
-    return document
-
-
-def _version() -> str:
-    from groovers import __version__
-
-    return __version__
+    )
+    generator = f"groovers {__version__} (pygltflib {_gltf_file.pygltflib.__version__})"
+    return _gltf_file.document(name, _quad(s.mesh.size), textures, generator)
 
 
 def _extras(scene: Scene, maps: Maps, roughness: list[float]) -> dict[str, object]:
@@ -233,20 +163,6 @@ def _extras(scene: Scene, maps: Maps, roughness: list[float]) -> dict[str, objec
     }
 
 
-def _file_bytes(document: pygltflib.GLTF2, ext: str) -> bytes:
-    """The document as a .glb file, or as a self-contained .gltf (its buffer a data: URI)."""
-    if ext == ".glb":
-        return b"".join(document.save_to_bytes())
-    inline = copy.deepcopy(document)
-    blob = document.binary_blob()
-    if blob is None:
-        raise ValueError("document: it has no binary blob to embed")
-    inline.buffers = [pygltflib.Buffer(
-        byteLength=len(blob), uri=pygltflib.DATA_URI_HEADER + base64.b64encode(blob).decode("ascii"))]
-    inline.destroy_binary_blob()
-    return (inline.gltf_to_json() + "\n").encode("utf-8")
-
-
 def write_gltf(document: pygltflib.GLTF2, path: str | os.PathLike[str]) -> None:
     """Write `document` (:func:`gltf_document`) to `path`, a ``.glb`` or ``.gltf`` file
     (:data:`GLTF_EXTENSIONS`), atomically: a temporary file beside it, then renamed, so a failed
@@ -259,7 +175,9 @@ def write_gltf(document: pygltflib.GLTF2, path: str | os.PathLike[str]) -> None:
     OSError
         If the file cannot be written (a missing folder creates nothing).
     """
-    data = _file_bytes(document, _extension(path))
+    from groovers import _gltf_file
+
+    data = _gltf_file.file_bytes(document, binary=_extension(path) == ".glb")
     _atomic_write(path, lambda f: f.write(data))
 
 
@@ -316,10 +234,22 @@ def export_gltf(
     Examples
     --------
     >>> import os, tempfile, groovers
-    >>> with tempfile.TemporaryDirectory() as d:  # doctest: +SKIP
-    ...     maps = groovers.export_gltf("examples/brick-wall.json", os.path.join(d, "wall.glb"), 256)
+    >>> scene = groovers.Scene(
+    ...     camera=groovers.Camera(eye=(1, -1, 1), target=(1, 0.5, 0)),
+    ...     surface=groovers.Surface(
+    ...         "stone", {"stone": groovers.Material((0.6, 0.55, 0.5))},
+    ...         {"v": groovers.Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
+    ...         [groovers.Path([(0.2, 0.5), (1.8, 0.5)], "v")]),
+    ...     mesh=groovers.Plane((2, 1)))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     maps = groovers.export_gltf(scene, os.path.join(d, "plate.glb"), 32, ao_samples=4)
+    ...     os.listdir(d)
+    ['plate.glb']
+    >>> maps.shape  # the textures' size: (rows, columns)
+    (16, 32)
     """
     _extension(path)
+    _check_name(name)
     s = _scene(scene)
     maps = bake_maps(s, resolution, ao_samples=ao_samples, ao_distance=ao_distance, ao_seed=ao_seed)
     write_gltf(gltf_document(s, maps, name=name), path)
