@@ -14,6 +14,8 @@ Usage::
     groovers text SCENE.json TEXT --at U V --height H --profile NAME [--font F] [-o OUT.json]
                    [--material M] [--spacing S] [--line-spacing L] [--align A] [--angle DEG]
                    [--missing {error,space}] [--quiet]
+    groovers export-gltf SCENE.json -o ASSET.glb [--resolution N] [--name NAME]
+                   [--ao-samples N] [--ao-distance D] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -27,6 +29,10 @@ NAME_material_id.png), the ambient occlusion (NAME_ao.png, rays traced through t
 features) and the curvature (NAME_curvature.png), with NAME_maps.json (ranges, conventions,
 palette, displacement settings for Blender and Unreal); --mips adds each map's mip chain.
 See docs/maps.md.
+
+``export-gltf`` writes the scene's plane as a glTF 2.0 asset (``.glb``, or a self-contained
+``.gltf``): a quad with UVs and tangents whose PBR material has the baked base colour, normal and
+occlusion maps embedded as PNGs (:func:`groovers.export_gltf`; docs/gltf.md).
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -62,12 +68,14 @@ from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
+from groovers.gltf import GLTF_EXTENSIONS
 from groovers.maps import (
     DEFAULT_AO_SAMPLES,
     MAP_KINDS,
     MAX_AO_SAMPLES,
     MAX_MAP_SIZE,
     NORMAL_CONVENTIONS,
+    Maps,
     map_files,
 )
 from groovers.maps import _bake_maps as _bake_maps_counted
@@ -138,14 +146,19 @@ def _map_list(text: str) -> tuple[str, ...]:
     return kinds
 
 
-def _ao_samples(text: str) -> int:
+def _ao_samples(text: str, lowest: int = 1) -> int:
     try:
         n = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number of rays, got {text!r}") from None
-    if not 1 <= n <= MAX_AO_SAMPLES:
-        raise argparse.ArgumentTypeError(f"must be between 1 and {MAX_AO_SAMPLES}, got {n}")
+    if not lowest <= n <= MAX_AO_SAMPLES:
+        raise argparse.ArgumentTypeError(f"must be between {lowest} and {MAX_AO_SAMPLES}, got {n}")
     return n
+
+
+def _ao_samples_or_none(text: str) -> int:
+    """``export-gltf --ao-samples``: as for bake-maps, but 0 (no occlusion) is allowed."""
+    return _ao_samples(text, 0)
 
 
 def _positive(text: str) -> float:
@@ -177,6 +190,13 @@ def _color_output(path: str) -> str:
     """``render -o``: the colour image's file, checked by its extension."""
     if os.path.splitext(path)[1].lower() not in (".png", ".npy", ".exr"):
         raise argparse.ArgumentTypeError(f"{path!r}: write the colour image to .png, .npy or .exr")
+    return path
+
+
+def _gltf_output(path: str) -> str:
+    """``export-gltf -o``: a .glb or .gltf file."""
+    if os.path.splitext(path)[1].lower() not in GLTF_EXTENSIONS:
+        raise argparse.ArgumentTypeError(f"{path!r}: write the asset to a .glb or .gltf file")
     return path
 
 
@@ -324,6 +344,7 @@ def _parser() -> argparse.ArgumentParser:
 
     _import_svg_parser(commands)
     _text_parser(commands)
+    _export_gltf_parser(commands)
 
     return parser
 
@@ -398,6 +419,36 @@ def _text_parser(commands: Any) -> None:
     t.add_argument("--missing", choices=("error", "space"), default="error",
                    help="a character the font lacks: an error, or a gap (default: error)")
     _quiet(t)
+
+
+def _export_gltf_parser(commands: Any) -> None:
+    """The ``export-gltf`` subcommand's arguments."""
+    g = _epilog(commands.add_parser(
+        "export-gltf",
+        help="write the plane and its baked maps as a glTF 2.0 asset (.glb or .gltf)",
+        description="Bake SCENE.json's maps and write its plane as a glTF 2.0 asset: a quad "
+        "(Y up: u -> +X, v -> -Z) with normals, tangents and UVs, and a PBR material whose "
+        "base colour (sRGB), normal (OpenGL convention) and occlusion/roughness/metallic "
+        "textures are embedded 8-bit PNGs (docs/gltf.md). ASSET.glb is binary glTF; "
+        "ASSET.gltf is JSON with everything in a data: URI.",
+    ))
+    g.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    g.add_argument("-o", "--output", type=_gltf_output, metavar="ASSET.glb", required=True,
+                   help="the file to write: .glb (binary) or .gltf (self-contained JSON)")
+    g.add_argument("--resolution", type=_map_size, default=1024, metavar="N",
+                   help=f"texels on the textures' longer side, 1 to {MAX_MAP_SIZE} "
+                   "(default: 1024)")
+    g.add_argument("--name", metavar="NAME",
+                   help="the name of the node, mesh and material (default: the scene file's "
+                   "name without .json)")
+    g.add_argument("--ao-samples", type=_ao_samples_or_none, default=DEFAULT_AO_SAMPLES,
+                   metavar="N",
+                   help=f"ambient-occlusion rays a texel, 0 (no occlusion texture) to "
+                   f"{MAX_AO_SAMPLES} (default: {DEFAULT_AO_SAMPLES})")
+    g.add_argument("--ao-distance", type=_positive, metavar="D",
+                   help="how far an occlusion ray looks, in texture units (default: 8 x the "
+                   "surface's height range)")
+    _quiet(g)
 
 
 def _check_file_output(path: str) -> None:
@@ -596,15 +647,48 @@ def _info(args: argparse.Namespace) -> int:
 def _map_names(args: argparse.Namespace) -> tuple[str, list[str]]:
     """The file-name prefix and every file bake-maps may write (each mip level's too, as the
     level count is known only once the size is)."""
-    name = args.name
-    if name is None:
-        name = os.path.basename(args.scene)
-        name = name[:-5] if name.lower().endswith(".json") else name
+    name = _scene_name(args)
     try:
         files = map_files(name, maps=args.maps, normal=args.normal, levels=14 if args.mips else 1)
     except ValueError as e:
         raise _Failure(f"--name: {e}", 2) from None
     return name, files
+
+
+def _bake_stage(args: argparse.Namespace, scene: Scene, progress: Progress, ao_samples: int) -> Maps:
+    """Bake `scene`'s maps at ``--resolution`` (with `ao_samples` occlusion rays a texel, 0 for
+    none, as far as ``--ao-distance``) as a stage of `progress` that shows the share of the
+    occlusion done."""
+    what = f"baking maps (occlusion: {ao_samples} rays a texel)" if ao_samples else "baking maps"
+    ao_rows = _native.WorkCounter()
+
+    def share() -> float | None:
+        return ao_rows.done / ao_rows.total if ao_rows.total else None
+
+    with progress.stage(what, measure=share):
+        try:
+            return _bake_maps_counted(scene, args.resolution, ao_samples=ao_samples,
+                                      ao_distance=args.ao_distance, ao_progress=ao_rows)
+        except (SceneError, ValueError) as e:
+            raise _Failure(f"{args.scene}: {e}", 2) from None
+        except GrooversError as e:
+            raise _Failure(f"baking maps failed: {e}", 1) from None
+
+
+def _baked_line(args: argparse.Namespace, maps: Maps) -> str:
+    """The report's first line: what was baked, how long it took, the occlusion's rays."""
+    rows, cols = maps.shape
+    seconds = f" in {maps.seconds:.3g} s" if maps.seconds is not None else ""
+    occlusion = f" (ambient occlusion: {maps.ao_samples} rays a texel)" if maps.ao_samples else ""
+    return f"baked {cols}x{rows} maps of {args.scene}{seconds}{occlusion}"
+
+
+def _scene_name(args: argparse.Namespace) -> str:
+    """``--name``, or the scene file's name without .json."""
+    if args.name is not None:
+        return str(args.name)
+    name = os.path.basename(args.scene)
+    return name[:-5] if name.lower().endswith(".json") else name
 
 
 def _bake_maps(args: argparse.Namespace) -> int:
@@ -614,21 +698,7 @@ def _bake_maps(args: argparse.Namespace) -> int:
     with _progress(args, 3) as progress:
         with progress.stage(f"reading {args.scene}"):
             scene = _load(args.scene)
-        what = f"baking maps (occlusion: {args.ao_samples} rays a texel)" if ao else "baking maps"
-        ao_rows = _native.WorkCounter()
-
-        def share() -> float | None:
-            return ao_rows.done / ao_rows.total if ao_rows.total else None
-
-        with progress.stage(what, measure=share):
-            try:
-                maps = _bake_maps_counted(scene, args.resolution,
-                                          ao_samples=args.ao_samples if ao else 0,
-                                          ao_distance=args.ao_distance, ao_progress=ao_rows)
-            except (SceneError, ValueError) as e:
-                raise _Failure(f"{args.scene}: {e}", 2) from None
-            except GrooversError as e:
-                raise _Failure(f"baking maps failed: {e}", 1) from None
+        maps = _bake_stage(args, scene, progress, args.ao_samples if ao else 0)
         with progress.stage("writing" + (" (and mip chains)" if args.mips else "")):
             try:
                 paths = maps.save(args.output, name, maps=args.maps, normal=args.normal,
@@ -636,10 +706,7 @@ def _bake_maps(args: argparse.Namespace) -> int:
             except (OSError, GrooversError) as e:
                 detail = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
                 raise _Failure(f"cannot write the maps to {args.output}: {detail}", 1) from None
-    rows, cols = maps.shape
-    seconds = f" in {maps.seconds:.3g} s" if maps.seconds is not None else ""
-    occlusion = f" (ambient occlusion: {maps.ao_samples} rays a texel)" if ao else ""
-    _say(args, f"baked {cols}x{rows} maps of {args.scene}{seconds}{occlusion}")
+    _say(args, _baked_line(args, maps))
     for path in paths.values():
         _say(args, f"wrote {path}")
     lo, hi = maps.h_range
@@ -650,6 +717,34 @@ def _bake_maps(args: argparse.Namespace) -> int:
         green = "+y = +v: green up" if args.normal == "opengl" else "+y = -v: green down"
         _say(args, f"normals: tangent space, {args.normal} convention (+x = +u, {green}), "
              "n = value / 65535 * 2 - 1")
+    return 0
+
+
+def _export_gltf(args: argparse.Namespace) -> int:
+    from groovers.gltf import gltf_document, write_gltf
+
+    _check_outputs([args.output])
+    name = _scene_name(args)
+    if not name.strip():
+        raise _Failure("--name: expected a non-empty name", 2)
+    with _progress(args, 4) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        maps = _bake_stage(args, scene, progress, args.ao_samples)
+        with progress.stage("making the glTF document"):
+            document = gltf_document(scene, maps, name=name)
+        with progress.stage("writing"):
+            try:
+                write_gltf(document, args.output)
+            except OSError as e:
+                raise _Failure(f"cannot write {args.output}: {e.strerror or e}", 1) from None
+    rows, cols = maps.shape
+    kind = "binary glTF" if args.output.lower().endswith(".glb") else "glTF JSON"
+    textures = "base colour, normal, occlusion/roughness/metallic" if maps.ao is not None else \
+        "base colour, normal, roughness/metallic"
+    _say(args, _baked_line(args, maps))
+    _say(args, f"wrote {args.output} ({kind} 2.0: the {scene.mesh.size[0]:.6g} x "
+         f"{scene.mesh.size[1]:.6g} plane, {cols}x{rows} textures: {textures})")
     return 0
 
 
@@ -806,6 +901,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _import_svg(args)
         if args.command == "text":
             return _text(args)
+        if args.command == "export-gltf":
+            return _export_gltf(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))
