@@ -15,11 +15,14 @@ from typing import Any, Final
 
 import numpy as np
 import numpy.typing as npt
-import pygltflib
+import pygltflib  # type: ignore[import-untyped]  # no stubs, no py.typed
 
 from groovers import _native
 
-__all__ = ["Geometry", "Textures", "document", "file_bytes"]
+__all__ = ["PYGLTFLIB_VERSION", "Geometry", "Textures", "document", "file_bytes"]
+
+#: The version of pygltflib that writes the documents (named in the asset's generator).
+PYGLTFLIB_VERSION: Final[str] = str(pygltflib.__version__)
 
 # glTF enumerations (glTF 2.0 specification: accessor.componentType, bufferView.target, sampler).
 _FLOAT: Final = 5126
@@ -151,9 +154,9 @@ def file_bytes(gltf: pygltflib.GLTF2, binary: bool) -> bytes:
     if not isinstance(blob, bytes) or len(gltf.buffers) != 1:
         raise ValueError("document: expected a glTF document with one buffer held as a binary blob")
     if binary:
-        return b"".join(gltf.save_to_bytes())
+        return b"".join(bytes(chunk) for chunk in gltf.save_to_bytes())
     inline = copy.deepcopy(gltf)
     inline.destroy_binary_blob()
     inline.buffers = [pygltflib.Buffer(
         byteLength=len(blob), uri=pygltflib.DATA_URI_HEADER + base64.b64encode(blob).decode("ascii"))]
-    return (inline.gltf_to_json() + "\n").encode("utf-8")
+    return (str(inline.gltf_to_json()) + "\n").encode("utf-8")

@@ -687,7 +687,7 @@ def _scene_name(args: argparse.Namespace) -> str:
     """``--name``, or the scene file's name without .json."""
     if args.name is not None:
         return str(args.name)
-    name = os.path.basename(args.scene)
+    name = os.path.basename(str(args.scene))
     return name[:-5] if name.lower().endswith(".json") else name
 
 

@@ -29,7 +29,7 @@ from groovers.maps import DEFAULT_AO_SAMPLES, Maps, bake_maps
 from groovers.scene import Scene
 
 if TYPE_CHECKING:
-    import pygltflib
+    import pygltflib  # type: ignore[import-untyped]  # no stubs, no py.typed
 
     from groovers import _gltf_file
 
@@ -141,7 +141,7 @@ def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pyg
         occlusion=maps.ao is not None,
         extras={"groovers": _extras(s, maps, roughness)},
     )
-    generator = f"groovers {__version__} (pygltflib {_gltf_file.pygltflib.__version__})"
+    generator = f"groovers {__version__} (pygltflib {_gltf_file.PYGLTFLIB_VERSION})"
     return _gltf_file.document(name, _quad(s.mesh.size), textures, generator)
 
 
