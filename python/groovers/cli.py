@@ -332,12 +332,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--normal", choices=tuple(NORMAL_CONVENTIONS), default="opengl",
                    help="normal-map convention: opengl (green up: Blender, glTF, Unity, Godot) or "
                    "directx (green down: Unreal); default: opengl")
-    b.add_argument("--ao-samples", type=_ao_samples, default=DEFAULT_AO_SAMPLES, metavar="N",
-                   help=f"ambient-occlusion rays a texel, 1 to {MAX_AO_SAMPLES} "
-                   f"(default: {DEFAULT_AO_SAMPLES})")
-    b.add_argument("--ao-distance", type=_positive, metavar="D",
-                   help="how far an occlusion ray looks, in texture units (default: 8 x the "
-                   "surface's height range)")
+    _occlusion_arguments(b, zero=None)
     b.add_argument("--mips", action="store_true",
                    help="also write each map's mip chain down to 1x1 (NAME_<map>_mip<k>.<ext>)")
     _quiet(b)
@@ -347,6 +342,19 @@ def _parser() -> argparse.ArgumentParser:
     _export_gltf_parser(commands)
 
     return parser
+
+
+def _occlusion_arguments(parser: argparse.ArgumentParser, zero: str | None) -> None:
+    """``--ao-samples`` (from 1, or from 0 meaning `zero` where that is given) and
+    ``--ao-distance``, for the commands that bake ambient occlusion."""
+    lowest = "1" if zero is None else f"0 ({zero})"
+    parser.add_argument("--ao-samples", type=_ao_samples if zero is None else _ao_samples_or_none,
+                        default=DEFAULT_AO_SAMPLES, metavar="N",
+                        help=f"ambient-occlusion rays a texel, {lowest} to {MAX_AO_SAMPLES} "
+                        f"(default: {DEFAULT_AO_SAMPLES})")
+    parser.add_argument("--ao-distance", type=_positive, metavar="D",
+                        help="how far an occlusion ray looks, in texture units (default: 8 x "
+                        "the surface's height range)")
 
 
 def _import_svg_parser(commands: Any) -> None:
@@ -441,13 +449,7 @@ def _export_gltf_parser(commands: Any) -> None:
     g.add_argument("--name", metavar="NAME",
                    help="the name of the node, mesh and material (default: the scene file's "
                    "name without .json)")
-    g.add_argument("--ao-samples", type=_ao_samples_or_none, default=DEFAULT_AO_SAMPLES,
-                   metavar="N",
-                   help=f"ambient-occlusion rays a texel, 0 (no occlusion texture) to "
-                   f"{MAX_AO_SAMPLES} (default: {DEFAULT_AO_SAMPLES})")
-    g.add_argument("--ao-distance", type=_positive, metavar="D",
-                   help="how far an occlusion ray looks, in texture units (default: 8 x the "
-                   "surface's height range)")
+    _occlusion_arguments(g, zero="no occlusion texture")
     _quiet(g)
 
 
