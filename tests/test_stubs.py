@@ -16,7 +16,7 @@ import groovers
 
 PACKAGE = pathlib.Path(groovers.__file__).parent
 MODULES = ["groovers", "groovers.errors", "groovers.scene", "groovers.frame", "groovers._render",
-           "groovers.maps", "groovers.cli", "groovers.fonts"]
+           "groovers.maps", "groovers.cli", "groovers.fonts", "groovers.gltf"]
 
 
 @pytest.mark.parametrize("name", MODULES)
