@@ -22,7 +22,7 @@ from trimesh.exchange.gltf import validate
 
 import groovers
 from groovers import gltf as G
-from groovers._pbr import linear_to_srgb, roughness_of
+from groovers.gltf import roughness_of
 from groovers.cli import main
 
 #: The plane: twice as wide as deep, so that swapping u and v, or sx and sy, shows.
@@ -74,7 +74,10 @@ def _png(doc: pygltflib.GLTF2, texture: int) -> np.ndarray:
 
 
 def _srgb8(rgb: tuple[float, float, float]) -> list[int]:
-    return [round(float(c) * 255) for c in linear_to_srgb(rgb)]
+    """Linear RGB as 8-bit sRGB (IEC 61966-2-1), written out here rather than taken from the
+    exporter."""
+    return [round((12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055) * 255)
+            for c in rgb]
 
 
 def _texel(uv: np.ndarray, shape: tuple[int, int]) -> tuple[int, int]:
@@ -221,7 +224,7 @@ def test_the_material_slots_and_texel_values(exported: tuple[pathlib.Path, groov
     assert brass.sum() > 20 and stone.sum() > 1000
     assert np.all(base[brass][:, :3] == _srgb8(BRASS.diffuse))
     assert np.all(base[stone][:, :3] == _srgb8(STONE.diffuse))
-    assert _srgb8(STONE.diffuse) != [round(c * 255) for c in STONE.diffuse]  # encoded, not linear
+    assert _srgb8(STONE.diffuse) == [203, 196, 188]  # encoded: linear would be 153, 140, 128
     # Normal (linear): the OpenGL-convention normals, (n + 1) / 2 in 8 bits.
     expected = np.clip(np.rint((maps.normal_in("opengl") + 1) / 2 * 255), 0, 255)
     np.testing.assert_array_equal(normal[..., :3], expected)

@@ -1,9 +1,10 @@
 """Baked maps as the 8-bit texels of a glTF 2.0 metallic-roughness material (docs/gltf.md):
 base colour (sRGB), tangent-space normals (OpenGL convention) and occlusion-roughness-metallic.
 
-Each function takes :class:`~groovers.Maps` and returns an (H, W, 4) uint8 array in the maps'
-own layout (row 0 the top of the image, at v = sy), which is also glTF's (its UV origin is the
-image's top-left corner), so nothing is flipped here; the alpha channel is 255 (opaque, unused).
+Each ``*_texels`` function takes :class:`~groovers.Maps` and returns an (H, W, 4) uint8 array
+in the maps' own layout (row 0 the top of the image, at v = sy), which is also glTF's (its UV
+origin is the image's top-left corner), so nothing is flipped here; the alpha channel is 255
+(opaque, unused). :func:`roughness_of` turns a Blinn-Phong material into glTF's roughness.
 """
 
 from __future__ import annotations

@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from groovers import _pbr
+from groovers._pbr import roughness_of
 from groovers._render import SceneLike, _scene
 from groovers.frame import _atomic_write
 from groovers.maps import DEFAULT_AO_SAMPLES, Maps, bake_maps
@@ -39,6 +40,7 @@ __all__ = [
     "export_gltf",
     "gltf_document",
     "gltf_uv",
+    "roughness_of",
     "write_gltf",
 ]
 
@@ -108,7 +110,7 @@ def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pyg
     its material: a quad (two triangles: POSITION, NORMAL, TANGENT, TEXCOORD_0) and a
     metallic-roughness material with an sRGB ``baseColorTexture`` (each texel's material
     diffuse), a ``normalTexture`` (tangent space, OpenGL convention), a ``metallicRoughnessTexture``
-    (roughness from each material's shininess, :func:`groovers._pbr.roughness_of`) that is also
+    (roughness from each material's shininess, :func:`roughness_of`) that is also
     the ``occlusionTexture`` (red: the ambient occlusion; no occlusion texture where `maps` has
     none), ``metallicFactor`` 0. The textures are PNGs in the document's buffer
     (:meth:`pygltflib.GLTF2.binary_blob`).
