@@ -68,7 +68,7 @@ from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
-from groovers.gltf import GLTF_EXTENSIONS
+from groovers.gltf import GLTF_EXTENSIONS, gltf_document, write_gltf
 from groovers.maps import (
     DEFAULT_AO_SAMPLES,
     MAP_KINDS,
@@ -723,8 +723,6 @@ def _bake_maps(args: argparse.Namespace) -> int:
 
 
 def _export_gltf(args: argparse.Namespace) -> int:
-    from groovers.gltf import gltf_document, write_gltf
-
     _check_outputs([args.output])
     name = _scene_name(args)
     if not name.strip():
