@@ -1,7 +1,7 @@
 //! Workloads shared by the benchmarks: random surfaces of a given number of segments.
 
 use glam::DVec2;
-use groovers_core::scene::{Cap, GridSpec, Material, PathFeature, Profile, Surface};
+use groovers_core::scene::{Cap, GridSpec, Material, PathFeature, Perturb, Profile, Surface};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// A unit-square surface of `segments` random straight scratches (one segment each), with
@@ -43,6 +43,7 @@ pub fn random_scratches_on(segments: usize, seed: u64, side: f64) -> Surface {
                 material: 1,
                 closed: false,
                 cap: Cap::Butt,
+                perturb: Perturb::NONE,
             }
         })
         .collect();
@@ -90,6 +91,7 @@ pub fn brick_wall(courses: usize, per_course: usize) -> Surface {
         material: 1,
         closed: false,
         cap: Cap::Butt,
+        perturb: Perturb::NONE,
     };
     for j in 0..=courses {
         let y = j as f64 * h;

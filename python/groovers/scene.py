@@ -313,6 +313,12 @@ class Path:
     tolerance : float, optional
         For `d`: the largest distance allowed between the curve and its polyline; default a
         quarter of the width of the surface's narrowest profile.
+    perturb : mapping, optional
+        How the profile is scaled along the path (paper §4.5): ``{"width": F, "depth": F}``,
+        each optional, F one of ``{"linear": [a, b]}``, ``{"sine": {"mean": m, "amplitude": a,
+        "periods": k, "phase": p}}`` or ``{"poly": [c0, c1, ...]}``, a function of the path's
+        arc-length parameter s from 0 to 1 (docs/scene-format.md, "perturb"). A crack is
+        ``{"width": {"linear": [1, 0]}}``. The core checks it when the scene is made.
 
     Examples
     --------
@@ -329,6 +335,8 @@ class Path:
     cap: Cap
     d: str | None
     tolerance: float | None
+    # Plain data (checked by the core); left out of the hash, as dicts are unhashable.
+    perturb: Mapping[str, Any] | None = dataclasses.field(hash=False)
 
     def __init__(
         self,
@@ -340,6 +348,7 @@ class Path:
         *,
         d: str | None = None,
         tolerance: float | None = None,
+        perturb: Mapping[str, Any] | None = None,
     ) -> None:
         if points is None and d is None:
             raise TypeError("Path: expected points (a polyline) or d (SVG path data), got neither")
@@ -360,6 +369,11 @@ class Path:
         object.__setattr__(
             self, "tolerance", None if tolerance is None else _number(tolerance, "Path.tolerance")
         )
+        if perturb is not None and not isinstance(perturb, Mapping):
+            raise TypeError(f"Path.perturb: expected a mapping, got {type(perturb).__name__}")
+        # A copy, so that later changes to the caller's dict cannot change the path.
+        copied = None if perturb is None else json.loads(json.dumps(perturb))
+        object.__setattr__(self, "perturb", copied)
 
     @classmethod
     def from_svg(
@@ -507,6 +521,8 @@ class Path:
             d["material"] = material
         d["closed"] = self.closed
         d["cap"] = self.cap
+        if self.perturb is not None:
+            d["perturb"] = json.loads(json.dumps(self.perturb))
         return d
 
 
@@ -834,6 +850,7 @@ def _canonical_path(p: Mapping[str, Any]) -> Path:
     set_(path, "cap", p["cap"])
     set_(path, "d", p.get("d"))
     set_(path, "tolerance", p.get("tolerance"))
+    set_(path, "perturb", p.get("perturb"))
     return path
 
 

@@ -12,6 +12,7 @@
 
 use crate::bake::layout_for;
 use crate::bake::pack::{HEADER_TEXELS, MAX_FLOAT_INDEX, SEGMENT_TEXELS};
+use crate::bake::perturbed;
 use crate::error::{SceneError, SceneResult};
 use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
@@ -64,6 +65,17 @@ impl BakeSize {
 /// features cover too many cells for the format or the memory budget).
 pub fn check_bake(surface: &Surface, mesh: &Mesh) -> SceneResult<BakeSize> {
     let grid = layout_for(surface, mesh);
+    let epsilon = 1e-6 * mesh.scale();
+    for (i, path) in surface.paths.iter().enumerate() {
+        if !path.perturb.is_none() {
+            perturbed::check(path, &surface.profiles[path.profile].1, epsilon)
+                .map_err(|m| SceneError::new(format!("surface.paths[{i}].perturb"), m))?;
+        }
+    }
+    // The limits are those of the surface the bake makes of it (perturbed paths cut, with
+    // scaled profiles).
+    let prepared = perturbed::prepare(surface);
+    let surface: &Surface = &prepared.surface;
     let cells = grid.cell_count() as u64;
     if cells > MAX_GRID_CELLS {
         return Err(SceneError::new(
@@ -85,9 +97,10 @@ pub fn check_bake(surface: &Surface, mesh: &Mesh) -> SceneResult<BakeSize> {
             .iter()
             .map(|s| 5 + 2 * s.points.len() as u64)
             .sum::<u64>();
-    let epsilon = 1e-6 * mesh.scale();
     let (segments, bound) = entry_bound(surface, &shapes, &grid, epsilon);
-    let segment_texels = SEGMENT_TEXELS as u64 * segments;
+    // A perturbed surface adds two texels of profile factors per segment (bake::pack).
+    let perturbed = prepared.scales.iter().any(Option::is_some);
+    let segment_texels = (SEGMENT_TEXELS as u64 + 2 * u64::from(perturbed)) * segments;
     // Each cell's list takes ceil(len / 4) ≤ len texels.
     let mut size = BakeSize {
         cells,

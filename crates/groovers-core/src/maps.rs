@@ -18,7 +18,10 @@
 //! lowest segment index, then the lowest edge index.
 
 use crate::bake::BakedSurface;
-use crate::cpu::classify::{classify_section, csg, section_point, section_x_axis};
+use crate::cpu::classify::{
+    classify_section, csg, factor_slopes, factors_along, profile_point, section_point,
+    section_x_axis,
+};
 use crate::geometry::profile::Class;
 use crate::scene::Surface;
 use glam::{DVec2, DVec3};
@@ -102,8 +105,9 @@ impl Candidate {
 /// Per-thread working memory of [`top_surface_in`].
 #[derive(Debug, Default)]
 struct Scratch {
-    /// Per listed segment, its cross-section x along the line (`None`: it has no say).
-    sections: Vec<Option<f64>>,
+    /// Per listed segment, the x of its (unscaled) profile along the line and the depth factor
+    /// there (1 unless perturbed; `None`: it has no say).
+    sections: Vec<Option<(f64, f64)>>,
     candidates: Vec<Candidate>,
 }
 
@@ -137,17 +141,20 @@ fn top_surface_in(
     for (entry, &k) in list.iter().enumerate() {
         let s = &baked.segments[k as usize];
         let p = &baked.shapes[s.profile];
-        let qx = section_point(s, xy.extend(0.0))
-            .map(|q| q.x)
-            .filter(|&x| x >= p.x_min && x <= p.x_max);
-        sections.push(qx);
-        let Some(qx) = qx else { continue };
+        // A perturbed segment's profile is scaled by constant factors along a vertical line.
+        let section = section_point(s, xy.extend(0.0)).and_then(|q| {
+            let f = factors_along(s, s.along(xy));
+            profile_point(s, xy, q).map(|q| (q.x, f.y))
+        });
+        let section = section.filter(|&(x, _)| x >= p.x_min && x <= p.x_max);
+        sections.push(section);
+        let Some((qx, depth)) = section else { continue };
         for (edge, w) in p.points.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
             if a.x == b.x || qx < a.x.min(b.x) || qx > a.x.max(b.x) {
                 continue;
             }
-            let y = a.y + (qx - a.x) * (b.y - a.y) / (b.x - a.x);
+            let y = depth * (a.y + (qx - a.x) * (b.y - a.y) / (b.x - a.x));
             candidates.push(Candidate { y, entry, edge });
         }
     }
@@ -158,15 +165,17 @@ fn top_surface_in(
     });
     candidates.sort_by(|a, b| b.y.total_cmp(&a.y));
 
-    let solid = |h: f64, sections: &[Option<f64>]| {
+    let solid = |h: f64, sections: &[Option<(f64, f64)>]| {
         csg(
-            list.iter().zip(sections).map(|(&k, qx)| match qx {
-                None => Class::None,
-                Some(x) => classify_section(
-                    &baked.shapes[baked.segments[k as usize].profile],
-                    DVec2::new(*x, h),
-                ),
-            }),
+            list.iter()
+                .zip(sections)
+                .map(|(&k, section)| match section {
+                    None => Class::None,
+                    Some((x, depth)) => classify_section(
+                        &baked.shapes[baked.segments[k as usize].profile],
+                        DVec2::new(*x, h / depth),
+                    ),
+                }),
             h,
         )
     };
@@ -209,11 +218,24 @@ fn top_surface_in(
     // The cross-section normal (−e.y, e.x) with the section's x axis mapped to texture space
     // (as the shader's `surface_hit`), turned to face the ray coming down.
     let x_axis = section_x_axis(s, xy);
-    let mut normal = (x_axis * -e.y).extend(e.x).normalize();
+    let mut normal = if s.scale.is_none() {
+        (x_axis * -e.y).extend(e.x).normalize()
+    } else {
+        // The gradient of the scaled edge's implicit function, the change of the factors
+        // along the axis included (as the shader's `surface_hit`).
+        let along = s.along(xy);
+        let f = factors_along(s, along).max(DVec2::splat(1e-300));
+        let df = factor_slopes(s, along);
+        let q = section_point(s, xy.extend(c.y)).expect("the segment had a say here");
+        let g_along = e.y * q.x * df.x / (f.x * f.x) - e.x * q.y * df.y / (f.y * f.y);
+        (x_axis * (-e.y / f.x) + s.dir * g_along)
+            .extend(e.x / f.y)
+            .normalize()
+    };
     if normal.z < 0.0 {
         normal = -normal;
     }
-    let facet = surface.profiles[s.profile].1.facet_materials[c.edge];
+    let facet = baked.facet_materials[s.profile][c.edge];
     TopSurface {
         height: c.y,
         normal,

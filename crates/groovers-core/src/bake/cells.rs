@@ -171,7 +171,7 @@ mod tests {
     use super::*;
     use crate::geometry::clip::CapSector;
     use crate::geometry::segments::{End, EndKind, mitre_bisector};
-    use crate::scene::{Cap, GridSpec};
+    use crate::scene::{Cap, GridSpec, Perturb};
     use glam::DVec2;
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -267,6 +267,7 @@ mod tests {
             end: free(b, -dir),
             profile: 0,
             material: 0,
+            scale: None,
         };
         // Half of them get mitred ends against random neighbours.
         if rng.random_bool(0.5) {
@@ -367,6 +368,7 @@ mod tests {
                 } else {
                     Cap::Butt
                 },
+                perturb: Perturb::NONE,
             });
         }
         let material = Material {

@@ -253,6 +253,7 @@ mod tests {
             },
             profile: 0,
             material: 0,
+            scale: None,
         }
     }
 

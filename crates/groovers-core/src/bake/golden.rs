@@ -4,14 +4,16 @@
 //! The digests were recorded from the bake as it stood before issue 7's throughput work (with
 //! format version 3's list entries near an end stored negated: they were taken again, from the
 //! serial bake, when that format change met the faster bake), so that a faster bake is shown to
-//! produce exactly the same output. A change meant to alter the
+//! produce exactly the same output. Format version 4 (segment scales for perturbed paths) changed
+//! only the version texel of these unperturbed bakes: with the version set back to 3 the old
+//! digests still held, and these are the same bakes with 4. A change meant to alter the
 //! output must update them, and say why. The surfaces are made without trigonometry (only
 //! arithmetic that IEEE 754 fixes exactly), so the digests do not depend on the platform's
 //! libm.
 
 use super::BakedSurface;
 use crate::geometry::segments::EndKind;
-use crate::scene::{Cap, GridSpec, Material, Mesh, PathFeature, Profile, Surface};
+use crate::scene::{Cap, GridSpec, Material, Mesh, PathFeature, Perturb, Profile, Surface};
 use glam::DVec2;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -151,6 +153,7 @@ fn path(rng: &mut StdRng, points: Vec<DVec2>, closed: bool) -> PathFeature {
         } else {
             Cap::Butt
         },
+        perturb: Perturb::NONE,
     }
 }
 
@@ -302,16 +305,16 @@ fn bakes_match_their_golden_digests() {
         "the cases exercise every kind of end: {kinds:?}"
     );
     let expected: [u64; 10] = [
-        0x7dc3_5796_0a1d_3318,
-        0xa0e3_d136_c105_0953,
-        0x4ba2_3b1e_54fb_948d,
-        0x89e7_19c8_354f_1be6,
-        0xb768_85dd_d88f_2a1d,
-        0x9eaa_0178_8256_6eeb,
-        0x0dca_b4c0_c2c9_4a7d,
-        0x7b12_61c1_37af_04a9,
-        0x1b83_9264_4f98_5c83,
-        0xe9b3_f619_c69e_c1fc,
+        0x1e10_5afc_6edb_4d58,
+        0x9ad1_5f8e_6c52_8613,
+        0xac7b_5ca3_1ef2_dc4d,
+        0xd5b6_72fa_71e6_e7a6,
+        0x8d9f_5698_2cf2_ec5d,
+        0x0225_12cd_fe88_43ab,
+        0x32d5_b5fa_81c8_50bd,
+        0x5684_e2a8_7807_f6e9,
+        0x072a_e719_7b13_ec43,
+        0x3690_a011_2a31_05bc,
     ];
     assert_eq!(got, expected, "got {got:#x?}");
 }

@@ -7,6 +7,7 @@ pub mod cells;
 pub mod end_cells;
 pub mod occupancy;
 pub mod pack;
+pub mod perturbed;
 
 #[cfg(test)]
 mod golden;
@@ -27,8 +28,11 @@ pub struct BakedSurface {
     pub grid: GridLayout,
     /// The segments, numbered as docs/semantics.md says.
     pub segments: Vec<Segment>,
-    /// Per profile, its derived shape.
+    /// Per profile, its derived shape (the baked profiles: the surface's, then the scaled ones
+    /// of perturbed paths, [`perturbed`]).
     pub shapes: Vec<ProfileShape>,
+    /// Per baked profile, each edge's material (`None`: the path's).
+    pub facet_materials: Vec<Vec<Option<usize>>>,
     /// Per cell, the segments it lists.
     pub lists: CellLists,
     /// The two textures.
@@ -78,14 +82,18 @@ impl BakedSurface {
     pub fn bake(surface: &Surface, mesh: &Mesh) -> Result<Self, PackError> {
         let started = Instant::now();
         let epsilon = 1e-6 * mesh.scale();
+        // The grid follows the surface as given; everything else bakes the prepared one.
+        let grid = layout_for(surface, mesh);
+        let prepared = perturbed::prepare(surface);
+        let surface: &Surface = &prepared.surface;
         let shapes: Vec<ProfileShape> = surface
             .profiles
             .iter()
             .map(|(_, p)| ProfileShape::new(p))
             .collect();
-        let grid = layout_for(surface, mesh);
         let strips: Vec<(f64, f64)> = shapes.iter().map(|s| (s.x_min, s.x_max)).collect();
-        let segments = build_segments(surface, &strips, epsilon);
+        let mut segments = build_segments(surface, &strips, epsilon);
+        perturbed::assign_scales(&mut segments, &prepared.scales);
         let cells::Cells {
             lists,
             flags,
@@ -133,10 +141,16 @@ impl BakedSurface {
             },
             seconds: started.elapsed().as_secs_f64(),
         };
+        let facet_materials = surface
+            .profiles
+            .iter()
+            .map(|(_, p)| p.facet_materials.clone())
+            .collect();
         Ok(Self {
             grid,
             segments,
             shapes,
+            facet_materials,
             lists,
             textures,
             slab,

@@ -9,7 +9,7 @@ use crate::scene::{Cap, Surface};
 use rayon::prelude::*;
 
 /// Version of the packed layout; bump on any change to it.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Width in texels of the data texture, always (its height grows with the content): a power of
 /// two, so the shader turns a texel index into coordinates with a mask and a shift instead of
@@ -111,7 +111,9 @@ pub fn pack(
             .iter()
             .map(|(_, p)| p.facet_materials.len().div_ceil(4))
             .sum::<usize>();
-    let texels = fixed + SEGMENT_TEXELS as usize * segments.len() + total;
+    let perturbed = segments.iter().any(|s| s.scale.is_some());
+    let scale_texels = if perturbed { 2 * segments.len() } else { 0 };
+    let texels = fixed + SEGMENT_TEXELS as usize * segments.len() + scale_texels + total;
     let mut data: Vec<[f32; 4]> = Vec::with_capacity(
         texels.div_ceil(DATA_TEXTURE_WIDTH as usize) * DATA_TEXTURE_WIDTH as usize,
     );
@@ -177,6 +179,21 @@ pub fn pack(
         .par_chunks_mut(SEGMENT_TEXELS as usize)
         .zip(segments.par_iter())
         .for_each(|(texels, s)| texels.copy_from_slice(&segment_texels(s, &profile_offsets)));
+
+    // Perturbed surfaces: two texels a segment, its profile factors at its two ends (width at
+    // start, width at end, depth at start, depth at end; 1 for a segment that is not
+    // perturbed) and their derivatives along the axis there (0).
+    let scales_offset = if perturbed { data.len() } else { 0 };
+    if perturbed {
+        data.extend(segments.iter().flat_map(|s| {
+            let f = |v: [f64; 2]| [v[0] as f32, v[1] as f32];
+            s.scale.map_or([[1.0; 4], [0.0; 4]], |k| {
+                let ([w0, w1], [d0, d1]) = (f(k.width), f(k.depth));
+                let ([sw0, sw1], [sd0, sd1]) = (f(k.width_slope), f(k.depth_slope));
+                [[w0, w1, d0, d1], [sw0, sw1, sd0, sd1]]
+            })
+        }));
+    }
 
     // Cell lists: each starts on a texel boundary, four segment indices a texel, −1 padding; an
     // entry whose segment has an end near the cell (super::end_cells) is stored as −(k + 1).
@@ -254,7 +271,12 @@ pub fn pack(
         slab.0 as f32,
         slab.1 as f32,
     ];
-    data[4] = [surface.base_material as f32, epsilon as f32, 0.0, 0.0];
+    data[4] = [
+        surface.base_material as f32,
+        epsilon as f32,
+        scales_offset as f32,
+        0.0,
+    ];
 
     let data_width = DATA_TEXTURE_WIDTH;
     let data_height = (data.len() as u32).div_ceil(data_width);

@@ -15,6 +15,9 @@
 //! | [`csg`]              | the loop of `solid_at` |
 //! | [`solid_at`]         | `solid_at`         |
 //! | [`section_x_axis`]   | `section_x_axis`   |
+//! | [`factors_along`]    | `factors_along`    |
+//! | [`factor_slopes`]    | `factor_slopes`    |
+//! | [`profile_point`]    | the perturbed part of `classify` |
 //!
 //! A change to one side must be made to the other.
 
@@ -79,10 +82,52 @@ pub fn classify_section(p: &ProfileShape, q: DVec2) -> Class {
 
 /// How segment `s` (profile `p`) classifies the point `x`.
 pub fn classify(s: &Segment, p: &ProfileShape, x: DVec3) -> Class {
-    match section_point(s, x) {
+    match section_point(s, x).and_then(|q| profile_point(s, x.truncate(), q)) {
         None => Class::None,
         Some(q) => classify_section(p, q),
     }
+}
+
+/// A perturbed segment's (width, depth) factors at `along`, the axial coordinate from its start:
+/// linear between the ends' values, an end's value past it (paper §4.5;
+/// crate::bake::perturbed). (1, 1) when the segment is not perturbed.
+pub fn factors_along(s: &Segment, along: f64) -> DVec2 {
+    match s.scale {
+        None => DVec2::ONE,
+        Some(k) => {
+            let f = (along / s.length).clamp(0.0, 1.0);
+            DVec2::new(
+                k.width[0] + (k.width[1] - k.width[0]) * f,
+                k.depth[0] + (k.depth[1] - k.depth[0]) * f,
+            )
+        }
+    }
+}
+
+/// d(factors)/d(along) at `along`: between the ends the derivative of the true factors
+/// (interpolated from the ends'), 0 past them and when the segment is not perturbed.
+pub fn factor_slopes(s: &Segment, along: f64) -> DVec2 {
+    match s.scale {
+        Some(k) if along > 0.0 && along < s.length => {
+            // The true derivative at the two ends, interpolated (for normals).
+            let f = along / s.length;
+            DVec2::new(
+                k.width_slope[0] + (k.width_slope[1] - k.width_slope[0]) * f,
+                k.depth_slope[0] + (k.depth_slope[1] - k.depth_slope[0]) * f,
+            )
+        }
+        _ => DVec2::ZERO,
+    }
+}
+
+/// The point of the segment's (unscaled) profile that the section point `q` of the point at
+/// `xy` stands for: `q` divided by the factors there; `None` where a factor is 0 (nothing there).
+pub fn profile_point(s: &Segment, xy: DVec2, q: DVec2) -> Option<DVec2> {
+    if s.scale.is_none() {
+        return Some(q);
+    }
+    let f = factors_along(s, s.along(xy));
+    (f.x > 0.0 && f.y > 0.0).then(|| q / f)
 }
 
 /// The CSG rule over the classes of every segment covering a point at height `h`: any SUB →

@@ -124,33 +124,76 @@ fn segment_events(
     }
     // Between the end lines: x(t) = lateral, linear.
     push_quadratic(events, 0.0, x1, x0, t0, t1); // lateral = 0
-    for v in &p.points {
-        push_quadratic(events, 0.0, x1, x0 - v.x, t0, t1);
+    // The profile's factors along the ray, w(t) = wc + wt·t and d(t) = dc + dt·t: (1, 1) when
+    // not perturbed; a perturbed segment's are linear between the planes across its axis at
+    // its two ends and constant past them, and each of the three is taken over the whole ray
+    // (extra events only split an interval), with the planes themselves as events.
+    let mut regimes: [(DVec2, DVec2); 3] = [(DVec2::ONE, DVec2::ZERO); 3];
+    let count = if let Some(k) = s.scale {
+        let (a0, a1) = ((oxy - s.a).dot(s.dir), dxy.dot(s.dir));
+        push_quadratic(events, 0.0, a1, a0, t0, t1);
+        push_quadratic(events, 0.0, a1, a0 - s.length, t0, t1);
+        let start = DVec2::new(k.width[0], k.depth[0]);
+        let end = DVec2::new(k.width[1], k.depth[1]);
+        let slope = (end - start) / s.length;
+        regimes = [
+            (start + slope * a0, slope * a1),
+            (start, DVec2::ZERO),
+            (end, DVec2::ZERO),
+        ];
+        3
+    } else {
+        1
+    };
+    for &(fc, ft) in &regimes[..count] {
+        for v in &p.points {
+            // x = v.x·w(t)
+            push_quadratic(events, 0.0, x1 - v.x * ft.x, x0 - v.x * fc.x, t0, t1);
+        }
+        for w in p.points.windows(2) {
+            // The edge's line n·(x / w, y / d) = k, times w·d: n.x·x·d + n.y·y·w − k·w·d = 0,
+            // with x = x0 + x1·t and y = o.z + d.z·t.
+            let n = DVec2::new(-(w[1].y - w[0].y), w[1].x - w[0].x);
+            let k = n.dot(w[0]);
+            push_quadratic(
+                events,
+                n.x * x1 * ft.y + n.y * d.z * ft.x - k * ft.x * ft.y,
+                n.x * (x0 * ft.y + x1 * fc.y) + n.y * (o.z * ft.x + d.z * fc.x)
+                    - k * (fc.x * ft.y + ft.x * fc.y),
+                n.x * x0 * fc.y + n.y * o.z * fc.x - k * fc.x * fc.y,
+                t0,
+                t1,
+            );
+        }
     }
-    for w in p.points.windows(2) {
-        // The edge's line n·(x, y) = k, with x = x0 + x1·t and y = o.z + d.z·t.
-        let n = DVec2::new(-(w[1].y - w[0].y), w[1].x - w[0].x);
-        let k = n.dot(w[0]);
-        push_quadratic(
-            events,
-            0.0,
-            n.x * x1 + n.y * d.z,
-            n.x * x0 + n.y * o.z - k,
-            t0,
-            t1,
-        );
-    }
-    // Past a round cap: x(t) = ±ρ(t), ρ = |xy(t) − c|; crossings squared into quadratics.
-    for (kind, c) in [(s.start.kind, s.a), (s.end.kind, s.b)] {
+    // Past a round cap: x(t) = ±ρ(t), ρ = |xy(t) − c|; crossings squared into quadratics. A
+    // perturbed cap revolves the profile scaled at its end.
+    for (which, (kind, c)) in [(s.start.kind, s.a), (s.end.kind, s.b)]
+        .into_iter()
+        .enumerate()
+    {
         if !is_round(kind) {
             continue;
         }
+        let scale = s
+            .scale
+            .map_or(DVec2::ONE, |k| DVec2::new(k.width[which], k.depth[which]));
+        if scale.x <= 0.0 || scale.y <= 0.0 {
+            continue;
+        }
+        let scaled: Vec<DVec2>;
+        let points: &[DVec2] = if scale == DVec2::ONE {
+            &p.points
+        } else {
+            scaled = p.points.iter().map(|&v| v * scale).collect();
+            &scaled
+        };
         let w = oxy - c;
         let (ee, we, ww) = (dxy.dot(dxy), w.dot(dxy), w.dot(w));
-        for v in &p.points {
+        for v in points {
             push_quadratic(events, ee, 2.0 * we, ww - v.x * v.x, t0, t1);
         }
-        for e in p.points.windows(2) {
+        for e in points.windows(2) {
             let n = DVec2::new(-(e[1].y - e[0].y), e[1].x - e[0].x);
             let k = n.dot(e[0]);
             if n.x == 0.0 {

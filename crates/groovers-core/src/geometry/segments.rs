@@ -61,6 +61,23 @@ pub struct Segment {
     pub profile: usize,
     /// Path material index.
     pub material: usize,
+    /// A perturbed path's factors at the two ends (`None`: the profile as it is).
+    pub scale: Option<SegmentScale>,
+}
+
+/// A perturbed segment's profile factors at its two ends (start, end), relative to its path's
+/// largest ones, which its profile is already scaled by (crate::bake::perturbed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentScale {
+    /// Width factor at the start and at the end, in [0, 1].
+    pub width: [f64; 2],
+    /// Depth factor at the start and at the end, in [0, 1].
+    pub depth: [f64; 2],
+    /// d(width factor)/d(along) at the start and at the end (the true derivative, for normals:
+    /// the factors between the ends are a chord of a sine or poly, their slope is not).
+    pub width_slope: [f64; 2],
+    /// d(depth factor)/d(along) at the start and at the end.
+    pub depth_slope: [f64; 2],
 }
 
 impl Segment {
@@ -138,6 +155,7 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         },
         profile: 0,
         material: 0,
+        scale: None,
     };
     let mut segs = vec![unset; total];
     per_path(&mut segs, &ranges)
@@ -167,6 +185,7 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
                     },
                     profile: path.profile,
                     material: path.material,
+                    scale: None,
                 };
             }
         });
@@ -580,6 +599,7 @@ mod tests {
             },
             profile: 0,
             material: 0,
+            scale: None,
         };
         let f = footprint(&s, -0.5, 0.25).polygon;
         let (lo, hi) = f
@@ -595,7 +615,7 @@ mod tests {
 #[cfg(test)]
 mod end_tests {
     use super::*;
-    use crate::scene::{GridSpec, Material, PathFeature, Profile, Surface};
+    use crate::scene::{GridSpec, Material, PathFeature, Perturb, Profile, Surface};
     use glam::DVec3;
 
     const EPS: f64 = 1e-6;
@@ -626,6 +646,7 @@ mod end_tests {
                     material: 0,
                     closed,
                     cap,
+                    perturb: Perturb::NONE,
                 })
                 .collect(),
             grid: GridSpec::Auto,

@@ -9,6 +9,7 @@
 pub mod defaults;
 mod json_text;
 mod parse;
+pub mod perturb;
 mod to_json;
 
 pub use parse::{
@@ -19,6 +20,7 @@ pub(crate) use parse::{parse_fields_json, parse_fields_value, parse_surface_fiel
 pub use to_json::{scene_to_json, surface_to_json, view_to_json};
 
 use glam::{DVec2, DVec3};
+pub use perturb::{Factor, Perturb};
 
 /// The scene file version this crate reads and writes.
 pub const SCENE_VERSION: u64 = 1;
@@ -195,6 +197,8 @@ pub struct PathFeature {
     pub closed: bool,
     /// Shape of free ends.
     pub cap: Cap,
+    /// How the profile is scaled along the path ([`Perturb::NONE`]: not at all).
+    pub perturb: Perturb,
 }
 
 /// How a path was given in the scene file ([`Scene::path_sources`]).

@@ -491,7 +491,11 @@ fn parse_path(
         "material",
         "closed",
         "cap",
+        "perturb",
     ])?;
+    let perturb = obj
+        .optional("perturb")
+        .map_or(Ok(Perturb::NONE), |n| parse_perturb(&n))?;
     let (points_node, d_node) = match (obj.optional("points"), obj.optional("d")) {
         (Some(_), Some(_)) => {
             return Err(node.error("give either \"points\" or \"d\", not both"));
@@ -587,9 +591,82 @@ fn parse_path(
             material,
             closed,
             cap,
+            perturb,
         },
         source,
     ))
+}
+
+/// A path's `perturb`: `{"width": F, "depth": F}`, each optional (docs/scene-format.md).
+fn parse_perturb(node: &Node) -> SceneResult<Perturb> {
+    let obj = node.object(&["width", "depth"])?;
+    let factor = |key: &str| {
+        obj.optional(key)
+            .map_or(Ok(Factor::One), |n| parse_factor(&n))
+    };
+    Ok(Perturb {
+        width: factor("width")?,
+        depth: factor("depth")?,
+    })
+}
+
+/// One factor: `{"linear": [a, b]}`, `{"sine": {...}}` or `{"poly": [c0, ...]}`, ≥ 0 on all of
+/// [0, 1].
+fn parse_factor(node: &Node) -> SceneResult<Factor> {
+    let obj = node.object(&["linear", "sine", "poly"])?;
+    if obj.map.len() != 1 {
+        return Err(node.error(format!(
+            "expected exactly one of \"linear\", \"sine\" or \"poly\", got {}",
+            if obj.map.is_empty() {
+                "none".to_string()
+            } else {
+                obj.map
+                    .keys()
+                    .map(|k| format!("{k:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        )));
+    }
+    let (kind, n) = obj.entries().next().expect("one key");
+    let factor = match kind {
+        "linear" => {
+            let [from, to] = n.numbers::<2>("[from, to]")?;
+            Factor::Linear { from, to }
+        }
+        "sine" => {
+            let sine = n.object(&["mean", "amplitude", "periods", "phase"])?;
+            Factor::Sine {
+                mean: sine.required("mean")?.number()?,
+                amplitude: sine.required("amplitude")?.number()?,
+                periods: sine.required("periods")?.number()?,
+                phase: sine.optional("phase").map_or(Ok(0.0), |p| p.number())?,
+            }
+        }
+        _ => {
+            let items = n.array()?;
+            if items.is_empty() || items.len() > perturb::MAX_POLY_COEFFICIENTS {
+                return Err(n.error(format!(
+                    "expected 1 to {} coefficients [c0, c1, ...], got {}",
+                    perturb::MAX_POLY_COEFFICIENTS,
+                    items.len()
+                )));
+            }
+            Factor::Poly(
+                items
+                    .iter()
+                    .map(|c| c.number())
+                    .collect::<SceneResult<_>>()?,
+            )
+        }
+    };
+    let (least, _) = factor.range();
+    if least < 0.0 {
+        return Err(n.error(format!(
+            "must be ≥ 0 on all of [0, 1] (it scales the profile), but falls to {least}"
+        )));
+    }
+    Ok(factor)
 }
 
 /// The zero-length-segment check (docs/semantics.md's ε): `error(j, k, message)` makes the error for

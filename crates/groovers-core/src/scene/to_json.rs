@@ -137,6 +137,9 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
                     Cap::Butt => "butt",
                 }),
             );
+            if !p.perturb.is_none() {
+                obj.insert("perturb".into(), perturb_to_json(&p.perturb));
+            }
             Value::Object(obj)
         })
         .collect();
@@ -154,4 +157,28 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
             "grid": grid,
         }),
     )
+}
+
+/// A path's `perturb` as the file writes it: the factors other than 1.
+fn perturb_to_json(p: &Perturb) -> Value {
+    let factor = |f: &Factor| match f {
+        Factor::One => None,
+        Factor::Linear { from, to } => Some(json!({"linear": [from, to]})),
+        Factor::Sine {
+            mean,
+            amplitude,
+            periods,
+            phase,
+        } => Some(json!({"sine": {
+            "mean": mean, "amplitude": amplitude, "periods": periods, "phase": phase
+        }})),
+        Factor::Poly(c) => Some(json!({ "poly": c })),
+    };
+    let mut obj = Map::new();
+    for (key, f) in [("width", &p.width), ("depth", &p.depth)] {
+        if let Some(v) = factor(f) {
+            obj.insert(key.into(), v);
+        }
+    }
+    Value::Object(obj)
 }

@@ -68,6 +68,8 @@ struct Header {
     base_material: u32,
     // ε of DESIGN §3 (1e-6 × surface size): the tie tolerance between events, in world units.
     epsilon: f32,
+    // Where the segments' profile factors start (perturbed surfaces; 0: none is perturbed).
+    scales_at: u32,
 };
 
 fn load_header() -> Header {
@@ -76,7 +78,7 @@ fn load_header() -> Header {
     let t3 = texel(3u);
     let t4 = texel(4u);
     return Header(u32(t1.x), u32(t1.z), u32(t2.x), u32(t2.y), t2.zw, t3.xy, t3.z, t3.w,
-                  u32(t4.x), t4.y);
+                  u32(t4.x), t4.y, u32(t4.z));
 }
 
 struct Segment {
@@ -90,14 +92,27 @@ struct Segment {
     // Clip lines: the segment keeps dot(xy, X) ≥ z; w is the end kind.
     start: vec4<f32>,
     end: vec4<f32>,
+    // A perturbed segment's profile factors (paper §4.5) relative to its scaled profile: width
+    // at the start, at the end, depth at the start, at the end (all 1 when not perturbed).
+    scale: vec4<f32>,
+    // Their derivatives along the axis at the two ends, in the same order (for normals).
+    slopes: vec4<f32>,
+    perturbed: bool,
 };
 
 fn load_segment(h: Header, k: u32) -> Segment {
     let base = h.segments_at + k * SEGMENT_TEXELS;
     let t0 = texel(base);
     let t1 = texel(base + 1u);
+    var scale = vec4<f32>(1.0);
+    var slopes = vec4<f32>(0.0);
+    if (h.scales_at != 0u) {
+        scale = texel(h.scales_at + 2u * k);
+        slopes = texel(h.scales_at + 2u * k + 1u);
+    }
     return Segment(t0.xy, t0.zw, t1.x, vec2<f32>(-t0.w, t0.z), u32(t1.y), u32(t1.z),
-                   texel(base + 2u), texel(base + 3u));
+                   texel(base + 2u), texel(base + 3u), scale, slopes,
+                   any(scale != vec4<f32>(1.0)));
 }
 
 struct Profile {

@@ -117,12 +117,32 @@ fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
             // on the straight part and the signed radial direction on a round cap.
             let x_axis = section_x_axis(s, ray_at(r, t).xy);
             n = normalize(vec3<f32>(x_axis * -edge.y, edge.x));
+            if (s.perturbed) {
+                // The gradient of the scaled edge's implicit function
+                // e.x·(y/d − a.y) − e.y·(x/w − a.x), the change of w and d along the axis
+                // included (paper §4.5).
+                let x = ray_at(r, t);
+                let along = dot(x.xy - s.a, s.dir);
+                let f = max(factors_along(s, along), vec2<f32>(1e-20));
+                let df = factor_slopes(s, along);
+                let sp = section_point(s, x);
+                let g_along = edge.y * sp.x * df.x / (f.x * f.x) - edge.x * sp.y * df.y / (f.y * f.y);
+                n = normalize(vec3<f32>(x_axis * (-edge.y / f.x) + s.dir * g_along, edge.x / f.y));
+            }
             let facet = packed(p.facets_at, e.part);
             material = select(s.material, u32(facet), facet >= 0.0);
         }
         case KIND_WEDGE: {
             let s = load_segment(h, e.seg);
             n = vec3<f32>(section_x_axis(s, ray_at(r, t).xy), 0.0);
+            if (s.perturbed) {
+                // The wall x = lo·w(along): its gradient leans along the axis as w changes.
+                let x = ray_at(r, t);
+                let along = dot(x.xy - s.a, s.dir);
+                let f = max(factors_along(s, along), vec2<f32>(1e-20));
+                let lo = section_point(s, x).x / f.x;
+                n = normalize(vec3<f32>(n.xy - s.dir * lo * factor_slopes(s, along).x, 0.0));
+            }
             material = cut_material(inside, s.material);
         }
         case KIND_CLIP: {

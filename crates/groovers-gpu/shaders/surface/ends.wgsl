@@ -36,9 +36,10 @@ fn quadratic_roots(a: f32, b: f32, c: f32) -> vec2<f32> {
 
 // Events of the round cap at end `which` of s: revolved profile edges (cones, cylinders and
 // discs), revolved opening walls (cylinders, y ≥ 0) and the seam where the two half-profiles
-// meet (the vertical plane through the endpoint along the path).
-fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, r: Ray, t_after: f32,
-              best_in: Event) -> Event {
+// meet (the vertical plane through the endpoint along the path). `scale` is the profile's
+// (width, depth) factor at that end (1, 1 unless the segment is perturbed: paper §4.5).
+fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, scale: vec2<f32>, r: Ray,
+              t_after: f32, best_in: Event) -> Event {
     var best = best_in;
     let tol = h.epsilon;
     let centre = select(segment_end(s), s.a, which == 0u);
@@ -48,9 +49,9 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, r: Ray, t_a
     let aa = dot(dxy, dxy);
     let bw = dot(w0, dxy);
     let cw = dot(w0, w0);
-    var a = profile_point(p, 0u);
+    var a = profile_point(p, 0u) * scale;
     for (var i = 1u; i < p.n_points; i++) {
-        let b = profile_point(p, i);
+        let b = profile_point(p, i) * scale;
         let e = b - a;
         if (abs(e.y) < 1e-12) {
             // A horizontal edge sweeps a flat ring at height a.y.
@@ -88,7 +89,7 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, r: Ray, t_a
     }
     // Revolved wedge walls: |w(t)| = |x_o| for y ≥ 0, on the side of x_o's sign.
     for (var i = 0u; i < p.n_opening; i++) {
-        let iv = opening_interval(p, i);
+        let iv = opening_interval(p, i) * scale.x;
         for (var bound = 0u; bound < 2u; bound++) {
             let xo = iv[bound];
             if (xo == 0.0) {
@@ -114,7 +115,7 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, r: Ray, t_a
         let xy = r.o.xy + r.d.xy * t;
         let rho = length(xy - centre);
         if (t > t_after && t < best.t + tol && past_cap(s, which, xy, tol)
-            && rho <= max(p.x_max, -p.x_min) + tol) {
+            && rho <= max(p.x_max, -p.x_min) * scale.x + tol) {
             best = earlier(best, Event(t, KIND_CLIP, k, 2u + which), tol);
         }
     }

@@ -85,7 +85,15 @@ fn classify(s: Segment, x: vec3<f32>, ends: bool) -> u32 {
         return CLASS_NONE;
     }
     let p = load_profile(s.profile);
-    let q = sp.xy;
+    var q = sp.xy;
+    if (s.perturbed) {
+        // The profile scaled at the point (paper §4.5); where a factor is 0 there is nothing.
+        let f = factors_along(s, dot(x.xy - s.a, s.dir));
+        if (f.x <= 0.0 || f.y <= 0.0) {
+            return CLASS_NONE;
+        }
+        q = q / f;
+    }
     if (q.x < p.x_min || q.x > p.x_max) {
         return CLASS_NONE;
     }
@@ -111,6 +119,9 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     let q0 = vec2<f32>(dot(r.o.xy - s.a, s.left), r.o.z);
     let qd = vec2<f32>(dot(r.d.xy, s.left), r.d.z);
 
+    if (s.perturbed) {
+        best = perturbed_section_events(h, s, k, p, ends, r, q0, qd, t_after, best);
+    } else {
     // Profile edges.
     var a = profile_point(p, 0u);
     for (var i = 1u; i < p.n_points; i++) {
@@ -143,6 +154,7 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
             }
         }
     }
+    }
 
     if (!ends) {
         return best;
@@ -155,11 +167,14 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
         if (line.w == END_ROUND) {
             continue;
         }
+        // The strip there: the profile's, scaled by the end's width factor.
+        let width = select(s.scale.y, s.scale.x, side == 0u);
         let denom = dot(line.xy, r.d.xy);
         if (abs(denom) > 1e-12) {
             let t = (line.z - dot(line.xy, r.o.xy)) / denom;
             let x = q0.x + t * qd.x;
-            if (t > t_after && t < best.t + tol && x >= p.x_min - tol && x <= p.x_max + tol
+            if (t > t_after && t < best.t + tol && x >= p.x_min * width - tol
+                && x <= p.x_max * width + tol
                 && dot(other.xy, ray_at(r, t).xy) >= other.z - tol) {
                 best = earlier(best, Event(t, KIND_CLIP, k, side), tol);
             }
@@ -168,9 +183,127 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
 
     // Round caps: the profile revolved about the endpoint (DESIGN §3 "Free end"). One call
     // site, so that the shader compiler inlines the cap code once.
+    // A perturbed end revolves the profile scaled at it; at a factor 0 there is no cap.
     for (var which = 0u; which < 2u; which++) {
-        if (select(s.end.w, s.start.w, which == 0u) == END_ROUND) {
-            best = cap_events(h, s, k, p, which, r, t_after, best);
+        let scale = select(s.scale.yw, s.scale.xz, which == 0u);
+        if (select(s.end.w, s.start.w, which == 0u) == END_ROUND && all(scale > vec2<f32>(0.0))) {
+            best = cap_events(h, s, k, p, which, scale, r, t_after, best);
+        }
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Perturbations (paper §4.5; crates/groovers-core/src/bake/perturbed.rs)
+//
+// A perturbed segment's profile is scaled by (width, depth) factors that change linearly along
+// its axis from the start's values to the end's, and keep an end's values past it. The record's
+// profile is already scaled by the path's largest factors, so these lie in [0, 1]. A point's
+// section coordinates (x, y) classify as the profile's point (x / width, y / depth).
+
+// The factors at `along`, the axial coordinate from the segment's start.
+fn factors_along(s: Segment, along: f32) -> vec2<f32> {
+    let f = clamp(along / s.length, 0.0, 1.0);
+    return vec2<f32>(mix(s.scale.x, s.scale.y, f), mix(s.scale.z, s.scale.w, f));
+}
+
+// d(factors)/d(along) at `along`, for normals: between the ends the true factors' derivative
+// (interpolated from the ends': a sine or poly comes cut into chords, whose slope is not the
+// curve's), 0 past them.
+fn factor_slopes(s: Segment, along: f32) -> vec2<f32> {
+    if (along <= 0.0 || along >= s.length) {
+        return vec2<f32>(0.0);
+    }
+    let f = along / s.length;
+    return vec2<f32>(mix(s.slopes.x, s.slopes.y, f), mix(s.slopes.z, s.slopes.w, f));
+}
+
+// The events of a perturbed segment's profile edges and wedge walls. Along the ray the factors
+// are linear in t on each of up to three pieces (before the start's plane across the axis,
+// between the planes, past the end's; without `ends` the cell lies between them). On a piece
+// the ray meets the surface of edge a → b (e = b − a) where (x/w, y/d) lies on the edge's line:
+// times w·d, e.x·y·w − e.y·x·d + (e.y·a.x − e.x·a.y)·w·d = 0, a quadratic in t; and a wedge
+// wall x = lo·w where a linear equation holds. `q0`, `qd`: the ray's section coordinates.
+fn perturbed_section_events(h: Header, s: Segment, k: u32, p: Profile, ends: bool, r: Ray,
+                            q0: vec2<f32>, qd: vec2<f32>, t_after: f32, best_in: Event) -> Event {
+    var best = best_in;
+    let tol = h.epsilon;
+    let a0 = dot(r.o.xy - s.a, s.dir);
+    let ad = dot(r.d.xy, s.dir);
+    // The piece boundaries in t: where the ray's axial coordinate is 0 and L.
+    var cuts = vec2<f32>(INF, INF);
+    if (ends && abs(ad) > 1e-12) {
+        let ta = -a0 / ad;
+        let tb = (s.length - a0) / ad;
+        cuts = vec2<f32>(min(ta, tb), max(ta, tb));
+    }
+    let slope = vec2<f32>(s.scale.y - s.scale.x, s.scale.w - s.scale.z) / s.length;
+    for (var piece = 0u; piece < 3u; piece++) {
+        var lo = -INF;
+        var hi = INF;
+        var inside_t = 0.0;
+        if (cuts.x < INF) {
+            lo = select(select(cuts.y, cuts.x, piece == 1u), -INF, piece == 0u);
+            hi = select(select(INF, cuts.y, piece == 1u), cuts.x, piece == 0u);
+            inside_t = select(select(cuts.y + 1.0, 0.5 * (cuts.x + cuts.y), piece == 1u),
+                              cuts.x - 1.0, piece == 0u);
+        } else if (piece > 0u) {
+            break;
+        }
+        // The factors on this piece: f(t) = fc + ft·t (constant past an end).
+        var fc = factors_along(s, a0 + ad * inside_t);
+        var ft = vec2<f32>(0.0);
+        let along_in = a0 + ad * inside_t;
+        if (!ends || (along_in > 0.0 && along_in < s.length)) {
+            fc = s.scale.xz + slope * a0;
+            ft = slope * ad;
+        }
+        if (hi < t_after || lo > best.t + tol) {
+            continue;
+        }
+        var a = profile_point(p, 0u);
+        for (var i = 1u; i < p.n_points; i++) {
+            let b = profile_point(p, i);
+            let e = b - a;
+            let c = e.y * a.x - e.x * a.y;
+            // e.x·y·w − e.y·x·d + c·w·d, with x, y, w, d linear in t.
+            let qa = e.x * qd.y * ft.x - e.y * qd.x * ft.y + c * ft.x * ft.y;
+            let qb = e.x * (q0.y * ft.x + qd.y * fc.x) - e.y * (q0.x * ft.y + qd.x * fc.y)
+                + c * (fc.x * ft.y + ft.x * fc.y);
+            let qc = e.x * q0.y * fc.x - e.y * q0.x * fc.y + c * fc.x * fc.y;
+            let roots = quadratic_roots(qa, 0.5 * qb, qc);
+            for (var m = 0u; m < 2u; m++) {
+                let t = roots[m];
+                let f = fc + ft * t;
+                if (t > t_after && t < best.t + tol && t >= lo - tol && t <= hi + tol
+                    && f.x > 0.0 && f.y > 0.0) {
+                    // Where along the edge, with ε of slack: the division by the factors
+                    // rounds, and a ray through a vertex must meet one of its two edges.
+                    let q = (q0 + qd * t) / f;
+                    let u = dot(q - a, e) / dot(e, e);
+                    let slack = tol / length(e);
+                    if (u >= -slack && u <= 1.0 + slack
+                        && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
+                        best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
+                    }
+                }
+            }
+            a = b;
+        }
+        // The wedge walls over the opening: x = lo·w(t) for y ≥ 0.
+        for (var i = 0u; i < p.n_opening; i++) {
+            let iv = opening_interval(p, i);
+            for (var side = 0u; side < 2u; side++) {
+                let denom = qd.x - iv[side] * ft.x;
+                if (abs(denom) > 1e-12) {
+                    let t = (iv[side] * fc.x - q0.x) / denom;
+                    if (t > t_after && t < best.t + tol && t >= lo - tol && t <= hi + tol
+                        && fc.x + ft.x * t > 0.0 && q0.y + t * qd.y >= -tol
+                        && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
+                        best = earlier(best, Event(t, KIND_WEDGE, k, 0u), tol);
+                    }
+                }
+            }
         }
     }
     return best;
