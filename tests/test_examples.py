@@ -1,7 +1,10 @@
-"""Every scene in examples/ is valid and renders (small), showing its features."""
+"""Every scene in examples/ (and its subfolders, e.g. examples/fig7/) is valid and renders
+(small), showing its features; the generated ones are up to date with their generators."""
 
 from __future__ import annotations
 
+import json
+import runpy
 from pathlib import Path
 
 import numpy as np
@@ -9,15 +12,31 @@ import pytest
 
 import groovers
 
-EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.json"))
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted((ROOT / "examples").rglob("*.json"))
+
+
+def _id(path: Path) -> str:
+    return path.relative_to(ROOT / "examples").with_suffix("").as_posix()
 
 
 def test_there_are_examples() -> None:
     assert len(EXAMPLES) >= 6
+    # The paper's Fig. 7, one scene a panel (docs/fig7.md).
+    assert len([p for p in EXAMPLES if p.parent.name == "fig7"]) == 6
+
+
+def test_fig7_scenes_are_those_make_fig7_writes() -> None:
+    made = runpy.run_path(str(ROOT / "examples" / "fig7" / "make_fig7.py"), run_name="example")
+    assert sorted(made["SCENES"]) == sorted(p.stem for p in EXAMPLES if p.parent.name == "fig7")
+    for name, make in made["SCENES"].items():
+        stored = json.loads((ROOT / "examples" / "fig7" / f"{name}.json").read_text())
+        assert stored == json.loads(json.dumps(make())), (
+            f"examples/fig7/{name}.json is stale: run python examples/fig7/make_fig7.py")
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXAMPLES, ids=_id)
 def test_example_renders(path: Path) -> None:
     frame = groovers.render(path, 96, 72, aovs=("color", "position"))
     hit = frame.position[..., 3] == 1

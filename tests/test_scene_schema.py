@@ -71,13 +71,18 @@ def test_the_schema_is_a_draft_2020_12_schema() -> None:
 
 
 def _test_scenes() -> Iterator[tuple[str, dict[str, Any]]]:
-    for path in sorted((ROOT / "examples").glob("*.json")):
-        yield f"examples/{path.name}", json.loads(path.read_text())
+    examples = sorted((ROOT / "examples").rglob("*.json"))
+    assert any(p.parent.name == "fig7" for p in examples), "examples in subfolders are found"
+    for path in examples:
+        yield path.relative_to(ROOT).as_posix(), json.loads(path.read_text())
     doc = (ROOT / "docs" / "scene-format.md").read_text()
     blocks = re.findall(r"```json\n(.*?)```", doc, flags=re.DOTALL)
     assert len(blocks) >= 2, "the examples of docs/scene-format.md"
     for k, block in enumerate(blocks):
-        yield f"docs/scene-format.md[{k}]", json.loads(block)
+        doc = json.loads(block)
+        # Whole scenes only: the page also shows fragments (a path with its "perturb").
+        if "groovers_scene" in doc:
+            yield f"docs/scene-format.md[{k}]", doc
     for name, make in scenes.ALL.items():
         yield f"scenes.{name}", make()
     for name, case in scenes.ISSUE3_CASES.items():

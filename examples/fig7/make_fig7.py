@@ -91,8 +91,10 @@ def curved_sine() -> dict[str, Any]:
          "paths": [{"points": _bezier([(0.06, 0.2), (0.3, -0.05), (0.42, 0.55), (0.5, 0.5),
                                        (0.58, 0.45), (0.62, 0.98), (0.94, 0.8)]),
                     "profile": "u", "material": "groove",
-                    "perturb": {"width": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5}},
-                                "depth": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5}}}}]})
+                    "perturb": {"width": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5,
+                                                   "phase": 0.0}},
+                                "depth": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5,
+                                                   "phase": 0.0}}}}]})
 
 
 def undercut() -> dict[str, Any]:
@@ -149,8 +151,9 @@ def cracks(seed: int = 7) -> dict[str, Any]:
     paths: list[dict[str, Any]] = []
     taper_both = {"width": {"poly": [0.15, 3.4, -3.4]}, "depth": {"poly": [0.3, 2.8, -2.8]}}
     taper_tip = {"width": {"linear": [1, 0]}, "depth": {"linear": [1, 0.25]}}
-    mains = [_wander(rng, (0.06, 0.42), 0.25, 0.9, 0.02, 0.35),
-             _wander(rng, (0.42, 0.95), -1.45, 0.8, 0.02, 0.35)]
+    mains = [_wander(rng, (0.05, 0.6), -0.25, 0.9, 0.02, 0.3),
+             _wander(rng, (0.62, 0.96), -1.75, 0.75, 0.02, 0.3)]
+    mains = [[p for p in pts if 0.01 < p[0] < 0.99 and 0.01 < p[1] < 0.99] for pts in mains]
     for pts in mains:
         paths.append({"points": pts, "profile": "main", "material": "crack", "cap": "round",
                       "perturb": taper_both})
@@ -174,7 +177,7 @@ def cracks(seed: int = 7) -> dict[str, Any]:
     for pts in mains:
         branch(pts, "branch", 4, 0.3, paths, children=1)
     return _scene(
-        {"eye": [0.5, -0.3, 0.8], "target": [0.5, 0.5, 0.0], "fov_y_deg": 42},
+        {"eye": [0.5, -0.45, 1.0], "target": [0.5, 0.49, 0.0], "fov_y_deg": 42},
         [_sun([-0.45, 0.3, 0.55], 1.0), _fill([0.9, 0.1, 0.5])],
         {"base_material": "plaster",
          "materials": {"plaster": {"diffuse": [0.7, 0.68, 0.63], "specular": [0.05, 0.05, 0.05],
