@@ -35,7 +35,10 @@ GROOVE = {"diffuse": [0.34, 0.29, 0.24], "specular": [0.25, 0.25, 0.25], "shinin
 
 
 def _scene(camera: dict[str, Any], lights: list[dict[str, Any]], surface: dict[str, Any],
-           ambient: float = 0.12, size: tuple[float, float] = (1.0, 1.0)) -> dict[str, Any]:
+           grid: int, ambient: float = 0.12, size: tuple[float, float] = (1.0, 1.0)
+           ) -> dict[str, Any]:
+    """A scene of `surface` on a plane, its grid `grid` x `grid` cells: the grid resolution the
+    paper's Table 1 gives for the panel, so that the memory compares like for like."""
     return {
         "groovers_scene": 1,
         "camera": {"up": [0, 0, 1], "projection": "perspective", **camera},
@@ -43,7 +46,7 @@ def _scene(camera: dict[str, Any], lights: list[dict[str, Any]], surface: dict[s
         "ambient": [ambient, ambient, ambient * 1.05],
         "background": BACKGROUND,
         "mesh": {"type": "plane", "size": list(size)},
-        "surface": {"grid": "auto", **surface},
+        "surface": {**surface, "grid": [grid, grid]},
         "render": {"width": 512, "height": 512, "shadows": True, "antialias": "none"},
     }
 
@@ -83,7 +86,7 @@ def curved_sine() -> dict[str, Any]:
     return _scene(
         {"eye": [0.5, -0.55, 1.0], "target": [0.5, 0.48, 0.0], "fov_y_deg": 44},
         [_sun([-0.55, 0.25, 0.5]), _fill([0.9, 0.1, 0.5])],
-        {"base_material": "stone", "grid": [75, 75],
+        {"base_material": "stone",
          "materials": {"stone": STONE, "groove": GROOVE},
          # A rounded U: six facets.
          "profiles": {"u": {"points": [[-0.04, 0], [-0.032, -0.018], [-0.016, -0.03], [0, -0.033],
@@ -94,7 +97,8 @@ def curved_sine() -> dict[str, Any]:
                     "perturb": {"width": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5,
                                                    "phase": 0.0}},
                                 "depth": {"sine": {"mean": 0.75, "amplitude": 0.35, "periods": 5,
-                                                   "phase": 0.0}}}}]})
+                                                   "phase": 0.0}}}}]},
+        grid=75)
 
 
 def undercut() -> dict[str, Any]:
@@ -111,7 +115,8 @@ def undercut() -> dict[str, Any]:
          "paths": [{"points": [[0.02, 0.32], [0.98, 0.44]], "profile": "dovetail",
                     "material": "groove", "cap": "butt"},
                    {"points": [[0.36, 0.02], [0.56, 0.98]], "profile": "tslot",
-                    "material": "groove", "cap": "butt"}]})
+                    "material": "groove", "cap": "butt"}]},
+        grid=25)
 
 
 def square() -> dict[str, Any]:
@@ -127,7 +132,8 @@ def square() -> dict[str, Any]:
          # the plateau is whole.
          "profiles": {"plateau": {"points": [[0.0, 0], [0.03, 0.04], [0.32, 0.04], [0.32, 0]]}},
          "paths": [{"points": [[0.2, 0.2], [0.8, 0.2], [0.8, 0.8], [0.2, 0.8]],
-                    "profile": "plateau", "material": "tile", "closed": True}]})
+                    "profile": "plateau", "material": "tile", "closed": True}]},
+        grid=2)
 
 
 def _wander(rng: random.Random, start: tuple[float, float], angle: float, length: float,
@@ -189,7 +195,8 @@ def cracks(seed: int = 7) -> dict[str, Any]:
                                           [0.009, 0]]},
                       "branch": {"points": [[-0.006, 0], [-0.001, -0.011], [0.006, 0]]},
                       "twig": {"points": [[-0.004, 0], [0.0005, -0.007], [0.004, 0]]}},
-         "paths": paths})
+         "paths": paths},
+        grid=100)
 
 
 def grooves() -> dict[str, Any]:
@@ -222,7 +229,8 @@ def grooves() -> dict[str, Any]:
          # A flat-bottomed groove with bevelled walls.
          "profiles": {p: {"points": [[-0.022, 0], [-0.012, -0.018], [0.012, -0.018],
                                      [0.022, 0]]}},
-         "paths": [{**q, "profile": p, "material": "groove"} for q in paths]})
+         "paths": [{**q, "profile": p, "material": "groove"} for q in paths]},
+        grid=75)
 
 
 def scratches(count: int = 60, seed: int = 11) -> dict[str, Any]:
@@ -258,7 +266,7 @@ def scratches(count: int = 60, seed: int = 11) -> dict[str, Any]:
          "profiles": {"fine": {"points": [[_r(0.003 * x), _r(0.0025 * y)] for x, y in burr]},
                       "coarse": {"points": [[_r(0.005 * x), _r(0.004 * y)] for x, y in burr]}},
          "paths": paths},
-        ambient=0.1)
+        grid=25, ambient=0.1)
 
 
 SCENES = {"curved-sine": curved_sine, "undercut": undercut, "square": square,
