@@ -124,6 +124,20 @@ def _markdown(rows: list[dict[str, Any]], adapter: dict[str, Any], size: int, fr
               warmup: int) -> str:
     base = rows[0]
     paper_base = PAPER[base["panel"]]
+    table1, table2 = [], []
+    for r in rows:
+        fps, mem, pgrid, pdata = PAPER[r["panel"]]
+        figure = f"| {r['panel']} ({r['name']}) "
+        table1.append(
+            f"{figure}| {r['fps']:.2f} | {fps} "
+            f"| {r['bytes'] / 1024:.0f} / {r['record_bytes'] / 1024:.1f} | {mem} "
+            f"| {r['grid']} / {r['data']} (≈ {r['data_square']}x{r['data_square']}) "
+            f"| {pgrid} / {pdata} |")
+        table2.append(
+            f"{figure}| {r['fps'] / base['fps']:.2f} "
+            f"| {fps / paper_base[0]:.2f} | {r['record_bytes'] / base['record_bytes']:.2f} "
+            f"| {mem / paper_base[1]:.2f} | {r['segments']} "
+            f"| {r['mean_list']:.2f} / {r['longest_list']} | {r['gpu_ms']:.0f} |")
     lines = [
         "# Figure 7 of the paper, reproduced",
         "",
@@ -169,15 +183,7 @@ def _markdown(rows: list[dict[str, Any]], adapter: dict[str, Any], size: int, fr
         "| Figure | fps (ours) | fps (paper) | memory KB (ours: allocated / records) "
         "| memory Kb (paper) | grid / data texture (ours) | grid / data texture (paper) |",
         "|---|---:|---:|---:|---:|---|---|",
-    ]
-    for r in rows:
-        fps, mem, pgrid, pdata = PAPER[r["panel"]]
-        lines.append(
-            f"| {r['panel']} ({r['name']}) | {r['fps']:.2f} | {fps} "
-            f"| {r['bytes'] / 1024:.0f} / {r['record_bytes'] / 1024:.1f} | {mem} "
-            f"| {r['grid']} / {r['data']} (≈ {r['data_square']}x{r['data_square']}) "
-            f"| {pgrid} / {pdata} |")
-    lines += [
+        *table1,
         "",
         "Each figure relative to the top left's (the paper's ratios from its Table 1), and",
         "what the bake made:",
@@ -185,15 +191,7 @@ def _markdown(rows: list[dict[str, Any]], adapter: dict[str, Any], size: int, fr
         "| Figure | fps ÷ top left (ours) | (paper) | memory ÷ top left (ours, records) "
         "| (paper) | segments | cell list mean / longest | GPU ms a frame (ours) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|",
-    ]
-    for r in rows:
-        fps, mem, _, _ = PAPER[r["panel"]]
-        lines.append(
-            f"| {r['panel']} ({r['name']}) | {r['fps'] / base['fps']:.2f} "
-            f"| {fps / paper_base[0]:.2f} | {r['record_bytes'] / base['record_bytes']:.2f} "
-            f"| {mem / paper_base[1]:.2f} | {r['segments']} "
-            f"| {r['mean_list']:.2f} / {r['longest_list']} | {r['gpu_ms']:.0f} |")
-    lines += [
+        *table2,
         "",
         "Our scenes are ours, made to look like the paper's panels, not its data: the number of",
         "features and their widths differ (the grids are the paper's, given explicitly; groovers'",
