@@ -50,4 +50,4 @@ def test_tiny_run_measures_every_panel() -> None:
         assert r["fps"] > 0 and r["bytes"] >= r["record_bytes"] > 0
         assert r["grid"] == bench.PAPER[r["panel"]][2], "the scenes use the paper's grids"
     text = bench._markdown(rows, {"name": "x", "backend": "y", "device_type": "z"}, 16, 1, 1)
-    assert text.count("| 7 ") == 12  # two tables, six rows each
+    assert len(re.findall(r"^\| 7 ", text, flags=re.M)) == 12  # two tables, six rows each
