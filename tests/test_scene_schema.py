@@ -79,10 +79,7 @@ def _test_scenes() -> Iterator[tuple[str, dict[str, Any]]]:
     blocks = re.findall(r"```json\n(.*?)```", doc, flags=re.DOTALL)
     assert len(blocks) >= 2, "the examples of docs/scene-format.md"
     for k, block in enumerate(blocks):
-        doc = json.loads(block)
-        # Whole scenes only: the page also shows fragments (a path with its "perturb").
-        if "groovers_scene" in doc:
-            yield f"docs/scene-format.md[{k}]", doc
+        yield f"docs/scene-format.md[{k}]", json.loads(block)
     for name, make in scenes.ALL.items():
         yield f"scenes.{name}", make()
     for name, case in scenes.ISSUE3_CASES.items():
