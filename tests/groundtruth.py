@@ -137,6 +137,19 @@ class _Profile:
             res |= (x > a) & (x < b)
         return res
 
+    def dims(self, w=None, d=None) -> list:
+        """The profile's feature dimensions (edge lengths, strip and opening widths, height
+        extents), scaled by width factor w and depth factor d (scalars or arrays alike) when
+        given."""
+        if w is None:
+            out = [math.hypot(*(q - r)) for r, q in self.edges]
+            out += [self.x_max - self.x_min] + [b - a for a, b in self.opening]
+            return out + [v for v in (self.y_max, -self.y_min) if v > 0]
+        out = [np.hypot(w * (q[0] - r[0]), d * (q[1] - r[1])) for r, q in self.edges]
+        out += [w * (self.x_max - self.x_min)] + [w * (b - a) for a, b in self.opening]
+        out += [d * v for v in (self.y_max, -self.y_min) if v > 0]
+        return out
+
     def nearest_edge(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Index of the profile edge (not the closing edge) nearest to each point (x, y)."""
         best = np.full(x.shape, np.inf)
@@ -149,6 +162,124 @@ class _Profile:
             best = np.where(better, dist, best)
             idx = np.where(better, j, idx)
         return idx
+
+
+# --------------------------------------------------------------------------------------------
+# Perturbations (DESIGN §8 "Perturbations")
+# --------------------------------------------------------------------------------------------
+
+#: Floor of the factors used for the sample step, relative to the path's largest factor: where a
+#: factor falls below it the feature may be thinner than the step allows (module docstring).
+_FLOOR = 1.0 / 4.0
+
+
+class _Factor:
+    """A width or depth factor F(s), s in [0, 1] the path's arc-length parameter:
+    linear a + (b - a)·s, sine m + a·sin(2π·k·s + φ), poly Σ cᵢ·sⁱ (evaluated exactly)."""
+
+    def __init__(self, spec: dict, where: str):
+        if not isinstance(spec, dict) or len(spec) != 1:
+            raise ValueError(f"{where}: expected one of linear, sine, poly")
+        (self.kind, arg), = spec.items()
+        if self.kind == "linear":
+            self.a, self.b = (float(v) for v in arg)
+        elif self.kind == "sine":
+            self.m, self.amp = float(arg["mean"]), float(arg["amplitude"])
+            self.k, self.phase = float(arg["periods"]), float(arg.get("phase", 0.0))
+        elif self.kind == "poly":
+            self.c = np.asarray(arg, dtype=float)
+            if self.c.ndim != 1 or self.c.size < 1:
+                raise ValueError(f"{where}.poly: need at least one coefficient")
+        else:
+            raise ValueError(f"{where}: unknown kind {self.kind!r}")
+        self.lo, self.hi = self._extremes()
+
+    def __call__(self, s):
+        s = np.asarray(s, dtype=float)
+        if self.kind == "linear":
+            return self.a + (self.b - self.a) * s
+        if self.kind == "sine":
+            return self.m + self.amp * np.sin(2 * math.pi * self.k * s + self.phase)
+        out = np.zeros_like(s)
+        for c in self.c[::-1]:  # Horner
+            out = out * s + c
+        return out
+
+    def deriv(self, s):
+        """dF/ds."""
+        s = np.asarray(s, dtype=float)
+        if self.kind == "linear":
+            return np.full_like(s, self.b - self.a)
+        if self.kind == "sine":
+            w = 2 * math.pi * self.k
+            return self.amp * w * np.cos(w * s + self.phase)
+        out = np.zeros_like(s)
+        for i in range(len(self.c) - 1, 0, -1):
+            out = out * s + i * self.c[i]
+        return out
+
+    def identically_zero(self) -> bool:
+        """F(s) = 0 for every s in [0, 1], decided from the parameters: linear a = b = 0; poly all
+        cᵢ = 0; sine m = a = 0, or k = 0 and m + a·sin(φ) = 0 (in f64)."""
+        if self.kind == "linear":
+            return self.a == 0 and self.b == 0
+        if self.kind == "poly":
+            return bool(np.all(self.c == 0))
+        return (self.m == 0 and self.amp == 0) or (
+            self.k == 0 and self.m + self.amp * math.sin(self.phase) == 0)
+
+    def _extremes(self) -> tuple[float, float]:
+        """(min, max) of F over [0, 1]: the endpoints and the stationary points inside (sine:
+        exactly; a sine whose range covers a full period, |k| >= 1, spans m ± |a|), plus a dense
+        sample with local refinement as a safety net for poly."""
+        if self.kind == "linear":
+            return min(self.a, self.b), max(self.a, self.b)
+        if self.kind == "sine":
+            if abs(self.k) >= 1:
+                return self.m - abs(self.amp), self.m + abs(self.amp)
+            cand = [0.0, 1.0]
+            if self.k != 0:
+                w = 2 * math.pi * self.k
+                # Stationary points: w·s + φ = π/2 + n·π.
+                lo_th, hi_th = sorted((self.phase, w + self.phase))
+                n0 = math.ceil((lo_th - math.pi / 2) / math.pi)
+                n1 = math.floor((hi_th - math.pi / 2) / math.pi)
+                cand += [(math.pi / 2 + n * math.pi - self.phase) / w for n in range(n0, n1 + 1)]
+            v = self(np.clip(np.asarray(cand), 0.0, 1.0))
+            return float(v.min()), float(v.max())
+        s = np.linspace(0.0, 1.0, 4097)
+        cand = [s]
+        if len(self.c) > 2:
+            d = np.array([i * self.c[i] for i in range(len(self.c) - 1, 0, -1)])
+            nz = np.flatnonzero(d != 0)
+            if nz.size:
+                r = np.roots(d[nz[0]:])
+                r = r[np.abs(r.imag) <= 1e-6 * (1 + np.abs(r.real))].real
+                cand.append(r[(r >= -1e-9) & (r <= 1 + 1e-9)])
+        s = np.clip(np.concatenate(cand), 0.0, 1.0)
+        # Local refinement (Newton on F') of the best samples.
+        v = self(s)
+        for arg in (np.argmin(v), np.argmax(v)):
+            x = float(s[arg])
+            for _ in range(30):
+                d1 = float(self.deriv(x))
+                h = 1e-6
+                d2 = (float(self.deriv(min(x + h, 1.0))) - float(self.deriv(max(x - h, 0.0)))) / (2 * h)
+                if d2 == 0:
+                    break
+                x = min(1.0, max(0.0, x - d1 / d2))
+            s = np.append(s, x)
+        v = self(s)
+        return float(v.min()), float(v.max())
+
+
+def _perturb(path: dict, where: str) -> tuple[_Factor | None, _Factor | None]:
+    """The path's (width, depth) factors; None where absent (factor 1)."""
+    spec = path.get("perturb") or {}
+    w = spec.get("width")
+    d = spec.get("depth")
+    return (None if w is None else _Factor(w, f"{where}.perturb.width"),
+            None if d is None else _Factor(d, f"{where}.perturb.depth"))
 
 
 # --------------------------------------------------------------------------------------------
@@ -184,6 +315,41 @@ class _Segment:
         self.facet_materials = facet_materials
         self.ends: list[_End | None] = [None, None]
         self.s_lo = self.s_hi = 0.0
+        # Perturbation (DESIGN §8): the path's width and depth factors (None: factor 1), the path
+        # parameter at the segment's two ends, and the path's largest factors.
+        self.wf = self.df = None
+        self.p0, self.p1 = 0.0, 1.0
+        self.W_max = self.D_max = 1.0
+        self.perturbed = False
+        self.R = profile.r_max  # lateral reach: the profile's r_max scaled by W_max
+
+    def perturb(self, wf, df, p0, p1):
+        """Carry the path's factors; the segment's own parameter runs from p0 to p1."""
+        self.wf, self.df, self.p0, self.p1 = wf, df, p0, p1
+        self.perturbed = wf is not None or df is not None
+        self.W_max = wf.hi if wf is not None else 1.0
+        self.D_max = df.hi if df is not None else 1.0
+        self.R = self.profile.r_max * self.W_max
+
+    def param(self, s):
+        """Path parameter at along-segment coordinates s: "a point whose projection on the
+        segment's axis lies at distance t from its start (clamped to [0, L]) has s = s_start +
+        t/L·(s_end - s_start)"; and dσ/ds (0 past the ends, where that end's parameter applies)."""
+        u = np.clip(s, 0.0, self.L) / self.L
+        sig = self.p0 + u * (self.p1 - self.p0)
+        dsig = np.where((s > 0) & (s < self.L), (self.p1 - self.p0) / self.L, 0.0)
+        return sig, dsig
+
+    def scale(self, s):
+        """Width and depth factors at along-segment coordinates s, and their derivatives along
+        the segment's axis (d/ds through the parameter)."""
+        sig, dsig = self.param(s)
+        one, zero = np.ones_like(sig), np.zeros_like(sig)
+        W = self.wf(sig) if self.wf is not None else one
+        D = self.df(sig) if self.df is not None else one
+        Ws = self.wf.deriv(sig) * dsig if self.wf is not None else zero
+        Ds = self.df.deriv(sig) * dsig if self.df is not None else zero
+        return W, D, Ws, Ds
 
     def point(self, e: int) -> np.ndarray:
         """The vertex at end e (0 = start, 1 = end)."""
@@ -195,7 +361,7 @@ class _Segment:
 
     def set_bounds(self) -> None:
         """Conservative along-path range [s_lo, s_hi] outside which the segment is NONE."""
-        R = self.profile.r_max
+        R = self.R
         bounds = []
         for e, end in enumerate(self.ends):
             if end.kind == "round":
@@ -213,7 +379,7 @@ class _Segment:
         ds = D[:, 0] * self.d[0] + D[:, 1] * self.d[1]
         dx = D[:, 1] * self.d[0] - D[:, 0] * self.d[1]
         a0, b0 = _slab(s0, ds, self.s_lo, self.s_hi)
-        a1, b1 = _slab(x0, dx, -self.profile.r_max, self.profile.r_max)
+        a1, b1 = _slab(x0, dx, -self.R, self.R)
         return np.maximum(a0, a1), np.minimum(b0, b1)
 
     def local(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -254,8 +420,18 @@ class _Segment:
         h = X[:, 2]
         ok0, ok1 = self.owns(0, X), self.owns(1, X)
         xs, zone, sign = self.section(X, s, lat)
-        ins = self.profile.inside(xs, h)
-        opn = self.profile.in_opening(xs)
+        if self.perturbed:
+            # "The segment's profile at the point is scaled: (x, y) -> (width(s)·x, depth(s)·y)":
+            # test the unscaled profile at (x / width, y / depth).  "Where a factor is 0 the
+            # segment classifies as NONE (its wedge vanishes too)."
+            W, D, _, _ = self.scale(s)
+            live = (W > 0) & (D > 0)
+            xu = xs / np.where(live, W, 1.0)
+            ins = self.profile.inside(xu, h / np.where(live, D, 1.0)) & live
+            opn = self.profile.in_opening(xu) & live
+        else:
+            ins = self.profile.inside(xs, h)
+            opn = self.profile.in_opening(xs)
         cov = ok0 & ok1
         if inrect is not None:
             cov &= inrect
@@ -319,28 +495,55 @@ class _Surface:
             prof = profiles[path["profile"]]
             mat = mat_index[path.get("material", surf["base_material"])]
             facets = [mat if f is None else mat_index[f] for f in prof.facets]
+            wf, df = _perturb(path, f"surface.paths[{p}]")
+            if any(f is not None and f.identically_zero() for f in (wf, df)):
+                # A factor identically 0 on [0, 1]: no geometry and no part in any T-junction
+                # test, as if the path were not in the file.
+                continue
             n_seg = len(pts) if closed and len(pts) > 1 else len(pts) - 1
+            ends = [(pts[i], pts[(i + 1) % len(pts)]) for i in range(max(n_seg, 0))]
+            # Arc-length parameter at the vertices: cumulative length over the total, 0 at the
+            # first point and 1 at the last (a closed path reaches 1 back at its first point).
+            cum = np.concatenate([[0.0], np.cumsum([float(np.hypot(*(b - a))) for a, b in ends])])
             ks = []
-            for i in range(max(n_seg, 0)):
+            for i, (A, B) in enumerate(ends):
                 k = len(self.segments)
-                self.segments.append(_Segment(k, p, pts[i], pts[(i + 1) % len(pts)], prof,
-                                              mat, facets))
+                seg = _Segment(k, p, A, B, prof, mat, facets)
+                if wf is not None or df is not None:
+                    seg.perturb(wf, df, cum[i] / cum[-1], 1.0 if i == len(ends) - 1 else
+                                cum[i + 1] / cum[-1])
+                self.segments.append(seg)
                 ks.append(k)
             paths.append((ks, closed, path.get("cap", "round")))
         self._decide_ends(paths)
         for seg in self.segments:
             seg.set_bounds()
 
-        used = {id(s.profile): s.profile for s in self.segments}.values()
         # h_top: "the highest protrusion h_top"; the slab between the lowest and highest
-        # feature heights (base plane included).
-        self.h_top = max([0.0] + [p.y_max for p in used])
-        self.h_low = min([0.0] + [p.y_min for p in used])
+        # feature heights (base plane included), each path's profile scaled by its largest
+        # depth factor.
+        self.h_top = max([0.0] + [s.profile.y_max * s.D_max for s in self.segments])
+        self.h_low = min([0.0] + [s.profile.y_min * s.D_max for s in self.segments])
         dims = [s.L for s in self.segments]
-        for p in used:
-            dims += [math.hypot(*(q - r)) for r, q in p.edges]
-            dims += [p.x_max - p.x_min] + [b - a for a, b in p.opening]
-            dims += [v for v in (p.y_max, -p.y_min) if v > 0]
+        seen = set()
+        for s in self.segments:
+            if not s.perturbed:
+                if id(s.profile) not in seen:
+                    seen.add(id(s.profile))
+                    dims += s.profile.dims()
+                continue
+            # The smallest scaled dimensions where the factors are positive, with a floor of
+            # _FLOOR x the path's largest factor (thinner places: `thin_boxes`).
+            w = max(s.wf.lo, _FLOOR * s.wf.hi) if s.wf is not None else 1.0
+            d = max(s.df.lo, _FLOOR * s.df.hi) if s.df is not None else 1.0
+            dims += [float(v) for v in s.profile.dims(w, d)]
+            # A sine's half period along the path (a bulge of the wall), a poly's length over
+            # twice its degree: so that no wiggle along the path is stepped over whole.
+            for f in (s.wf, s.df):
+                if f is not None and f.kind == "sine" and f.k != 0 and f.amp != 0:
+                    dims.append(s.L / abs(s.p1 - s.p0) / (2 * abs(f.k)))
+                elif f is not None and f.kind == "poly" and len(f.c) > 2:
+                    dims.append(s.L / abs(s.p1 - s.p0) / (2 * (len(f.c) - 1)))
         self.feature_size = min(dims) if dims else self.size
 
     # -- docs/semantics.md "Segments, joins, ends" ----------------------------------------------------
@@ -411,8 +614,10 @@ class _Surface:
                     continue
                 s, x = (float(v[0]) for v in other.local(E[None, :]))
                 # "on some segment of it with 0 <= s <= L and x_min <= x <= x_max"
+                # The strip of a perturbed path uses its largest width factor over [0, 1].
                 if (-eps <= s <= other.L + eps
-                        and other.profile.x_min - eps <= x <= other.profile.x_max + eps
+                        and other.profile.x_min * other.W_max - eps <= x
+                        <= other.profile.x_max * other.W_max + eps
                         and abs(x) < best_dist - eps):  # nearest; ties: the lower index
                     best, best_dist = other, abs(x)
             if best is not None:
@@ -451,7 +656,7 @@ class _Surface:
         sub = np.zeros(len(X), dtype=bool)
         for seg in self.segments:
             s, lat = seg.local(X)
-            idx = np.flatnonzero(inrect & (np.abs(lat) <= seg.profile.r_max)
+            idx = np.flatnonzero(inrect & (np.abs(lat) <= seg.R)
                                  & (s >= seg.s_lo) & (s <= seg.s_hi))
             if idx.size:
                 a, b = seg.classify(X[idx], s[idx], lat[idx])
@@ -538,20 +743,84 @@ class _Surface:
         # The wedge's vertical wall over a boundary of the opening (its material is set by the
         # wedge-cut rule in `identify`); one surface id per boundary.
         wedge = (a["opn"] != b["opn"]) & (a["ins"] == b["ins"]) & (code < 0)
-        claim(wedge, _CODE_WEDGE, g)
+        h = X[:, 2]
+        if seg.perturbed:
+            # "Normals are those of the scaled, curved surface (its gradient, the change along
+            # the path included)".  With W, D the factors at the point and W_s, D_s their
+            # derivatives along the segment's axis (0 past the ends), a wedge wall is
+            # x'/W = b and a profile edge with unit normal (e_x, e_y) through (p_x, p_y) is
+            # G = e_x·(x'/W - p_x) + e_y·(h/D - p_y) = 0, x' the cross-section coordinate
+            # (gradient g): grad G = e_x/W·g + e_y/D·z - (e_x·x'·W_s/W² + e_y·h·D_s/D²)·d.
+            W, D, Ws, Ds = seg.scale(s)
+            W, D = np.where(W > 0, W, 1.0), np.where(D > 0, D, 1.0)
+            xu, hu = xs / W, h / D
+            gw = g / W[:, None] - (xs * Ws / W**2)[:, None] * seg.d
+        else:
+            xu, hu, gw = xs, h, g
+        claim(wedge, _CODE_WEDGE, gw)
         if wedge.any():
             bounds = np.ravel(seg.profile.opening)
-            code[wedge] += np.abs(xs[wedge, None] - bounds).argmin(axis=1)
+            code[wedge] += np.abs(xu[wedge, None] - bounds).argmin(axis=1)
         # The rest: a profile edge, or that edge revolved in a round cap, "has that feature's
         # material, or the profile's facet_materials[k] for edge k when given".
         edge = code < 0
         if edge.any():
-            j = seg.profile.nearest_edge(xs[edge], X[edge, 2])
+            j = seg.profile.nearest_edge(xu[edge], hu[edge])
             en = seg.profile.edge_normals[j]
-            nrm[edge] = np.column_stack([en[:, :1] * g[edge], en[:, 1]])
+            if seg.perturbed:
+                e = np.flatnonzero(edge)
+                along = -(en[:, 0] * xs[e] * Ws[e] / W[e]**2 + en[:, 1] * h[e] * Ds[e] / D[e]**2)
+                nrm[edge] = np.column_stack([(en[:, :1] / W[e, None]) * g[e]
+                                             + along[:, None] * seg.d, en[:, 1] / D[e]])
+            else:
+                nrm[edge] = np.column_stack([en[:, :1] * g[edge], en[:, 1]])
             code[edge] = j
             mat[edge] = np.asarray(seg.facet_materials)[j]
         return mat, _unit(nrm), 100 + 100 * seg.index + code
+
+    # -- perturbed features thinner than the sample step allows ----------------------------------
+
+    def thin_boxes(self, step: float) -> list:
+        """Boxes (segment, along-path range [t0, t1], lateral half-width r) enclosing the places
+        where a perturbed segment's smallest scaled dimension is below 8 x `step` (a factor of 0
+        included): a crack's tip, where a thin feature may be stepped over (module docstring).
+        Found on 1025 samples of each segment's axis, padded by one sample spacing and `step`;
+        a range reaching an end of the axis extends over that end's region (cap or mitre)."""
+        boxes = []
+        n = 1025
+        for seg in self.segments:
+            if not seg.perturbed:
+                continue
+            t = np.linspace(0.0, seg.L, n)
+            W, D, _, _ = seg.scale(t)
+            m = np.min(np.stack(np.broadcast_arrays(*seg.profile.dims(W, D))), axis=0)
+            idx = np.flatnonzero(~(m >= 8 * step))
+            if not idx.size:
+                continue
+            cut = np.flatnonzero(np.diff(idx) > 1)
+            dt = seg.L / (n - 1)
+            for i0, i1 in zip(idx[np.r_[0, cut + 1]], idx[np.r_[cut, idx.size - 1]]):
+                t0 = seg.s_lo - step if i0 == 0 else t[i0] - dt - step
+                t1 = seg.s_hi + step if i1 == n - 1 else t[i1] + dt + step
+                r = seg.profile.r_max * float(np.max(W[max(i0 - 1, 0):i1 + 2])) + step
+                boxes.append((seg, t0, t1, r))
+        return boxes
+
+    def crosses(self, boxes, O, D, t0, t1, step):
+        """Whether rays O + t·D, t in [t0, t1], pass through any of `boxes` (heights: the slab
+        widened by `step`)."""
+        out = np.zeros(len(O), dtype=bool)
+        if not boxes or not len(O):
+            return out
+        a2, b2 = _slab(O[:, 2], D[:, 2], self.h_low - step, self.h_top + step)
+        for seg, lo, hi, r in boxes:
+            s0, x0 = seg.local(O)
+            ds = D[:, 0] * seg.d[0] + D[:, 1] * seg.d[1]
+            dx = D[:, 1] * seg.d[0] - D[:, 0] * seg.d[1]
+            a0, b0 = _slab(s0, ds, lo, hi)
+            a1, b1 = _slab(x0, dx, -r, r)
+            out |= (np.maximum.reduce([a0, a1, a2, t0]) <= np.minimum.reduce([b0, b1, b2, t1]))
+        return out
 
     # -- rays ----------------------------------------------------------------------------------
 
@@ -758,6 +1027,11 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
     step = _sample_step(surf, _pixel_footprint(cam, H, np.maximum(ta, surf.feature_size)))
 
     hit, lo, hi = surf.march(Oc, Dc, ta, tb, step, first_hit=True)
+    # Rays through a perturbed feature's too-thin places (module docstring): "unresolved".
+    thin = surf.thin_boxes(step)
+    unresolved = np.zeros(npix, dtype=bool)
+    if thin:
+        unresolved[cand] = surf.crosses(thin, Oc, Dc, ta, np.where(hit, hi + step, tb), step)
     hits = cand[hit]
     Oh, Dh = Oc[hit], Dc[hit]
     lo, hi = surf.bisect(Oh, Dh, lo[hit], hi[hit])
@@ -795,6 +1069,8 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
             sta = np.full(r.size, offset)
             stb = np.minimum(surf.slab_end(Xa[r], L[r], sta), dist[r])
             reach[r] = ~surf.march(Xa[r], L[r], sta, stb, step, first_hit=False)
+            if thin:
+                unresolved[hits[r]] |= surf.crosses(thin, Xa[r], L[r], sta, stb, step)
         Hv = _unit(L - Dh)
         NH = np.maximum(0.0, np.einsum("ij,ij->i", nrm, Hv))
         term = diffuse * NL[:, None] + specular * np.power(NH[:, None], shininess[:, None])
@@ -836,6 +1112,7 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
         "lit": lit.reshape(H, W, len(lights)),
         "surface_id": surface_id.reshape(H, W),
         "linear": linear.reshape(H, W, 4),
+        "unresolved": unresolved.reshape(H, W),
     }
 
 
@@ -897,6 +1174,8 @@ def discontinuity_mask(aovs: dict, radius: int = 1) -> np.ndarray:
         bad |= both & (off > 0.05 * np.linalg.norm(chord, axis=-1))
         mark[a] |= bad
         mark[b] |= bad
+    if "unresolved" in aovs:
+        mark |= aovs["unresolved"]
     out = mark.copy()
     for dy in range(-radius, radius + 1):
         for dx in range(-radius, radius + 1):
