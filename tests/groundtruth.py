@@ -498,7 +498,8 @@ class _Surface:
             wf, df = _perturb(path, f"surface.paths[{p}]")
             if any(f is not None and f.identically_zero() for f in (wf, df)):
                 # A factor identically 0 on [0, 1]: no geometry and no part in any T-junction
-                # test, as if the path were not in the file.
+                # test, as if the path were not in the file (an empty entry keeps the numbering).
+                paths.append(([], False, "round"))
                 continue
             n_seg = len(pts) if closed and len(pts) > 1 else len(pts) - 1
             ends = [(pts[i], pts[(i + 1) % len(pts)]) for i in range(max(n_seg, 0))]

@@ -394,3 +394,253 @@ def test_discontinuity_mask_marks_walls_only():
     # Same material and normal on both sides: only the depth jump (and the surface) tells.
     b = {k: v for k, v in a.items() if k != "surface_id"}
     np.testing.assert_array_equal(discontinuity_mask(b)[1], near_wall)
+
+
+# ---------------------------------------------------------------------------------------------
+# Perturbations (DESIGN §8): a path's width and depth factors of its arc-length parameter s.
+# Along a straight path of length L from its first point, s = t / L at distance t; the profile is
+# scaled (x, y) -> (width(s)·x, depth(s)·y).
+
+V_PROFILE = {"points": [[-0.05, 0], [0, -0.04], [0.05, 0]]}  # half-width 0.05, depth 0.04
+
+
+def straight(profile, perturb, material="groove", cap="butt", points=((0.1, 0.5), (0.9, 0.5))):
+    """A path along +u from (0.1, 0.5) to (0.9, 0.5) by default: s = (u - 0.1) / 0.8, its left
+    (+x) towards +v."""
+    return {"points": [list(p) for p in points], "profile": profile, "material": material,
+            "cap": cap, "perturb": perturb}
+
+
+@pytest.mark.parametrize("depth, fn", [
+    ({"linear": [1, 0.5]}, lambda s: 1 - 0.5 * s),
+    ({"linear": [1.5, 0.5]}, lambda s: 1.5 - s),  # deeper than the unscaled profile: the slab
+    ({"poly": [1, 0, -0.5]}, lambda s: 1 - 0.5 * s * s),
+    ({"sine": {"mean": 0.75, "amplitude": 0.25, "periods": 1.5, "phase": 1.0}},
+     lambda s: 0.75 + 0.25 * np.sin(3 * np.pi * s + 1.0)),
+])
+def test_v_groove_floor_follows_the_depth_factor(depth, fn):
+    # Straight down on the V's bottom line v = 0.5 at u = 0.18, 0.34, 0.5, 0.66, 0.82, i.e.
+    # s = 0.1, 0.3, 0.5, 0.7, 0.9: the floor lies at depth(s)·y_min = -0.04·depth(s).
+    a = trace(make_scene(top_down(0.5, 0.5, 0.16), [straight("v", {"depth": depth})],
+                         {"v": V_PROFILE}), 5, 1)
+    s = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
+    np.testing.assert_allclose(a["position"][0, :, :3],
+                               np.column_stack([0.1 + 0.8 * s, np.full(5, 0.5), -0.04 * fn(s)]),
+                               atol=1e-9)
+    assert (a["material"] == GROOVE).all()
+
+
+def test_v_groove_with_depth_taper_seen_straight_down():
+    # Depth 1 -> 0.5: the facets are h = -0.8·D·(0.05 - |v - 0.5|) with D = 1 - 0.625·(u - 0.1);
+    # their normal (-dh/du, -dh/dv, 1) = (-0.5·(0.05 - |lat|), -0.8·D·sign(lat), 1) tilts along
+    # the path (the unperturbed facet's has no u component).  H even: no pixel on the bottom line.
+    W, H, oh = 40, 40, 0.1
+    a = trace(make_scene(top_down(0.5, 0.5, oh), [straight("v", {"depth": {"linear": [1, 0.5]}})],
+                         {"v": V_PROFILE}), W, H)
+    U, V = pixel_uv(0.5, 0.5, oh, W, H)
+    lat = V - 0.5
+    D = 1 - 0.625 * (U - 0.1)
+    inside = np.abs(lat) < 0.05
+    np.testing.assert_allclose(a["position"][..., 2],
+                               np.where(inside, -0.8 * D * (0.05 - np.abs(lat)), 0), atol=1e-9)
+    n = np.stack([-0.5 * (0.05 - np.abs(lat)), -0.8 * D * np.sign(lat), np.ones_like(lat)], -1)
+    n = np.where(inside[..., None], n / np.linalg.norm(n, axis=-1, keepdims=True), [0, 0, 1])
+    np.testing.assert_allclose(a["normal"][..., :3], n, atol=1e-7)
+    assert np.abs(a["normal"][..., 0][inside]).min() > 1e-4
+    assert not a["unresolved"].any()
+
+
+def test_width_factor_sets_the_groove_width_and_tilts_its_walls():
+    # Square groove (half-width 0.05) with width 1 -> 0.5: walls at v = 0.5 ± 0.05·W(s),
+    # W = 1 - 0.625·(u - 0.1).
+    path = straight("sq", {"width": {"linear": [1, 0.5]}})
+    W, H, oh = 30, 30, 0.12
+    for cx in (0.2, 0.8):
+        a = trace(make_scene(top_down(cx, 0.5, oh), [path], {"sq": SQUARE}), W, H)
+        U, V = pixel_uv(cx, 0.5, oh, W, H)
+        half = 0.05 * (1 - 0.625 * (np.clip(U, 0.1, 0.9) - 0.1))
+        inside = (np.abs(V - 0.5) < half) & (U > 0.1) & (U < 0.9)
+        keep = (np.abs(np.abs(V - 0.5) - half) > 1e-3) & (np.abs(U - 0.1) > 1e-3) & (np.abs(U - 0.9) > 1e-3)
+        np.testing.assert_allclose(a["position"][..., 2][keep], np.where(inside, -0.05, 0)[keep],
+                                   atol=1e-9)
+    # The left wall v = 0.5 + 0.05·W(t): gradient of lat - 0.05·W(t) is (-0.05·dW/dt, 1) =
+    # (0.03125, 1) in (u, v).  At u = 0.5, W = 0.75: the wall is at v = 0.5375.
+    a = trace(make_scene(aimed([0.5, 0.5375, -0.02], [0, 1, -1]), [path], {"sq": SQUARE}), 5, 5)
+    np.testing.assert_allclose(centre(a, "position")[:3], [0.5, 0.5375, -0.02], atol=1e-9)
+    np.testing.assert_allclose(centre(a, "normal")[:3],
+                               -np.array([0.03125, 1, 0]) / math.hypot(0.03125, 1), atol=1e-7)
+    assert centre(a, "material") == GROOVE
+
+
+def test_sine_width_at_known_s():
+    # width = 0.75 + 0.25·sin(2π·2·s) (phase defaults to 0): 1 at s = 0.125 (u = 0.2), 0.75 at
+    # s = 0.25 (u = 0.3), 0.5 at s = 0.375 (u = 0.4).  One column straight down at each u.
+    path = straight("sq", {"width": {"sine": {"mean": 0.75, "amplitude": 0.25, "periods": 2}}})
+    H, oh = 50, 0.2
+    for u, w in ((0.2, 1.0), (0.3, 0.75), (0.4, 0.5)):
+        a = trace(make_scene(top_down(u, 0.5, oh), [path], {"sq": SQUARE}), 1, H)
+        V = pixel_uv(u, 0.5, oh, 1, H)[1][:, 0]
+        keep = np.abs(np.abs(V - 0.5) - 0.05 * w) > 1e-3
+        np.testing.assert_allclose(a["position"][:, 0, 2][keep],
+                                   np.where(np.abs(V - 0.5) < 0.05 * w, -0.05, 0)[keep], atol=1e-9)
+
+
+def test_round_cap_revolves_the_profile_scaled_at_its_end():
+    # V with width and depth 1 -> 0.5 ending at (0.7, 0.5): the cone past the end has radius
+    # 0.025 and depth 0.02, h = -0.02 + 0.8·r, normal (-0.8·rho, 1) normalised.
+    path = straight("v", {"width": {"linear": [1, 0.5]}, "depth": {"linear": [1, 0.5]}},
+                    cap="round", points=((0.3, 0.5), (0.7, 0.5)))
+    W, H, oh = 24, 24, 0.06
+    a = trace(make_scene(top_down(0.7, 0.5, oh), [path], {"v": V_PROFILE}), W, H)
+    U, V = pixel_uv(0.7, 0.5, oh, W, H)
+    r = np.hypot(U - 0.7, V - 0.5)
+    sel = (U > 0.7) & (r > 0.001) & (r < 0.024)
+    assert sel.sum() > 30
+    np.testing.assert_allclose(a["position"][..., 2][sel], -0.02 + 0.8 * r[sel], atol=1e-9)
+    rho = np.stack([(U - 0.7) / r, (V - 0.5) / r], axis=-1)[sel]
+    n = np.column_stack([-0.8 * rho, np.ones(len(rho))]) / math.hypot(0.8, 1)
+    np.testing.assert_allclose(a["normal"][..., :3][sel], n, atol=1e-7)
+    far = (U > 0.7) & (r > 0.026)
+    np.testing.assert_allclose(a["position"][..., 2][far], 0, atol=1e-9)
+
+
+def test_crack_tapers_to_nothing_without_a_cap():
+    # Square groove with width 1 -> 0 from (0.3, 0.5) to (0.7, 0.5): half-width 0.125·(0.7 - u);
+    # at its end the factor is 0, so a round cap is no cap at all (the same as butt); its start
+    # keeps a round cap of radius 0.05.
+    W, H, oh = 33, 33, 0.16
+    U, V = pixel_uv(0.7, 0.5, oh, W, H)
+    half = 0.125 * (0.7 - U)
+    inside = (U < 0.7) & (np.abs(V - 0.5) < half)
+    out = {}
+    for cap in ("round", "butt"):
+        path = straight("sq", {"width": {"linear": [1, 0]}}, cap=cap, points=((0.3, 0.5), (0.7, 0.5)))
+        a = out[cap] = trace(make_scene(top_down(0.7, 0.5, oh), [path], {"sq": SQUARE}), W, H)
+        keep = (np.abs(np.abs(V - 0.5) - half) > 1e-3) & ~a["unresolved"]
+        np.testing.assert_allclose(a["position"][..., 2][keep], np.where(inside, -0.05, 0)[keep],
+                                   atol=1e-9)
+        assert keep[inside].sum() > 20
+        # Beyond the tip nothing, and the tip region is marked "unresolved" (a feature thinner
+        # than the sample step allows), only there, and the discontinuity mask covers it.
+        np.testing.assert_allclose(a["position"][..., 2][U > 0.701], 0, atol=1e-9)
+        un = a["unresolved"]
+        assert un.any() and (U[un] > 0.62).all() and (np.abs(V[un] - 0.5) < 0.012).all()
+        assert discontinuity_mask(a)[un].all()
+        # The start: straight down just before it, a round cap (W = 1) or nothing (butt).
+        b = trace(make_scene(top_down(0.28, 0.5, 0.004), [path], {"sq": SQUARE}), 1, 1)
+        assert b["position"][0, 0, 2] == pytest.approx(-0.05 if cap == "round" else 0, abs=1e-9)
+    for key in ("position", "normal", "material"):
+        np.testing.assert_array_equal(out["round"][key], out["butt"][key])
+
+
+def test_closed_path_has_a_wall_where_s_meets_1_and_0():
+    # Closed loop starting mid-side at (0.5, 0.2) (total length 2.4), depth 1 -> 0.5: at the
+    # first point the last segment (s -> 1, floor -0.025) meets the first (s = 0, floor -0.05)
+    # across the straight join's mitre plane u = 0.5.
+    path = {"points": [[0.5, 0.2], [0.8, 0.2], [0.8, 0.8], [0.2, 0.8], [0.2, 0.2]], "closed": True,
+            "profile": "sq", "material": "groove", "perturb": {"depth": {"linear": [1, 0.5]}}}
+    scene = lambda cam: make_scene(cam, [path], {"sq": SQUARE})  # noqa: E731
+    a = trace(scene(top_down(0.5, 0.2, 0.01)), 20, 1)  # u = 0.405 ... 0.595
+    u = pixel_uv(0.5, 0.2, 0.01, 20, 1)[0][0]
+    s = np.where(u > 0.5, (u - 0.5) / 2.4, (1.9 + u) / 2.4)
+    np.testing.assert_allclose(a["position"][0, :, 2], -0.05 * (1 - 0.5 * s), atol=1e-9)
+    # Looking along -u at 45°: below the shallow floor the wall u = 0.5 (normal +u, the path's
+    # material) stops the ray...
+    a = trace(scene(aimed([0.5, 0.2, -0.04], [-1, 0, -1])), 5, 5)
+    np.testing.assert_allclose(centre(a, "position")[:3], [0.5, 0.2, -0.04], atol=1e-9)
+    np.testing.assert_allclose(centre(a, "normal")[:3], [1, 0, 0], atol=1e-9)
+    assert centre(a, "material") == GROOVE
+    # ...above it the ray passes on to the shallow floor h = -0.05·(0.5 + x/4.8) at u = 0.5 - x:
+    # -0.02 - x = -0.025 - 0.05·x/4.8 gives x = 0.005 / (1 - 0.05/4.8); the floor's normal is
+    # (-0.05·0.5/2.4, 0, 1) normalised.
+    x = 0.005 / (1 - 0.05 / 4.8)
+    a = trace(scene(aimed([0.5, 0.2, -0.02], [-1, 0, -1])), 5, 5)
+    np.testing.assert_allclose(centre(a, "position")[:3], [0.5 - x, 0.2, -0.02 - x], atol=1e-9)
+    np.testing.assert_allclose(centre(a, "normal")[:3],
+                               np.array([-0.05 / 4.8, 0, 1]) / math.hypot(0.05 / 4.8, 1), atol=1e-7)
+
+
+def test_groove_wedge_through_a_ridge_follows_the_width_factor():
+    # Ridge along +v at u = 0.5 (u in [0.45, 0.55], h = 0.04); a square groove (half-width 0.03,
+    # depth 0.03) along +u with width 1 -> 0.5 crosses it: its left wall and the wedge above it
+    # are v = 0.5 + 0.03·W(t), W = 1 - 0.625·(u - 0.1), 0.5225 at u = 0.5, with gradient
+    # (-0.03·dW/dt, 1) = (0.01875, 1).  Above h = 0 the wedge's wall through the ridge (ridge
+    # material), below it the groove's own wall.
+    profiles = {"ridge": {"points": [[-0.05, 0], [-0.05, 0.04], [0.05, 0.04], [0.05, 0]]},
+                "sq": {"points": [[-0.03, 0], [-0.03, -0.03], [0.03, -0.03], [0.03, 0]]}}
+    paths = [along_y(0.5, "ridge", "ridge"), straight("sq", {"width": {"linear": [1, 0.5]}})]
+    expect_n = -np.array([0.01875, 1, 0]) / math.hypot(0.01875, 1)
+    for h, m in ((0.02, RIDGE), (-0.015, GROOVE)):
+        # Steeply (1 along v for 2 down), so that the ray enters through the wedge's opening.
+        a = trace(make_scene(aimed([0.5, 0.5225, h], [0, 1, -2]), paths, profiles), 5, 5)
+        np.testing.assert_allclose(centre(a, "position")[:3], [0.5, 0.5225, h], atol=1e-9)
+        np.testing.assert_allclose(centre(a, "normal")[:3], expect_n, atol=1e-7)
+        assert centre(a, "material") == m
+
+
+def test_t_junction_uses_the_largest_width_factor():
+    # Through groove with width 0.2 -> 1 (strip ±0.05·W_max = ±0.05); at u = 0.3 (s = 0.25) its
+    # half-width is only 0.02.  An ending groove (half-width 0.01, depth 0.03) along +v at
+    # u = 0.3 ends at v = 0.53: outside the local width but inside the strip, so it is clipped at
+    # the centreline v = 0.5 with no cap (as a free end it would reach v = 0.54).
+    profiles = {"sq": SQUARE, "end": {"points": [[-0.01, 0], [-0.01, -0.03], [0.01, -0.03], [0.01, 0]]}}
+    paths = [straight("sq", {"width": {"linear": [0.2, 1]}}),
+             {"points": [[0.3, 0.1], [0.3, 0.53]], "profile": "end", "material": "red"}]
+    H, oh = 40, 0.2  # v = 0.5 ± 0.1 in steps of 0.005
+    a = trace(make_scene(top_down(0.3, 0.5, oh), paths, profiles), 1, H)
+    V = pixel_uv(0.3, 0.5, oh, 1, H)[1][:, 0]
+    expect = np.where(V < 0.48, -0.03, np.where(V < 0.52, -0.05, 0.0))
+    np.testing.assert_allclose(a["position"][:, 0, 2], expect, atol=1e-9)
+    np.testing.assert_array_equal(a["material"][:, 0],
+                                  np.where(V < 0.48, RED, np.where(V < 0.52, GROOVE, STONE)))
+
+
+@pytest.mark.parametrize("zero", [{"width": {"linear": [0, 0]}},
+                                  {"depth": {"sine": {"mean": 0, "amplitude": 0, "periods": 3}}},
+                                  {"width": {"poly": [0, 0]}, "depth": {"linear": [1, 2]}}])
+def test_path_with_a_zero_factor_everywhere_is_not_there(zero):
+    # A through groove whose factor is 0 all along is as if it were not in the file: the groove
+    # ending inside its (unscaled) strip keeps its round cap (radius 0.05 about (0.5, 0.52)).
+    paths = [along_x(0.5, "sq", "groove", perturb=zero),
+             {"points": [[0.5, 0.1], [0.5, 0.52]], "profile": "sq", "material": "red"}]
+    cam = top_down(0.5, 0.52, 0.2)
+    a = trace(make_scene(cam, paths, {"sq": SQUARE}), 16, 16)
+    b = trace(make_scene(cam, paths[1:], {"sq": SQUARE}), 16, 16)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+    c = trace(make_scene(top_down(0.5, 0.56, 0.004), paths, {"sq": SQUARE}), 1, 1)
+    assert c["position"][0, 0, 2] == pytest.approx(-0.05, abs=1e-9) and c["material"][0, 0] == RED
+
+
+def test_empty_perturb_is_no_perturbation():
+    cam = {"eye": [0.5, -0.3, 0.6], "target": [0.5, 0.5, 0], "projection": "perspective",
+           "fov_y_deg": 40}
+    light = {"type": "directional", "to_light": [0.3, -0.4, 0.8]}
+    plain = [along_x(0.5, "v", "groove"), along_y(0.4, "v", "groove")]
+    empty = [{**p, "perturb": {}} for p in plain]
+    a = trace(make_scene(cam, plain, {"v": V_PROFILE}, [light]), 24, 18)
+    b = trace(make_scene(cam, empty, {"v": V_PROFILE}, [light]), 24, 18)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+
+
+@pytest.mark.parametrize("spec, lo, hi", [
+    ({"linear": [0.3, 1.2]}, 0.3, 1.2),
+    ({"sine": {"mean": 1, "amplitude": -0.5, "periods": 2.5}}, 0.5, 1.5),  # a full period: m ± |a|
+    ({"sine": {"mean": 1, "amplitude": 0.5, "periods": 0.25}}, 1.0, 1.5),  # sin on [0, π/2]
+    ({"sine": {"mean": 1, "amplitude": 0.5, "periods": 0.5, "phase": 0.5}}, 1 + 0.5 * math.sin(math.pi + 0.5), 1.5),
+    ({"poly": [0, 4, -4]}, 0.0, 1.0),  # 4s(1 - s): 1 at s = 1/2
+    ({"poly": [0.5]}, 0.5, 0.5),
+    ({"poly": [1, -3, 3.2, 0, -1]}, None, None),  # brute force below
+])
+def test_factor_extremes(spec, lo, hi):
+    from groundtruth import _Factor
+
+    f = _Factor(spec, "test")
+    s = np.linspace(0, 1, 200001)
+    v = f(s)
+    lo = v.min() if lo is None else lo
+    hi = v.max() if hi is None else hi
+    assert f.lo == pytest.approx(lo, abs=1e-9) and f.hi == pytest.approx(hi, abs=1e-9)
+    # The derivative is the function's.
+    np.testing.assert_allclose(f.deriv(s[1:-1]), (v[2:] - v[:-2]) / (s[2] - s[0]), atol=1e-6)
