@@ -23,9 +23,37 @@ smallest pixel footprint on the surface, so those rays lie within 1/8 pixel of t
 segment length), so that no feature, however much smaller than a pixel, is stepped over whole.
 Everywhere else the hit is exact to the bisection tolerance and material and normal are exact.
 
-Only plane meshes are supported.  Besides the AOVs of docs/semantics.md ("Frames and AOVs"), `trace` returns "lit" (whether
-each light reaches the hit) and "surface_id" (which primitive was hit, used by
-`discontinuity_mask`).
+Perturbations (/work/shared/DESIGN.md §8, written from that contract alone).  A path's width and
+depth factors W(s), D(s) are evaluated exactly (linear, sine, poly) at the path parameter s each
+segment interpolates along its own axis (clamped: past an end, that end's s).  A point is
+classified by testing the unscaled profile at (x / W, y / D); a factor <= 0 makes the segment NONE
+there (no wedge, no cap).  The lateral reach of a segment, the strip of the T-junction test and
+the slab (h_top, h_low) use the path's largest factors over [0, 1] (`_Factor._extremes`).  A hit's
+normal is the gradient of the scaled surface: a profile edge e_x·(x'/W - p_x) + e_y·(h/D - p_y) = 0
+or a wedge wall x'/W = b, differentiated along the path too (W and D change with the along-axis
+coordinate t through ds/dt = (s_end - s_start)/L inside the segment, 0 past its ends).
+
+The solid is then no longer polyhedral: each cross-section is the profile polygon scaled by
+(W, D), so faces are ruled surfaces curving along the path.  The argument above carries over: near
+a curved convex silhouette of radius of curvature r_c the misjudged rays lie within about
+step^2 / (8 r_c) of it, closer than near a sharp edge.  The feature dimensions become those of the
+profile scaled at the path's smallest factors, each floored at `_FLOOR` = 1/4 of that factor's
+largest value (so that a factor reaching 0 does not drive the step to nothing), plus the length
+along the path of half a sine period (path length / 2k) or of a poly's wiggle (path length /
+(2 x degree)).  Where a factor falls below its floor (a crack's tip, a sine touching 0) the scaled
+feature can be thinner than 8 x step and the guarantee fails: a tip thinner than the step may be
+stepped over whole (seen through, or its shadow lost).  `_Surface.thin_boxes` encloses every
+place where a perturbed segment's smallest scaled dimension is below 8 x step (found on 1025
+samples of each segment's axis, padded by a sample spacing and a step, and extended over an end's
+cap or mitre region when it reaches that end), and `trace` marks "unresolved" every pixel whose
+primary ray (up to its hit) or any of whose shadow rays passes through one; `discontinuity_mask`
+marks those pixels, so comparisons leave them out.  (Seen straight down a crack's tip is usually
+still exact, since samples are placed just either side of h = 0, but no claim is made there.)
+
+Only plane meshes are supported, and only `points` paths (no SVG `d` curves).  Besides the AOVs of
+docs/semantics.md ("Frames and AOVs"), `trace` returns "lit" (whether each light reaches the hit),
+"surface_id" (which primitive was hit) and "unresolved" (pixels through a perturbed feature's
+too-thin places), both used by `discontinuity_mask`.
 """
 
 from __future__ import annotations
@@ -485,6 +513,9 @@ class _Surface:
         self.segments: list[_Segment] = []
         paths = []  # per path: (segment indices, closed, cap)
         for p, path in enumerate(surf.get("paths", [])):
+            if "points" not in path:
+                raise NotImplementedError(f"groundtruth tracer: surface.paths[{p}]: only "
+                                          "`points` paths are supported")
             pts = [np.asarray(q, dtype=float) for q in path["points"]]
             # "Consecutive duplicate points are dropped, as is a closed path's repeated first
             # point."
@@ -996,8 +1027,9 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
     miss), "material" (H, W) int32 (index in the scene's `materials` order, -1 on a miss),
     "depth" (H, W) float32 (distance along the ray from its origin, +inf on a miss), "lit"
     (H, W, n_lights) bool (N·L > 0 and, with `render.shadows`, unshadowed) and "surface_id"
-    (H, W) int64 (which primitive was hit, -1 on a miss; see `discontinuity_mask`), and
-    "linear" (H, W, 4) float64, each ray's colour before encoding: linear RGB clamped to [0, 1]
+    (H, W) int64 (which primitive was hit, -1 on a miss; see `discontinuity_mask`), "unresolved"
+    (H, W) bool (the primary ray or a shadow ray passes where a perturbed feature is thinner than
+    the sample step allows: module docstring), and "linear" (H, W, 4) float64, each ray's colour before encoding: linear RGB clamped to [0, 1]
     and alpha (the background's on a miss; what `reference` averages).
     width/height default to scene["render"].  Only plane meshes are supported.
     """
@@ -1148,7 +1180,9 @@ def discontinuity_mask(aovs: dict, radius: int = 1) -> np.ndarray:
     their surfaces differ ("surface_id" when present, else normals differing by more than
     1e-3 in any component), or where depth jumps more than the smooth change predicts: the
     neighbour lies off the pair's mean tangent plane by more than 5 % of their distance.  Both
-    pixels of such a pair are marked, and the marks are dilated by `radius` (square).
+    pixels of such a pair are marked, and so is every pixel "unresolved" (when present: a
+    perturbed feature's too-thin place, module docstring); the marks are dilated by `radius`
+    (square).
     """
     mat = aovs["material"]
     H, W = mat.shape
