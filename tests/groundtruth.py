@@ -198,7 +198,7 @@ class _Profile:
 
 #: Floor of the factors used for the sample step, relative to the path's largest factor: where a
 #: factor falls below it the feature may be thinner than the step allows (module docstring).
-_FLOOR = 1.0 / 4.0
+_FLOOR = 1.0 / 16.0
 
 
 class _Factor:

@@ -253,3 +253,121 @@ ISSUE3_CASES = {
     "small_brick_wall": small_brick_wall,
 }
 VIEWS = ("oblique", "grazing")
+
+
+# ---------------------------------------------------------------------------------------------
+# Perturbations (DESIGN §8 "Perturbations"): width and depth factors along paths.  Not in `ALL`:
+# the renderer does not draw them yet.  Each scene exercises one part of the contract, with the
+# same lights, materials and image size as the scenes above.
+
+
+def _arc(cx: float, cy: float, r: float, a0: float, a1: float, n: int) -> list[list[float]]:
+    """A polyline of n points on a circular arc (angles in degrees): a curve-like path whose
+    every vertex is a gentle mitred join."""
+    import math
+
+    return [[round(cx + r * math.cos(math.radians(a0 + (a1 - a0) * i / (n - 1))), 6),
+             round(cy + r * math.sin(math.radians(a0 + (a1 - a0) * i / (n - 1))), 6)] for i in range(n)]
+
+
+def taper_round_caps() -> dict[str, Any]:
+    """A V groove whose depth tapers 1 -> 0.3 and a square groove growing in width and depth,
+    both with round caps (each cap the profile scaled at its end), seen obliquely."""
+    return _scene(
+        _persp([0.5, -0.45, 0.75], [0.5, 0.5, 0.0]),
+        [
+            _path([[0.15, 0.32], [0.82, 0.45]], "v", cap="round", perturb={"depth": {"linear": [1, 0.3]}}),
+            _path([[0.2, 0.68], [0.78, 0.72]], "square", cap="round",
+                  perturb={"width": {"linear": [0.6, 1.0]}, "depth": {"poly": [0.4, 0.0, 0.8]}}),
+        ],
+    )
+
+
+def crack_tips() -> dict[str, Any]:
+    """Cracks tapering to nothing: a straight V with width 1 -> 0 (butt start, no cap at the
+    tip), a bent square crack with width 1 -> 0 (round start cap, mitred joins), and a V whose
+    width 4s(1 - s) is 0 at both ends (no caps at all), seen obliquely."""
+    return _scene(
+        _persp([0.35, -0.4, 0.7], [0.5, 0.5, 0.0]),
+        [
+            _path([[0.1, 0.25], [0.85, 0.3]], "v", perturb={"width": {"linear": [1, 0]}}),
+            _path([[0.15, 0.5], [0.45, 0.58], [0.7, 0.5], [0.9, 0.62]], "square", cap="round",
+                  perturb={"width": {"linear": [1, 0]}}),
+            _path([[0.2, 0.8], [0.85, 0.85]], "v", cap="round", perturb={"width": {"poly": [0, 4, -4]}}),
+        ],
+    )
+
+
+def sine_width_top_down() -> dict[str, Any]:
+    """Orthographic view straight down on sine widths: a straight square groove (3 periods) and a
+    curve-like polyline of mitred joins (2.5 periods with a phase), a V with sine depth crossing."""
+    return _scene(
+        {"eye": [0.5, 0.5, 2.0], "target": [0.5, 0.5, 0.0], "up": [0, 1, 0],
+         "projection": "orthographic", "ortho_height": 1.05},
+        [
+            _path([[0.08, 0.2], [0.92, 0.25]], "square",
+                  perturb={"width": {"sine": {"mean": 0.7, "amplitude": 0.3, "periods": 3}}}),
+            _path(_arc(0.5, 0.35, 0.4, 160, 20, 12), "v",
+                  perturb={"width": {"sine": {"mean": 0.8, "amplitude": 0.25, "periods": 2.5, "phase": 0.7}}}),
+            _path([[0.3, 0.95], [0.7, 0.4]], "v_shallow",
+                  perturb={"depth": {"sine": {"mean": 1.2, "amplitude": 0.8, "periods": 1.5, "phase": -1.0}}}),
+        ],
+    )
+
+
+def perturbed_ridge_cut() -> dict[str, Any]:
+    """A ridge (a protrusion) whose height follows a poly and whose width tapers, crossed by a V
+    groove of sine width and another of poly depth: their wedges cut it (curved cut walls)."""
+    return _scene(
+        _persp([0.9, -0.3, 0.7], [0.5, 0.5, 0.0]),
+        [
+            _path([[0.1, 0.5], [0.9, 0.52]], "ridge", "ridge",
+                  perturb={"depth": {"poly": [0.6, 1.6, -1.2]}, "width": {"linear": [1.2, 0.7]}}),
+            _path([[0.35, 0.05], [0.4, 0.95]], "v",
+                  perturb={"width": {"sine": {"mean": 0.9, "amplitude": 0.3, "periods": 2}}}),
+            _path([[0.65, 0.1], [0.62, 0.9]], "square", perturb={"depth": {"poly": [0.3, 2.0, -1.6]}}),
+        ],
+    )
+
+
+def perturbed_t_junction() -> dict[str, Any]:
+    """Grooves ending on a through groove of sine width: its strip uses its largest width, so an
+    end in a narrow place is still clipped at the centreline; one ending groove tapers in depth."""
+    scene = _case([
+        {"points": [[0.1, 0.5], [0.9, 0.55]], "profile": "square",
+         "perturb": {"width": {"sine": {"mean": 0.65, "amplitude": 0.35, "periods": 2}}}},
+        {"points": [[0.35, 0.1], [0.36, 0.545]], "profile": "v", "perturb": {"depth": {"linear": [0.4, 1.1]}}},
+        {"points": [[0.62, 0.9], [0.6, 0.5]], "profile": "square",
+         "perturb": {"width": {"linear": [0.5, 0.9]}}},
+    ], [0.5, 0.5, 0.0], "oblique")
+    scene["camera"] = _persp([0.45, -0.35, 0.7], [0.5, 0.5, 0.0], fov=40.0)
+    return scene
+
+
+def closed_loop_step() -> dict[str, Any]:
+    """Closed paths under a low light: one whose depth runs 1 -> 0.35 round the loop, so a wall
+    stands at its first point where s = 1 meets s = 0, and one whose sine width (4 periods)
+    closes smoothly; an oblique orthographic view."""
+    scene = _scene(
+        {"eye": [1.0, -0.3, 1.0], "target": [0.5, 0.47, 0.0], "up": [0, 0, 1],
+         "projection": "orthographic", "ortho_height": 0.8},
+        [
+            _path([[0.45, 0.15], [0.85, 0.15], [0.85, 0.55], [0.15, 0.55], [0.15, 0.15]], "square",
+                  closed=True, perturb={"depth": {"linear": [1, 0.35]}}),
+            _path(_arc(0.5, 0.75, 0.17, 0, 330, 12), "v", closed=True,
+                  perturb={"width": {"sine": {"mean": 0.75, "amplitude": 0.25, "periods": 4}}}),
+        ],
+    )
+    scene["lights"] = [{"type": "directional", "to_light": [-0.5, 0.3, 0.6], "intensity": 1.0},
+                       {"type": "point", "position": [0.9, 0.9, 0.15], "intensity": 0.05}]
+    return scene
+
+
+PERTURBED = {
+    "taper_round_caps": taper_round_caps,
+    "crack_tips": crack_tips,
+    "sine_width_top_down": sine_width_top_down,
+    "perturbed_ridge_cut": perturbed_ridge_cut,
+    "perturbed_t_junction": perturbed_t_junction,
+    "closed_loop_step": closed_loop_step,
+}
