@@ -37,7 +37,7 @@ The solid is then no longer polyhedral: each cross-section is the profile polygo
 (W, D), so faces are ruled surfaces curving along the path.  The argument above carries over: near
 a curved convex silhouette of radius of curvature r_c the misjudged rays lie within about
 step^2 / (8 r_c) of it, closer than near a sharp edge.  The feature dimensions become those of the
-profile scaled at the path's smallest factors, each floored at `_FLOOR` = 1/4 of that factor's
+profile scaled at the path's smallest factors, each floored at `_FLOOR` = 1/16 of that factor's
 largest value (so that a factor reaching 0 does not drive the step to nothing), plus the length
 along the path of half a sine period (path length / 2k) or of a poly's wiggle (path length /
 (2 x degree)).  Where a factor falls below its floor (a crack's tip, a sine touching 0) the scaled

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+import scenes
 from groundtruth import discontinuity_mask, trace
 
 # Material indices follow the listing order; the base ("stone") is deliberately not first.
@@ -644,3 +645,30 @@ def test_factor_extremes(spec, lo, hi):
     assert f.lo == pytest.approx(lo, abs=1e-9) and f.hi == pytest.approx(hi, abs=1e-9)
     # The derivative is the function's.
     np.testing.assert_allclose(f.deriv(s[1:-1]), (v[2:] - v[:-2]) / (s[2] - s[0]), atol=1e-6)
+
+
+@pytest.mark.parametrize("name", sorted(scenes.PERTURBED))
+def test_perturbed_scenes_show_what_they_claim(name):
+    # The renderer comparisons on scenes.PERTURBED would be hollow if the features were not seen
+    # or most of the image were excluded (the thresholds of test_against_groundtruth.py).
+    from groundtruth import _Surface
+
+    assert name not in scenes.ALL
+    scene = scenes.PERTURBED[name]()
+    assert any(p.get("perturb") for p in scene["surface"]["paths"])
+    a = trace(scene)
+    hit = a["material"] >= 0
+    keep = ~discontinuity_mask(a)
+    assert hit.mean() > 0.3 and keep.mean() > 0.5
+    assert (keep & hit & (a["surface_id"] != 0)).sum() >= 100
+    surf = _Surface(scene)
+    if name == "closed_loop_step":
+        # The wall where s = 1 meets s = 0: the first segment's start or the last one's end.
+        first, last = 0, 3
+        assert np.isin(a["surface_id"], [100 + 100 * first + 90, 100 + 100 * last + 91]).sum() >= 5
+    if name == "perturbed_t_junction":
+        # The V ends 0.029 off the through groove's centreline, where its half-width is only
+        # 0.04·(0.65 + 0.35·sin(4π·0.325)) = 0.0148, but inside its strip ±0.04·W_max = ±0.04.
+        assert [s.ends[1].kind for s in surf.segments] == ["round", "tclip", "tclip"]
+    if name == "crack_tips":
+        assert a["unresolved"].any() and a["unresolved"].mean() < 0.01
