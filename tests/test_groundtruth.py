@@ -532,6 +532,28 @@ def test_crack_tapers_to_nothing_without_a_cap():
         assert b["position"][0, 0, 2] == pytest.approx(-0.05 if cap == "round" else 0, abs=1e-9)
     for key in ("position", "normal", "material"):
         np.testing.assert_array_equal(out["round"][key], out["butt"][key])
+    # Classification itself: at u = 0.69 (half-width 0.00125) a point on the centreline below
+    # h = 0 is air, one 0.002 off it solid; at the tip and past it (where a round cap would be
+    # if the factor were not 0) the segment is NONE: solid below h = 0.
+    from groundtruth import _Surface
+
+    path = straight("sq", {"width": {"linear": [1, 0]}}, cap="round", points=((0.3, 0.5), (0.7, 0.5)))
+    surf = _Surface(make_scene(top_down(0.5, 0.5, 1), [path], {"sq": SQUARE}))
+    X = np.array([[0.69, 0.5, -0.01], [0.69, 0.502, -0.01], [0.7, 0.5, -0.01], [0.701, 0.5, -0.01],
+                  [0.72, 0.5, -0.01]])
+    np.testing.assert_array_equal(surf.solid(X), [False, True, True, True, True])
+
+
+def test_ridge_height_follows_the_depth_factor():
+    # A protrusion scales too: a square ridge (h = 0.04) with depth 0.5 -> 1.5 has its top at
+    # 0.04·(0.5 + s), and the proxy is lifted to the largest, 0.06.
+    ridge = {"points": [[-0.05, 0], [-0.05, 0.04], [0.05, 0.04], [0.05, 0]]}
+    a = trace(make_scene(top_down(0.5, 0.5, 0.16), [straight("r", {"depth": {"linear": [0.5, 1.5]}},
+                                                             "ridge")], {"r": ridge}), 5, 1)
+    s = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
+    np.testing.assert_allclose(a["position"][0, :, 2], 0.04 * (0.5 + s), atol=1e-9)
+    assert (a["material"] == RIDGE).all()
+    np.testing.assert_allclose(a["depth"][0], 1 - 0.04 * (0.5 + s), atol=1e-6)
 
 
 def test_closed_path_has_a_wall_where_s_meets_1_and_0():
