@@ -276,7 +276,8 @@ def taper_round_caps() -> dict[str, Any]:
     return _scene(
         _persp([0.5, -0.45, 0.75], [0.5, 0.5, 0.0]),
         [
-            _path([[0.15, 0.32], [0.82, 0.45]], "v", cap="round", perturb={"depth": {"linear": [1, 0.3]}}),
+            _path([[0.15, 0.32], [0.82, 0.45]], "v", cap="round",
+                  perturb={"depth": {"linear": [1, 0.3]}}),
             _path([[0.2, 0.68], [0.78, 0.72]], "square", cap="round",
                   perturb={"width": {"linear": [0.6, 1.0]}, "depth": {"poly": [0.4, 0.0, 0.8]}}),
         ],
@@ -308,9 +309,11 @@ def sine_width_top_down() -> dict[str, Any]:
             _path([[0.08, 0.2], [0.92, 0.25]], "square",
                   perturb={"width": {"sine": {"mean": 0.7, "amplitude": 0.3, "periods": 3}}}),
             _path(_arc(0.5, 0.35, 0.4, 160, 20, 12), "v",
-                  perturb={"width": {"sine": {"mean": 0.8, "amplitude": 0.25, "periods": 2.5, "phase": 0.7}}}),
+                  perturb={"width": {"sine": {"mean": 0.8, "amplitude": 0.25, "periods": 2.5,
+                                              "phase": 0.7}}}),
             _path([[0.3, 0.95], [0.7, 0.4]], "v_shallow",
-                  perturb={"depth": {"sine": {"mean": 1.2, "amplitude": 0.8, "periods": 1.5, "phase": -1.0}}}),
+                  perturb={"depth": {"sine": {"mean": 1.2, "amplitude": 0.8, "periods": 1.5,
+                                              "phase": -1.0}}}),
         ],
     )
 
@@ -336,7 +339,8 @@ def perturbed_t_junction() -> dict[str, Any]:
     scene = _case([
         {"points": [[0.1, 0.5], [0.9, 0.55]], "profile": "square",
          "perturb": {"width": {"sine": {"mean": 0.65, "amplitude": 0.35, "periods": 2}}}},
-        {"points": [[0.35, 0.1], [0.36, 0.545]], "profile": "v", "perturb": {"depth": {"linear": [0.4, 1.1]}}},
+        {"points": [[0.35, 0.1], [0.36, 0.545]], "profile": "v",
+         "perturb": {"depth": {"linear": [0.4, 1.1]}}},
         {"points": [[0.62, 0.9], [0.6, 0.5]], "profile": "square",
          "perturb": {"width": {"linear": [0.5, 0.9]}}},
     ], [0.5, 0.5, 0.0], "oblique")

@@ -461,7 +461,8 @@ def test_width_factor_sets_the_groove_width_and_tilts_its_walls():
         U, V = pixel_uv(cx, 0.5, oh, W, H)
         half = 0.05 * (1 - 0.625 * (np.clip(U, 0.1, 0.9) - 0.1))
         inside = (np.abs(V - 0.5) < half) & (U > 0.1) & (U < 0.9)
-        keep = (np.abs(np.abs(V - 0.5) - half) > 1e-3) & (np.abs(U - 0.1) > 1e-3) & (np.abs(U - 0.9) > 1e-3)
+        keep = ((np.abs(np.abs(V - 0.5) - half) > 1e-3) & (np.abs(U - 0.1) > 1e-3)
+                & (np.abs(U - 0.9) > 1e-3))
         np.testing.assert_allclose(a["position"][..., 2][keep], np.where(inside, -0.05, 0)[keep],
                                    atol=1e-9)
     # The left wall v = 0.5 + 0.05·W(t): gradient of lat - 0.05·W(t) is (-0.05·dW/dt, 1) =
@@ -651,7 +652,8 @@ def test_empty_perturb_is_no_perturbation():
     ({"linear": [0.3, 1.2]}, 0.3, 1.2),
     ({"sine": {"mean": 1, "amplitude": -0.5, "periods": 2.5}}, 0.5, 1.5),  # a full period: m ± |a|
     ({"sine": {"mean": 1, "amplitude": 0.5, "periods": 0.25}}, 1.0, 1.5),  # sin on [0, π/2]
-    ({"sine": {"mean": 1, "amplitude": 0.5, "periods": 0.5, "phase": 0.5}}, 1 + 0.5 * math.sin(math.pi + 0.5), 1.5),
+    ({"sine": {"mean": 1, "amplitude": 0.5, "periods": 0.5, "phase": 0.5}},
+     1 + 0.5 * math.sin(math.pi + 0.5), 1.5),  # sin on [0.5, π + 0.5]: 1 at π/2, min at the end
     ({"poly": [0, 4, -4]}, 0.0, 1.0),  # 4s(1 - s): 1 at s = 1/2
     ({"poly": [0.5]}, 0.5, 0.5),
     ({"poly": [1, -3, 3.2, 0, -1]}, None, None),  # brute force below
