@@ -71,6 +71,10 @@ _MAX_SAMPLES_PER_CHUNK = 1_500_000
 # edge index (< 50) or one of the wall codes below (wedge walls: 50 + opening boundary index).
 _SID_BASE = 0
 _CODE_WEDGE, _CODE_START, _CODE_END, _CODE_SEAM, _CODE_RECT = 50, 90, 91, 92, 93
+# A perturbed segment's profile edge or wedge wall hit past its ends (cap, mitre, T-clip or butt
+# region, where that end's s applies and the normal has no along-path term) adds this, so that the
+# crease at the end's line (a jump in the normal within one surface) counts as a discontinuity.
+_SID_PAST_END = 10**8
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -808,7 +812,10 @@ class _Surface:
                 nrm[edge] = np.column_stack([en[:, :1] * g[edge], en[:, 1]])
             code[edge] = j
             mat[edge] = np.asarray(seg.facet_materials)[j]
-        return mat, _unit(nrm), 100 + 100 * seg.index + code
+        sid = 100 + 100 * seg.index + code
+        if seg.perturbed:
+            sid = np.where((code < _CODE_START) & ((s < 0) | (s > seg.L)), sid + _SID_PAST_END, sid)
+        return mat, _unit(nrm), sid
 
     # -- perturbed features thinner than the sample step allows ----------------------------------
 

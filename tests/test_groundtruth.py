@@ -696,3 +696,32 @@ def test_perturbed_scenes_show_what_they_claim(name):
         assert [s.ends[1].kind for s in surf.segments] == ["round", "tclip", "tclip"]
     if name == "crack_tips":
         assert a["unresolved"].any() and a["unresolved"].mean() < 0.01
+
+
+@pytest.mark.parametrize("name, cx, cy", [("perturbed_ridge_cut", 0.5, 0.5),
+                                          ("closed_loop_step", 0.67, 0.75),
+                                          ("sine_width_top_down", 0.5, 0.72),
+                                          ("taper_round_caps", 0.5, 0.4)])
+def test_perturbed_normals_are_the_gradient_of_the_positions(name, cx, cy):
+    # Seen straight down, wherever a pixel's 3 x 3 neighbourhood sees one surface (one surface
+    # id: a crease where an end's s takes over, at t = 0 or L, has an id of its own), the normal
+    # is the cross product of the central differences of the positions (to their float32
+    # precision): the curved surfaces' normals include the change along the path.
+    scene = scenes.PERTURBED[name]()
+    scene["camera"] = top_down(cx, cy, 0.15)
+    N = 150
+    a = trace(scene, N, N)
+    P = a["position"][..., :3].astype(float)
+    du = P[1:-1, 2:] - P[1:-1, :-2]
+    dv = P[:-2, 1:-1] - P[2:, 1:-1]
+    fd = np.cross(du, dv)
+    sid = a["surface_id"]
+    same = sid[1:-1, 1:-1] > 0
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            same &= sid[1 + dy:N - 1 + dy, 1 + dx:N - 1 + dx] == sid[1:-1, 1:-1]
+    assert same.sum() > 2000
+    fd = fd[same] / np.linalg.norm(fd[same], axis=-1, keepdims=True)
+    n = a["normal"][1:-1, 1:-1, :3][same]
+    np.testing.assert_allclose(fd, n, atol=2e-3)
+    assert np.abs(n[:, :2]).max() > 0.1  # curved, tilted surfaces were seen
