@@ -2,7 +2,9 @@
 
 Every expectation below is derived by hand from docs/scene-format.md and docs/semantics.md for simple geometry: straight
 paths along the axes, orthographic cameras whose rays are written out in closed form, and
-profiles whose facets are easy planes.
+profiles whose facets are easy planes.  Perturbations (/work/shared/DESIGN.md §8) are checked the same
+way on straight paths with linear, poly and sine factors; at the end, two self-consistency checks
+on scenes.PERTURBED (the features are seen; normals are the gradient of the traced positions).
 """
 
 import math
