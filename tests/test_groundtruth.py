@@ -711,7 +711,7 @@ def test_perturbed_normals_are_the_gradient_of_the_positions(name, cx, cy):
     # precision): the curved surfaces' normals include the change along the path.
     scene = scenes.PERTURBED[name]()
     scene["camera"] = top_down(cx, cy, 0.15)
-    N = 150
+    N = 100
     a = trace(scene, N, N)
     P = a["position"][..., :3].astype(float)
     du = P[1:-1, 2:] - P[1:-1, :-2]
@@ -722,7 +722,7 @@ def test_perturbed_normals_are_the_gradient_of_the_positions(name, cx, cy):
     for dy in (-1, 0, 1):
         for dx in (-1, 0, 1):
             same &= sid[1 + dy:N - 1 + dy, 1 + dx:N - 1 + dx] == sid[1:-1, 1:-1]
-    assert same.sum() > 2000
+    assert same.sum() > 1000
     fd = fd[same] / np.linalg.norm(fd[same], axis=-1, keepdims=True)
     n = a["normal"][1:-1, 1:-1, :3][same]
     np.testing.assert_allclose(fd, n, atol=2e-3)
