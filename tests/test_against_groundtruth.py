@@ -23,6 +23,9 @@ from agreement import compare
 
 AOVS = ("color", "position", "normal", "material", "depth")
 
+#: Every ground-truth scene, the perturbed ones (paper §4.5) included.
+SCENES = {**scenes.ALL, **scenes.PERTURBED}
+
 
 #: The ground truth of each scene, traced once for the three renders.
 _TRUTHS: dict[str, dict[str, Any]] = {}
@@ -43,9 +46,9 @@ def passes(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> s
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", sorted(scenes.ALL))
+@pytest.mark.parametrize("name", sorted(SCENES))
 def test_render_agrees_with_ground_truth(name: str, passes: str) -> None:
-    scene = scenes.ALL[name]()
+    scene = SCENES[name]()
     frame = groovers.render(scene, aovs=AOVS)
     if name not in _TRUTHS:
         _TRUTHS[name] = groundtruth.trace(scene)

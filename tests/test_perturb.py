@@ -1,7 +1,7 @@
-"""Profile perturbations (paper §4.5; issue 11 items 1 and 4): perturbed scenes against the
-ground-truth tracer AOV by AOV (tolerances in agreement.py, as for every other scene), the
-perturbed surface's accuracy, the maps of a perturbed surface, and bad `perturb` input as
-SceneErrors naming the field.
+"""Profile perturbations (paper §4.5; issue 11 items 1 and 4): the perturbed surface's accuracy,
+a crack, the maps of a perturbed surface, and bad `perturb` input as SceneErrors naming the
+field. The perturbed scenes are compared with the ground-truth tracer AOV by AOV with the others,
+in tests/test_against_groundtruth.py (scenes.PERTURBED).
 """
 
 from __future__ import annotations
@@ -28,19 +28,6 @@ def _scene(perturb: dict[str, Any] | None, **path: Any) -> dict[str, Any]:
     if perturb is not None:
         d["surface"]["paths"][0]["perturb"] = perturb
     return d
-
-
-@pytest.mark.gpu
-@pytest.mark.parametrize("name", sorted(getattr(scenes, "PERTURBED", {})))
-def test_perturbed_scenes_agree_with_ground_truth(name: str) -> None:
-    scene = scenes.PERTURBED[name]()
-    frame = groovers.render(scene, aovs=AOVS)
-    truth = groundtruth.trace(scene)
-    result = compare({a: frame[a] for a in AOVS}, truth)
-    assert result.compared > 0.5 * frame.width * frame.height, "most of the image must be compared"
-    assert result.feature_pixels >= 100, "the features must be seen"
-    for aov in ("position", "material", "normal", "color", "feature"):
-        assert getattr(result, aov) >= 0.99, f"{name}: {aov} agrees in only {getattr(result, aov):.4f} ({result})"
 
 
 @pytest.mark.gpu

@@ -59,7 +59,13 @@ MAXIMAL: dict[str, Any] = {
                            "facet_materials": ["brass", None]}},
         "paths": [{"points": [[0.2, 0.2], [0.8, 0.8], [0.2, 0.8]], "profile": "v",
                    "material": "brass", "closed": True, "cap": "butt"},
-                  {"d": "M 1.2 0.5 C 1.4 0.1 1.6 0.9 1.8 0.5", "tolerance": 0.005, "profile": "v"}],
+                  {"d": "M 1.2 0.5 C 1.4 0.1 1.6 0.9 1.8 0.5", "tolerance": 0.005, "profile": "v"},
+                  {"points": [[0.3, 0.1], [0.9, 0.1]], "profile": "v",
+                   "perturb": {"width": {"linear": [1, 0]},
+                               "depth": {"sine": {"mean": 1, "amplitude": 0.2, "periods": 2,
+                                                  "phase": 0.5}}}},
+                  {"points": [[1.1, 0.9], [1.9, 0.9]], "profile": "v",
+                   "perturb": {"depth": {"poly": [1, -0.5]}}}],
         "grid": [32, 16],
     },
     "render": {"width": 64, "height": 48, "shadows": False, "antialias": "none"},
@@ -79,6 +85,8 @@ def _test_scenes() -> Iterator[tuple[str, dict[str, Any]]]:
     for k, block in enumerate(blocks):
         yield f"docs/scene-format.md[{k}]", json.loads(block)
     for name, make in scenes.ALL.items():
+        yield f"scenes.{name}", make()
+    for name, make in scenes.PERTURBED.items():
         yield f"scenes.{name}", make()
     for name, case in scenes.ISSUE3_CASES.items():
         for view in scenes.VIEWS:
