@@ -30,6 +30,26 @@ def _scene(perturb: dict[str, Any] | None, **path: Any) -> dict[str, Any]:
     return d
 
 
+#: How far the traced perturbed surface may lie from the true one (issue 11: 1e-4 texture units;
+#: the bake cuts sine and poly factors within 5e-5, docs/semantics.md "Perturbations").
+POSITION_ACCURACY = 1e-4
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("name", sorted(scenes.PERTURBED))
+def test_perturbed_surfaces_are_traced_within_the_stated_accuracy(name: str) -> None:
+    """Every compared pixel on a feature hits within 1e-4 of the tracer's exact surface (the
+    comparison of tests/test_against_groundtruth.py allows 1e-3 for every scene)."""
+    scene = scenes.PERTURBED[name]()
+    truth = groundtruth.trace(scene)
+    frame = groovers.render(scene, aovs=("position", "material"))
+    compared = ((truth["material"] >= 0) & (frame.material >= 0)
+                & ~groundtruth.discontinuity_mask(truth) & (truth["surface_id"] != 0))
+    assert compared.sum() >= 300
+    error = np.abs(frame.position[..., :3] - truth["position"][..., :3]).max(axis=-1)[compared]
+    assert error.max() <= POSITION_ACCURACY, f"{name}: {error.max():.2e}"
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize("perturb", [{}, {"width": {"linear": [1, 1]}},
                                      {"depth": {"poly": [1]}}])
