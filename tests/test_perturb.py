@@ -1,7 +1,7 @@
-"""Profile perturbations (paper §4.5; issue 11 items 1 and 4): perturbed scenes against the
-ground-truth tracer AOV by AOV (tolerances in agreement.py, as for every other scene), the
-perturbed surface's accuracy, the maps of a perturbed surface, and bad `perturb` input as
-SceneErrors naming the field.
+"""Profile perturbations (paper §4.5; issue 11 items 1 and 4): the perturbed surface's accuracy,
+a crack, the maps of a perturbed surface, and bad `perturb` input as SceneErrors naming the
+field. The perturbed scenes are compared with the ground-truth tracer AOV by AOV with the others,
+in tests/test_against_groundtruth.py (scenes.PERTURBED).
 """
 
 from __future__ import annotations
@@ -30,17 +30,24 @@ def _scene(perturb: dict[str, Any] | None, **path: Any) -> dict[str, Any]:
     return d
 
 
+#: How far the traced perturbed surface may lie from the true one (issue 11: 1e-4 texture units;
+#: the bake cuts sine and poly factors within 5e-5, docs/semantics.md "Perturbations").
+POSITION_ACCURACY = 1e-4
+
+
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", sorted(getattr(scenes, "PERTURBED", {})))
-def test_perturbed_scenes_agree_with_ground_truth(name: str) -> None:
+@pytest.mark.parametrize("name", sorted(scenes.PERTURBED))
+def test_perturbed_surfaces_are_traced_within_the_stated_accuracy(name: str) -> None:
+    """Every compared pixel on a feature hits within 1e-4 of the tracer's exact surface (the
+    comparison of tests/test_against_groundtruth.py allows 1e-3 for every scene)."""
     scene = scenes.PERTURBED[name]()
-    frame = groovers.render(scene, aovs=AOVS)
     truth = groundtruth.trace(scene)
-    result = compare({a: frame[a] for a in AOVS}, truth)
-    assert result.compared > 0.5 * frame.width * frame.height, "most of the image must be compared"
-    assert result.feature_pixels >= 100, "the features must be seen"
-    for aov in ("position", "material", "normal", "color", "feature"):
-        assert getattr(result, aov) >= 0.99, f"{name}: {aov} agrees in only {getattr(result, aov):.4f} ({result})"
+    frame = groovers.render(scene, aovs=("position", "material"))
+    compared = ((truth["material"] >= 0) & (frame.material >= 0)
+                & ~groundtruth.discontinuity_mask(truth) & (truth["surface_id"] != 0))
+    assert compared.sum() >= 300
+    error = np.abs(frame.position[..., :3] - truth["position"][..., :3]).max(axis=-1)[compared]
+    assert error.max() <= POSITION_ACCURACY, f"{name}: {error.max():.2e}"
 
 
 @pytest.mark.gpu
