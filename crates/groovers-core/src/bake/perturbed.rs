@@ -29,6 +29,11 @@ pub const POSITION_TOLERANCE: f64 = 5e-5;
 /// Most pieces one path may be cut into (its factors vary too fast beyond that).
 pub const MAX_PIECES_PER_PATH: usize = 1 << 20;
 
+/// Shortest piece, in ε: well beyond the ε slack of joins and T-junction tests and the 16 ε
+/// margin of the entries near an end (crate::bake::end_cells), so that a cut is a join like any
+/// other.
+pub const MIN_PIECE_EPSILONS: f64 = 64.0;
+
 /// A surface as the bake sees it: perturbed paths with their scaled profiles and cut polylines,
 /// and for each path the scale of each of its segments (`None`: not perturbed).
 #[derive(Debug, Clone)]
@@ -58,8 +63,8 @@ fn extent(profile: &Profile) -> f64 {
 }
 
 /// Checks that the perturbed `path` of `profile` can be cut finely enough: at most
-/// [`MAX_PIECES_PER_PATH`] pieces, none shorter than 1000 ε (shorter ones would be lost in the
-/// bake's ε tests). The message says what is wrong.
+/// [`MAX_PIECES_PER_PATH`] pieces, none of those a cut makes shorter than [`MIN_PIECE_EPSILONS`] ε
+/// (the bake's ε tests would blur shorter ones). The message says what is wrong.
 pub fn check(path: &PathFeature, profile: &Profile, epsilon: f64) -> Result<(), String> {
     let n = path.points.len();
     let count = if path.closed { n } else { n - 1 };
@@ -77,11 +82,15 @@ pub fn check(path: &PathFeature, profile: &Profile, epsilon: f64) -> Result<(), 
             tolerance,
         ));
         pieces_total = pieces_total.saturating_add(m);
-        if pieces_total > MAX_PIECES_PER_PATH || len / (m as f64) < 1e3 * epsilon {
+        // An uncut segment is the scene's own (checked longer than ε when it was read); only
+        // the pieces a cut makes must stay long.
+        if pieces_total > MAX_PIECES_PER_PATH
+            || (m > 1 && len / (m as f64) < MIN_PIECE_EPSILONS * epsilon)
+        {
             return Err(format!(
                 "varies too fast along the path to be traced within {POSITION_TOLERANCE:e} \
-                 texture units (it would need pieces shorter than 1000 ε or more than \
-                 {MAX_PIECES_PER_PATH} of them): use fewer periods or a gentler polynomial"
+                 texture units (it would need pieces shorter than {MIN_PIECE_EPSILONS} ε or more \
+                 than {MAX_PIECES_PER_PATH} of them): use fewer periods or a gentler polynomial"
             ));
         }
     }
@@ -376,6 +385,16 @@ mod tests {
         assert_eq!(b.segments.len(), 4);
         assert_eq!(b.segments[0].scale.unwrap().depth[0], 1.0);
         assert_eq!(b.segments[3].scale.unwrap().depth[1], 0.5);
+    }
+
+    #[test]
+    fn short_segments_of_a_linear_factor_are_not_cut_and_not_refused() {
+        // A segment of 5e-4 (500 ε), as curves flatten into: a linear factor cuts nothing.
+        let b = bake(
+            r#"{"points": [[0.1, 0.5], [0.5, 0.5], [0.5005, 0.5], [0.9, 0.6]], "profile": "v",
+                "perturb": {"width": {"linear": [1, 0.2]}}}"#,
+        );
+        assert_eq!(b.segments.len(), 3);
     }
 
     #[test]
