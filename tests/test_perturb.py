@@ -171,3 +171,12 @@ def test_perturb_round_trips_through_the_scene_and_the_path() -> None:
     assert built.to_dict()["perturb"] == {"depth": {"poly": [1, -0.5]}}
     with pytest.raises(TypeError, match="Path.perturb"):
         groovers.Path([(0.1, 0.5), (0.9, 0.5)], "v", perturb=[1, 2])  # type: ignore[arg-type]
+    # The curve builders take it too.
+    arc = groovers.Path.arc((0.5, 0.5), 0.3, 0, 180, "v", perturb={"width": {"linear": [1, 0]}})
+    cubic = groovers.Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5))], "v",
+                                perturb={"depth": {"poly": [1, -0.5]}})
+    svg = groovers.Path.from_svg("M 0.1 0.1 L 0.9 0.9", "v", perturb={"depth": {"linear": [1, 0.5]}})
+    assert [p.to_dict()["perturb"] for p in (arc, cubic, svg)] == [
+        {"width": {"linear": [1, 0]}}, {"depth": {"poly": [1, -0.5]}},
+        {"depth": {"linear": [1, 0.5]}}]
+

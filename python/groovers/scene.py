@@ -319,6 +319,7 @@ class Path:
         "periods": k, "phase": p}}`` or ``{"poly": [c0, c1, ...]}``, a function of the path's
         arc-length parameter s from 0 to 1 (docs/scene-format.md, "perturb"). A crack is
         ``{"width": {"linear": [1, 0]}}``. The core checks it when the scene is made.
+        :meth:`from_svg`, :meth:`cubic` and :meth:`arc` take it too.
 
     Examples
     --------
@@ -384,6 +385,7 @@ class Path:
         *,
         cap: Cap = "round",
         tolerance: float | None = None,
+        perturb: Mapping[str, Any] | None = None,
     ) -> Path:
         """A path from SVG path data (the ``d`` attribute of an SVG ``<path>``).
 
@@ -398,7 +400,7 @@ class Path:
         True
         """
         return cls(None, profile, material, cap=cap, d=_string(d, "Path.from_svg d"),
-                   tolerance=tolerance)
+                   tolerance=tolerance, perturb=perturb)
 
     @classmethod
     def cubic(
@@ -411,6 +413,7 @@ class Path:
         cap: Cap = "round",
         tolerance: float | None = None,
         closed: bool = False,
+        perturb: Mapping[str, Any] | None = None,
     ) -> Path:
         """A chain of cubic Béziers from `start`, one per ``(c1, c2, end)`` of `segments`.
 
@@ -440,7 +443,8 @@ class Path:
             raise ValueError("Path.cubic: needs at least one (c1, c2, end) segment")
         if _boolean(closed, "Path.cubic closed"):
             parts.append("Z")
-        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance)
+        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance,
+                   perturb=perturb)
 
     @classmethod
     def arc(
@@ -454,6 +458,7 @@ class Path:
         *,
         cap: Cap = "round",
         tolerance: float | None = None,
+        perturb: Mapping[str, Any] | None = None,
     ) -> Path:
         """A circular arc about `center` from angle `start_deg` to `end_deg`.
 
@@ -497,7 +502,8 @@ class Path:
             parts.append(f"A {r!r} {r!r} 0 0 {flag} {end[0]!r} {end[1]!r}")
         if full:
             parts.append("Z")
-        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance)
+        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance,
+                   perturb=perturb)
 
     def to_dict(self, base_material: str | None = None) -> dict[str, Any]:
         """The scene v1 form of this path: ``points``, or ``d`` (and ``tolerance`` when given).
