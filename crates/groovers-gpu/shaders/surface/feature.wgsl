@@ -122,38 +122,38 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     if (s.perturbed) {
         best = perturbed_section_events(h, s, k, p, ends, r, q0, qd, t_after, best);
     } else {
-    // Profile edges.
-    var a = profile_point(p, 0u);
-    for (var i = 1u; i < p.n_points; i++) {
-        let b = profile_point(p, i);
-        let e = b - a;
-        let denom = qd.x * e.y - qd.y * e.x;
-        // A ray parallel to the edge's plane never crosses it (it may graze it: no change).
-        if (abs(denom) > 1e-12) {
-            let w = a - q0;
-            let t = (w.x * e.y - w.y * e.x) / denom;
-            let u = (w.x * qd.y - w.y * qd.x) / denom;
-            if (t > t_after && t < best.t + tol && u >= 0.0 && u <= 1.0
-                && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
-                best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
-            }
-        }
-        a = b;
-    }
-
-    // The wedge walls over the opening: vertical planes x = lo, x = hi for y ≥ 0.
-    if (abs(qd.x) > 1e-12) {
-        for (var i = 0u; i < p.n_opening; i++) {
-            let iv = opening_interval(p, i);
-            for (var side = 0u; side < 2u; side++) {
-                let t = (iv[side] - q0.x) / qd.x;
-                if (t > t_after && t < best.t + tol && q0.y + t * qd.y >= -tol
+        // Profile edges.
+        var a = profile_point(p, 0u);
+        for (var i = 1u; i < p.n_points; i++) {
+            let b = profile_point(p, i);
+            let e = b - a;
+            let denom = qd.x * e.y - qd.y * e.x;
+            // A ray parallel to the edge's plane never crosses it (it may graze it: no change).
+            if (abs(denom) > 1e-12) {
+                let w = a - q0;
+                let t = (w.x * e.y - w.y * e.x) / denom;
+                let u = (w.x * qd.y - w.y * qd.x) / denom;
+                if (t > t_after && t < best.t + tol && u >= 0.0 && u <= 1.0
                     && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
-                    best = earlier(best, Event(t, KIND_WEDGE, k, 0u), tol);
+                    best = earlier(best, Event(t, KIND_EDGE, k, i - 1u), tol);
+                }
+            }
+            a = b;
+        }
+
+        // The wedge walls over the opening: vertical planes x = lo, x = hi for y ≥ 0.
+        if (abs(qd.x) > 1e-12) {
+            for (var i = 0u; i < p.n_opening; i++) {
+                let iv = opening_interval(p, i);
+                for (var side = 0u; side < 2u; side++) {
+                    let t = (iv[side] - q0.x) / qd.x;
+                    if (t > t_after && t < best.t + tol && q0.y + t * qd.y >= -tol
+                        && (!ends || within_ends_tol(s, ray_at(r, t).xy, tol))) {
+                        best = earlier(best, Event(t, KIND_WEDGE, k, 0u), tol);
+                    }
                 }
             }
         }
-    }
     }
 
     if (!ends) {
