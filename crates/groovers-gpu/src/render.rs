@@ -335,7 +335,7 @@ impl GpuContext {
                     // One z slice a sample, and one more for the centre's AOVs when n is even
                     // (supersample_pass.wgsl).
                     let n = request.view.render.antialias.samples_per_side();
-                    let slices = n * n + u32::from(n % 2 == 0);
+                    let slices = n * n + u32::from(n.is_multiple_of(2));
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, group, &[]);
                     pass.set_pipeline(&p.supersample);

@@ -66,21 +66,13 @@ fn extent(profile: &Profile) -> f64 {
 /// [`MAX_PIECES_PER_PATH`] pieces, none of those a cut makes shorter than [`MIN_PIECE_EPSILONS`] ε
 /// (the bake's ε tests would blur shorter ones). The message says what is wrong.
 pub fn check(path: &PathFeature, profile: &Profile, epsilon: f64) -> Result<(), String> {
-    let n = path.points.len();
-    let count = if path.closed { n } else { n - 1 };
-    let lengths: Vec<f64> = (0..count)
-        .map(|k| path.points[k].distance(path.points[(k + 1) % n]))
-        .collect();
+    let lengths = segment_lengths(path);
     let total: f64 = lengths.iter().sum();
     let tolerance = factor_tolerance(profile);
     let mut pieces_total = 0usize;
     for len in lengths {
         let ds = len / total;
-        let m = pieces(&path.perturb.width, ds, tolerance).max(pieces(
-            &path.perturb.depth,
-            ds,
-            tolerance,
-        ));
+        let m = path_pieces(&path.perturb, ds, tolerance);
         pieces_total = pieces_total.saturating_add(m);
         // An uncut segment is the scene's own (checked longer than ε when it was read); only
         // the pieces a cut makes must stay long.
@@ -107,10 +99,7 @@ fn factor_tolerance(profile: &Profile) -> f64 {
 /// again, at s = 1). `None` when the path has no length.
 fn cut(path: &PathFeature, profile: &Profile) -> Option<(Vec<DVec2>, Vec<f64>)> {
     let n = path.points.len();
-    let count = if path.closed { n } else { n - 1 };
-    let lengths: Vec<f64> = (0..count)
-        .map(|k| path.points[k].distance(path.points[(k + 1) % n]))
-        .collect();
+    let lengths = segment_lengths(path);
     let total: f64 = lengths.iter().sum();
     if total <= 0.0 {
         return None;
@@ -122,11 +111,7 @@ fn cut(path: &PathFeature, profile: &Profile) -> Option<(Vec<DVec2>, Vec<f64>)> 
     for (k, &len) in lengths.iter().enumerate() {
         let (a, b) = (path.points[k], path.points[(k + 1) % n]);
         let (s0, s1) = (run / total, (run + len) / total);
-        let m = pieces(&path.perturb.width, s1 - s0, tolerance).max(pieces(
-            &path.perturb.depth,
-            s1 - s0,
-            tolerance,
-        ));
+        let m = path_pieces(&path.perturb, s1 - s0, tolerance);
         for j in 0..m {
             let f = j as f64 / m as f64;
             points.push(a.lerp(b, f));
@@ -141,13 +126,18 @@ fn cut(path: &PathFeature, profile: &Profile) -> Option<(Vec<DVec2>, Vec<f64>)> 
     Some((points, s))
 }
 
-/// The length of a path's polyline (closed: around the loop).
-fn path_length(path: &PathFeature) -> f64 {
+/// The lengths of a path's segments, in order (closed: the closing one last).
+fn segment_lengths(path: &PathFeature) -> Vec<f64> {
     let n = path.points.len();
     let count = if path.closed { n } else { n - 1 };
     (0..count)
         .map(|k| path.points[k].distance(path.points[(k + 1) % n]))
-        .sum()
+        .collect()
+}
+
+/// Pieces a stretch `ds` of s needs for both factors of `perturb` to stay within `tolerance`.
+fn path_pieces(perturb: &Perturb, ds: f64, tolerance: f64) -> usize {
+    pieces(&perturb.width, ds, tolerance).max(pieces(&perturb.depth, ds, tolerance))
 }
 
 /// `surface` ready for the bake (the module's comment says how). Borrowed as it is when no
@@ -204,7 +194,7 @@ pub fn prepare(surface: &Surface) -> Prepared<'_> {
             ((w / w_max).clamp(0.0, 1.0), (d / d_max).clamp(0.0, 1.0))
         };
         // d/d(along) = d/ds / the path's length.
-        let length = path_length(path);
+        let length: f64 = segment_lengths(path).iter().sum();
         let slopes = |s: f64| {
             let (w, d) = path.perturb.slopes(s);
             (w / (w_max * length), d / (d_max * length))
