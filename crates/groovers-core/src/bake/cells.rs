@@ -7,8 +7,9 @@
 //! (the part of a footprint within the mitre reach of an end line, and the caps), which are
 //! SPECIAL.
 
+use super::end_cells;
 use super::pack::cell_flags;
-use crate::geometry::cell_lists::{self, CellLists, RowSpans};
+use crate::geometry::cell_lists::{self, CellLists};
 use crate::geometry::clip::{ClipLine, clip_polygon};
 use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
@@ -26,6 +27,9 @@ pub struct Cells {
     /// Per cell, the highest and lowest profile height of its segments (0 when none is above
     /// or below the base).
     pub heights: Vec<(f32, f32)>,
+    /// Per entry of `lists.items`, whether its segment has an end near the cell
+    /// ([`end_cells`]).
+    pub near_ends: Vec<bool>,
 }
 
 /// Runs of cells (row, first column, last column): a footprint's strip has one a row, rarely
@@ -43,14 +47,13 @@ pub struct Touched {
     pub caps: CapCells,
 }
 
-/// Lists item `k` in every cell its footprint `f` touches (grown by `eps`), and returns the
-/// cells touched, by part.
+/// Reports, as disjoint runs `list(row, first column, last column)` in ascending order, every
+/// cell the footprint `f` touches (grown by `eps`), and returns the cells touched, by part.
 pub fn list_footprint(
     grid: &GridLayout,
-    k: usize,
     f: &Footprint,
     eps: f64,
-    spans: &mut RowSpans,
+    mut list: impl FnMut(u32, u32, u32),
 ) -> Touched {
     let mut touched = Touched {
         polygon: Runs::new(),
@@ -65,7 +68,7 @@ pub fn list_footprint(
     if touched.caps.is_empty() {
         // One run a row, rows ascending: nothing to merge.
         for &(j, lo, hi) in &touched.polygon {
-            spans.list(k, j, lo, hi);
+            list(j, lo, hi);
         }
         return touched;
     }
@@ -81,30 +84,38 @@ pub fn list_footprint(
         run = match run {
             Some((rj, lo, hi)) if rj == j && hi + 1 == i => Some((rj, lo, i)),
             Some((rj, lo, hi)) => {
-                spans.list(k, rj, lo, hi);
+                list(rj, lo, hi);
                 Some((j, i, i))
             }
             None => Some((j, i, i)),
         };
     }
     if let Some((j, lo, hi)) = run {
-        spans.list(k, j, lo, hi);
+        list(j, lo, hi);
     }
     touched
 }
 
-/// Rasterises every segment's footprint once: lists, flags and height ranges of all cells.
+/// Rasterises every segment's footprint once: lists, flags and height ranges of all cells, and
+/// which entries have their segment's end near the cell (decided here, with the segment at
+/// hand, rather than by a pass over the finished lists that reads a segment per entry).
 pub fn rasterise(
     grid: &GridLayout,
     segments: &[Segment],
     shapes: &[ProfileShape],
     eps: f64,
 ) -> Cells {
-    let (lists, special) = cell_lists::build(grid, segments.len(), |k, spans| {
+    let margin = end_cells::MARGIN_EPSILONS * eps;
+    let built = cell_lists::build(grid, segments.len(), |k, spans| {
         let s = &segments[k];
         let shape = &shapes[s.profile];
         let f = footprint(s, shape.x_min, shape.x_max);
-        let touched = list_footprint(grid, k, &f, eps, spans);
+        let ends = end_cells::end_spans(s, shape, margin);
+        let touched = list_footprint(grid, &f, eps, |j, lo, hi| {
+            end_cells::split_by_nearness(grid, s, shape, &ends, margin, j, lo, hi, |a, b, near| {
+                spans.list_tagged(k, j, a, b, near)
+            })
+        });
         // The end zones: the footprint within the mitre reach r of each end line.
         let r = MITRE_LIMIT * shape.x_min.abs().max(shape.x_max.abs());
         let near_start = ClipLine {
@@ -140,6 +151,7 @@ pub fn rasterise(
             (s.path, shape.y_max as f32, shape.y_min as f32)
         })
         .collect();
+    let (lists, special) = (built.lists, built.marks);
     let (flags, heights) = (0..grid.cell_count())
         .into_par_iter()
         .map(|c| {
@@ -163,6 +175,7 @@ pub fn rasterise(
         lists,
         flags,
         heights,
+        near_ends: built.tags,
     }
 }
 
@@ -302,9 +315,12 @@ mod tests {
                     footprint(&s, -half, half * rng.random_range(0.2..1.5))
                 })
                 .collect();
-            let (lists, _) = cell_lists::build(&grid, footprints.len(), |k, spans| {
-                list_footprint(&grid, k, &footprints[k], eps, spans);
-            });
+            let lists = cell_lists::build(&grid, footprints.len(), |k, spans| {
+                list_footprint(&grid, &footprints[k], eps, |j, lo, hi| {
+                    spans.list(k, j, lo, hi)
+                });
+            })
+            .lists;
             for (k, poly) in footprints.iter().enumerate() {
                 let expected = brute_force(&grid, poly, eps);
                 if expected
@@ -402,6 +418,9 @@ mod tests {
         }
     }
 
+    /// Per cell: the segments it lists, its flags, its height range.
+    type PerCell = (Vec<Vec<u32>>, Vec<u32>, Vec<(f32, f32)>);
+
     /// The straightforward bake of the cells: each footprint's cells collected, sorted and
     /// pushed onto per-cell vectors in segment order; each end zone and cap marked on its own.
     fn reference(
@@ -409,7 +428,7 @@ mod tests {
         segments: &[Segment],
         shapes: &[ProfileShape],
         eps: f64,
-    ) -> (Vec<Vec<u32>>, Vec<u32>, Vec<(f32, f32)>) {
+    ) -> PerCell {
         let mut lists = vec![Vec::new(); grid.cell_count()];
         let mut flags = vec![0u32; grid.cell_count()];
         for (k, s) in segments.iter().enumerate() {

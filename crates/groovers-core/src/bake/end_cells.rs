@@ -19,63 +19,47 @@
 //! square's extent along the axis), which touching needs. A marked entry that need not be (a
 //! rounding at the margin's edge) is safe: it takes the full tests.
 
-use crate::geometry::cell_lists::CellLists;
 use crate::geometry::grid::GridLayout;
 use crate::geometry::profile::ProfileShape;
 use crate::geometry::segments::{EndKind, Segment};
 use crate::scene::Cap;
 use glam::DVec2;
-use rayon::prelude::*;
 
 /// How far beyond an end a cell still counts as near it, as a multiple of ε: far more than the
 /// tracer's ε-sized tolerances and its rounding (a few ulps of the surface's size).
 pub const MARGIN_EPSILONS: f64 = 16.0;
 
-/// Cells per block of the per-entry pass: each block is one task.
-const BLOCK: usize = 4096;
-
-/// Per entry of `lists` (parallel to `lists.items`), whether the entry's segment has an end
-/// near the entry's cell.
-pub fn near_end_entries(
+/// Splits the run of columns `lo..=hi` of row `j`, cells that list `s`, into maximal sub-runs
+/// of cells equally near an end of `s`: `emit(first, last, near)` in ascending order. `ends`
+/// is [`end_spans`]`(s, shape, margin)`.
+#[allow(clippy::too_many_arguments)]
+pub fn split_by_nearness(
     grid: &GridLayout,
-    segments: &[Segment],
-    shapes: &[ProfileShape],
-    lists: &CellLists,
-    eps: f64,
-) -> Vec<bool> {
-    let margin = MARGIN_EPSILONS * eps;
-    let spans: Vec<EndSpans> = segments
-        .par_iter()
-        .map(|s| end_spans(s, &shapes[s.profile], margin))
-        .collect();
-    let mut near = vec![false; lists.items.len()];
-    // Consecutive cells' entries are contiguous: each block of cells fills its own slice.
-    let cells = grid.cell_count();
-    let mut pieces = Vec::with_capacity(cells.div_ceil(BLOCK));
-    let mut rest = &mut near[..];
-    for c0 in (0..cells).step_by(BLOCK) {
-        let c1 = (c0 + BLOCK).min(cells);
-        let n = (lists.offsets[c1] - lists.offsets[c0]) as usize;
-        let (piece, r) = rest.split_at_mut(n);
-        pieces.push((c0, c1, piece));
-        rest = r;
-    }
-    pieces.into_par_iter().for_each(|(c0, c1, piece)| {
-        let base = lists.offsets[c0] as usize;
-        for c in c0..c1 {
-            let (i, j) = ((c % grid.nx as usize) as u32, (c / grid.nx as usize) as u32);
-            let (lo, hi) = grid.cell_bounds(i, j, margin);
-            let at = lists.offsets[c] as usize - base;
-            for (flag, &k) in piece[at..].iter_mut().zip(lists.cell(c)) {
-                let s = &segments[k as usize];
-                // The spans along the axis reject most entries at the cost of a dot product;
-                // the few left are tested against the chords and squares themselves.
-                *flag = spans[k as usize].meet(s, lo, hi)
-                    && touches_an_end(s, &shapes[s.profile], margin, lo, hi);
-            }
+    s: &Segment,
+    shape: &ProfileShape,
+    ends: &EndSpans,
+    margin: f64,
+    j: u32,
+    lo: u32,
+    hi: u32,
+    mut emit: impl FnMut(u32, u32, bool),
+) {
+    let near = |i: u32| {
+        let (clo, chi) = grid.cell_bounds(i, j, margin);
+        // The spans along the axis reject most cells at the cost of a dot product; the few
+        // left are tested against the chords and squares themselves.
+        ends.meet(s, clo, chi) && touches_an_end(s, shape, margin, clo, chi)
+    };
+    let mut first = lo;
+    let mut state = near(lo);
+    for i in lo + 1..=hi {
+        let n = near(i);
+        if n != state {
+            emit(first, i - 1, state);
+            (first, state) = (i, n);
         }
-    });
-    near
+    }
+    emit(first, hi, state);
 }
 
 /// Along a segment's axis (`dir · (p − a)`), the span near each of its ends: [lo, hi].
@@ -199,6 +183,8 @@ fn chord(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bake::cells;
+    use crate::geometry::cell_lists::CellLists;
     use crate::geometry::clip::ClipLine;
     use crate::geometry::segments::End;
     use crate::scene::GridSpec;
@@ -393,6 +379,51 @@ mod tests {
             let stored = t.data_texels[at as usize][0];
             let expected = if i == 1 || i == 8 { -1.0 } else { 0.0 };
             assert_eq!(stored, expected, "column {i}");
+        }
+    }
+
+    /// The pass this module's flags were first made by, kept as the reference: per entry of
+    /// the finished lists, the segment read back and tested against the entry's cell.
+    fn per_entry(
+        grid: &GridLayout,
+        segments: &[Segment],
+        shapes: &[ProfileShape],
+        lists: &CellLists,
+        eps: f64,
+    ) -> Vec<bool> {
+        let margin = MARGIN_EPSILONS * eps;
+        let mut near = Vec::with_capacity(lists.items.len());
+        for c in 0..grid.cell_count() {
+            let (i, j) = ((c % grid.nx as usize) as u32, (c / grid.nx as usize) as u32);
+            let (lo, hi) = grid.cell_bounds(i, j, margin);
+            for &k in lists.cell(c) {
+                let s = &segments[k as usize];
+                let shape = &shapes[s.profile];
+                near.push(
+                    end_spans(s, shape, margin).meet(s, lo, hi)
+                        && touches_an_end(s, shape, margin, lo, hi),
+                );
+            }
+        }
+        near
+    }
+
+    #[test]
+    fn the_rasterisations_flags_are_the_per_entry_passs() {
+        use crate::bake::golden::{brick_wall, polylines, scratches, surface};
+        let mesh = crate::scene::Mesh::Plane { size: DVec2::ONE };
+        for s in [
+            surface(scratches(5000, 21, 1.0), GridSpec::Auto),
+            surface(polylines(1500, 22), GridSpec::Fixed { nx: 97, ny: 61 }),
+            surface(polylines(300, 23), GridSpec::Fixed { nx: 400, ny: 400 }),
+            surface(brick_wall(10, 10), GridSpec::Auto),
+        ] {
+            let b = crate::BakedSurface::bake(&s, &mesh).expect("bakes");
+            let c = cells::rasterise(&b.grid, &b.segments, &b.shapes, b.epsilon);
+            let expected = per_entry(&b.grid, &b.segments, &b.shapes, &c.lists, b.epsilon);
+            assert_eq!(c.near_ends.len(), expected.len());
+            assert!(expected.iter().any(|&n| n) && expected.iter().any(|&n| !n));
+            assert!(c.near_ends == expected, "flags differ");
         }
     }
 }

@@ -98,8 +98,8 @@ impl BakedSurface {
             lists,
             flags,
             heights: cell_heights,
+            near_ends,
         } = cells::rasterise(&grid, &segments, &shapes, epsilon);
-        let near_ends = end_cells::near_end_entries(&grid, &segments, &shapes, &lists, epsilon);
         let slab = segments.iter().fold((0.0f64, 0.0f64), |(lo, hi), s| {
             let shape = &shapes[s.profile];
             (lo.min(shape.y_min), hi.max(shape.y_max))

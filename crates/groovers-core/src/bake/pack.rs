@@ -558,20 +558,13 @@ mod tests {
         ] {
             let baked = BakedSurface::bake(&s, &mesh).expect("bakes");
             let c = cells::rasterise(&baked.grid, &baked.segments, &baked.shapes, baked.epsilon);
-            let near = crate::bake::end_cells::near_end_entries(
-                &baked.grid,
-                &baked.segments,
-                &baked.shapes,
-                &c.lists,
-                baked.epsilon,
-            );
             let expected = reference::pack(
                 &s,
                 &baked.grid,
                 &baked.segments,
                 &baked.shapes,
                 &c.lists,
-                &near,
+                &c.near_ends,
                 &c.heights,
                 &c.flags,
                 baked.slab,

@@ -3,7 +3,9 @@
 //!
 //! The items are rasterised in chunks of consecutive items, each chunk keeping its spans by
 //! row; each row is then filled on its own by a counting sort over its cells, reading the chunks
-//! in order, so every list comes out ascending.
+//! in order, so every list comes out ascending. A listing span may carry a tag (one bit per
+//! entry, e.g. "this segment has an end near this cell"), decided by the rasteriser while the
+//! item is at hand and kept parallel to the entries.
 
 use super::grid::GridLayout;
 use rayon::prelude::*;
@@ -25,12 +27,24 @@ impl CellLists {
     }
 }
 
-/// Columns `lo..=hi` of one row, listing or marked by `item`.
+/// Columns `lo..=hi` of one row, listing or marked by `item`, with the entries' tag.
 #[derive(Debug, Clone, Copy)]
 struct Span {
     item: u32,
     lo: u32,
     hi: u32,
+    tag: bool,
+}
+
+/// What [`build`] makes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Built {
+    /// The per-cell lists.
+    pub lists: CellLists,
+    /// Per cell, whether any item marked it.
+    pub marks: Vec<bool>,
+    /// Per entry of `lists.items`, the tag of the span that listed it.
+    pub tags: Vec<bool>,
 }
 
 /// What a chunk of items reported: while rasterising, every span in one vector each (one
@@ -98,12 +112,18 @@ impl RowSpans {
     /// Lists `item` in columns `lo..=hi` of `row`. An item's spans must not overlap (each cell
     /// lists an item once), and items must report in ascending order.
     pub fn list(&mut self, item: usize, row: u32, lo: u32, hi: u32) {
+        self.list_tagged(item, row, lo, hi, false);
+    }
+
+    /// As [`RowSpans::list`], with every entry of the span tagged `tag`.
+    pub fn list_tagged(&mut self, item: usize, row: u32, lo: u32, hi: u32, tag: bool) {
         self.list.push((
             row,
             Span {
                 item: item as u32,
                 lo,
                 hi,
+                tag,
             },
         ));
     }
@@ -131,14 +151,14 @@ impl RowSpans {
 /// Items per chunk: large enough that the per-row vectors of a chunk are few beside its spans.
 const CHUNK: usize = 8192;
 
-/// The lists of `count` items over `grid`, and per cell whether any item marked it.
-/// `rasterise(k, spans)` reports item k's spans; it is called once per item, from several
-/// threads.
+/// The lists of `count` items over `grid`, per cell whether any item marked it, and per entry
+/// its tag. `rasterise(k, spans)` reports item k's spans; it is called once per item, from
+/// several threads.
 pub fn build(
     grid: &GridLayout,
     count: usize,
     rasterise: impl Fn(usize, &mut RowSpans) + Sync,
-) -> (CellLists, Vec<bool>) {
+) -> Built {
     let chunks: Vec<ByRow> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
@@ -165,24 +185,30 @@ pub fn build(
 
     // Disjoint per-row pieces of the outputs, so that rows fill in parallel.
     let mut items = vec![0u32; total];
+    let mut tags = vec![false; total];
     let mut offsets = vec![0u32; grid.cell_count() + 1];
     let mut marks = vec![false; grid.cell_count()];
     let mut rows = Vec::with_capacity(grid.ny as usize);
     {
-        let (mut items_rest, mut ends_rest, mut marks_rest) =
-            (&mut items[..], &mut offsets[1..], &mut marks[..]);
+        let (mut items_rest, mut tags_rest, mut ends_rest, mut marks_rest) = (
+            &mut items[..],
+            &mut tags[..],
+            &mut offsets[1..],
+            &mut marks[..],
+        );
         let mut base = 0usize;
         for (j, &n) in row_totals.iter().enumerate() {
             let (row_items, i_rest) = items_rest.split_at_mut(n);
+            let (row_tags, t_rest) = tags_rest.split_at_mut(n);
             let (row_ends, e_rest) = ends_rest.split_at_mut(nx);
             let (row_marks, m_rest) = marks_rest.split_at_mut(nx);
-            rows.push((j, base, row_items, row_ends, row_marks));
-            (items_rest, ends_rest, marks_rest) = (i_rest, e_rest, m_rest);
+            rows.push((j, base, row_items, row_tags, row_ends, row_marks));
+            (items_rest, tags_rest, ends_rest, marks_rest) = (i_rest, t_rest, e_rest, m_rest);
             base += n;
         }
     }
     rows.into_par_iter()
-        .for_each(|(j, base, row_items, row_ends, row_marks)| {
+        .for_each(|(j, base, row_items, row_tags, row_ends, row_marks)| {
             let mut cursor = vec![0u32; nx];
             for s in chunks.iter().flat_map(|c| c.list(j)) {
                 for i in s.lo..=s.hi {
@@ -198,7 +224,9 @@ pub fn build(
             }
             for s in chunks.iter().flat_map(|c| c.list(j)) {
                 for i in s.lo..=s.hi {
-                    row_items[cursor[i as usize] as usize] = s.item;
+                    let at = cursor[i as usize] as usize;
+                    row_items[at] = s.item;
+                    row_tags[at] = s.tag;
                     cursor[i as usize] += 1;
                 }
             }
@@ -206,5 +234,9 @@ pub fn build(
                 row_marks[lo as usize..=hi as usize].fill(true);
             }
         });
-    (CellLists { offsets, items }, marks)
+    Built {
+        lists: CellLists { offsets, items },
+        marks,
+        tags,
+    }
 }

@@ -104,10 +104,11 @@ impl StripIndex {
         let mean_width =
             (width / strips.len().max(1) as f64).max(extent.max_element() / MAX_AUTO_CELLS as f64);
         let grid = GridLayout::resolve(GridSpec::Auto, extent, Some(mean_width));
-        let (lists, _) = cell_lists::build(&grid, strips.len(), |k, spans| {
+        let lists = cell_lists::build(&grid, strips.len(), |k, spans| {
             let polygon = rect(&strips[k]).map(|p| p - lo);
             grid.polygon_spans(&polygon, 0.0, |j, a, b| spans.list(k, j, a, b));
-        });
+        })
+        .lists;
         let mut index = Self {
             origin: lo,
             grid,
