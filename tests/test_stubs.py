@@ -16,7 +16,8 @@ import groovers
 
 PACKAGE = pathlib.Path(groovers.__file__).parent
 MODULES = ["groovers", "groovers.errors", "groovers.scene", "groovers.frame", "groovers._render",
-           "groovers.maps", "groovers.cli", "groovers.fonts", "groovers.gltf"]
+           "groovers.maps", "groovers.cli", "groovers.fonts", "groovers.gltf",
+           "groovers._export"]
 
 
 @pytest.mark.parametrize("name", MODULES)

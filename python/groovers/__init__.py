@@ -43,6 +43,7 @@ from groovers.errors import (
 )
 from groovers.frame import AOVS, Frame
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, MAX_SUPERSAMPLING, adapter, info, render
+from groovers._export import Export, export
 from groovers.fonts import text
 from groovers.gltf import export_gltf
 from groovers.maps import Maps, bake_maps
@@ -77,6 +78,7 @@ __all__ = [
     "BakedSurface",
     "Camera",
     "DirectionalLight",
+    "Export",
     "Frame",
     "GrooversError",
     "Light",
@@ -98,6 +100,7 @@ __all__ = [
     "__version__",
     "adapter",
     "bake_maps",
+    "export",
     "export_gltf",
     "info",
     "render",

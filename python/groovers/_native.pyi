@@ -28,6 +28,8 @@ __all__ = [
     "normalize_scene",
     "check_antialias",
     "defaults",
+    "export",
+    "check_export_target",
     "Scene",
     "Surface",
     "encode_png",
@@ -63,6 +65,21 @@ def normalize_scene(scene_json: str, flatten: bool = False) -> str:
 def defaults() -> dict[str, dict[str, Any]]:
     """The defaults of scene v1 by object ("camera", "light", "material", "scene", "plane",
     "path", "surface", "render") and field, as the core applies them."""
+
+@type_check_only
+class ExportInfo(TypedDict):
+    files: list[tuple[str, int]]
+    seconds: float
+
+def export(scene: Scene, directory: str | os.PathLike[str], force: bool = False) -> ExportInfo:
+    """Write `scene`'s export (grid.bin, data.bin, groovers.wgsl, manifest.json) as the folder
+    `directory`, atomically; the target is checked before the bake. An existing folder must be
+    empty (FileExistsError) unless `force`, which replaces it; a missing parent folder is a
+    FileNotFoundError, a file in the way a NotADirectoryError."""
+
+def check_export_target(directory: str | os.PathLike[str], force: bool = False) -> None:
+    """Check that `directory` can receive an export, as `export` does before its bake
+    (FileExistsError, NotADirectoryError or FileNotFoundError otherwise)."""
 
 @final
 class Surface:

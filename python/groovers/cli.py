@@ -16,6 +16,7 @@ Usage::
                    [--missing {error,space}] [--quiet]
     groovers export-gltf SCENE.json -o ASSET.glb [--resolution N] [--name NAME]
                    [--ao-samples N] [--ao-distance D] [--quiet]
+    groovers export SCENE.json -o DIR [--force] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -33,6 +34,12 @@ See docs/maps.md.
 ``export-gltf`` writes the scene's plane as a glTF 2.0 asset (``.glb``, or a self-contained
 ``.gltf``): a quad with UVs and tangents whose PBR material has the baked base colour, normal and
 occlusion maps embedded as PNGs (:func:`groovers.export_gltf`; docs/gltf.md).
+
+``export`` writes the technique itself for an engine: DIR/grid.bin and DIR/data.bin (the baked
+textures' texels, lossless), DIR/groovers.wgsl (the one-pass shader as one module) and
+DIR/manifest.json (versions, checksums, extents, the binding interface, the scene's view)
+(:func:`groovers.export`; docs/export.md). DIR is written atomically and must not exist or be
+empty, unless --force replaces it.
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -67,6 +74,7 @@ from groovers import _native
 from groovers._progress import Progress
 from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
+from groovers._export import export
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.gltf import GLTF_EXTENSIONS, gltf_document, write_gltf
 from groovers.maps import (
@@ -357,6 +365,7 @@ def _parser() -> argparse.ArgumentParser:
     _import_svg_parser(commands)
     _text_parser(commands)
     _export_gltf_parser(commands)
+    _export_parser(commands)
 
     return parser
 
@@ -468,6 +477,26 @@ def _export_gltf_parser(commands: Any) -> None:
                    "name without .json)")
     _occlusion_arguments(g, zero="no occlusion texture")
     _quiet(g)
+
+
+def _export_parser(commands: Any) -> None:
+    """The ``export`` subcommand's arguments."""
+    e = _epilog(commands.add_parser(
+        "export",
+        help="write the baked textures, the WGSL shader and a manifest for an engine",
+        description="Bake SCENE.json and write, into the new folder DIR, grid.bin and data.bin "
+        "(the grid and data textures' texels as uploaded, little-endian), groovers.wgsl (the "
+        "one-pass renderer as one WGSL module, its header saying what to bind) and "
+        "manifest.json (format versions, each file's size and SHA-256, the extents, the binding "
+        "interface with byte offsets, the draw call, the scene's camera, lights and render "
+        "settings): docs/export.md. The folder is written atomically.",
+    ))
+    e.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    e.add_argument("-o", "--output", metavar="DIR", required=True,
+                   help="the folder to write (it must not exist, or be empty)")
+    e.add_argument("--force", action="store_true",
+                   help="replace DIR if it exists, and everything in it")
+    _quiet(e)
 
 
 def _check_file_output(path: str) -> None:
@@ -766,6 +795,39 @@ def _export_gltf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_export_folder(folder: str, force: bool) -> None:
+    """Raise a _Failure (exit 2) unless an export can be written as `folder`: the core's rules
+    (absent, or an empty folder, or any folder with --force; its parent exists), and the parent,
+    where the export is staged, writable."""
+    try:
+        _native.check_export_target(folder, force)
+    except OSError as e:
+        raise _Failure(str(e).replace("force=True / --force", "--force"), 2) from None
+    parent = os.path.dirname(os.path.abspath(folder))
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise _Failure(f"cannot export to {folder}: the folder {parent} is not writable", 2)
+
+
+def _export(args: argparse.Namespace) -> int:
+    _check_export_folder(args.output, args.force)
+    with _progress(args, 2) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("baking and writing"):
+            try:
+                done = export(scene, args.output, force=args.force)
+            except OSError as e:
+                raise _Failure(str(e), 1) from None
+            except SceneError as e:
+                raise _Failure(f"{args.scene}: {e}", 2) from None
+            except GrooversError as e:
+                raise _Failure(f"exporting failed: {e}", 1) from None
+    _say(args, f"exported {args.scene} in {done.seconds:.3g} s")
+    for path, size in zip(done.paths(), done.files.values()):
+        _say(args, f"wrote {path}: {_bytes(size)}")
+    return 0
+
+
 def _svg_profiles(args: argparse.Namespace) -> Profile | dict[str, Profile]:
     """The profile (or table) that --profile / --profiles give, or the default V-groove."""
     if args.profiles is None:
@@ -921,6 +983,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _text(args)
         if args.command == "export-gltf":
             return _export_gltf(args)
+        if args.command == "export":
+            return _export(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))

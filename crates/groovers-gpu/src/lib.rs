@@ -5,10 +5,11 @@
 //! fragment shader ray-trace the features per pixel (paper §4) and reads the requested AOVs
 //! back. [`frame`] is what every pipeline's frame is built from (layouts, pipelines, targets,
 //! the frame loop, readback), [`shaders`] the surface renderer's WGSL, [`wgsl`] the WGSL every
-//! shader shares; the comparison baselines (crate `groovers-baselines`) are built on both.
+//! shader shares, [`export`] the technique written out for other engines; the comparison baselines (crate `groovers-baselines`) are built on both.
 
 mod context;
 mod error;
+pub mod export;
 pub mod frame;
 mod render;
 pub mod shaders;

@@ -8,7 +8,7 @@
 mod naga_support;
 
 use groovers_gpu::uniforms::{FrameUniform, LightUniform};
-use groovers_gpu::{shaders, wgsl};
+use groovers_gpu::{export, shaders, wgsl};
 use naga_support::{struct_size, validate};
 
 /// The shared code as a shader of its own: limits, frame and its standard bindings, lighting.
@@ -18,7 +18,11 @@ fn shared() -> String {
 
 #[test]
 fn every_shader_validates() {
-    for (what, source) in shaders::all().into_iter().chain([("shared", shared())]) {
+    let exported = ("exported groovers.wgsl", export::module_source());
+    for (what, source) in shaders::all()
+        .into_iter()
+        .chain([("shared", shared()), exported])
+    {
         if let Err(e) = validate(&source) {
             panic!("{what} does not validate:\n{e}");
         }
@@ -31,6 +35,7 @@ fn frame_uniform_matches_the_shader_layout() {
         shaders::first_pass(),
         shaders::trace_pass(),
         shaders::full_pass(),
+        export::module_source(),
         shared(),
     ] {
         assert_eq!(

@@ -6,6 +6,7 @@
 
 use groovers_core::SceneError as CoreSceneError;
 use groovers_gpu::GpuError;
+use groovers_gpu::export::ExportError;
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -100,4 +101,21 @@ pub fn from_gpu(py: Python<'_>, e: &GpuError) -> PyErr {
 /// A `GrooversError` with `message` (failures that are neither the scene's nor the GPU's).
 pub fn groovers_error(py: Python<'_>, message: impl Into<String>) -> PyErr {
     PyErr::from_type(get(py, &GROOVERS_ERROR), message.into())
+}
+
+/// The Python exception for an export error: the OS's kinds for the target folder's
+/// problems (`FileExistsError` for a non-empty one, `NotADirectoryError`,
+/// `FileNotFoundError`), `OSError` for a failed write, `GrooversError` otherwise.
+pub fn from_export(py: Python<'_>, e: &ExportError) -> PyErr {
+    use pyo3::exceptions::{
+        PyFileExistsError, PyFileNotFoundError, PyNotADirectoryError, PyOSError,
+    };
+    let message = e.to_string();
+    match e {
+        ExportError::NotEmpty(_) => PyFileExistsError::new_err(message),
+        ExportError::NotAFolder(_) => PyNotADirectoryError::new_err(message),
+        ExportError::NoParent(_) => PyFileNotFoundError::new_err(message),
+        ExportError::Io { .. } => PyOSError::new_err(message),
+        ExportError::Shader(_) => groovers_error(py, message),
+    }
 }

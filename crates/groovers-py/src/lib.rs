@@ -6,6 +6,7 @@
 mod baselines;
 mod defaults;
 mod errors;
+mod export;
 mod images;
 mod maps;
 mod plain;
@@ -47,6 +48,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
     maps::register(m)?;
     m.add_function(wrap_pyfunction!(defaults::defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(export::export, m)?)?;
+    m.add_function(wrap_pyfunction!(export::check_export_target, m)?)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<scene::Surface>()?;
     m.add_class::<surface::BakedSurface>()?;

@@ -1,6 +1,7 @@
 //! `BakedSurface`: a scene's surface baked into the grid and data textures.
 
 use crate::errors;
+use groovers_core::bake::pack;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
@@ -91,18 +92,23 @@ impl BakedSurface {
             };
         d.set_item(
             "grid_texture",
-            texture(b.grid.nx, b.grid.ny, "rgba32uint", b.grid_bytes())?,
+            texture(
+                b.grid.nx,
+                b.grid.ny,
+                pack::GRID_TEXTURE_FORMAT,
+                b.grid_bytes(),
+            )?,
         )?;
         d.set_item(
             "data_texture",
             texture(
                 b.textures.data_width,
                 b.textures.data_height,
-                "rgba32float",
+                pack::DATA_TEXTURE_FORMAT,
                 b.data_bytes(),
             )?,
         )?;
-        d.set_item("format_version", groovers_core::bake::pack::FORMAT_VERSION)?;
+        d.set_item("format_version", pack::FORMAT_VERSION)?;
         d.set_item("bake_seconds", b.stats.seconds)?;
         d.set_item("slab", [b.slab.0, b.slab.1])?;
         Ok(d)

@@ -16,6 +16,12 @@ pub const FORMAT_VERSION: u32 = 4;
 /// an integer division (which a CPU rasteriser such as lavapipe does lane by lane).
 pub const DATA_TEXTURE_WIDTH: u32 = 4096;
 
+/// The grid texture's format, as WebGPU (and wgpu's serde form) names it: four u32 a cell.
+pub const GRID_TEXTURE_FORMAT: &str = "rgba32uint";
+
+/// The data texture's format, as WebGPU names it: four f32 a texel.
+pub const DATA_TEXTURE_FORMAT: &str = "rgba32float";
+
 /// Texels per segment record.
 pub const SEGMENT_TEXELS: u32 = 4;
 
@@ -60,6 +66,27 @@ pub struct PackedTextures {
     pub data_width: u32,
     /// Height of the data texture.
     pub data_height: u32,
+}
+
+impl PackedTextures {
+    /// The grid texture's bytes exactly as they are uploaded: texels row-major from v = 0,
+    /// each channel little-endian (explicitly, so an export reads the same on any host).
+    pub fn grid_bytes_le(&self) -> Vec<u8> {
+        self.grid_texels
+            .iter()
+            .flatten()
+            .flat_map(|c| c.to_le_bytes())
+            .collect()
+    }
+
+    /// The data texture's bytes exactly as they are uploaded (as [`Self::grid_bytes_le`]).
+    pub fn data_bytes_le(&self) -> Vec<u8> {
+        self.data_texels
+            .iter()
+            .flatten()
+            .flat_map(|c| c.to_le_bytes())
+            .collect()
+    }
 }
 
 /// Why a surface cannot be packed.

@@ -1,0 +1,112 @@
+//! The technique exported for engines that do not use groovers (docs/export.md): a folder with
+//! the baked textures' bytes exactly as groovers uploads them (`grid.bin`, `data.bin`), the
+//! one-pass renderer as one WGSL module (`groovers.wgsl`, [`module`]) and `manifest.json`
+//! ([`manifest`]): versions, checksums, extents, the binding interface as naga reads it from
+//! the module ([`interface`]), the draw call and the scene's view. Written atomically
+//! ([`write`]).
+
+pub mod interface;
+pub mod manifest;
+pub mod module;
+pub mod write;
+
+use groovers_core::BakedSurface;
+use groovers_core::scene::View;
+use std::path::{Path, PathBuf};
+
+pub use module::module_source;
+pub use write::check_target;
+
+/// Version of the manifest's layout (its `groovers_export` key); bump on any change to it.
+pub const MANIFEST_VERSION: u32 = 1;
+/// The grid texture's file.
+pub const GRID_FILE: &str = "grid.bin";
+/// The data texture's file.
+pub const DATA_FILE: &str = "data.bin";
+/// The shader's file.
+pub const SHADER_FILE: &str = "groovers.wgsl";
+/// The manifest's file.
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+/// Why an export failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// The target exists and is not a folder.
+    #[error("cannot export to {0}: it exists and is not a folder")]
+    NotAFolder(PathBuf),
+    /// The target is a folder with something in it (and replacing it was not asked for).
+    #[error(
+        "cannot export to {0}: the folder is not empty (give force=True / --force to replace it)"
+    )]
+    NotEmpty(PathBuf),
+    /// The target's parent folder does not exist.
+    #[error("cannot export to a folder in {0}: no such folder")]
+    NoParent(PathBuf),
+    /// Reading or writing a file failed.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// What the OS said.
+        source: std::io::Error,
+    },
+    /// The exported module does not validate (a bug, never the user's input).
+    #[error("the exported shader does not validate: {0}")]
+    Shader(String),
+}
+
+impl ExportError {
+    fn io(path: &Path, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// A file the export wrote: its name in the folder and its size in bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ExportedFile {
+    /// File name inside the export folder.
+    pub name: &'static str,
+    /// Size in bytes.
+    pub bytes: usize,
+}
+
+/// Exports `baked`, seen through `view`, as the folder `dir` (atomically; an existing folder
+/// must be empty unless `force`, which replaces it). Returns the files written, in the order
+/// docs/export.md lists them.
+pub fn export(
+    baked: &BakedSurface,
+    view: &View,
+    dir: &Path,
+    force: bool,
+) -> Result<Vec<ExportedFile>, ExportError> {
+    let grid = baked.textures.grid_bytes_le();
+    let data = baked.textures.data_bytes_le();
+    let shader = module_source();
+    let reflected = interface::Reflected::new(&shader).map_err(ExportError::Shader)?;
+    let contents = manifest::Contents {
+        grid: &grid,
+        data: &data,
+        shader: &shader,
+    };
+    let mut manifest =
+        serde_json::to_string_pretty(&manifest::manifest(baked, view, &contents, &reflected))
+            .expect("a JSON value always serialises");
+    manifest.push('\n');
+    let files: [(&'static str, &[u8]); 4] = [
+        (GRID_FILE, &grid),
+        (DATA_FILE, &data),
+        (SHADER_FILE, shader.as_bytes()),
+        (MANIFEST_FILE, manifest.as_bytes()),
+    ];
+    write::write_folder(dir, &files, force)?;
+    Ok(files
+        .iter()
+        .map(|(name, bytes)| ExportedFile {
+            name,
+            bytes: bytes.len(),
+        })
+        .collect())
+}
