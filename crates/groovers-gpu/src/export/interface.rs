@@ -216,7 +216,7 @@ mod tests {
 
     #[test]
     fn the_exported_module_binds_seven_resources_in_group_0() {
-        let r = Reflected::new(&crate::export::module_source()).unwrap();
+        let r = Reflected::new(&crate::export::module::module_source()).unwrap();
         let names: Vec<(u64, u64, String)> = r
             .bindings()
             .iter()
@@ -249,7 +249,7 @@ mod tests {
 
     #[test]
     fn the_frame_struct_has_the_host_uniform_size() {
-        let r = Reflected::new(&crate::export::module_source()).unwrap();
+        let r = Reflected::new(&crate::export::module::module_source()).unwrap();
         let structs = r.uniform_structs();
         assert_eq!(
             structs["Frame"]["size"].as_u64().unwrap() as usize,

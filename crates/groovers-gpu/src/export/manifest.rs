@@ -1,8 +1,8 @@
 //! `manifest.json`: what an engine needs to load the export without groovers (docs/export.md).
 
 use super::interface::Reflected;
+use super::layout::{DATA_FILE, GRID_FILE, MANIFEST_VERSION, SHADER_FILE};
 use super::module::{FRAGMENT_ENTRY, PROXY_VERTICES, VERTEX_ENTRY};
-use super::{DATA_FILE, GRID_FILE, MANIFEST_VERSION, SHADER_FILE};
 use crate::frame::COLOR_FORMAT;
 use groovers_core::BakedSurface;
 use groovers_core::bake::pack::{DATA_TEXTURE_FORMAT, FORMAT_VERSION, GRID_TEXTURE_FORMAT};

@@ -5,64 +5,21 @@
 //! the module ([`interface`]), the draw call and the scene's view. Written atomically
 //! ([`write`]).
 
+mod error;
 pub mod interface;
+mod layout;
 pub mod manifest;
 pub mod module;
 pub mod write;
 
 use groovers_core::BakedSurface;
 use groovers_core::scene::View;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+pub use error::ExportError;
+pub use layout::{DATA_FILE, GRID_FILE, MANIFEST_FILE, MANIFEST_VERSION, SHADER_FILE};
 pub use module::module_source;
 pub use write::check_target;
-
-/// Version of the manifest's layout (its `groovers_export` key); bump on any change to it.
-pub const MANIFEST_VERSION: u32 = 1;
-/// The grid texture's file.
-pub const GRID_FILE: &str = "grid.bin";
-/// The data texture's file.
-pub const DATA_FILE: &str = "data.bin";
-/// The shader's file.
-pub const SHADER_FILE: &str = "groovers.wgsl";
-/// The manifest's file.
-pub const MANIFEST_FILE: &str = "manifest.json";
-
-/// Why an export failed.
-#[derive(Debug, thiserror::Error)]
-pub enum ExportError {
-    /// The target exists and is not a folder.
-    #[error("cannot export to {0}: it exists and is not a folder")]
-    NotAFolder(PathBuf),
-    /// The target is a folder with something in it (and replacing it was not asked for).
-    #[error(
-        "cannot export to {0}: the folder is not empty (give force=True / --force to replace it)"
-    )]
-    NotEmpty(PathBuf),
-    /// The target's parent folder does not exist.
-    #[error("cannot export to a folder in {0}: no such folder")]
-    NoParent(PathBuf),
-    /// Reading or writing a file failed.
-    #[error("cannot write {path}: {source}")]
-    Io {
-        /// The file or folder.
-        path: PathBuf,
-        /// What the OS said.
-        source: std::io::Error,
-    },
-    /// The exported module does not validate (a bug, never the user's input).
-    #[error("the exported shader does not validate: {0}")]
-    Shader(String),
-}
-
-impl ExportError {
-    fn io(path: &Path, source: std::io::Error) -> Self {
-        Self::Io {
-            path: path.into(),
-            source,
-        }
-    }
-}
 
 /// A file the export wrote: its name in the folder and its size in bytes.
 #[derive(Debug, Clone, PartialEq, Eq)]

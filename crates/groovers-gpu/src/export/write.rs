@@ -2,7 +2,7 @@
 //! the target, which is renamed into place only once all are written and synced, so a reader
 //! (or a crash) never sees a half-written export.
 
-use super::ExportError;
+use super::error::ExportError;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
