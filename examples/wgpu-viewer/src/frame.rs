@@ -15,24 +15,19 @@ struct Writer<'a> {
 }
 
 impl Writer<'_> {
-    /// The byte offset of `field` in struct `name`.
-    fn offset(&self, name: &str, field: &str) -> Result<usize, String> {
+    /// `key` ("offset" or "size", in bytes) of `field` in struct `name`.
+    fn field(&self, name: &str, field: &str, key: &str) -> Result<usize, String> {
         self.structs[name]["fields"]
             .as_array()
             .and_then(|fields| fields.iter().find(|f| f["name"] == field))
-            .and_then(|f| f["offset"].as_u64())
+            .and_then(|f| f[key].as_u64())
             .map(|o| o as usize)
             .ok_or(format!("manifest.json: struct {name} has no field {field}"))
     }
 
-    /// The byte size of `field` in struct `name`.
-    fn size(&self, name: &str, field: &str) -> Result<usize, String> {
-        self.structs[name]["fields"]
-            .as_array()
-            .and_then(|fields| fields.iter().find(|f| f["name"] == field))
-            .and_then(|f| f["size"].as_u64())
-            .map(|o| o as usize)
-            .ok_or(format!("manifest.json: struct {name} has no field {field}"))
+    /// The byte offset of `field` in struct `name`.
+    fn offset(&self, name: &str, field: &str) -> Result<usize, String> {
+        self.field(name, field, "offset")
     }
 
     /// Writes `words` (f32 or u32 bit patterns, little-endian as WGSL's host layout is on
@@ -211,7 +206,7 @@ pub fn frame_uniform(manifest: &Value, width: u32, height: u32) -> Result<Vec<u8
         .as_u64()
         .ok_or("manifest.json: shader.structs.Light.size is missing")?
         as usize;
-    let capacity = w.size("Frame", "lights")? / light_size;
+    let capacity = w.field("Frame", "lights", "size")? / light_size;
     if lights.len() > capacity {
         return Err(format!(
             "the view has {} lights, the shader takes {capacity}",
