@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs the whole test suite: the Rust tests (core, shader validation with naga, GPU crate) and
-# pytest (API, validation, CLI, renders against the ground-truth tracer). Run scripts/setup.sh
+# Runs the whole test suite: the Rust tests (core, shader validation with naga, GPU crate, the
+# wgpu-viewer example) and pytest (API, validation, CLI, renders against the ground-truth
+# tracer). `cargo test` comes first: it builds target/debug/wgpu-viewer, which
+# tests/test_export.py runs on exported scenes. Run scripts/setup.sh
 # first. Set GROOVERS_REQUIRE_GPU=1 to make render tests fail, not skip, without a GPU adapter.
 set -euo pipefail
 cd "$(dirname "$0")/.."
