@@ -35,10 +35,10 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust
 # The runtime dependencies and the test extra of pyproject.toml (tests/test_packaging.py checks
 # that this list keeps up with it).
 .venv/bin/python -m pip install -q "maturin>=1.9.4,<2" "numpy>=1.24" "svgelements>=1.9" "tqdm>=4.66" \
-    "Hershey-Fonts>=2.1" "fonttools>=4.40" "pygltflib>=1.16" \
+    "Hershey-Fonts>=2.1" "fonttools>=4.40" "pygltflib>=1.16" "manifold3d>=3.0" \
     "pytest>=8" "mypy>=1.10" "pillow>=10" "OpenEXR>=3.2" "ipykernel>=6.29" "nbformat>=5.10" \
     "nbclient>=0.10" "hypothesis>=6.100" "jsonschema>=4.18" \
-    "pypng>=0.20220715" "trimesh>=4.0"
+    "pypng>=0.20220715" "trimesh>=4.0" "rtree>=1.0"
 # In place (the extension lands in python/groovers/), so the tests run against this checkout.
 # The `baselines` feature adds the comparison baselines (crates/groovers-baselines) as
 # groovers._native._baselines, for benches/frame.py and tests/test_baselines.py; a plain build

@@ -46,6 +46,7 @@ from groovers._render import BACKENDS, MAX_IMAGE_SIZE, MAX_SUPERSAMPLING, adapte
 from groovers.fonts import text
 from groovers.gltf import export_gltf
 from groovers.maps import Maps, bake_maps
+from groovers.mesh_export import ExactMesh, exact_mesh, export_mesh
 from groovers.scene import (
     SCENE_VERSION,
     Camera,
@@ -77,6 +78,7 @@ __all__ = [
     "BakedSurface",
     "Camera",
     "DirectionalLight",
+    "ExactMesh",
     "Frame",
     "GrooversError",
     "Light",
@@ -98,7 +100,9 @@ __all__ = [
     "__version__",
     "adapter",
     "bake_maps",
+    "exact_mesh",
     "export_gltf",
+    "export_mesh",
     "info",
     "render",
     "text",

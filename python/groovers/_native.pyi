@@ -146,6 +146,14 @@ class BakedSurface:
     def bake_seconds(self) -> float:
         """Seconds the bake took."""
     def info(self) -> _SurfaceInfo: ...
+    def geometry(self) -> dict[str, Any]:
+        """The resolved geometry of the bake, for exact meshes: "segments" (numpy arrays, one
+        row a segment: a, b, dir, left, length, path, profile, material, start_kind/end_kind
+        (0 free round, 1 free butt, 2 mitre, 3 intersected), start_by/end_by (the segment an
+        intersected end stops at, else -1), start_clip/end_clip ([nx, ny, offset]: the segment
+        keeps n·X >= offset), scale (perturbed factors, NaN where none)), "profiles" (points,
+        opening intervals, facet materials), "materials" (name, diffuse), "base_material",
+        "slab", "epsilon" and "extent"."""
 
 @type_check_only
 class _Maps(TypedDict, total=False):

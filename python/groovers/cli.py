@@ -16,6 +16,7 @@ Usage::
                    [--missing {error,space}] [--quiet]
     groovers export-gltf SCENE.json -o ASSET.glb [--resolution N] [--name NAME]
                    [--ao-samples N] [--ao-distance D] [--quiet]
+    groovers export-mesh SCENE.json -o DETAIL.glb [--tolerance T] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -33,6 +34,11 @@ See docs/maps.md.
 ``export-gltf`` writes the scene's plane as a glTF 2.0 asset (``.glb``, or a self-contained
 ``.gltf``): a quad with UVs and tangents whose PBR material has the baked base colour, normal and
 occlusion maps embedded as PNGs (:func:`groovers.export_gltf`; docs/gltf.md).
+
+``export-mesh`` writes the exact solid of the plane with every feature cut in or added on, as a
+closed triangle mesh (``.glb`` with one primitive per material, ``.obj``, or ``.ply`` with face
+colours), round caps tessellated within --tolerance (:func:`groovers.export_mesh`;
+docs/export-mesh.md).
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -69,6 +75,8 @@ from groovers.errors import GrooversError, NoAdapterError, SceneError
 from groovers.frame import AOVS
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.gltf import GLTF_EXTENSIONS, gltf_document, write_gltf
+from groovers.mesh_export import DEFAULT_TOLERANCE as DEFAULT_MESH_TOLERANCE
+from groovers.mesh_export import MESH_EXTENSIONS, exact_mesh, write_mesh
 from groovers.maps import (
     DEFAULT_AO_SAMPLES,
     MAP_KINDS,
@@ -208,6 +216,14 @@ def _gltf_output(path: str) -> str:
     """``export-gltf -o``: a .glb or .gltf file."""
     if os.path.splitext(path)[1].lower() not in GLTF_EXTENSIONS:
         raise argparse.ArgumentTypeError(f"{path!r}: write the asset to a .glb or .gltf file")
+    return path
+
+
+def _mesh_output(path: str) -> str:
+    """``export-mesh -o``: a .glb, .obj or .ply file."""
+    if os.path.splitext(path)[1].lower() not in MESH_EXTENSIONS:
+        raise argparse.ArgumentTypeError(
+            f"{path!r}: write the mesh to a {', '.join(MESH_EXTENSIONS)} file")
     return path
 
 
@@ -357,6 +373,7 @@ def _parser() -> argparse.ArgumentParser:
     _import_svg_parser(commands)
     _text_parser(commands)
     _export_gltf_parser(commands)
+    _export_mesh_parser(commands)
 
     return parser
 
@@ -468,6 +485,25 @@ def _export_gltf_parser(commands: Any) -> None:
                    "name without .json)")
     _occlusion_arguments(g, zero="no occlusion texture")
     _quiet(g)
+
+
+def _export_mesh_parser(commands: Any) -> None:
+    """The ``export-mesh`` subcommand's arguments."""
+    m = _epilog(commands.add_parser(
+        "export-mesh",
+        help="write the exact mesh of the plane and its features (.glb, .obj or .ply)",
+        description="Build the exact solid of SCENE.json's plane with every feature cut in or "
+        "added on (swept profiles and booleans) and write it as a closed triangle mesh: .glb "
+        "(Y up, one primitive per material), .obj (z up, geometry) or .ply (z up, face "
+        "colours). Plane meshes only (docs/export-mesh.md).",
+    ))
+    m.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    m.add_argument("-o", "--output", type=_mesh_output, metavar="DETAIL.glb", required=True,
+                   help="the file to write: .glb, .obj or .ply")
+    m.add_argument("--tolerance", type=_positive, default=DEFAULT_MESH_TOLERANCE, metavar="T",
+                   help="largest distance between a round cap's facets and the true surface, "
+                   f"texture units (default: {DEFAULT_MESH_TOLERANCE:g})")
+    _quiet(m)
 
 
 def _check_file_output(path: str) -> None:
@@ -766,6 +802,27 @@ def _export_gltf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export_mesh(args: argparse.Namespace) -> int:
+    _check_outputs([args.output])
+    with _progress(args, 3) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("building the mesh"):
+            try:
+                mesh = exact_mesh(scene, args.tolerance)
+            except ValueError as e:  # not a plane, a perturbed path
+                raise _Failure(f"{args.scene}: {e}", 2) from None
+        with progress.stage("writing"):
+            try:
+                write_mesh(mesh, args.output)
+            except OSError as e:
+                raise _Failure(f"cannot write {args.output}: {e.strerror or e}", 1) from None
+    used = len(set(mesh.face_material.tolist()))
+    _say(args, f"wrote {args.output} ({len(mesh.faces)} triangles, {len(mesh.vertices)} "
+         f"vertices, {used} materials; caps within {args.tolerance:g})")
+    return 0
+
+
 def _svg_profiles(args: argparse.Namespace) -> Profile | dict[str, Profile]:
     """The profile (or table) that --profile / --profiles give, or the default V-groove."""
     if args.profiles is None:
@@ -921,6 +978,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _text(args)
         if args.command == "export-gltf":
             return _export_gltf(args)
+        if args.command == "export-mesh":
+            return _export_mesh(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))

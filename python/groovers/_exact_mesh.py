@@ -1,0 +1,520 @@
+"""The exact solid of a plane's surface detail as a closed triangle mesh (docs/export-mesh.md).
+
+DESIGN §3 reads the surface as a CSG expression over the baked segments:
+
+    solid = ((base slab ∪ ⋃ ADD_s) − ⋃ SUB_s) ∩ the plane's column
+
+where, in segment s's cross-section (x lateral, positive left; y height), ADD_s = R ∩ {y > 0}
+and SUB_s = (R ∩ {y < 0}) ∪ ((opening × [0, top]) \\ R), the groove's wedge reaching above every
+feature. Each segment's regions are swept along it between its two end lines exactly as the
+bake resolved them (mitre bisectors, T-junction centrelines, butt lines: the segments come from
+Rust, ``BakedSurface.geometry()``, so no end rule is decided here), and past a free round end
+each half of the cross-section (x ≥ 0, x < 0) is revolved a quarter turn about the vertical axis
+through the endpoint, tessellated within the asked tolerance. manifold3d does the booleans.
+
+Every triangle carries a face id, kept through manifold3d's booleans, that says which surface it
+lies on, so the mesh carries DESIGN §3's materials ("Which surface is seen").
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Final
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import manifold3d  # type: ignore[import-not-found,unused-ignore]  # no py.typed
+
+__all__ = ["DEFAULT_TOLERANCE", "ExactMesh", "build", "cap_steps"]
+
+#: Default largest distance, in texture units, between a round cap's tessellation and the true
+#: revolved surface (every other face is exact: planes, up to floating point).
+DEFAULT_TOLERANCE: Final = 1e-4
+
+#: End kinds as ``BakedSurface.geometry()`` codes them (0 free round, 1 free butt, 2 mitre,
+#: 3 intersected).
+_ROUND: Final = 0
+
+#: Contour edge kinds besides a profile edge's index k ≥ 0: the line y = 0, a wedge wall, the
+#: wedge's top.
+_K_BASE, _K_WEDGE, _K_TOP = -1, -2, -3
+
+#: A face label that is not a material: the wall a groove's wedge cuts through another feature's
+#: ridge, which takes the cut feature's material (DESIGN §3, "this rule comes first"; resolved
+#: after the booleans, when it is known which ridge the wall lies in).
+_WEDGE: Final = -1
+
+Array = npt.NDArray[np.float64]
+Ints = npt.NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class ExactMesh:
+    """A closed, oriented triangle mesh of a surface's solid, in texture space (u, v, h).
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+        Positions (u, v, h): on a plane, world x, y, z.
+    faces : (m, 3) int64
+        Triangles, counter-clockwise seen from outside the solid.
+    face_material : (m,) int64
+        Per triangle, the index of its material in `materials`.
+    materials : list of (name, (r, g, b))
+        The scene's materials in file order, with their linear diffuse colour.
+    bounds : (float, float)
+        The solid's lowest and highest h: the base slab's bottom and the top of the highest
+        feature (0 where nothing rises above the base).
+    """
+
+    vertices: Array
+    faces: Ints
+    face_material: Ints
+    materials: list[tuple[str, tuple[float, float, float]]]
+    bounds: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class _Section:
+    """A region of a cross-section: contours (counter-clockwise outlines, clockwise holes),
+    per contour edge its kind (a profile edge index, or a ``_K_*`` code), and a triangulation
+    (indices into the contours' points, concatenated)."""
+
+    contours: list[Array]
+    kinds: list[Ints]
+    triangles: Ints
+
+    def points(self) -> Array:
+        return np.concatenate(self.contours)
+
+
+def _cross_section(contours: list[Array]) -> manifold3d.CrossSection:
+    import manifold3d as m3
+
+    return m3.CrossSection(contours)
+
+
+def _edge_distance(mid: Array, a: Array, b: Array) -> Array:
+    """(m, k) distances of the points `mid` to the segments a[k] → b[k]."""
+    e = b - a
+    t = np.einsum("mkj,kj->mk", mid[:, None, :] - a[None], e) / np.maximum(
+        np.einsum("kj,kj->k", e, e), 1e-300
+    )
+    foot = a[None] + np.clip(t, 0.0, 1.0)[..., None] * e[None]
+    return np.asarray(np.linalg.norm(mid[:, None, :] - foot, axis=-1))
+
+
+def _midpoints(c: Array) -> Array:
+    return 0.5 * (c + np.roll(c, -1, axis=0))
+
+
+def _section(cs: manifold3d.CrossSection, kind_of: Callable[[Array], Ints]) -> _Section | None:
+    """A CrossSection as a section, each edge's kind from its midpoint."""
+    import manifold3d as m3
+
+    if cs.is_empty():
+        return None
+    contours = [np.asarray(c, dtype=np.float64) for c in cs.to_polygons()]
+    kinds = [kind_of(_midpoints(c)) for c in contours]
+    triangles = np.asarray(m3.triangulate(contours), dtype=np.int64).reshape(-1, 3)
+    return _Section(contours, kinds, triangles)
+
+
+def _profile_sections(
+    points: Array, opening: list[tuple[float, float]], top: float, bottom: float, scale: float
+) -> tuple[_Section | None, _Section | None]:
+    """A profile's ADD and SUB regions (None where empty), each edge labelled with what it lies
+    on: a profile edge, y = 0, a wedge wall or the wedge's top."""
+    import manifold3d as m3
+
+    # R is a simple polygon (a profile must not cross itself), so even-odd is non-zero once it
+    # runs counter-clockwise, as CrossSection's positive fill wants.
+    x, y = points[:, 0], points[:, 1]
+    area = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    r = _cross_section([points if area > 0 else points[::-1]])
+    lo, width = float(x.min()) - scale, float(np.ptp(x)) + 2 * scale
+    above = m3.CrossSection.square((width, top)).translate((lo, 0.0))
+    below = m3.CrossSection.square((width, -bottom)).translate((lo, bottom))
+    wedge = m3.CrossSection()
+    for a, b in opening:
+        wedge = wedge + m3.CrossSection.square((b - a, top)).translate((a, 0.0))
+    # Clipper2 (CrossSection's booleans) rounds to a fixed grid of about 1e-8 of the
+    # coordinates: edges are matched to what they came from within a few of its steps.
+    tol = 1e-7 * scale
+
+    def kind_of(mid: Array) -> Ints:
+        d = _edge_distance(mid, points[:-1], points[1:])
+        k = np.argmin(d, axis=1)
+        kind = np.where(d[np.arange(len(mid)), k] < tol, k, _K_WEDGE)
+        kind = np.where((kind < 0) & (np.abs(mid[:, 1]) < tol), _K_BASE, kind)
+        kind = np.where((kind < 0) & (np.abs(mid[:, 1] - top) < tol), _K_TOP, kind)
+        return kind.astype(np.int64)
+
+    return _section(r ^ above, kind_of), _section((r ^ below) + (wedge - r), kind_of)
+
+
+def _restrict(section: _Section, keep: manifold3d.CrossSection, mirror: bool) -> _Section | None:
+    """`section` (mirrored x → −x first when `mirror`) ∩ `keep`; each edge keeps the kind of
+    the nearest edge it came from (edges the clip makes take their neighbour's: they lie on
+    a revolve's axis or where two end lines cross, and show nothing)."""
+    contours, kinds = section.contours, section.kinds
+    if mirror:
+        # Mirroring reverses orientation: reverse the points back; edge j of the reversed
+        # contour is edge n − 2 − j of the original.
+        contours = [(c * [-1.0, 1.0])[::-1] for c in contours]
+        kinds = [np.roll(k[::-1], -1) for k in kinds]
+    a = np.concatenate(contours)
+    b = np.concatenate([np.roll(c, -1, axis=0) for c in contours])
+    src = np.concatenate(kinds)
+
+    def kind_of(mid: Array) -> Ints:
+        return np.asarray(src[np.argmin(_edge_distance(mid, a, b), axis=1)], dtype=np.int64)
+
+    return _section(_cross_section(contours) ^ keep, kind_of)
+
+
+def _box(x0: float, x1: float, y0: float, y1: float) -> manifold3d.CrossSection:
+    import manifold3d as m3
+
+    return m3.CrossSection.square((x1 - x0, y1 - y0)).translate((x0, y0))
+
+
+def cap_steps(radius: float, tolerance: float) -> int:
+    """Stations of a quarter turn beyond the first, so that every chord of a circle of
+    `radius` stays within `tolerance` of its arc: radius·(1 − cos(Δθ/2)) ≤ tolerance."""
+    if radius <= tolerance:
+        return 1
+    return max(1, math.ceil((math.pi / 2) / (2.0 * math.acos(1.0 - tolerance / radius))))
+
+
+class _Builder:
+    """Turns sections into manifold3d solids, handing out face ids: one per swept contour edge
+    (so that manifold3d never merges two surfaces), each with the material it shows."""
+
+    def __init__(self) -> None:
+        self.face_material: list[int] = []
+
+    def _ids(self, materials: list[int]) -> Ints:
+        first = len(self.face_material)
+        self.face_material.extend(materials)
+        return np.arange(first, first + len(materials), dtype=np.int64)
+
+    def sweep(
+        self,
+        section: _Section,
+        material_of: Callable[[int], int],
+        wall: int,
+        place: Callable[[Array, int], Array],
+        steps: int,
+        axis: Ints | None,
+        flip: bool,
+    ) -> manifold3d.Manifold:
+        """`section` swept through `steps` + 1 stations, closed at both ends.
+
+        ``place(points, j)`` gives the section's points in 3D at station j; the points
+        `axis` (on a revolve's axis) are the same at every station and shared. With stations
+        along +t of a right-handed (x, y, t) frame the mesh faces outwards; `flip` reverses a
+        left-handed one. The two end faces show `wall` (the path's material: a mitre, T-clip or
+        butt plane, or a cap's seam).
+        """
+        import manifold3d as m3
+
+        pts = section.points()
+        n = len(pts)
+        verts = np.concatenate([place(pts, j) for j in range(steps + 1)])
+        index = np.arange(n)[None, :] + n * np.arange(steps + 1)[:, None]
+        if axis is not None and axis.size:
+            index[:, axis] = index[0, axis]
+        tris, fids = [], []
+        start = 0
+        for c, kinds in zip(section.contours, section.kinds, strict=True):
+            ids = self._ids([material_of(int(k)) for k in kinds])
+            p = start + np.arange(len(c))
+            q = start + (np.arange(len(c)) + 1) % len(c)
+            for j in range(steps):
+                p0, q0, p1, q1 = index[j, p], index[j, q], index[j + 1, p], index[j + 1, q]
+                for t in (np.stack((p0, q0, q1), 1), np.stack((p0, q1, p1), 1)):
+                    # A point on the axis makes one of the two triangles a repeat: dropped.
+                    keep = (t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 0] != t[:, 2])
+                    tris.append(t[keep])
+                    fids.append(ids[keep])
+            start += len(c)
+        ends = self._ids([wall, wall])
+        tris += [index[0][section.triangles[:, ::-1]], index[steps][section.triangles]]
+        fids += [np.full(len(section.triangles), ends[0]), np.full(len(section.triangles), ends[1])]
+        t = np.concatenate(tris)
+        if flip:
+            t = t[:, ::-1]
+        used, inverse = np.unique(t, return_inverse=True)
+        mesh = m3.Mesh64(
+            vert_properties=np.ascontiguousarray(verts[used]),
+            tri_verts=np.ascontiguousarray(inverse.reshape(-1, 3), dtype=np.uint64),
+            face_id=np.ascontiguousarray(np.concatenate(fids), dtype=np.uint64),
+        )
+        return m3.Manifold(mesh)
+
+
+@dataclass(frozen=True)
+class _Segment:
+    """One baked segment, as ``BakedSurface.geometry()`` gives it."""
+
+    a: Array
+    b: Array
+    dir: Array
+    left: Array
+    ends: tuple[tuple[int, Array], tuple[int, Array]]
+    profile: int
+    material: int
+
+    def t_at(self, end: int, x: Array) -> Array:
+        """Along-segment t where end line `end` (0 start, 1 end) crosses lateral offset x."""
+        clip = self.ends[end][1]
+        n, off = clip[:2], clip[2]
+        return np.asarray((off - n @ self.a - x * (n @ self.left)) / (n @ self.dir))
+
+
+def _segments(geo: dict[str, Any]) -> Iterator[_Segment]:
+    s = geo["segments"]
+    for i in range(len(s["length"])):
+        yield _Segment(
+            a=s["a"][i],
+            b=s["b"][i],
+            dir=s["dir"][i],
+            left=s["left"][i],
+            ends=(
+                (int(s["start_kind"][i]), s["start_clip"][i]),
+                (int(s["end_kind"][i]), s["end_clip"][i]),
+            ),
+            profile=int(s["profile"][i]),
+            material=int(s["material"][i]),
+        )
+
+
+@dataclass(frozen=True)
+class _Region:
+    """One region of a profile (its ADD or its SUB) with what every segment of that profile
+    sweeps the same way: the halves its round caps revolve (x ≥ 0 as it is, x < 0 mirrored to
+    x ≥ 0; None where empty), each with its stations and the points on the axis."""
+
+    section: _Section
+    halves: tuple[tuple[_Section, int, Ints] | None, tuple[_Section, int, Ints] | None]
+    reach: float
+
+
+def _region(section: _Section, tolerance: float, scale: float) -> _Region:
+    reach = float(np.abs(section.points()).max()) + scale
+    halves: list[tuple[_Section, int, Ints] | None] = []
+    for mirror in (False, True):
+        half = _restrict(section, _box(0.0, reach, -reach, reach), mirror)
+        if half is None:
+            halves.append(None)
+            continue
+        x = half.points()[:, 0]
+        axis = np.flatnonzero(np.abs(x) <= 1e-12 * scale)
+        halves.append((half, cap_steps(float(x.max()), tolerance), axis))
+    return _Region(section, (halves[0], halves[1]), reach)
+
+
+def _pieces(
+    seg: _Segment,
+    region: _Region,
+    material_of: Callable[[int], int],
+    builder: _Builder,
+    scale: float,
+    epsilon: float,
+) -> list[manifold3d.Manifold]:
+    """One segment's region (its ADD or its SUB): the prism between its two end lines, and at
+    each free round end the quarter turn of each half of the section (DESIGN §3 "Free end":
+    past the end, a point at distance t and lateral x reads the section at (±√(x² + t²), y))."""
+    out = []
+    section, reach = region.section, region.reach
+    xs = section.points()[:, 0]
+    lo, hi = float(xs.min()), float(xs.max())
+    # The end lines' gap t_end(x) − t_start(x) is linear in x; where it closes inside the strip
+    # (a short segment between sharp mitres) the segment owns only the side where it is open.
+    g_lo, g_hi = (float(seg.t_at(1, np.array(x)) - seg.t_at(0, np.array(x))) for x in (lo, hi))
+    prism: _Section | None = section
+    if min(g_lo, g_hi) <= epsilon:
+        if max(g_lo, g_hi) <= epsilon:
+            prism = None
+        else:
+            cross = lo + (epsilon - g_lo) * (hi - lo) / (g_hi - g_lo)
+            keep = _box(cross, hi + scale, -reach, reach) if g_hi > g_lo else _box(
+                lo - scale, cross, -reach, reach
+            )
+            prism = _restrict(section, keep, mirror=False)
+    if prism is not None:
+
+        def place_prism(p: Array, j: int) -> Array:
+            t = seg.t_at(j, p[:, 0])
+            xy = seg.a + p[:, :1] * seg.left + t[:, None] * seg.dir
+            return np.column_stack([xy, p[:, 1]])
+
+        out.append(builder.sweep(prism, material_of, seg.material, place_prism, 1, None, False))
+    for (kind, _), point, outward in zip(seg.ends, (seg.a, seg.b), (-seg.dir, seg.dir), strict=True):
+        if kind != _ROUND:
+            continue
+        for mirror, half in zip((False, True), region.halves, strict=True):
+            if half is None:
+                continue
+            cut, steps, axis = half
+            u0 = -seg.left if mirror else seg.left
+
+            def place_cap(
+                p: Array, j: int, u0: Array = u0, point: Array = point, outward: Array = outward,
+                steps: int = steps,
+            ) -> Array:
+                theta = 0.5 * math.pi * j / steps
+                direction = math.cos(theta) * u0 + math.sin(theta) * outward
+                xy = point + p[:, :1] * direction
+                return np.column_stack([xy, p[:, 1]])
+
+            # (u0, up, outward) is right-handed when u0 · (up × outward) > 0; up × outward is
+            # outward turned left.
+            flip = float(u0 @ np.array([-outward[1], outward[0]])) < 0
+            out.append(builder.sweep(cut, material_of, seg.material, place_cap, steps, axis, flip))
+    return out
+
+
+def _slab_box(
+    builder: _Builder, sx: float, sy: float, z0: float, z1: float, material: int
+) -> manifold3d.Manifold:
+    """The box [0, sx] × [0, sy] × [z0, z1], every face showing `material`."""
+    section = _section(_box(0.0, sx, z0, z1), lambda mid: np.full(len(mid), _K_BASE))
+    assert section is not None
+
+    def place(p: Array, j: int) -> Array:
+        # Section (x, y) = (u, h), swept along v: (x, h, t) → (u, v, h) with v = t is
+        # left-handed (u × h = −v), hence the flip.
+        return np.column_stack([p[:, 0], np.full(len(p), sy * j), p[:, 1]])
+
+    return builder.sweep(section, lambda k: material, material, place, 1, None, True)
+
+
+def build(
+    geo: dict[str, Any],
+    tolerance: float = DEFAULT_TOLERANCE,
+    progress: Callable[[int, int], None] | None = None,
+) -> ExactMesh:
+    """The exact mesh of a baked plane surface, from ``BakedSurface.geometry()``.
+
+    `tolerance` bounds how far a round cap's facets lie from the revolved surface (texture
+    units). `progress(done, total)` is called as segments are swept.
+    """
+    import manifold3d as m3
+
+    sx, sy = (float(v) for v in geo["extent"])
+    scale = max(sx, sy)
+    epsilon = float(geo["epsilon"])
+    base = int(geo["base_material"])
+    h_min, h_max = (float(v) for v in geo["slab"])
+    depth = max(h_max - h_min, 1e-3 * scale)
+    # The slab reaches a tenth of the features' height range below the deepest groove, the
+    # wedges as far above the highest ridge: both are outside every surface a ray can see.
+    bottom, top = h_min - 0.1 * depth, h_max + 0.1 * depth
+    regions = [
+        tuple(
+            None if section is None else _region(section, tolerance, scale)
+            for section in _profile_sections(
+                np.asarray(p["points"], dtype=np.float64),
+                [tuple(o) for o in p["opening"]],
+                top,
+                bottom,
+                scale,
+            )
+        )
+        for p in geo["profiles"]
+    ]
+    facets = [p["facet_materials"] for p in geo["profiles"]]
+    builder = _Builder()
+    adds: list[manifold3d.Manifold] = [_slab_box(builder, sx, sy, bottom, 0.0, base)]
+    subs: list[manifold3d.Manifold] = []
+    segments = list(_segments(geo))
+    for i, seg in enumerate(segments):
+        facet = facets[seg.profile]
+
+        def material_of(k: int, facet: list[int | None] = facet, seg: _Segment = seg) -> int:
+            if k >= 0:
+                m = facet[k] if k < len(facet) else None
+                return seg.material if m is None else int(m)
+            return {_K_WEDGE: _WEDGE, _K_BASE: seg.material}.get(k, base)
+
+        for region, into in zip(regions[seg.profile], (adds, subs), strict=True):
+            if region is not None:
+                into += _pieces(seg, region, material_of, builder, scale, epsilon)
+        if progress is not None:
+            progress(i + 1, len(segments))
+    solid = m3.Manifold.batch_boolean(adds, m3.OpType.Add)
+    if subs:
+        solid = solid - m3.Manifold.batch_boolean(subs, m3.OpType.Add)
+    # Clipped to the plane's column (beyond it DESIGN's plane has no features); its walls are
+    # the base's.
+    solid = solid ^ _slab_box(builder, sx, sy, bottom - depth, top + depth, base)
+    mesh = solid.to_mesh64()
+    vertices = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
+    faces = np.asarray(mesh.tri_verts, dtype=np.int64)
+    table = np.asarray(builder.face_material, dtype=np.int64)
+    face_material = table[np.asarray(mesh.face_id, dtype=np.int64)]
+    wedge = np.flatnonzero(face_material == _WEDGE)
+    if wedge.size:
+        face_material[wedge] = _cut_ridge_material(
+            geo, segments, vertices, faces[wedge], base, scale
+        )
+    hi = float(vertices[:, 2].max()) if len(vertices) else 0.0
+    return ExactMesh(vertices, faces, face_material, list(geo["materials"]), (bottom, max(hi, 0.0)))
+
+
+def _cut_ridge_material(
+    geo: dict[str, Any], segments: list[_Segment], vertices: Array, faces: Ints, base: int,
+    scale: float,
+) -> Ints:
+    """The material of each wedge-wall triangle: that of the lowest-index segment whose ADD
+    holds a point just inside the solid behind it (the ridge the wedge cuts through)."""
+    tri = vertices[faces]
+    centre = tri.mean(axis=1)
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+    q = centre - 1e-6 * scale * normal
+    out = np.full(len(q), base, dtype=np.int64)
+    found = np.zeros(len(q), dtype=bool)
+    for seg in segments:
+        pts = np.asarray(geo["profiles"][seg.profile]["points"], dtype=np.float64)
+        if pts[:, 1].max() <= 0:
+            continue
+        rel = q[:, :2] - seg.a
+        x, t = rel @ seg.left, rel @ seg.dir
+        inside = np.ones(len(q), dtype=bool)
+        cx = x.copy()
+        for end, point, sign in ((0, seg.a, -1.0), (1, seg.b, 1.0)):
+            kind, clip = seg.ends[end]
+            past = q[:, :2] @ clip[:2] - clip[2] < 0
+            if kind == _ROUND:
+                # Past a round end the section is read at (±√(x² + t'²), y).
+                tp = sign * ((q[:, :2] - point) @ seg.dir)
+                r = np.where(x >= 0, 1.0, -1.0) * np.hypot(x, tp)
+                cx = np.where(past, r, cx)
+            else:
+                inside &= ~past
+        inside &= _in_polygon(pts, cx, q[:, 2]) & (q[:, 2] > 0)
+        del t
+        new = inside & ~found
+        out[new] = seg.material
+        found |= inside
+    return out
+
+
+def _in_polygon(points: Array, x: Array, y: Array) -> npt.NDArray[np.bool_]:
+    """Even-odd test of (x, y) against the profile's polygon R (closed along y = 0)."""
+    a = points
+    b = np.roll(points, -1, axis=0)
+    inside = np.zeros(len(x), dtype=bool)
+    for (ax, ay), (bx, by) in zip(a, b, strict=True):
+        crosses = (ay > y) != (by > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = ax + (y - ay) * (bx - ax) / (by - ay)
+        inside ^= crosses & (x < xc)
+    return inside
