@@ -16,6 +16,7 @@ proxy to the mesh's hit (`_compare`).
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import os
 from pathlib import Path
@@ -68,17 +69,18 @@ def _load_example(name: str) -> dict[str, Any]:
     return json.loads((ROOT / "examples" / name).read_text())
 
 
-def _cast(mesh: Any, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
-    """First hit of each ray on the mesh (NaN where it misses)."""
+def _cast(mesh: Any, origins: np.ndarray, directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First hit of each ray on the mesh (NaN where it misses) and its triangle (-1)."""
     tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
-    where, ray, _ = tm.ray.intersects_location(origins, directions, multiple_hits=True)
+    tri, ray, where = tm.ray.intersects_id(origins, directions, multiple_hits=True,
+                                           return_locations=True)
     out = np.full((len(origins), 3), np.nan)
-    dist = np.full(len(origins), np.inf)
+    face = np.full(len(origins), -1)
     t = np.einsum("ij,ij->i", where - origins[ray], directions[ray])
-    for i in np.argsort(-t):  # nearest last, so it wins
-        out[ray[i]] = where[i]
-        dist[ray[i]] = t[i]
-    return out
+    order = np.argsort(-t)  # nearest last, so it wins
+    out[ray[order]] = where[order]
+    face[ray[order]] = tri[order]
+    return out, face
 
 
 def _cap_region(geo: dict[str, Any], points: np.ndarray, margin: float) -> np.ndarray:
@@ -108,7 +110,7 @@ def _compare(scene: dict[str, Any]) -> dict[str, Any]:
     truth = groundtruth.trace(scene, *SIZE)
     origins, directions = groundtruth._camera_rays(scene["camera"], *SIZE)
     mesh = groovers.exact_mesh(scene, CAP_TOLERANCE)
-    got = _cast(mesh, origins, directions)
+    got, face = _cast(mesh, origins, directions)
     want = truth["position"].reshape(-1, 4)
     sx, sy = scene["mesh"]["size"] if "mesh" in scene else (1.0, 1.0)
     geo = _render._baked(groovers.Scene.from_dict(scene)).geometry()
@@ -129,7 +131,7 @@ def _compare(scene: dict[str, Any]) -> dict[str, Any]:
     # Where the tracer says itself that it may be wrong (near a discontinuity: a solid sliver
     # thinner than its sample step can be stepped over), a disagreeing ray is traced again, by
     # the tracer's own point classification, at RETRACE_SAMPLES points from the proxy to the
-    # mesh's hit: the mesh's hit stands if all of them are air and the point just past it solid.
+    # mesh's hit: the mesh's hit stands if all of them are air and a point just past it solid.
     doubtful = np.flatnonzero(
         counted & (error > POSITION_TOLERANCE) & groundtruth.discontinuity_mask(truth).reshape(-1)
         & np.isfinite(got[:, 0]))
@@ -140,15 +142,24 @@ def _compare(scene: dict[str, Any]) -> dict[str, Any]:
             t_hit = float((got[i] - proxy[i]) @ directions[i])
             ts = np.linspace(0.0, t_hit - 10 * POSITION_TOLERANCE, RETRACE_SAMPLES)
             air = ~surf.solid(proxy[i] + ts[:, None] * directions[i]).any()
-            past = surf.solid((got[i] + 10 * POSITION_TOLERANCE * directions[i])[None])[0]
+            # Just past it (a ray that grazes an edge meets a sliver thinner than 1e-5).
+            past = surf.solid(got[i] + np.array([[0.2], [1.0], [10.0]]) * POSITION_TOLERANCE
+                              * directions[i]).any()
             confirmed[i] = air and past
+    material = np.where(face >= 0, mesh.face_material[face], -1)
     return {"counted": counted, "cap": cap, "error": error, "confirmed": confirmed,
-            "mesh": mesh, "truth": truth, "directions": directions}
+            "mesh": mesh, "truth": truth, "directions": directions, "material": material}
+
+
+@functools.cache
+def _compared(name: str) -> dict[str, Any]:
+    """`_compare` of scene `name` of COMPARED, once per session (three tests read it)."""
+    return _compare(COMPARED[name]())
 
 
 @pytest.mark.parametrize("name", sorted(COMPARED))
 def test_mesh_matches_ground_truth(name: str) -> None:
-    r = _compare(COMPARED[name]())
+    r = _compared(name)
     away = r["counted"] & ~r["cap"]
     agree = (r["error"] <= POSITION_TOLERANCE)[away] | r["confirmed"][away]
     assert away.sum() > 500, "too few rays compared"
@@ -163,7 +174,7 @@ def test_caps_within_tolerance(name: str) -> None:
     """On a cap, the facets lie within CAP_TOLERANCE of the revolved surface: a ray meets them
     within CAP_TOLERANCE / cos(incidence) of the true hit (the true normal's cosine with the
     ray), wherever the incidence is not grazing (cos > 0.2)."""
-    r = _compare(COMPARED[name]())
+    r = _compared(name)
     cap = r["counted"] & r["cap"]
     normal = r["truth"]["normal"].reshape(-1, 4)[:, :3]
     cos = np.abs(np.einsum("ij,ij->i", normal, r["directions"]))
@@ -185,22 +196,14 @@ def test_watertight(name: str) -> None:
     assert mesh.face_material.max() < len(mesh.materials)
 
 
-def test_materials_follow_the_surface() -> None:
-    """Where the tracer sees a material, the mesh's triangle there has it (ridge cut by a
-    groove: the cut wall takes the ridge's material, DESIGN §3)."""
-    scene = scenes.ridge_cut_by_groove()
-    scene["render"] = {"width": SIZE[0], "height": SIZE[1], "shadows": False}
-    truth = groundtruth.trace(scene, *SIZE)
-    origins, directions = groundtruth._camera_rays(scene["camera"], *SIZE)
-    mesh = groovers.exact_mesh(scene)
-    tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
-    tri, ray = tm.ray.intersects_id(origins, directions, multiple_hits=False)
-    want = truth["material"].reshape(-1)
-    mask = ~groundtruth.discontinuity_mask(truth).reshape(-1)
-    got = np.full(len(want), -1)
-    got[ray] = mesh.face_material[tri]
-    keep = mask & (want >= 0)
-    assert (got[keep] == want[keep]).mean() >= 0.99
+@pytest.mark.parametrize("name", sorted(COMPARED))
+def test_materials_follow_the_surface(name: str) -> None:
+    """Where the tracer sees a material away from its discontinuities, the mesh's triangle
+    there has it (the wall a groove's wedge cuts through a ridge takes the ridge's, DESIGN §3)."""
+    r = _compared(name)
+    keep = r["counted"] & ~groundtruth.discontinuity_mask(r["truth"]).reshape(-1)
+    want = r["truth"]["material"].reshape(-1)
+    assert (r["material"][keep] == want[keep]).mean() >= 0.999
 
 
 def test_bad_input() -> None:

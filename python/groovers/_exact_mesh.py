@@ -125,10 +125,22 @@ def _section(cs: manifold3d.CrossSection, kind_of: Callable[[Array], Ints]) -> _
 
 
 def _profile_sections(
-    points: Array, opening: list[tuple[float, float]], top: float, bottom: float, scale: float
-) -> tuple[_Section | None, _Section | None]:
-    """A profile's ADD and SUB regions (None where empty), each edge labelled with what it lies
-    on: a profile edge, y = 0, a wedge wall or the wedge's top."""
+    points: Array,
+    opening: list[tuple[float, float]],
+    top: float,
+    bottom: float,
+    scale: float,
+    split_wedge: bool,
+) -> list[tuple[_Section, bool, bool]]:
+    """A profile's regions, each edge labelled with what it lies on (a profile edge, y = 0, a
+    wedge wall or the wedge's top): (section, whether it is added, whether it is a wedge).
+
+    The ADD region R ∩ {y > 0}; the SUB region (R ∩ {y < 0}) ∪ wedge as one, or with
+    `split_wedge` as two, R ∩ {y < 0} and the wedge (opening × [0, top]) minus R: then the wedge's
+    end walls (at a butt or T-clip line, a cap's seam), which can only be seen where they cut
+    through another feature's ridge, take that ridge's material (DESIGN §3), while the groove's
+    own end walls below the base take its path's.
+    """
     import manifold3d as m3
 
     # R is a simple polygon (a profile must not cross itself), so even-odd is non-zero once it
@@ -154,7 +166,17 @@ def _profile_sections(
         kind = np.where((kind < 0) & (np.abs(mid[:, 1] - top) < tol), _K_TOP, kind)
         return kind.astype(np.int64)
 
-    return _section(r ^ above, kind_of), _section((r ^ below) + (wedge - r), kind_of)
+    parts = [(r ^ above, True, False)]
+    if split_wedge:
+        parts += [(r ^ below, False, False), (wedge - r, False, True)]
+    else:
+        parts += [((r ^ below) + (wedge - r), False, False)]
+    out = []
+    for cs, added, is_wedge in parts:
+        section = _section(cs, kind_of)
+        if section is not None:
+            out.append((section, added, is_wedge))
+    return out
 
 
 def _restrict(section: _Section, keep: manifold3d.CrossSection, mirror: bool) -> _Section | None:
@@ -323,13 +345,15 @@ def _pieces(
     seg: _Segment,
     region: _Region,
     material_of: Callable[[int], int],
+    wall: int,
     builder: _Builder,
     scale: float,
     epsilon: float,
 ) -> list[manifold3d.Manifold]:
     """One segment's region (its ADD or its SUB): the prism between its two end lines, and at
     each free round end the quarter turn of each half of the section (DESIGN §3 "Free end":
-    past the end, a point at distance t and lateral x reads the section at (±√(x² + t²), y))."""
+    past the end, a point at distance t and lateral x reads the section at (±√(x² + t²), y)).
+    The end walls (a mitre, T-clip or butt plane, a cap's seam) show `wall`."""
     out = []
     section, reach = region.section, region.reach
     xs = section.points()[:, 0]
@@ -354,7 +378,7 @@ def _pieces(
             xy = seg.a + p[:, :1] * seg.left + t[:, None] * seg.dir
             return np.column_stack([xy, p[:, 1]])
 
-        out.append(builder.sweep(prism, material_of, seg.material, place_prism, 1, None, False))
+        out.append(builder.sweep(prism, material_of, wall, place_prism, 1, None, False))
     for (kind, _), point, outward in zip(seg.ends, (seg.a, seg.b), (-seg.dir, seg.dir), strict=True):
         if kind != _ROUND:
             continue
@@ -376,7 +400,7 @@ def _pieces(
             # (u0, up, outward) is right-handed when u0 · (up × outward) > 0; up × outward is
             # outward turned left.
             flip = float(u0 @ np.array([-outward[1], outward[0]])) < 0
-            out.append(builder.sweep(cut, material_of, seg.material, place_cap, steps, axis, flip))
+            out.append(builder.sweep(cut, material_of, wall, place_cap, steps, axis, flip))
     return out
 
 
@@ -416,17 +440,20 @@ def build(
     # The slab reaches a tenth of the features' height range below the deepest groove, the
     # wedges as far above the highest ridge: both are outside every surface a ray can see.
     bottom, top = h_min - 0.1 * depth, h_max + 0.1 * depth
+    # The wedge is swept apart only where a ridge can show its end walls.
+    ridges = any(float(np.max(np.asarray(p["points"])[:, 1])) > 0 for p in geo["profiles"])
     regions = [
-        tuple(
-            None if section is None else _region(section, tolerance, scale)
-            for section in _profile_sections(
+        [
+            (_region(section, tolerance, scale), added, is_wedge)
+            for section, added, is_wedge in _profile_sections(
                 np.asarray(p["points"], dtype=np.float64),
                 [tuple(o) for o in p["opening"]],
                 top,
                 bottom,
                 scale,
+                ridges,
             )
-        )
+        ]
         for p in geo["profiles"]
     ]
     facets = [p["facet_materials"] for p in geo["profiles"]]
@@ -443,9 +470,10 @@ def build(
                 return seg.material if m is None else int(m)
             return {_K_WEDGE: _WEDGE, _K_BASE: seg.material}.get(k, base)
 
-        for region, into in zip(regions[seg.profile], (adds, subs), strict=True):
-            if region is not None:
-                into += _pieces(seg, region, material_of, builder, scale, epsilon)
+        for region, added, is_wedge in regions[seg.profile]:
+            wall = _WEDGE if is_wedge else seg.material
+            into = adds if added else subs
+            into += _pieces(seg, region, material_of, wall, builder, scale, epsilon)
         if progress is not None:
             progress(i + 1, len(segments))
     solid = m3.Manifold.batch_boolean(adds, m3.OpType.Add)
