@@ -102,8 +102,9 @@ def _cap_region(geo: dict[str, Any], points: np.ndarray, margin: float) -> np.nd
     return out
 
 
-def _compare(scene: dict[str, Any]) -> dict[str, Any]:
-    """The ground truth's and the mesh's hits along the same rays, and which rays count."""
+def _compare(scene: dict[str, Any], retrace: bool = True) -> dict[str, Any]:
+    """The ground truth's and the mesh's hits along the same rays, and which rays count
+    (`retrace`: trace doubtful disagreeing rays again, below)."""
     scene = copy.deepcopy(scene)
     scene["render"] = {**scene.get("render", {}), "width": SIZE[0], "height": SIZE[1],
                        "shadows": False}
@@ -136,7 +137,7 @@ def _compare(scene: dict[str, Any]) -> dict[str, Any]:
         counted & (error > POSITION_TOLERANCE) & groundtruth.discontinuity_mask(truth).reshape(-1)
         & np.isfinite(got[:, 0]))
     confirmed = np.zeros(len(error), dtype=bool)
-    if doubtful.size:
+    if doubtful.size and retrace:
         surf = groundtruth._Surface(scene)
         for i in doubtful:
             t_hit = float((got[i] - proxy[i]) @ directions[i])
@@ -206,15 +207,45 @@ def test_materials_follow_the_surface(name: str) -> None:
     assert (r["material"][keep] == want[keep]).mean() >= 0.999
 
 
+#: Perturbed ground-truth scenes (DESIGN §8) the mesh is compared on: a tapering crack with
+#: round caps and a perturbed T-junction (the others' tracing is slower; all of them are held
+#: watertight below).
+PERTURBED = ("taper_round_caps", "perturbed_t_junction")
+
+
+@pytest.mark.parametrize("name", PERTURBED)
+def test_perturbed_mesh_matches_ground_truth(name: str) -> None:
+    """A perturbed path's faces are ruled surfaces, lofted within the tolerance; the bake's
+    segments follow a sine or poly factor within groovers' POSITION_TOLERANCE (5e-5) too. So
+    away from the tracer's discontinuities a hit must lie within (CAP_TOLERANCE + 5e-5) /
+    cos(incidence) of the true one (cos floored at 0.2), on at least 99.9 % of the rays, and
+    the materials must agree."""
+    r = _compare(scenes.PERTURBED[name](), retrace=False)
+    keep = r["counted"] & ~groundtruth.discontinuity_mask(r["truth"]).reshape(-1)
+    assert keep.sum() > 500, "too few rays compared"
+    normal = r["truth"]["normal"].reshape(-1, 4)[:, :3]
+    cos = np.abs(np.einsum("ij,ij->i", normal, r["directions"]))
+    bound = (CAP_TOLERANCE + 5e-5) / np.maximum(cos, 0.2)
+    share = (r["error"] <= bound)[keep].mean()
+    assert share >= 0.999, f"{name}: {share:.4%} of {keep.sum()} rays within tolerance"
+    want = r["truth"]["material"].reshape(-1)
+    assert (r["material"][keep] == want[keep]).mean() >= 0.999
+
+
+@pytest.mark.parametrize("name", sorted(scenes.PERTURBED))
+def test_perturbed_watertight(name: str) -> None:
+    mesh = groovers.exact_mesh(scenes.PERTURBED[name]())
+    tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
+    assert tm.is_watertight
+    assert tm.is_volume
+
+
 def test_bad_input() -> None:
     scene = scenes.oblique_crossing()
     with pytest.raises(ValueError, match="tolerance"):
         groovers.exact_mesh(scene, tolerance=0.0)
     with pytest.raises(TypeError, match="tolerance"):
         groovers.exact_mesh(scene, tolerance="fine")  # type: ignore[arg-type]
-    perturbed = scenes.PERTURBED["crack_tips"]()
-    with pytest.raises(ValueError, match=r"surface\.paths\[\d+\]\.perturb"):
-        groovers.exact_mesh(perturbed)
     boxed = copy.deepcopy(scene)
     boxed["mesh"] = {"type": "box", "size": [1, 1, 1]}
     with pytest.raises(ValueError, match="mesh.type"):

@@ -10,7 +10,9 @@ feature. Each segment's regions are swept along it between its two end lines exa
 bake resolved them (mitre bisectors, T-junction centrelines, butt lines: the segments come from
 Rust, ``BakedSurface.geometry()``, so no end rule is decided here), and past a free round end
 each half of the cross-section (x ≥ 0, x < 0) is revolved a quarter turn about the vertical axis
-through the endpoint, tessellated within the asked tolerance. manifold3d does the booleans.
+through the endpoint, tessellated within the asked tolerance. A perturbed segment (DESIGN §8) is
+lofted: its section scaled by its width and depth factors at stations along it, close enough
+that the facets stay within the tolerance of its ruled faces. manifold3d does the booleans.
 
 Every triangle carries a face id, kept through manifold3d's booleans, that says which surface it
 lies on, so the mesh carries DESIGN §3's materials ("Which surface is seen").
@@ -31,8 +33,8 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_TOLERANCE", "ExactMesh", "build", "cap_steps"]
 
-#: Default largest distance, in texture units, between a round cap's tessellation and the true
-#: revolved surface (every other face is exact: planes, up to floating point).
+#: Default largest distance, in texture units, between the tessellation of a curved surface (a
+#: round cap, a perturbed path's face) and the true one (every other face is an exact plane).
 DEFAULT_TOLERANCE: Final = 1e-4
 
 #: End kinds as ``BakedSurface.geometry()`` codes them (0 free round, 1 free butt, 2 mitre,
@@ -42,6 +44,11 @@ _ROUND: Final = 0
 #: Contour edge kinds besides a profile edge's index k ≥ 0: the line y = 0, a wedge wall, the
 #: wedge's top.
 _K_BASE, _K_WEDGE, _K_TOP = -1, -2, -3
+
+#: Smallest width or depth factor a perturbed segment is swept with: where a factor reaches 0
+#: (a crack's tip) the section shrinks to a sliver this thin instead of a degenerate edge
+#: (DESIGN §8 has NONE there; the difference is far below any tolerance).
+MIN_FACTOR: Final = 1e-6
 
 #: A face label that is not a material: the wall a groove's wedge cuts through another feature's
 #: ridge, which takes the cut feature's material (DESIGN §3, "this rule comes first"; resolved
@@ -291,6 +298,34 @@ class _Segment:
     ends: tuple[tuple[int, Array], tuple[int, Array]]
     profile: int
     material: int
+    #: A perturbed segment's width and depth factors at its start and end (w0, w1, d0, d1),
+    #: relative to its baked profile; None where it is not perturbed.
+    scale: Array | None
+    length: float
+
+    def factors(self, t: Array) -> tuple[Array, Array]:
+        """Width and depth factors at along-axis t (DESIGN §8: linear along the segment's
+        axis, clamped past its ends), floored at MIN_FACTOR."""
+        assert self.scale is not None
+        f = np.clip(t / self.length, 0.0, 1.0)
+        w0, w1, d0, d1 = self.scale
+        w, d = w0 + (w1 - w0) * f, d0 + (d1 - d0) * f
+        return np.maximum(w, MIN_FACTOR), np.maximum(d, MIN_FACTOR)
+
+    def lateral_on(self, alpha: Array, beta: Array, x: Array) -> tuple[Array, Array]:
+        """Where the section point at lateral x (unscaled) lies on the line t = α + β·X of a
+        perturbed segment: X = x·w(t), solved for (X, t), w linear in t between 0 and L and
+        constant past them."""
+        assert self.scale is not None
+        w0, w1 = self.scale[:2]
+        k = (w1 - w0) / self.length
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lat = x * (w0 + k * alpha) / (1.0 - x * k * beta)
+        t = alpha + beta * lat
+        for edge, w in ((t < 0, w0), (t > self.length, w1)):
+            lat = np.where(edge, x * max(w, MIN_FACTOR), lat)
+        t = alpha + beta * lat
+        return lat, t
 
     def t_at(self, end: int, x: Array) -> Array:
         """Along-segment t where end line `end` (0 start, 1 end) crosses lateral offset x."""
@@ -313,6 +348,8 @@ def _segments(geo: dict[str, Any]) -> Iterator[_Segment]:
             ),
             profile=int(s["profile"][i]),
             material=int(s["material"][i]),
+            scale=None if np.isnan(s["scale"][i]).any() else s["scale"][i],
+            length=float(s["length"][i]),
         )
 
 
@@ -349,6 +386,8 @@ def _pieces(
     builder: _Builder,
     scale: float,
     epsilon: float,
+    tolerance: float,
+    top: float,
 ) -> list[manifold3d.Manifold]:
     """One segment's region (its ADD or its SUB): the prism between its two end lines, and at
     each free round end the quarter turn of each half of the section (DESIGN §3 "Free end":
@@ -360,6 +399,8 @@ def _pieces(
     lo, hi = float(xs.min()), float(xs.max())
     # The end lines' gap t_end(x) − t_start(x) is linear in x; where it closes inside the strip
     # (a short segment between sharp mitres) the segment owns only the side where it is open.
+    # (A perturbed segment is tested and cut on its unscaled section: an approximation, in this
+    # rare case only.)
     g_lo, g_hi = (float(seg.t_at(1, np.array(x)) - seg.t_at(0, np.array(x))) for x in (lo, hi))
     prism: _Section | None = section
     if min(g_lo, g_hi) <= epsilon:
@@ -372,14 +413,18 @@ def _pieces(
             )
             prism = _restrict(section, keep, mirror=False)
     if prism is not None:
+        if seg.scale is None:
 
-        def place_prism(p: Array, j: int) -> Array:
-            t = seg.t_at(j, p[:, 0])
-            xy = seg.a + p[:, :1] * seg.left + t[:, None] * seg.dir
-            return np.column_stack([xy, p[:, 1]])
+            def place_prism(p: Array, j: int) -> Array:
+                t = seg.t_at(j, p[:, 0])
+                xy = seg.a + p[:, :1] * seg.left + t[:, None] * seg.dir
+                return np.column_stack([xy, p[:, 1]])
 
-        out.append(builder.sweep(prism, material_of, wall, place_prism, 1, None, False))
-    for (kind, _), point, outward in zip(seg.ends, (seg.a, seg.b), (-seg.dir, seg.dir), strict=True):
+            out.append(builder.sweep(prism, material_of, wall, place_prism, 1, None, False))
+        else:
+            out.append(_loft(seg, prism, material_of, wall, builder, tolerance, top))
+    ends = zip(seg.ends, (seg.a, seg.b), (-seg.dir, seg.dir), strict=True)
+    for e, ((kind, _), point, outward) in enumerate(ends):
         if kind != _ROUND:
             continue
         for mirror, half in zip((False, True), region.halves, strict=True):
@@ -387,21 +432,81 @@ def _pieces(
                 continue
             cut, steps, axis = half
             u0 = -seg.left if mirror else seg.left
+            # A perturbed segment's cap revolves the profile scaled at its endpoint (the wedge's
+            # top stays where it is, above everything); at a factor 0 there is none.
+            w_end, d_end = (1.0, 1.0) if seg.scale is None else (
+                float(seg.scale[e]),
+                float(seg.scale[2 + e]),
+            )
+            if min(w_end, d_end) <= 0:
+                continue
 
             def place_cap(
                 p: Array, j: int, u0: Array = u0, point: Array = point, outward: Array = outward,
-                steps: int = steps,
+                steps: int = steps, w: float = w_end, d: float = d_end,
             ) -> Array:
                 theta = 0.5 * math.pi * j / steps
                 direction = math.cos(theta) * u0 + math.sin(theta) * outward
-                xy = point + p[:, :1] * direction
-                return np.column_stack([xy, p[:, 1]])
+                xy = point + w * p[:, :1] * direction
+                return np.column_stack([xy, _heights(p[:, 1], d, top)])
 
             # (u0, up, outward) is right-handed when u0 · (up × outward) > 0; up × outward is
             # outward turned left.
             flip = float(u0 @ np.array([-outward[1], outward[0]])) < 0
             out.append(builder.sweep(cut, material_of, wall, place_cap, steps, axis, flip))
     return out
+
+
+def _heights(y: Array, depth: float | Array, top: float) -> Array:
+    """Section heights scaled by a depth factor, but for the wedge's top, which stays above
+    every feature."""
+    return np.where(_on_top(y, top), y, depth * y)
+
+
+def _on_top(y: Array, top: float) -> npt.NDArray[np.bool_]:
+    # Clipper2 rounds the section's points to about 1e-8 of their scale.
+    return np.asarray(np.abs(y - top) <= 1e-6 * abs(top))
+
+
+def _loft(
+    seg: _Segment,
+    section: _Section,
+    material_of: Callable[[int], int],
+    wall: int,
+    builder: _Builder,
+    tolerance: float,
+    top: float,
+) -> manifold3d.Manifold:
+    """A perturbed segment's region between its end lines (DESIGN §8): at along-axis t the
+    section is scaled by (w(t), d(t)), so each profile edge sweeps a ruled (bilinear) surface,
+    cut into stations close enough that the facets stay within `tolerance` of it."""
+    assert seg.scale is not None
+    pts = section.points()
+    w0, w1, d0, d1 = seg.scale
+    # A chord across a station interval misses the ruled surface by at most the factors'
+    # change over it times the section's reach (a bilinear patch's twist, or the crease where
+    # the factors stop changing past an end).
+    change = max(abs(w1 - w0) * float(np.abs(pts[:, 0]).max()),
+                 abs(d1 - d0) * float(np.abs(np.where(_on_top(pts[:, 1], top), 0, pts[:, 1])).max()))
+    steps = max(1, math.ceil(change / tolerance))
+    clip0, clip1 = seg.ends[0][1], seg.ends[1][1]
+
+    def line(clip: Array) -> tuple[float, float]:
+        # The end line as t = α + β·X (X the lateral offset).
+        n, off = clip[:2], clip[2]
+        nd = float(n @ seg.dir)
+        return float(off - n @ seg.a) / nd, -float(n @ seg.left) / nd
+
+    (a0, b0), (a1, b1) = line(clip0), line(clip1)
+
+    def place(p: Array, j: int) -> Array:
+        f = j / steps
+        lat, t = seg.lateral_on(np.asarray(a0 + f * (a1 - a0)), np.asarray(b0 + f * (b1 - b0)), p[:, 0])
+        _, depth = seg.factors(t)
+        xy = seg.a + lat[:, None] * seg.left + t[:, None] * seg.dir
+        return np.column_stack([xy, _heights(p[:, 1], depth, top)])
+
+    return builder.sweep(section, material_of, wall, place, steps, None, False)
 
 
 def _slab_box(
@@ -426,8 +531,8 @@ def build(
 ) -> ExactMesh:
     """The exact mesh of a baked plane surface, from ``BakedSurface.geometry()``.
 
-    `tolerance` bounds how far a round cap's facets lie from the revolved surface (texture
-    units). `progress(done, total)` is called as segments are swept.
+    `tolerance` bounds how far the facets of a curved surface (a round cap, a perturbed path's
+    face) lie from it (texture units). `progress(done, total)` is called as segments are swept.
     """
     import manifold3d as m3
 
@@ -473,7 +578,9 @@ def build(
         for region, added, is_wedge in regions[seg.profile]:
             wall = _WEDGE if is_wedge else seg.material
             into = adds if added else subs
-            into += _pieces(seg, region, material_of, wall, builder, scale, epsilon)
+            into += _pieces(
+                seg, region, material_of, wall, builder, scale, epsilon, tolerance, top
+            )
         if progress is not None:
             progress(i + 1, len(segments))
     solid = m3.Manifold.batch_boolean(adds, m3.OpType.Add)

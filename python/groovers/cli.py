@@ -37,7 +37,8 @@ occlusion maps embedded as PNGs (:func:`groovers.export_gltf`; docs/gltf.md).
 
 ``export-mesh`` writes the exact solid of the plane with every feature cut in or added on, as a
 closed triangle mesh (``.glb`` with one primitive per material, ``.obj``, or ``.ply`` with face
-colours), round caps tessellated within --tolerance (:func:`groovers.export_mesh`;
+colours), round caps and perturbed paths tessellated within --tolerance
+(:func:`groovers.export_mesh`;
 docs/export-mesh.md).
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
@@ -501,8 +502,9 @@ def _export_mesh_parser(commands: Any) -> None:
     m.add_argument("-o", "--output", type=_mesh_output, metavar="DETAIL.glb", required=True,
                    help="the file to write: .glb, .obj or .ply")
     m.add_argument("--tolerance", type=_positive, default=DEFAULT_MESH_TOLERANCE, metavar="T",
-                   help="largest distance between a round cap's facets and the true surface, "
-                   f"texture units (default: {DEFAULT_MESH_TOLERANCE:g})")
+                   help="largest distance between the facets of a curved surface (a round cap, "
+                   "a perturbed path's face) and the true surface, texture units "
+                   f"(default: {DEFAULT_MESH_TOLERANCE:g})")
     _quiet(m)
 
 
@@ -810,7 +812,7 @@ def _export_mesh(args: argparse.Namespace) -> int:
         with progress.stage("building the mesh"):
             try:
                 mesh = exact_mesh(scene, args.tolerance)
-            except ValueError as e:  # not a plane, a perturbed path
+            except ValueError as e:  # not a plane
                 raise _Failure(f"{args.scene}: {e}", 2) from None
         with progress.stage("writing"):
             try:
@@ -819,7 +821,7 @@ def _export_mesh(args: argparse.Namespace) -> int:
                 raise _Failure(f"cannot write {args.output}: {e.strerror or e}", 1) from None
     used = len(set(mesh.face_material.tolist()))
     _say(args, f"wrote {args.output} ({len(mesh.faces)} triangles, {len(mesh.vertices)} "
-         f"vertices, {used} materials; caps within {args.tolerance:g})")
+         f"vertices, {used} materials; curved surfaces within {args.tolerance:g})")
     return 0
 
 

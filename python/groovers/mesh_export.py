@@ -78,14 +78,16 @@ def exact_mesh(
     The solid is DESIGN §3's: the base slab (h from below the deepest groove up to 0 over the
     plane's rectangle) with every ridge added and every groove (with its wedge) cut away,
     clipped to the rectangle. Faces are exact planes except the round caps, whose revolved
-    surfaces are tessellated within `tolerance`.
+    surfaces, and perturbed paths' faces (DESIGN §8: ruled surfaces), are tessellated within
+    `tolerance`.
 
     Parameters
     ----------
     scene : Scene, dict, str or path-like
         As for :func:`groovers.render`; its mesh must be a plane.
     tolerance : float, default 1e-4
-        Largest distance, in texture units, between a round cap's facets and the true surface.
+        Largest distance, in texture units, between the facets of a curved surface (a round
+        cap, a perturbed path's face) and the true surface.
     progress : callable, optional
         Called as ``progress(done, total)`` as segments are swept.
 
@@ -99,8 +101,7 @@ def exact_mesh(
     SceneError
         If the scene is invalid.
     ValueError
-        If the mesh is not a plane (``mesh.type``), a path is perturbed
-        (``surface.paths[i].perturb``: not built yet), or `tolerance` is not a positive number.
+        If the mesh is not a plane (``mesh.type``) or `tolerance` is not a positive number.
 
     Examples
     --------
@@ -121,11 +122,6 @@ def exact_mesh(
         raise ValueError(
             f"mesh.type: exact meshes are made of plane meshes only, not {type(s.mesh).__name__}"
         )
-    for i, path in enumerate(s.surface.paths):
-        if path.perturb:
-            raise ValueError(
-                f"surface.paths[{i}].perturb: exact meshes of perturbed paths are not built yet"
-            )
     return _exact_mesh.build(_baked(s).geometry(), t, progress)
 
 
@@ -205,7 +201,8 @@ def export_mesh(
     path : str or path-like
         ``.glb``, ``.obj`` or ``.ply`` (:data:`MESH_EXTENSIONS`); checked before any work.
     tolerance : float, default 1e-4
-        Largest distance, in texture units, between a round cap's facets and the true surface.
+        Largest distance, in texture units, between the facets of a curved surface (a round
+        cap, a perturbed path's face) and the true surface.
     progress : callable, optional
         As for :func:`exact_mesh`.
 
