@@ -221,16 +221,17 @@ def export_mesh(
     Examples
     --------
     >>> import os, tempfile, groovers
-    >>> scene = groovers.Scene(
-    ...     camera=groovers.Camera(eye=(0.5, -1, 1), target=(0.5, 0.5, 0)),
-    ...     surface=groovers.Surface(
-    ...         "stone", {"stone": groovers.Material((0.6, 0.55, 0.5))},
-    ...         {"v": groovers.Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
-    ...         [groovers.Path([(0.2, 0.5), (0.8, 0.5)], "v")]))
+    >>> ridge = groovers.Profile([(-0.02, 0), (0, 0.01), (0.02, 0)])
+    >>> surface = groovers.Surface("stone", {"stone": groovers.Material((0.6, 0.55, 0.5))},
+    ...                            {"ridge": ridge}, [groovers.Path([(0.1, 0.1), (0.9, 0.9)], "ridge")])
+    >>> scene = groovers.Scene(camera=groovers.Camera(eye=(0.5, -1, 1), target=(0.5, 0.5, 0)),
+    ...                        surface=surface)
     >>> with tempfile.TemporaryDirectory() as d:
-    ...     mesh = groovers.export_mesh(scene, os.path.join(d, "detail.glb"))
+    ...     mesh = groovers.export_mesh(scene, os.path.join(d, "ridge.ply"))
     ...     os.listdir(d)
-    ['detail.glb']
+    ['ridge.ply']
+    >>> round(float(mesh.vertices[:, 2].max()), 4)  # the ridge's top
+    0.01
     """
     _extension(path)
     mesh = exact_mesh(scene, tolerance, progress)
