@@ -47,6 +47,7 @@ from groovers._export import Export, export
 from groovers.fonts import text
 from groovers.gltf import export_gltf
 from groovers.maps import Maps, bake_maps
+from groovers.mesh_export import ExactMesh, exact_mesh, export_mesh
 from groovers.scene import (
     SCENE_VERSION,
     Camera,
@@ -79,6 +80,7 @@ __all__ = [
     "Camera",
     "DirectionalLight",
     "Export",
+    "ExactMesh",
     "Frame",
     "GrooversError",
     "Light",
@@ -101,7 +103,9 @@ __all__ = [
     "adapter",
     "bake_maps",
     "export",
+    "exact_mesh",
     "export_gltf",
+    "export_mesh",
     "info",
     "render",
     "text",

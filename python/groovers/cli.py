@@ -17,6 +17,7 @@ Usage::
     groovers export-gltf SCENE.json -o ASSET.glb [--resolution N] [--name NAME]
                    [--ao-samples N] [--ao-distance D] [--quiet]
     groovers export SCENE.json -o DIR [--force] [--quiet]
+    groovers export-mesh SCENE.json -o DETAIL.glb [--tolerance T] [--quiet]
 
 ``-o`` writes the ``color`` AOV (to .png, or .npy / .exr); each ``--aov NAME=PATH`` writes
 another AOV, the format chosen by the extension (.npy or .exr; .png for ``color``). Every file is
@@ -40,6 +41,11 @@ textures' texels, lossless), DIR/groovers.wgsl (the one-pass shader as one modul
 DIR/manifest.json (versions, checksums, extents, the binding interface, the scene's view)
 (:func:`groovers.export`; docs/export.md). DIR is written atomically and must not exist or be
 empty, unless --force replaces it.
+``export-mesh`` writes the exact solid of the plane with every feature cut in or added on, as a
+closed triangle mesh (``.glb`` with one primitive per material, ``.obj``, or ``.ply`` with face
+colours), round caps and perturbed paths tessellated within --tolerance
+(:func:`groovers.export_mesh`;
+docs/export-mesh.md).
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -77,6 +83,8 @@ from groovers.frame import AOVS
 from groovers._export import export
 from groovers._render import BACKENDS, MAX_IMAGE_SIZE, adapter, info, render
 from groovers.gltf import GLTF_EXTENSIONS, gltf_document, write_gltf
+from groovers.mesh_export import DEFAULT_TOLERANCE as DEFAULT_MESH_TOLERANCE
+from groovers.mesh_export import MESH_EXTENSIONS, exact_mesh, write_mesh
 from groovers.maps import (
     DEFAULT_AO_SAMPLES,
     MAP_KINDS,
@@ -216,6 +224,14 @@ def _gltf_output(path: str) -> str:
     """``export-gltf -o``: a .glb or .gltf file."""
     if os.path.splitext(path)[1].lower() not in GLTF_EXTENSIONS:
         raise argparse.ArgumentTypeError(f"{path!r}: write the asset to a .glb or .gltf file")
+    return path
+
+
+def _mesh_output(path: str) -> str:
+    """``export-mesh -o``: a .glb, .obj or .ply file."""
+    if os.path.splitext(path)[1].lower() not in MESH_EXTENSIONS:
+        raise argparse.ArgumentTypeError(
+            f"{path!r}: write the mesh to a {', '.join(MESH_EXTENSIONS)} file")
     return path
 
 
@@ -366,6 +382,7 @@ def _parser() -> argparse.ArgumentParser:
     _text_parser(commands)
     _export_gltf_parser(commands)
     _export_parser(commands)
+    _export_mesh_parser(commands)
 
     return parser
 
@@ -497,6 +514,24 @@ def _export_parser(commands: Any) -> None:
     e.add_argument("--force", action="store_true",
                    help="replace DIR if it exists, and everything in it")
     _quiet(e)
+def _export_mesh_parser(commands: Any) -> None:
+    """The ``export-mesh`` subcommand's arguments."""
+    m = _epilog(commands.add_parser(
+        "export-mesh",
+        help="write the exact mesh of the plane and its features (.glb, .obj or .ply)",
+        description="Build the exact solid of SCENE.json's plane with every feature cut in or "
+        "added on (swept profiles and booleans) and write it as a closed triangle mesh: .glb "
+        "(Y up, one primitive per material), .obj (z up, geometry) or .ply (z up, face "
+        "colours). Plane meshes only (docs/export-mesh.md).",
+    ))
+    m.add_argument("scene", metavar="SCENE.json", help="scene file (version 1)")
+    m.add_argument("-o", "--output", type=_mesh_output, metavar="DETAIL.glb", required=True,
+                   help="the file to write: .glb, .obj or .ply")
+    m.add_argument("--tolerance", type=_positive, default=DEFAULT_MESH_TOLERANCE, metavar="T",
+                   help="largest distance between the facets of a curved surface (a round cap, "
+                   "a perturbed path's face) and the true surface, texture units "
+                   f"(default: {DEFAULT_MESH_TOLERANCE:g})")
+    _quiet(m)
 
 
 def _check_file_output(path: str) -> None:
@@ -825,6 +860,24 @@ def _export(args: argparse.Namespace) -> int:
     _say(args, f"exported {args.scene} in {done.seconds:.3g} s")
     for path, size in zip(done.paths(), done.files.values()):
         _say(args, f"wrote {path}: {_bytes(size)}")
+def _export_mesh(args: argparse.Namespace) -> int:
+    _check_outputs([args.output])
+    with _progress(args, 3) as progress:
+        with progress.stage(f"reading {args.scene}"):
+            scene = _load(args.scene)
+        with progress.stage("building the mesh"):
+            try:
+                mesh = exact_mesh(scene, args.tolerance)
+            except ValueError as e:  # not a plane
+                raise _Failure(f"{args.scene}: {e}", 2) from None
+        with progress.stage("writing"):
+            try:
+                write_mesh(mesh, args.output)
+            except OSError as e:
+                raise _Failure(f"cannot write {args.output}: {e.strerror or e}", 1) from None
+    used = len(set(mesh.face_material.tolist()))
+    _say(args, f"wrote {args.output} ({len(mesh.faces)} triangles, {len(mesh.vertices)} "
+         f"vertices, {used} materials; curved surfaces within {args.tolerance:g})")
     return 0
 
 
@@ -985,6 +1038,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _export_gltf(args)
         if args.command == "export":
             return _export(args)
+        if args.command == "export-mesh":
+            return _export_mesh(args)
         return _info(args)
     except _Failure as e:
         _error(str(e))
