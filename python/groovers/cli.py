@@ -41,11 +41,11 @@ textures' texels, lossless), DIR/groovers.wgsl (the one-pass shader as one modul
 DIR/manifest.json (versions, checksums, extents, the binding interface, the scene's view)
 (:func:`groovers.export`; docs/export.md). DIR is written atomically and must not exist or be
 empty, unless --force replaces it.
+
 ``export-mesh`` writes the exact solid of the plane with every feature cut in or added on, as a
 closed triangle mesh (``.glb`` with one primitive per material, ``.obj``, or ``.ply`` with face
 colours), round caps and perturbed paths tessellated within --tolerance
-(:func:`groovers.export_mesh`;
-docs/export-mesh.md).
+(:func:`groovers.export_mesh`; docs/export-mesh.md).
 
 ``import-svg`` turns the stroked shapes of an SVG drawing into a scene file (see
 :meth:`groovers.Surface.from_svg_file`): by default each stroke is a V-groove as wide as the
@@ -514,6 +514,8 @@ def _export_parser(commands: Any) -> None:
     e.add_argument("--force", action="store_true",
                    help="replace DIR if it exists, and everything in it")
     _quiet(e)
+
+
 def _export_mesh_parser(commands: Any) -> None:
     """The ``export-mesh`` subcommand's arguments."""
     m = _epilog(commands.add_parser(
@@ -860,6 +862,9 @@ def _export(args: argparse.Namespace) -> int:
     _say(args, f"exported {args.scene} in {done.seconds:.3g} s")
     for path, size in zip(done.paths(), done.files.values()):
         _say(args, f"wrote {path}: {_bytes(size)}")
+    return 0
+
+
 def _export_mesh(args: argparse.Namespace) -> int:
     _check_outputs([args.output])
     with _progress(args, 3) as progress:
