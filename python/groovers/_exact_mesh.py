@@ -1,6 +1,6 @@
 """The exact solid of a plane's surface detail as a closed triangle mesh (docs/export-mesh.md).
 
-DESIGN §3 reads the surface as a CSG expression over the baked segments:
+docs/semantics.md reads the surface as a CSG expression over the baked segments:
 
     solid = ((base slab ∪ ⋃ ADD_s) − ⋃ SUB_s) ∩ the plane's column
 
@@ -10,12 +10,12 @@ feature. Each segment's regions are swept along it between its two end lines exa
 bake resolved them (mitre bisectors, T-junction centrelines, butt lines: the segments come from
 Rust, ``BakedSurface.geometry()``, so no end rule is decided here), and past a free round end
 each half of the cross-section (x ≥ 0, x < 0) is revolved a quarter turn about the vertical axis
-through the endpoint, tessellated within the asked tolerance. A perturbed segment (DESIGN §8) is
+through the endpoint, tessellated within the asked tolerance. A perturbed segment (docs/semantics.md) is
 lofted: its section scaled by its width and depth factors at stations along it, close enough
 that the facets stay within the tolerance of its ruled faces. manifold3d does the booleans.
 
 Every triangle carries a face id, kept through manifold3d's booleans, that says which surface it
-lies on, so the mesh carries DESIGN §3's materials ("Which surface is seen").
+lies on, so the mesh carries docs/semantics.md's materials ("Which surface is seen").
 """
 
 from __future__ import annotations
@@ -47,11 +47,11 @@ _K_BASE, _K_WEDGE, _K_TOP = -1, -2, -3
 
 #: Smallest width or depth factor a perturbed segment is swept with: where a factor reaches 0
 #: (a crack's tip) the section shrinks to a sliver this thin instead of a degenerate edge
-#: (DESIGN §8 has NONE there; the difference is far below any tolerance).
+#: (docs/semantics.md has NONE there; the difference is far below any tolerance).
 MIN_FACTOR: Final = 1e-6
 
 #: A face label that is not a material: the wall a groove's wedge cuts through another feature's
-#: ridge, which takes the cut feature's material (DESIGN §3, "this rule comes first"; resolved
+#: ridge, which takes the cut feature's material (docs/semantics.md, "this rule comes first"; resolved
 #: after the booleans, when it is known which ridge the wall lies in).
 _WEDGE: Final = -1
 
@@ -145,7 +145,7 @@ def _profile_sections(
     The ADD region R ∩ {y > 0}; the SUB region (R ∩ {y < 0}) ∪ wedge as one, or with
     `split_wedge` as two, R ∩ {y < 0} and the wedge (opening × [0, top]) minus R: then the wedge's
     end walls (at a butt or T-clip line, a cap's seam), which can only be seen where they cut
-    through another feature's ridge, take that ridge's material (DESIGN §3), while the groove's
+    through another feature's ridge, take that ridge's material (docs/semantics.md), while the groove's
     own end walls below the base take its path's.
     """
     import manifold3d as m3
@@ -304,7 +304,7 @@ class _Segment:
     length: float
 
     def factors(self, t: Array) -> tuple[Array, Array]:
-        """Width and depth factors at along-axis t (DESIGN §8: linear along the segment's
+        """Width and depth factors at along-axis t (docs/semantics.md: linear along the segment's
         axis, clamped past its ends), floored at MIN_FACTOR."""
         assert self.scale is not None
         f = np.clip(t / self.length, 0.0, 1.0)
@@ -390,7 +390,7 @@ def _pieces(
     top: float,
 ) -> list[manifold3d.Manifold]:
     """One segment's region (its ADD or its SUB): the prism between its two end lines, and at
-    each free round end the quarter turn of each half of the section (DESIGN §3 "Free end":
+    each free round end the quarter turn of each half of the section (docs/semantics.md "Free end":
     past the end, a point at distance t and lateral x reads the section at (±√(x² + t²), y)).
     The end walls (a mitre, T-clip or butt plane, a cap's seam) show `wall`."""
     out = []
@@ -477,7 +477,7 @@ def _loft(
     tolerance: float,
     top: float,
 ) -> manifold3d.Manifold:
-    """A perturbed segment's region between its end lines (DESIGN §8): at along-axis t the
+    """A perturbed segment's region between its end lines (docs/semantics.md): at along-axis t the
     section is scaled by (w(t), d(t)), so each profile edge sweeps a ruled (bilinear) surface,
     cut into stations close enough that the facets stay within `tolerance` of it."""
     assert seg.scale is not None
@@ -586,7 +586,7 @@ def build(
     solid = m3.Manifold.batch_boolean(adds, m3.OpType.Add)
     if subs:
         solid = solid - m3.Manifold.batch_boolean(subs, m3.OpType.Add)
-    # Clipped to the plane's column (beyond it DESIGN's plane has no features); its walls are
+    # Clipped to the plane's column (beyond it the semantics' plane has no features); its walls are
     # the base's.
     solid = solid ^ _slab_box(builder, sx, sy, bottom - depth, top + depth, base)
     mesh = solid.to_mesh64()

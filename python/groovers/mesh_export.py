@@ -75,10 +75,10 @@ def exact_mesh(
 ) -> ExactMesh:
     """The exact solid of `scene`'s plane and features as a closed, oriented triangle mesh.
 
-    The solid is DESIGN §3's: the base slab (h from below the deepest groove up to 0 over the
+    The solid of docs/semantics.md: the base slab (h from below the deepest groove up to 0 over the
     plane's rectangle) with every ridge added and every groove (with its wedge) cut away,
     clipped to the rectangle. Faces are exact planes except the round caps, whose revolved
-    surfaces, and perturbed paths' faces (DESIGN §8: ruled surfaces), are tessellated within
+    surfaces, and perturbed paths' faces (docs/semantics.md: ruled surfaces), are tessellated within
     `tolerance`.
 
     Parameters
