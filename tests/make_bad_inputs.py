@@ -33,6 +33,12 @@ BASE["surface"]["profiles"]["sq"] = {
 BASE["surface"]["paths"].append(
     {"points": [[0.2, 0.2], [0.4, 0.2], [0.3, 0.4]], "profile": "sq", "closed": True, "cap": "butt"}
 )
+BASE["surface"]["paths"].append(
+    {"curve": {"start": [0.6, 0.6], "segments": [
+        {"line": [0.7, 0.6]}, {"cubic": [[0.8, 0.7], [0.8, 0.8], [0.7, 0.9]]},
+        {"quadratic": [[0.6, 0.95], [0.55, 0.85]]}, {"arc": {"center": [0.6, 0.8], "sweep_deg": 90}}]},
+     "profile": "sq", "tolerance": 0.01}
+)
 BASE["surface"]["grid"] = [16, 12]
 
 HUGE = "9" * 400

@@ -1,5 +1,5 @@
-"""Curved paths: SVG path data (``"d"``), its tolerance, and the Path.from_svg / cubic / arc
-builders (docs/semantics.md, "Curves"). Only the last test needs a GPU."""
+"""Curved paths: SVG path data (``"d"``), segments (``"curve"``), their tolerance, and the
+Path.from_svg / cubic / arc builders (docs/semantics.md, "Curves"). Only the last test needs a GPU."""
 
 from __future__ import annotations
 
@@ -45,9 +45,6 @@ def canonical(d: dict[str, Any]) -> dict[str, Any]:
     return result
 
 
-def numbers(d: str) -> list[float]:
-    return [float(t) for t in re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", d)]
-
 
 # -------------------------------------------------------------------------------------------
 # Builders
@@ -66,15 +63,17 @@ def test_from_svg_keeps_the_data_and_writes_d() -> None:
     assert Path.from_svg("M 0 0 L 1 0 L 1 1 z ", "v").closed
 
 
-def test_cubic_writes_exact_numbers() -> None:
+def test_cubic_keeps_its_numbers_as_a_curve() -> None:
     c1, c2, end = (1 / 3, 0.5), (0.7, 1e-5), (0.9, 2 / 7)
     p = Path.cubic((0.1, 0.2), [(c1, c2, end), ((0.95, 0.3), (0.99, 0.4), (0.9, 0.6))], "v")
-    assert p.d == ("M 0.1 0.2 C 0.3333333333333333 0.5 0.7 1e-05 0.9 0.2857142857142857 "
-                   "C 0.95 0.3 0.99 0.4 0.9 0.6")
-    assert numbers(p.d)[:8] == [0.1, 0.2, *c1, *c2, *end]
+    assert (p.points, p.d) == (None, None)
+    assert p.curve == {"start": [0.1, 0.2], "segments": [
+        {"cubic": [list(c1), list(c2), list(end)]},
+        {"cubic": [[0.95, 0.3], [0.99, 0.4], [0.9, 0.6]]}]}
+    assert p.to_dict()["curve"] == p.curve and "d" not in p.to_dict()
     assert not p.closed
     closed = Path.cubic((0.2, 0.2), [((0.4, 0.6), (0.6, 0.6), (0.8, 0.2))], "v", closed=True)
-    assert closed.d is not None and closed.d.endswith(" Z") and closed.closed
+    assert closed.closed
     with pytest.raises(ValueError, match="at least one"):
         Path.cubic((0, 0), [], "v")
     with pytest.raises(ValueError, match=r"segments\[0\]"):
@@ -83,29 +82,46 @@ def test_cubic_writes_exact_numbers() -> None:
         Path.cubic((0, 0), [("a", (1, 1), (2, 2))], "v")  # type: ignore[list-item]
 
 
-def test_arc_writes_the_equivalent_svg_arc() -> None:
-    assert Path.arc((0.5, 0.5), 0.25, 0, 90, "v").d == "M 0.75 0.5 A 0.25 0.25 0 0 1 0.5 0.75"
-    # Clockwise (the end angle below the start): sweep-flag 0.
-    assert Path.arc((0.5, 0.5), 0.25, 90, 0, "v").d == "M 0.5 0.75 A 0.25 0.25 0 0 0 0.75 0.5"
-    # More than half a turn: two arcs, each at most 180 degrees.
+def test_arc_keeps_its_centre_and_turn() -> None:
+    assert Path.arc((0.5, 0.5), 0.25, 0, 90, "v").curve == {
+        "start": [0.75, 0.5], "segments": [{"arc": {"center": [0.5, 0.5], "sweep_deg": 90.0}}]}
+    # Clockwise (the end angle below the start): a negative turn.
+    cw = Path.arc((0.5, 0.5), 0.25, 90, 0, "v")
+    assert cw.curve is not None and cw.curve["segments"][0]["arc"]["sweep_deg"] == -90
+    start = cw.curve["start"]
+    assert start == [0.5 + 0.25 * math.cos(math.radians(90)), 0.75]
+    # More than half a turn is one arc too.
     p = Path.arc((0.5, 0.5), 0.3, -45, 225, "v")
-    assert p.d is not None and p.d.count("A") == 2 and not p.closed
-    xs = numbers(p.d)
-    start, mid, end = xs[0:2], xs[7:9], xs[14:16]
-    for point, angle in ((start, -45), (mid, 90), (end, 225)):
-        a = math.radians(angle)
-        assert point == [0.5 + 0.3 * math.cos(a), 0.5 + 0.3 * math.sin(a)]
-    # A full turn: a closed circle whose last point is exactly its first.
+    assert p.curve is not None and len(p.curve["segments"]) == 1 and not p.closed
+    # A full turn: a closed circle.
     full = Path.arc((0.5, 0.5), 0.3, 30, -330, "v")
-    assert full.closed and full.d is not None and full.d.endswith(" Z")
-    xs = numbers(full.d)
-    assert xs[14:16] == xs[0:2]
+    assert full.closed
     with pytest.raises(ValueError, match="360"):
         Path.arc((0.5, 0.5), 0.3, 0, 361, "v")
     with pytest.raises(ValueError, match="radius"):
         Path.arc((0.5, 0.5), 0.0, 0, 90, "v")
     with pytest.raises(ValueError, match="radius"):
         Path.arc((0.5, 0.5), math.nan, 0, 90, "v")
+
+
+@pytest.mark.parametrize(
+    "curve, d",
+    [
+        (Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5)),
+                                 ((0.95, 0.6), (0.9, 0.8), (0.6, 0.9))], "v"),
+         "M 0.1 0.5 C 0.3 0.9 0.7 0.1 0.9 0.5 C 0.95 0.6 0.9 0.8 0.6 0.9"),
+        (Path.arc((0.5, 0.5), 0.3, 0, 180, "v", tolerance=1e-4),
+         "M 0.8 0.5 A 0.3 0.3 0 0 1 0.2 0.5"),
+        (Path(None, "v", curve={"start": [0.1, 0.1], "segments": [
+            {"line": [0.3, 0.1]}, {"quadratic": [[0.5, 0.6], [0.7, 0.1]]}]}),
+         "M 0.1 0.1 L 0.3 0.1 Q 0.5 0.6 0.7 0.1"),
+    ],
+    ids=["cubic", "arc", "line-quadratic"],
+)
+def test_a_curve_bakes_as_the_path_data_it_stands_for(curve: Path, d: str) -> None:
+    # The Rust tests compare the flattened points; here, the baked segments.
+    svg = Path.from_svg(d, "v", tolerance=curve.tolerance)
+    assert groovers.info(scene_with(curve))["segments"] == groovers.info(scene_with(svg))["segments"]
 
 
 @pytest.mark.parametrize(
@@ -125,16 +141,17 @@ def test_builders_round_trip_through_the_scene_json(path: Path) -> None:
     loaded = Scene.from_json(text)
     assert loaded == Scene.from_dict(scene.to_dict())
     got = loaded.surface.paths[0]
-    assert (got.points, got.d, got.closed, got.cap, got.profile) == (
-        None, path.d, path.closed, path.cap, path.profile)
+    assert (got.points, got.d, got.curve, got.closed, got.cap, got.profile) == (
+        None, path.d, path.curve, path.closed, path.cap, path.profile)
     # Loading fills in the default tolerance: a quarter of the narrowest profile's width.
     assert got.tolerance == (path.tolerance if path.tolerance is not None else 0.01)
-    # The canonical form is a fixpoint, and writes d (and tolerance), not points.
+    # The canonical form is a fixpoint, and writes d or curve (and tolerance), not points.
     c = canonical(scene.to_dict())
     assert canonical(c) == c and Scene.from_dict(c).to_dict() == c
     written = c["surface"]["paths"][0]
-    assert list(written) == ["d", "tolerance", "profile", "material", "closed", "cap"]
-    assert written["d"] == path.d
+    source = "d" if path.d is not None else "curve"
+    assert list(written) == [source, "tolerance", "profile", "material", "closed", "cap"]
+    assert written[source] == (path.d if path.d is not None else path.curve)
     assert c["surface"]["paths"][1]["points"] == [[0.1, 0.9], [0.9, 0.9]]
 
 
@@ -207,8 +224,10 @@ BAD = [
      r"^must be positive, got -0.01$"),
     ({"d": "M 0.1 0.1 L 0.9 0.9", "tolerance": "fine"}, "surface.paths[1].tolerance", r"number"),
     ({"d": "M 0.1 0.1 L 0.9 0.9", "points": [[0.1, 0.1], [0.9, 0.9]]}, "surface.paths[1]",
-     r'^give either "points" or "d", not both$'),
-    ({}, "surface.paths[1]", r'"points".*"d"'),
+     r'^give one of "points", "d" and "curve", not "points" and "d"$'),
+    ({"d": "M 0.1 0.1 L 0.9 0.9", "curve": {}}, "surface.paths[1]",
+     r'not "d" and "curve"$'),
+    ({}, "surface.paths[1]", r'"points".*"d".*"curve"'),
     ({"points": [[0.1, 0.1], [0.9, 0.9]], "tolerance": 0.01}, "surface.paths[1].tolerance",
      r'only applies to paths given as "d"'),
     ({"d": "M 0.1 0.1 L 0.5 0.5 L 0.2 0.6 Z", "closed": False}, "surface.paths[1].closed",
@@ -217,6 +236,21 @@ BAD = [
     ({"d": "M 0.5 0.5 l 1e-9 0 L 0.9 0.9"}, "surface.paths[1].d", r"zero-length segment"),
     ({"d": "M 0.1 0.1 A 0.3 0.3 0 0 1 0.9 0.9", "tolerance": 1e-14}, "surface.paths[1].tolerance",
      r"too small"),
+    ({"curve": {"start": [0.1, 0.1]}}, "surface.paths[1].curve.segments", r"^is required$"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"line": [0.5, 0.5]}, {"spline": []}]}},
+     "surface.paths[1].curve.segments[1].spline", r"^unknown key; expected one of: line, cubic"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"quadratic": [[0.5, 0.5]]}]}},
+     "surface.paths[1].curve.segments[0].quadratic", r"expected \[c, end\]"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"arc": {"center": [0.5, 0.5]}}]}},
+     "surface.paths[1].curve.segments[0].arc.sweep_deg", r"^is required$"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"arc": {"center": [0.5, 0.5],
+                                                           "sweep_deg": -361}}]}},
+     "surface.paths[1].curve.segments[0].arc.sweep_deg", r"at most 360 degrees"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"line": [0.5, 0.5]}, {"line": [0.5, 0.5]}]},
+      "closed": True}, "surface.paths[1].curve", r"a closed path needs at least 3 distinct"),
+    ({"curve": {"start": [0.1, 0.1], "segments": [{"arc": {"center": [0.4, 0.1],
+                                                           "sweep_deg": 90}}]},
+      "tolerance": 1e-14}, "surface.paths[1].tolerance", r"too small"),
 ]
 
 
@@ -239,11 +273,12 @@ def test_non_finite_tolerances_name_the_field() -> None:
 
 
 def test_builders_report_bad_data_when_the_scene_is_made() -> None:
-    with pytest.raises(SceneError, match=r"^surface\.paths\[0\]\.d: not a finite number: 'nan'"):
+    with pytest.raises(SceneError, match=r"^surface\.paths\[0\]\.curve\.segments\[0\]\.cubic\[0\]"
+                                         r"\[1\]: expected a finite number, got NaN"):
         scene_with(Path.cubic((0.1, 0.1), [((0.2, math.nan), (0.3, 0.3), (0.9, 0.9))], "v"))
     with pytest.raises(SceneError, match=r"^surface\.paths\[0\]\.d: unknown command 'B'"):
         scene_with(Path.from_svg("M 0 0 B 1 1", "v"))
-    with pytest.raises(SceneError, match=r'^surface\.paths\[0\]: give either "points" or "d"'):
+    with pytest.raises(SceneError, match=r'^surface\.paths\[0\]: give one of "points", "d"'):
         scene_with(Path([(0, 0), (1, 1)], "v", d="M 0 0 L 1 1"))
     with pytest.raises(TypeError):
         Path.from_svg(3, "v")  # type: ignore[arg-type]

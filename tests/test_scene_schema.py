@@ -65,7 +65,12 @@ MAXIMAL: dict[str, Any] = {
                                "depth": {"sine": {"mean": 1, "amplitude": 0.2, "periods": 2,
                                                   "phase": 0.5}}}},
                   {"points": [[1.1, 0.9], [1.9, 0.9]], "profile": "v",
-                   "perturb": {"depth": {"poly": [1, -0.5]}}}],
+                   "perturb": {"depth": {"poly": [1, -0.5]}}},
+                  {"curve": {"start": [1.2, 0.2], "segments": [
+                      {"line": [1.3, 0.2]}, {"cubic": [[1.4, 0.3], [1.5, 0.1], [1.6, 0.2]]},
+                      {"quadratic": [[1.7, 0.3], [1.8, 0.2]]},
+                      {"arc": {"center": [1.8, 0.3], "sweep_deg": 90}}]},
+                   "tolerance": 0.005, "profile": "v"}],
         "grid": [32, 16],
     },
     "render": {"width": 64, "height": 48, "shadows": False, "antialias": "none"},

@@ -269,16 +269,6 @@ class Profile:
         return d
 
 
-def _svg_number(value: object, what: str) -> str:
-    """`value` as an SVG path-data number: the repr of the float, which reads back exactly."""
-    return repr(_number(value, what))
-
-
-def _svg_point(value: object, what: str) -> str:
-    x, y = _vec2(value, what)
-    return f"{x!r} {y!r}"
-
-
 def _ends_in_z(d: str) -> bool:
     return d.rstrip().endswith(("z", "Z"))
 
@@ -287,17 +277,18 @@ def _ends_in_z(d: str) -> bool:
 class Path:
     """A feature: a polyline or curve in texture space swept with a named profile.
 
-    A path is given either by `points` (a polyline) or by `d`, SVG path data such as Inkscape
-    writes (lines, cubic and quadratic Béziers, arcs; one subpath), which the core flattens
-    into a polyline within `tolerance` (docs/semantics.md, "Curves"). :meth:`from_svg`,
-    :meth:`cubic` and :meth:`arc` make curved paths.
+    A path is given by `points` (a polyline), by `d`, SVG path data such as Inkscape writes
+    (lines, cubic and quadratic Béziers, arcs; one subpath), or by `curve`, the same drawing as
+    plain numbers (a start point and segments); the core flattens a curve into a polyline
+    within `tolerance` (docs/semantics.md, "Curves"). :meth:`from_svg` makes a `d` path,
+    :meth:`cubic` and :meth:`arc` make `curve` paths.
 
     Parameters
     ----------
     points : sequence of (u, v), or None
         The centreline. Consecutive duplicate points are dropped when the scene is loaded, as
         is a closed path's repeated first point; at least 2 distinct points must remain.
-        None when the path is given by `d`.
+        None when the path is given by `d` or `curve`.
     profile : str
         Name of a profile in :attr:`Surface.profiles`.
     material : str, optional
@@ -310,9 +301,15 @@ class Path:
         it), or cut square.
     d : str, optional
         SVG path data (texture coordinates as they are: y is v, not flipped).
+    curve : mapping, optional
+        ``{"start": [u, v], "segments": [...]}``, each segment one of ``{"line": P}``,
+        ``{"cubic": [C1, C2, P]}``, ``{"quadratic": [C, P]}`` or ``{"arc": {"center": C,
+        "sweep_deg": S}}`` (a circular arc about C from the current point, S degrees towards
+        +v, |S| ≤ 360), drawn one after the other (docs/scene-format.md, "curve"). The core
+        checks it when the scene is made.
     tolerance : float, optional
-        For `d`: the largest distance allowed between the curve and its polyline; default a
-        quarter of the width of the surface's narrowest profile.
+        For `d` and `curve`: the largest distance allowed between the curve and its polyline;
+        default a quarter of the width of the surface's narrowest profile.
     perturb : mapping, optional
         How the profile is scaled along the path (paper §4.5): ``{"width": F, "depth": F}``,
         each optional, F one of ``{"linear": [a, b]}``, ``{"sine": {"mean": m, "amplitude": a,
@@ -338,6 +335,7 @@ class Path:
     tolerance: float | None
     # Plain data (checked by the core); left out of the hash, as dicts are unhashable.
     perturb: Mapping[str, Any] | None = dataclasses.field(hash=False)
+    curve: Mapping[str, Any] | None = dataclasses.field(hash=False)
 
     def __init__(
         self,
@@ -350,9 +348,11 @@ class Path:
         d: str | None = None,
         tolerance: float | None = None,
         perturb: Mapping[str, Any] | None = None,
+        curve: Mapping[str, Any] | None = None,
     ) -> None:
-        if points is None and d is None:
-            raise TypeError("Path: expected points (a polyline) or d (SVG path data), got neither")
+        if points is None and d is None and curve is None:
+            raise TypeError("Path: expected points (a polyline), d (SVG path data) or curve "
+                            "(segments), got none")
         object.__setattr__(
             self, "points", None if points is None else _points(points, "Path.points")
         )
@@ -370,11 +370,8 @@ class Path:
         object.__setattr__(
             self, "tolerance", None if tolerance is None else _number(tolerance, "Path.tolerance")
         )
-        if perturb is not None and not isinstance(perturb, Mapping):
-            raise TypeError(f"Path.perturb: expected a mapping, got {type(perturb).__name__}")
-        # A copy, so that later changes to the caller's dict cannot change the path.
-        copied = None if perturb is None else json.loads(json.dumps(perturb))
-        object.__setattr__(self, "perturb", copied)
+        object.__setattr__(self, "perturb", _plain_mapping(perturb, "Path.perturb"))
+        object.__setattr__(self, "curve", _plain_mapping(curve, "Path.curve"))
 
     @classmethod
     def from_svg(
@@ -417,20 +414,21 @@ class Path:
     ) -> Path:
         """A chain of cubic Béziers from `start`, one per ``(c1, c2, end)`` of `segments`.
 
-        The path's `d` is ``M start C c1 c2 end C ...`` with every number written exactly
-        (its ``repr``); `closed` adds a final ``Z`` (a straight line back to `start` unless
-        the last `end` is `start`).
+        The path's `curve` holds the points as given (``{"start": start, "segments":
+        [{"cubic": [c1, c2, end]}, ...]}``); `closed` joins the last `end` back to `start` with
+        a straight line (none when the last `end` is `start`).
 
         Examples
         --------
-        >>> Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5))], "v").d
-        'M 0.1 0.5 C 0.3 0.9 0.7 0.1 0.9 0.5'
+        >>> Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5))], "v").curve
+        {'start': [0.1, 0.5], 'segments': [{'cubic': [[0.3, 0.9], [0.7, 0.1], [0.9, 0.5]]}]}
         """
-        parts = [f"M {_svg_point(start, 'Path.cubic start')}"]
+        first = _list(_vec2(start, "Path.cubic start"))
         if isinstance(segments, (str, bytes)) or not isinstance(segments, Iterable):
             raise TypeError(
                 f"Path.cubic segments: expected (c1, c2, end) triples, got {type(segments).__name__}"
             )
+        drawn = []
         for i, segment in enumerate(segments):
             what = f"Path.cubic segments[{i}]"
             if isinstance(segment, (str, bytes)) or not isinstance(segment, Iterable):
@@ -438,13 +436,12 @@ class Path:
             triple = tuple(segment)
             if len(triple) != 3:
                 raise ValueError(f"{what}: expected (c1, c2, end), got {len(triple)} items")
-            parts.append("C " + " ".join(_svg_point(p, what) for p in triple))
-        if len(parts) == 1:
+            drawn.append({"cubic": [_list(_vec2(p, what)) for p in triple]})
+        if not drawn:
             raise ValueError("Path.cubic: needs at least one (c1, c2, end) segment")
-        if _boolean(closed, "Path.cubic closed"):
-            parts.append("Z")
-        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance,
-                   perturb=perturb)
+        return cls(None, profile, material, _boolean(closed, "Path.cubic closed"), cap,
+                   tolerance=tolerance, perturb=perturb,
+                   curve={"start": first, "segments": drawn})
 
     @classmethod
     def arc(
@@ -466,13 +463,13 @@ class Path:
         ``center + radius * (cos a, sin a)``; the arc runs from `start_deg` to `end_deg` the
         short or long way as their difference says (``end_deg < start_deg`` runs clockwise
         when v points up). A difference of exactly ±360° gives a closed full circle; more than
-        that is an error. The path's `d` is ``M`` and one ``A`` per half turn at most, with
-        every number written exactly (its ``repr``).
+        that is an error. The path's `curve` is the start point and one arc about `center`,
+        so the core flattens the circle itself (no endpoint parametrisation in between).
 
         Examples
         --------
-        >>> Path.arc((0.5, 0.5), 0.25, 0, 90, "v").d
-        'M 0.75 0.5 A 0.25 0.25 0 0 1 0.5 0.75'
+        >>> Path.arc((0.5, 0.5), 0.25, 0, 90, "v").curve
+        {'start': [0.75, 0.5], 'segments': [{'arc': {'center': [0.5, 0.5], 'sweep_deg': 90.0}}]}
         >>> Path.arc((0.5, 0.5), 0.25, 0, 360, "v").closed
         True
         """
@@ -487,26 +484,15 @@ class Path:
             raise ValueError(
                 f"Path.arc: the arc must span at most 360 degrees, got {a0!r} to {a1!r}"
             )
-        full = abs(sweep) == 360
-
-        def at(angle: float) -> tuple[float, float]:
-            rad = math.radians(angle)
-            return (cx + r * math.cos(rad), cy + r * math.sin(rad))
-
-        pieces = 1 if abs(sweep) <= 180 else 2
-        start = at(a0)
-        parts = [f"M {start[0]!r} {start[1]!r}"]
-        flag = 1 if sweep > 0 else 0
-        for k in range(1, pieces + 1):
-            end = start if (full and k == pieces) else at(a0 + sweep * k / pieces)
-            parts.append(f"A {r!r} {r!r} 0 0 {flag} {end[0]!r} {end[1]!r}")
-        if full:
-            parts.append("Z")
-        return cls(None, profile, material, cap=cap, d=" ".join(parts), tolerance=tolerance,
-                   perturb=perturb)
+        rad = math.radians(a0)
+        first = [cx + r * math.cos(rad), cy + r * math.sin(rad)]
+        curve = {"start": first, "segments": [{"arc": {"center": [cx, cy], "sweep_deg": sweep}}]}
+        return cls(None, profile, material, abs(sweep) == 360, cap, tolerance=tolerance,
+                   perturb=perturb, curve=curve)
 
     def to_dict(self, base_material: str | None = None) -> dict[str, Any]:
-        """The scene v1 form of this path: ``points``, or ``d`` (and ``tolerance`` when given).
+        """The scene v1 form of this path: ``points``, ``d`` or ``curve`` (and ``tolerance``
+        when given).
 
         Parameters
         ----------
@@ -519,6 +505,8 @@ class Path:
             d["points"] = [_list(p) for p in self.points]
         if self.d is not None:
             d["d"] = self.d
+        if self.curve is not None:
+            d["curve"] = json.loads(json.dumps(self.curve))
         if self.tolerance is not None:
             d["tolerance"] = self.tolerance
         d["profile"] = self.profile
@@ -829,6 +817,17 @@ def _fit_profile(profile: Profile, name: str, width: float, element: str) -> tup
     return scaled, f"{name}@{rounded:.6g}"
 
 
+def _plain_mapping(value: Mapping[str, Any] | None, what: str) -> dict[str, Any] | None:
+    """A JSON-plain copy of a mapping the core checks (a path's `perturb` or `curve`), so
+    that later changes to the caller's dict cannot change the path."""
+    if value is None:
+        return None
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{what}: expected a mapping, got {type(value).__name__}")
+    copied: dict[str, Any] = json.loads(json.dumps(value))
+    return copied
+
+
 def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
         raise TypeError(f"{what}: expected a mapping of names to {kind.__name__}, got "
@@ -857,6 +856,7 @@ def _canonical_path(p: Mapping[str, Any]) -> Path:
     set_(path, "d", p.get("d"))
     set_(path, "tolerance", p.get("tolerance"))
     set_(path, "perturb", p.get("perturb"))
+    set_(path, "curve", p.get("curve"))
     return path
 
 

@@ -128,6 +128,21 @@ pub fn flatten_subpath(sub: &Subpath, f: &Flattening) -> Result<Vec<Vertex>, Fla
                     ArcShape::Ellipse(e) => flatten_ellipse(&e, to, tolerance, delta, &mut sink)?,
                 }
             }
+            Command::ArcAbout {
+                center,
+                sweep_deg,
+                to,
+            } => {
+                let radius = current - center;
+                let circle = Ellipse {
+                    center,
+                    radii: DVec2::splat(radius.length()),
+                    rotation: 0.0,
+                    start: radius.y.atan2(radius.x),
+                    sweep: sweep_deg.to_radians(),
+                };
+                flatten_ellipse(&circle, to, tolerance, delta, &mut sink)?
+            }
             Command::MoveTo(_) | Command::Close => {}
         }
         if let Some(p) = located.command.end() {

@@ -53,6 +53,20 @@ pub enum Command {
         /// End point.
         to: DVec2,
     },
+    /// A circular arc about `center` from the current point, turning by `sweep_deg` degrees
+    /// (positive: from +x towards +y). Not an SVG command: scene files' `curve` form
+    /// (docs/scene-format.md) writes arcs this way, so that they reach the flattener exactly as
+    /// given instead of through SVG's endpoint parametrisation.
+    ArcAbout {
+        /// The centre.
+        center: DVec2,
+        /// Signed turn, degrees, in [−360, 360], as written (so that it is written back the
+        /// same).
+        sweep_deg: f64,
+        /// End point: the current point turned by `sweep_deg` about `center` (for ±360°,
+        /// the current point itself, exactly).
+        to: DVec2,
+    },
     /// Close the subpath: a line back to its start.
     Close,
 }
@@ -64,7 +78,8 @@ impl Command {
             Command::MoveTo(p) | Command::LineTo(p) => Some(p),
             Command::CubicTo { to, .. }
             | Command::QuadTo { to, .. }
-            | Command::ArcTo { to, .. } => Some(to),
+            | Command::ArcTo { to, .. }
+            | Command::ArcAbout { to, .. } => Some(to),
             Command::Close => None,
         }
     }
@@ -399,7 +414,7 @@ fn read_arguments(
         Command::MoveTo(p) | Command::LineTo(p) => p.is_finite(),
         Command::CubicTo { c1, c2, to } => c1.is_finite() && c2.is_finite() && to.is_finite(),
         Command::QuadTo { c, to } => c.is_finite() && to.is_finite(),
-        Command::ArcTo { to, .. } => to.is_finite(),
+        Command::ArcTo { to, .. } | Command::ArcAbout { to, .. } => to.is_finite(),
         Command::Close => true,
     };
     if !finite {

@@ -19,6 +19,7 @@ pub use parse::{
 pub(crate) use parse::{parse_fields_json, parse_fields_value, parse_surface_fields_value};
 pub use to_json::{scene_to_json, surface_to_json, view_to_json};
 
+use crate::geometry::svg::Subpath;
 use glam::{DVec2, DVec3};
 pub use perturb::{Factor, Perturb};
 
@@ -210,6 +211,13 @@ pub enum PathSource {
     Svg {
         /// The path data, as written.
         d: String,
+        /// The tolerance it was flattened with (the default filled in).
+        tolerance: f64,
+    },
+    /// As segments (`"curve"`), flattened within `tolerance`.
+    Curve {
+        /// The segments as drawing commands, each command's offset its index in `segments`.
+        subpath: Subpath,
         /// The tolerance it was flattened with (the default filled in).
         tolerance: f64,
     },

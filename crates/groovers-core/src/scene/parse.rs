@@ -9,8 +9,10 @@ use super::*;
 use crate::error::{SceneError, SceneResult};
 use crate::geometry::curves::{FlattenError, Flattening, flatten_subpath};
 use crate::geometry::polyline::{segments_cross, strictly_collinear_reversal};
-use crate::geometry::svg::parse_subpath;
+use crate::geometry::svg::{Subpath, parse_subpath};
 use serde_json::{Map, Value};
+
+mod curve;
 
 /// Largest image side and grid side accepted (lavapipe's texture limit).
 pub const MAX_DIMENSION: u64 = 16384;
@@ -486,6 +488,7 @@ fn parse_path(
     let obj = node.object(&[
         "points",
         "d",
+        "curve",
         "tolerance",
         "profile",
         "material",
@@ -496,16 +499,25 @@ fn parse_path(
     let perturb = obj
         .optional("perturb")
         .map_or(Ok(Perturb::NONE), |n| parse_perturb(&n))?;
-    let (points_node, d_node) = match (obj.optional("points"), obj.optional("d")) {
-        (Some(_), Some(_)) => {
-            return Err(node.error("give either \"points\" or \"d\", not both"));
-        }
-        (None, None) => {
+    let given: Vec<(&str, Node)> = ["points", "d", "curve"]
+        .into_iter()
+        .filter_map(|key| obj.optional(key).map(|n| (key, n)))
+        .collect();
+    let (source_key, source_node) = match given.as_slice() {
+        [one] => one.clone(),
+        [] => {
             return Err(node.error(
-                "needs \"points\" (a polyline) or \"d\" (SVG path data); neither is given",
+                "needs \"points\" (a polyline), \"d\" (SVG path data) or \"curve\" \
+                 (segments); none is given",
             ));
         }
-        (p, d) => (p, d),
+        several => {
+            let keys: Vec<String> = several.iter().map(|(k, _)| format!("{k:?}")).collect();
+            return Err(node.error(format!(
+                "give one of \"points\", \"d\" and \"curve\", not {}",
+                keys.join(" and ")
+            )));
+        }
     };
     let closed_node = obj.optional("closed");
     let closed = closed_node
@@ -539,10 +551,11 @@ fn parse_path(
         .map_or(Ok(base_material), |n| material_index(&n))?;
     let epsilon = 1e-6 * scale;
 
-    let (kept, closed, source) = if let Some(points_node) = points_node {
+    let (kept, closed, source) = if source_key == "points" {
+        let points_node = source_node;
         obj.forbid(
             "tolerance",
-            "only applies to paths given as \"d\" (a polyline is not flattened)",
+            "only applies to paths given as \"d\" or \"curve\" (a polyline is not flattened)",
         )?;
         let items = points_node.array()?;
         // Keep each kept point's index in the file, so errors point at what the user wrote.
@@ -573,16 +586,48 @@ fn parse_path(
             PathSource::Points,
         )
     } else {
-        let d_node = d_node.expect("one of points and d is given");
-        let (points, closed, source) = parse_svg_path(
-            &d_node,
-            obj.optional("tolerance"),
-            closed_node,
+        let tolerance_node = obj.optional("tolerance");
+        let tolerance = match &tolerance_node {
+            Some(n) => n.positive()?,
+            None => default_tolerance(profiles),
+        };
+        let curved = if source_key == "d" {
+            let d = source_node.string()?;
+            let subpath = parse_subpath(d).map_err(|e| source_node.error(e.to_string()))?;
+            if let Some(n) = closed_node.filter(|_| subpath.closed && !closed) {
+                return Err(n.error("is false, but \"d\" ends in Z (which closes the path)"));
+            }
+            let source = PathSource::Svg {
+                d: d.to_string(),
+                tolerance,
+            };
+            Curved {
+                subpath,
+                commands: Commands::Svg,
+                source,
+            }
+        } else {
+            let (subpath, segments) = curve::parse_curve(&source_node)?;
+            let source = PathSource::Curve {
+                subpath: subpath.clone(),
+                tolerance,
+            };
+            Curved {
+                subpath,
+                commands: Commands::Segments(segments),
+                source,
+            }
+        };
+        let closed = closed || curved.subpath.closed;
+        let points = flatten_path(
+            &curved,
+            &source_node,
+            tolerance,
+            tolerance_node.as_ref(),
             closed,
-            profiles,
             epsilon,
         )?;
-        (points, closed, source)
+        (points, closed, curved.source)
     };
     Ok((
         PathFeature {
@@ -696,38 +741,62 @@ fn check_segment_lengths(
     Ok(())
 }
 
-/// A path given as SVG path data: parsed, flattened within its tolerance, checked like a
-/// polyline. Returns its points, whether it is closed, and what to write back.
-fn parse_svg_path(
-    d_node: &Node,
-    tolerance_node: Option<Node>,
-    closed_node: Option<Node>,
-    closed: bool,
-    profiles: &[(String, Profile)],
-    epsilon: f64,
-) -> SceneResult<(Vec<DVec2>, bool, PathSource)> {
-    let tolerance = match &tolerance_node {
-        Some(n) => n.positive()?,
-        None => default_tolerance(profiles),
-    };
-    let d = d_node.string()?;
-    let subpath = parse_subpath(d).map_err(|e| d_node.error(e.to_string()))?;
-    if let Some(n) = closed_node.filter(|_| subpath.closed && !closed) {
-        return Err(n.error("is false, but \"d\" ends in Z (which closes the path)"));
+/// A curved path's drawing commands, what to write back, and where its commands came from.
+struct Curved<'a> {
+    subpath: Subpath,
+    commands: Commands<'a>,
+    source: PathSource,
+}
+
+/// Where a curved path's commands were written, for errors that name one.
+enum Commands<'a> {
+    /// In SVG path data: a command's offset is its character index in `d`.
+    Svg,
+    /// In `curve.segments`: a command's offset is its index there.
+    Segments(Vec<Node<'a>>),
+}
+
+impl Commands<'_> {
+    /// How an error names the command of `offset` ("the command at character 5",
+    /// "surface.paths[0].curve.segments[2]").
+    fn name(&self, offset: usize) -> String {
+        match self {
+            Commands::Svg => format!("the command at character {}", offset + 1),
+            Commands::Segments(nodes) => nodes[offset].path.clone(),
+        }
     }
-    let closed = closed || subpath.closed;
+
+    /// `message` about the command of `offset`, as an error of the path's `source` field.
+    fn error(&self, source: &Node, offset: usize, message: String) -> SceneError {
+        match self {
+            Commands::Svg => source.error(format!("{message} at character {}", offset + 1)),
+            Commands::Segments(nodes) => nodes[offset].error(message),
+        }
+    }
+}
+
+/// A curved path (`d` or `curve`, given by `source`) flattened within its tolerance and
+/// checked like a polyline.
+fn flatten_path(
+    curved: &Curved,
+    source: &Node,
+    tolerance: f64,
+    tolerance_node: Option<&Node>,
+    closed: bool,
+    epsilon: f64,
+) -> SceneResult<Vec<DVec2>> {
     let flattening = Flattening {
         tolerance,
         min_length: MIN_FLATTENED_LENGTH * epsilon,
         max_points: MAX_FLATTENED_POINTS,
     };
-    let vertices = flatten_subpath(&subpath, &flattening).map_err(|e| match e {
-        FlattenError::TooManyPoints { limit } => match &tolerance_node {
+    let vertices = flatten_subpath(&curved.subpath, &flattening).map_err(|e| match e {
+        FlattenError::TooManyPoints { limit } => match tolerance_node {
             Some(n) => n.error(format!(
                 "too small for this curve: flattening it within {tolerance} needs more than \
                  {limit} points"
             )),
-            None => d_node.error(format!(
+            None => source.error(format!(
                 "flattening this curve within the default tolerance {tolerance} needs more \
                  than {limit} points; give a larger \"tolerance\""
             )),
@@ -745,7 +814,7 @@ fn parse_svg_path(
     }
     let needed = if closed { 3 } else { 2 };
     if kept.len() < needed {
-        return Err(d_node.error(format!(
+        return Err(source.error(format!(
             "a{} path needs at least {needed} distinct points, got {}",
             if closed { " closed" } else { "n open" },
             kept.len()
@@ -755,25 +824,17 @@ fn parse_svg_path(
         let (a, v) = (vertices[j], vertices[k]);
         if v.generated || a.generated {
             // Only a tolerance far below ε can do this.
-            tolerance_node.as_ref().unwrap_or(d_node).error(format!(
-                "{message}: the tolerance {tolerance} is too small for the command at \
-                 character {}",
-                v.offset + 1
+            tolerance_node.unwrap_or(source).error(format!(
+                "{message}: the tolerance {tolerance} is too small for {}",
+                curved.commands.name(v.offset)
             ))
         } else if k == kept[0].0 {
-            d_node.error(format!("closing the path {message}"))
+            source.error(format!("closing the path {message}"))
         } else {
-            d_node.error(format!("{message} at character {}", v.offset + 1))
+            curved.commands.error(source, v.offset, message)
         }
     })?;
-    Ok((
-        kept.into_iter().map(|(_, p)| p).collect(),
-        closed,
-        PathSource::Svg {
-            d: d.to_string(),
-            tolerance,
-        },
-    ))
+    Ok(kept.into_iter().map(|(_, p)| p).collect())
 }
 
 /// Flattening keeps its own segments at least this many ε long (curves::Flattening).
@@ -1220,6 +1281,86 @@ mod tests {
         assert!(
             error(json!({"d": "M .2 .2 L .8 .2 Z"}))
                 .starts_with("surface.paths[0].d: a closed path needs at least 3 distinct points")
+        );
+    }
+
+    #[test]
+    fn curve_segments_flatten_as_the_path_data_they_stand_for() {
+        let curve = json!({"start": [0.1, 0.5], "segments": [
+            {"line": [0.2, 0.5]},
+            {"cubic": [[0.3, 0.9], [0.5, 0.1], [0.6, 0.5]]},
+            {"quadratic": [[0.7, 0.8], [0.8, 0.5]]},
+        ]});
+        let d = "M 0.1 0.5 L 0.2 0.5 C 0.3 0.9 0.5 0.1 0.6 0.5 Q 0.7 0.8 0.8 0.5";
+        let (from_curve, source) = one_with_source(json!({"curve": curve})).unwrap();
+        assert_eq!(from_curve.points, one(json!({"d": d})).unwrap().points);
+        assert!(matches!(source, PathSource::Curve { tolerance, .. } if tolerance == 0.01));
+        // An arc about its centre draws the circle SVG's endpoint form draws.
+        let arc = json!({"start": [0.8, 0.5], "segments": [
+            {"arc": {"center": [0.5, 0.5], "sweep_deg": 180}}]});
+        let from_arc = one(json!({"curve": arc, "tolerance": 1e-4}))
+            .unwrap()
+            .points;
+        let from_d = one(json!({"d": "M 0.8 0.5 A 0.3 0.3 0 0 1 0.2 0.5", "tolerance": 1e-4}))
+            .unwrap()
+            .points;
+        assert_eq!(from_arc.len(), from_d.len());
+        for (a, b) in from_arc.iter().zip(&from_d) {
+            assert!(a.distance(*b) < 1e-12, "{a} {b}");
+        }
+        assert!(
+            from_arc
+                .iter()
+                .all(|q| (q.distance(p(0.5, 0.5)) - 0.3).abs() < 1e-12)
+        );
+        // A full turn ends exactly where it began: a closed circle.
+        let circle = json!({"start": [0.8, 0.5], "segments": [
+            {"arc": {"center": [0.5, 0.5], "sweep_deg": -360}}]});
+        let f = one(json!({"curve": circle, "closed": true})).unwrap();
+        assert!(f.closed && f.points.len() > 60 && f.points[0] == p(0.8, 0.5));
+    }
+
+    #[test]
+    fn curve_errors_name_the_segment() {
+        let with =
+            |segments: Value| error(json!({"curve": {"start": [0.1, 0.1], "segments": segments}}));
+        assert_eq!(
+            with(json!([])),
+            "surface.paths[0].curve.segments: needs at least one segment"
+        );
+        assert_eq!(
+            with(json!([{"line": [0.5, 0.5]}, {"cubic": [[0.6, 0.6], [0.7, 0.7]]}])),
+            "surface.paths[0].curve.segments[1].cubic: expected [c1, c2, end], got an array \
+             of 2 items"
+        );
+        assert_eq!(
+            with(json!([{"line": [0.5, 0.5], "arc": {}}])),
+            "surface.paths[0].curve.segments[0]: expected exactly one of \"line\", \"cubic\", \
+             \"quadratic\" or \"arc\", got \"line\", \"arc\""
+        );
+        assert_eq!(
+            with(json!([{"arc": {"center": [0.5, 0.5], "sweep_deg": 400}}])),
+            "surface.paths[0].curve.segments[0].arc.sweep_deg: an arc turns by at most 360 \
+             degrees either way, got 400"
+        );
+        assert!(
+            with(json!([{"arc": {"center": [0.1, 0.1], "sweep_deg": 90}}]))
+                .starts_with("surface.paths[0].curve.segments[0].arc.center: is the arc's start")
+        );
+        assert_eq!(
+            with(
+                json!([{"line": [0.5, 0.5]}, {"line": [0.5, 0.5]}, {"line": [0.5, 0.5000000001]}])
+            ),
+            "surface.paths[0].curve.segments[2]: makes a zero-length segment (length 1.000000082740371e-10 ≤ ε = 1e-6)"
+        );
+        assert_eq!(
+            error(json!({"points": [[0.1, 0.1], [0.5, 0.5]], "curve": {}})),
+            "surface.paths[0]: give one of \"points\", \"d\" and \"curve\", not \"points\" \
+             and \"curve\""
+        );
+        assert!(
+            error(json!({"d": "M 0 0 L 1 1", "curve": {}, "points": []}))
+                .contains("not \"points\" and \"d\" and \"curve\"")
         );
     }
 

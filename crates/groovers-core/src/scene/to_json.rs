@@ -1,6 +1,7 @@
 //! [`Scene`] → canonical scene-file JSON, every default written out.
 
 use super::*;
+use crate::geometry::svg::Command;
 use serde_json::{Map, Value, json};
 
 fn v2(v: DVec2) -> Value {
@@ -126,6 +127,10 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
                     obj.insert("d".into(), json!(d));
                     obj.insert("tolerance".into(), json!(tolerance));
                 }
+                PathSource::Curve { subpath, tolerance } => {
+                    obj.insert("curve".into(), curve_to_json(subpath));
+                    obj.insert("tolerance".into(), json!(tolerance));
+                }
             }
             obj.insert("profile".into(), json!(s.profiles[p.profile].0));
             obj.insert("material".into(), json!(s.materials[p.material].0));
@@ -181,4 +186,27 @@ fn perturb_to_json(p: &Perturb) -> Value {
         }
     }
     Value::Object(obj)
+}
+
+/// A `curve` path's segments as the scene file writes them (docs/scene-format.md, "curve").
+fn curve_to_json(subpath: &Subpath) -> Value {
+    let segments: Vec<Value> = subpath
+        .commands
+        .iter()
+        .map(|located| match located.command {
+            Command::LineTo(p) => json!({ "line": v2(p) }),
+            Command::CubicTo { c1, c2, to } => json!({ "cubic": [v2(c1), v2(c2), v2(to)] }),
+            Command::QuadTo { c, to } => json!({ "quadratic": [v2(c), v2(to)] }),
+            Command::ArcAbout {
+                center, sweep_deg, ..
+            } => {
+                json!({ "arc": { "center": v2(center), "sweep_deg": sweep_deg } })
+            }
+            // The curve parser makes no other command.
+            Command::MoveTo(_) | Command::ArcTo { .. } | Command::Close => {
+                unreachable!("a curve's segments are lines, Béziers and arcs about a centre")
+            }
+        })
+        .collect();
+    json!({ "start": v2(subpath.start), "segments": segments })
 }
