@@ -74,7 +74,13 @@ def _size(value: object, name: str) -> int:
     return n
 
 
+#: What :func:`render` renders unless asked for more.
+_COLOR_ONLY: Final = ("color",)
+
+
 def _aovs(aovs: str | Iterable[str]) -> tuple[str, ...]:
+    if aovs is _COLOR_ONLY:
+        return _COLOR_ONLY
     names = (aovs,) if isinstance(aovs, str) else tuple(aovs)
     for name in names:
         if name not in AOVS:
@@ -112,6 +118,10 @@ def _renderer(backend: str = "auto") -> Renderer:
     "auto" that lands on OpenGL (no Vulkan, Metal or DX12 adapter) says so with an
     :class:`AdapterWarning`, once per renderer.
     """
+    # Without the lock first: a dict read is atomic, and this is on the path of every render.
+    r = _renderers.get(backend)
+    if r is not None and r.lost is None:
+        return r
     with _lock:
         r = _renderers.get(backend)
         if r is not None and r.lost is None:
@@ -163,7 +173,7 @@ def render(
     scene: SceneLike,
     width: int | None = None,
     height: int | None = None,
-    aovs: str | Iterable[str] = ("color",),
+    aovs: str | Iterable[str] = _COLOR_ONLY,
     backend: str = "auto",
     antialias: str | int | None = None,
 ) -> Frame:
@@ -239,7 +249,7 @@ def render(
         )
 
     renderer = _renderer(backend)
-    most = int(renderer.adapter_info()["max_image_pixels"])
+    most = _max_image_pixels(backend, renderer)
     if w * h > most:
         raise ValueError(
             f"width x height must be at most {most} pixels on this adapter (its buffers hold "
@@ -250,12 +260,28 @@ def render(
     except RenderError:
         _forget_lost(backend, renderer)
         raise
-    arrays = {name: result[name] for name in names if name in result}
+    # In the order of AOVS, as Frame keeps them.
+    arrays: dict[str, Any] = {
+        name: result[name] for name in AOVS if name in names and name in result
+    }
     if len(arrays) != len(names):
         missing = [name for name in names if name not in result]
         raise RenderError(f"the renderer did not return the AOVs {missing} it was asked for")
     gpu_seconds = result.get("gpu_seconds")
-    return Frame(arrays, gpu_seconds=gpu_seconds if isinstance(gpu_seconds, float) else None)
+    return Frame._rendered(arrays, gpu_seconds if isinstance(gpu_seconds, float) else None)
+
+
+#: The ``max_image_pixels`` of each backend's shared renderer, read once per renderer (an
+#: adapter's limits do not change; a renderer that replaces a lost one replaces its entry).
+_image_limits: dict[str, tuple[Renderer, int]] = {}
+
+
+def _max_image_pixels(backend: str, renderer: Renderer) -> int:
+    known = _image_limits.get(backend)
+    if known is None or known[0] is not renderer:
+        most = int(renderer.adapter_info()["max_image_pixels"])
+        known = _image_limits[backend] = (renderer, most)
+    return known[1]
 
 
 def info(scene: SceneLike) -> dict[str, Any]:

@@ -150,6 +150,20 @@ class Frame(Mapping[str, npt.NDArray[Any]]):
         self._height, self._width = size
         self._gpu_seconds = None if gpu_seconds is None else float(gpu_seconds)
 
+    @classmethod
+    def _rendered(
+        cls, arrays: dict[str, npt.NDArray[Any]], gpu_seconds: float | None
+    ) -> Frame:
+        """A frame of the renderer's own arrays, which have the AOVs' dtypes and shapes
+        already and come in the order of ``AOVS``: made without checking them again (this is
+        on the path of every render)."""
+        frame = cls.__new__(cls)
+        frame._arrays = arrays
+        first = next(iter(arrays.values()))
+        frame._height, frame._width = int(first.shape[0]), int(first.shape[1])
+        frame._gpu_seconds = gpu_seconds
+        return frame
+
     # -- mapping ------------------------------------------------------------------------------
 
     def __getitem__(self, name: str) -> npt.NDArray[Any]:

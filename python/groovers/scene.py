@@ -137,6 +137,10 @@ def _string(value: object, what: str) -> str:
 
 
 def _vector(value: object, n: int, what: str) -> tuple[float, ...]:
+    # A tuple of n floats is kept as it is (what a scene's own vectors are, on the path of
+    # every camera-only re-render).
+    if type(value) is tuple and len(value) == n and all(type(x) is float for x in value):
+        return cast(tuple[float, ...], value)
     if type(value) is tuple or type(value) is list:
         items = tuple(cast(Sequence[object], value))
     elif isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
