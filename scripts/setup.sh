@@ -43,5 +43,15 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: cargo not found; install Rust
 # The `baselines` feature adds the comparison baselines (crates/groovers-baselines) as
 # groovers._native._baselines, for benches/frame.py and tests/test_baselines.py; a plain build
 # (`pip install .`, the wheel) leaves them out.
-.venv/bin/maturin develop --release --quiet --features baselines
+# maturin reports each step and pip each requirement it already has: kept in a log, which is
+# shown only when the build fails.
+echo "setup: building groovers (release; several minutes the first time)"
+log=$(mktemp)
+if ! PIP_QUIET=1 .venv/bin/maturin develop --release --quiet --features baselines >"$log" 2>&1; then
+    cat "$log" >&2
+    rm -f "$log"
+    echo "setup: building groovers failed (above)" >&2
+    exit 1
+fi
+rm -f "$log"
 echo "setup: done; groovers is installed in .venv (try: .venv/bin/groovers --help)"
