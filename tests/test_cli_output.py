@@ -14,7 +14,8 @@ import pytest
 from test_cli import bad_scene, grooved, png_size, write_scene
 
 import groovers
-from groovers import _runtime_dir, cli
+from groovers import _runtime_dir
+from groovers.cli import _common as cli_common
 from groovers.cli import main
 
 
@@ -168,7 +169,7 @@ def test_a_terminal_gets_a_progress_bar_unless_quiet(
     tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scene = write_scene(tmp_path, grooved(width=16, height=12))
-    monkeypatch.setattr(cli, "_PROGRESS_DELAY", 0.0)  # as if the work took over a second
+    monkeypatch.setattr(cli_common, "_PROGRESS_DELAY", 0.0)  # as if the work took over a second
     terminal = FakeTerminal()
     monkeypatch.setattr(sys, "stderr", terminal)
     assert main(["render", str(scene), "-o", str(tmp_path / "a.png")]) == 0
@@ -195,7 +196,7 @@ def test_the_occlusion_stage_shows_how_much_is_done(
     tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scene = write_scene(tmp_path, grooved(width=16, height=12))
-    monkeypatch.setattr(cli, "_PROGRESS_DELAY", 0.0)
+    monkeypatch.setattr(cli_common, "_PROGRESS_DELAY", 0.0)
     terminal = FakeTerminal()
     monkeypatch.setattr(sys, "stderr", terminal)
     # Enough occlusion work (a few seconds) for the bar's redraws to see it under way.
@@ -233,8 +234,8 @@ def test_the_bar_reaches_a_real_terminal(tmp_path: pathlib.Path) -> None:
     import pty
 
     scene = write_scene(tmp_path, grooved(width=16, height=12))
-    code = ("import sys; from groovers import cli; cli._PROGRESS_DELAY = 0.0; "
-            "sys.exit(cli.main(sys.argv[1:]))")
+    code = ("import sys; from groovers import cli; from groovers.cli import _common; "
+            "_common._PROGRESS_DELAY = 0.0; sys.exit(cli.main(sys.argv[1:]))")
     leader, follower = pty.openpty()
     process = subprocess.Popen(
         [sys.executable, "-c", code, "render", str(scene), "-o", str(tmp_path / "a.png")],

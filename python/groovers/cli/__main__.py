@@ -1,0 +1,5 @@
+"""``python -m groovers.cli``: the ``groovers`` command."""
+
+from groovers.cli import _exit
+
+_exit()
