@@ -2,4 +2,5 @@
 
 from groovers.cli import _exit
 
-_exit()
+if __name__ == "__main__":  # not when pytest's --doctest-modules imports this file
+    _exit()
