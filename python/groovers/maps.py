@@ -297,7 +297,9 @@ class Maps:
         Godot) or ``"directx"`` (+y = -v, green down: Unreal, 3ds Max)."""
         if _normal_suffix(convention) == "gl":
             return self._normal
-        return self._normal * np.float32([1, -1, 1])
+        flip_green = np.array([1, -1, 1], np.float32)
+        flipped: npt.NDArray[np.float32] = self._normal * flip_green
+        return flipped
 
     @property
     def material(self) -> npt.NDArray[np.int32]:
@@ -367,13 +369,15 @@ class Maps:
 
     def material_png(self) -> npt.NDArray[np.uint8] | npt.NDArray[np.uint16]:
         """The material index map as stored: uint8 for up to 256 materials, else uint16."""
-        dtype = np.uint8 if len(self._materials) <= 256 else np.uint16
-        return self._material.astype(dtype)
+        if len(self._materials) <= 256:
+            return self._material.astype(np.uint8)
+        return self._material.astype(np.uint16)
 
     def material_id_png(self) -> npt.NDArray[np.uint8]:
         """The colour-ID map: (H, W, 3) uint8 sRGB, material k in :func:`id_colours` colour k."""
         palette = id_colours(max(len(self._materials), int(self._material.max()) + 1))
-        return palette[self._material]
+        colours: npt.NDArray[np.uint8] = palette[self._material]
+        return colours
 
     def mips(self) -> list[Maps]:
         """The mip chain below these maps, down to 1 x 1 (docs/maps.md "Mip chain"): each
