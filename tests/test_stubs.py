@@ -74,3 +74,17 @@ def test_native_stubs_match_the_module(tmp_path: pathlib.Path) -> None:
         env={**os.environ, "MYPYPATH": str(PACKAGE.parent)},
     )
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_package_passes_mypy_strict(tmp_path: pathlib.Path) -> None:
+    """The annotations are held to what they claim: ``mypy --strict`` over the whole package
+    (with the native stubs)."""
+    pytest.importorskip("mypy", reason="mypy (the test extra) checks the annotations")
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"),
+         str(PACKAGE)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr

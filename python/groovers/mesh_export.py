@@ -147,11 +147,14 @@ def _glb(mesh: ExactMesh) -> bytes:
             continue
         used, inverse = np.unique(mesh.faces[tris], return_inverse=True)
         part = trimesh.Trimesh(rotated[used], inverse.reshape(-1, 3), process=False)
-        part.visual = trimesh.visual.TextureVisuals(
-            material=PBRMaterial(name=name, baseColorFactor=[*diffuse, 1.0], metallicFactor=0.0)
+        # trimesh has no type annotations: these calls are untyped for mypy --strict.
+        part.visual = trimesh.visual.TextureVisuals(  # type: ignore[no-untyped-call]
+            material=PBRMaterial(  # type: ignore[no-untyped-call]
+                name=name, baseColorFactor=[*diffuse, 1.0], metallicFactor=0.0
+            )
         )
         scene.add_geometry(part, node_name=name, geom_name=name)
-    data = scene.export(file_type="glb")
+    data = scene.export(file_type="glb")  # type: ignore[no-untyped-call]
     assert isinstance(data, bytes)
     return data
 
