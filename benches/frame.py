@@ -1,9 +1,12 @@
 """The comparison of issue 4 (the paper's Fig. 8 and Table 1): groovers against relief mapping,
 real geometry and a plain textured plane, in one run, on one adapter.
 
-Five scenes × two camera distances (far, close) at 1024×1024:
+Six scenes × two camera distances (far, close) at 1024×1024:
 
 - *sparse grooves* (examples/crossing-grooves.json), *brick wall*, *1000 scratches*;
+- *dovetail (undercut)*: examples/dovetail-grazing.json's two crossing dovetail grooves, whose
+  overhanging walls a height field (relief mapping, the height-field grids) cannot hold and the
+  exact mesh can;
 - *bare base*: the sparse-grooves surface on a plane 12 long, its three grooves moved to
   v ≥ 11, seen by the same two cameras, which look at v ≤ 2.1: no feature on screen, only
   bare base (a view of a featureless part of a real surface, rather than a surface without
@@ -18,8 +21,10 @@ Five scenes × two camera distances (far, close) at 1024×1024:
   other scenes'.
 
 Methods: groovers; relief mapping of 512² and 2048² maps at 64 linear + 8 binary steps, and
-of the 512² map at 32 + 8 (Bevy's default: "relief 512² (32+8)"); real geometry of 257² and
-1025² vertices; a textured plane. For every method: the median frame time over ``frames``
+of the 512² map at 32 + 8 (Bevy's default: "relief 512² (32+8)"); real geometry: height-field
+grids of 257² and 1025² vertices (what a displaced mesh costs at a given density), and the
+exact mesh of ``groovers.exact_mesh`` ("geometry exact": the solid itself, undercuts included,
+at the triangle count the features need); a textured plane. For every method: the median frame time over ``frames``
 frames after warm-up (submission to completion, no readback; the methods' frames interleaved,
 one of each in turn, so that a change in the machine's load falls on all alike), the bytes it
 needs on the GPU (textures, geometry), and its error against the tests' ground-truth tracer on a downscaled
@@ -52,6 +57,7 @@ import numpy as np
 from groovers import _native
 from groovers._render import _baked, _renderer, _view_json
 from groovers.maps import bake_maps
+from groovers.mesh_export import exact_mesh
 from groovers.scene import Scene
 
 #: The baselines, only in the bench build of the extension (cargo feature `baselines`).
@@ -139,6 +145,7 @@ def scenes() -> dict[str, tuple[dict[str, Any], float]]:
         "sparse grooves": (json.loads((EXAMPLES / "crossing-grooves.json").read_text()), 0.0),
         "brick wall": (json.loads((EXAMPLES / "brick-wall.json").read_text()), 0.0),
         "1000 scratches": (_scratches(), 0.0),
+        "dovetail (undercut)": (json.loads((EXAMPLES / "dovetail-grazing.json").read_text()), 0.0),
         "bare base": (_long_sparse_grooves(0), 0.0),
         "sparse grooves + 10× off-screen": (_long_sparse_grooves(10), SHIFT_V),
     }
@@ -221,6 +228,26 @@ def _methods(quick: bool) -> list[Method]:
                       lambda s, v, w, h, n: br.time_mesh(s, v, w, h, n),
                       lambda s, v, w, h: br.render_mesh(s, v, w, h, aovs), lambda s: int(s.bytes))
 
+    def exact() -> Method:
+        # The exact mesh of groovers.exact_mesh (docs/export-mesh.md): the solid itself, so
+        # undercuts too, each triangle with its own normal and material. Built once a surface
+        # (both distances share it): at 1000 scratches it takes tens of seconds.
+        built: dict[str, Any] = {}
+
+        def prep(s: Scene) -> Any:
+            d = s.to_dict()
+            key = json.dumps([d["mesh"], d["surface"]], sort_keys=True)
+            if key not in built:
+                mesh = exact_mesh(s)
+                built[key] = _baselines.MeshSurface.from_triangles(
+                    mesh.vertices, mesh.faces, mesh.face_material, tuple(d["mesh"]["size"]),
+                    materials=_baked(s))
+            return built[key]
+
+        return Method("geometry exact", prep,
+                      lambda s, v, w, h, n: br.time_mesh(s, v, w, h, n),
+                      lambda s, v, w, h: br.render_mesh(s, v, w, h, aovs), lambda s: int(s.bytes))
+
     def plane() -> Method:
         def prep(s: Scene) -> Any:
             rgba = np.zeros((1024, 1024, 4), dtype=np.uint8)
@@ -234,7 +261,7 @@ def _methods(quick: bool) -> list[Method]:
                       lambda s: int(s.bytes))
 
     return ([groovers_method()] + [relief(n) for n in relief_sizes] + [relief(relief_sizes[0], 32, 8)]
-            + [mesh(n) for n in mesh_sizes] + [plane()])
+            + [mesh(n) for n in mesh_sizes] + [exact(), plane()])
 
 
 def _load_groundtruth() -> Any:

@@ -5,13 +5,17 @@ Each is checked where the answer is known: a V-groove height field seen straight
 orthographically, whose position AOV must match the height function within the method's own
 error bound (relief: the binary refinement's bracket plus the bilinear filter's error at the
 groove's kinks; mesh: the linear interpolation between vertices), the same for a real scene's
-maps against groovers' own render, the plane's texture, and the bytes each one uploads.
+maps against groovers' own render, the plane's texture, and the bytes each one uploads. On an
+undercut scene (a dovetail seen grazing) the real-geometry baseline rendering the exact mesh
+(``MeshSurface.from_triangles`` of ``groovers.exact_mesh``) sees what groovers sees under the
+overhangs, where a height-field grid cannot.
 """
 
 from __future__ import annotations
 
 import copy
 import json
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +23,7 @@ import numpy.typing as npt
 import pytest
 
 import groovers
+import groundtruth
 from conftest import DESIGN_EXAMPLE
 from groovers import _native
 
@@ -274,6 +279,85 @@ def test_baselines_of_a_baked_scene_match_groovers(gpu: _native.Renderer, baseli
         assert ((f["material"] >= 0) == (gt["material"] >= 0)).all()
         close = np.abs(f["color"].astype(int) - gt["color"]).max(-1) <= 3
         assert close.mean() > 0.9, close.mean()
+
+
+# -------------------------------------------------------------------------------------------
+# Undercuts: the exact mesh against a height field
+
+#: The position agreement asked of a rasterised mesh and groovers along the same pixel ray
+#: (both in f32: the mesh's interpolated positions and groovers' traced hits are each within a
+#: few ulps, ~1e-7, of the unit plane's true point).
+RASTER_POSITION_TOLERANCE = 1e-5
+
+
+def _lateral(points: np.ndarray, paths: list[dict[str, Any]]) -> np.ndarray:
+    """Each (u, v)'s distance to the nearest path's centreline (straight two-point paths)."""
+    out = np.full(len(points), np.inf)
+    for p in paths:
+        a, b = (np.asarray(q, dtype=float) for q in p["points"])
+        t = np.clip((points - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+        out = np.minimum(out, np.linalg.norm(points - (a + t[:, None] * (b - a)), axis=1))
+    return out
+
+
+@pytest.mark.gpu
+def test_the_exact_mesh_shows_undercuts_that_a_height_field_cannot(
+        gpu: _native.Renderer, baselines: Any) -> None:
+    scene = json.loads((Path(__file__).resolve().parents[1] / "examples"
+                        / "dovetail-grazing.json").read_text())
+    baked = _native.BakedSurface(json.dumps(scene))
+    mesh = groovers.exact_mesh(scene)
+    exact = _baselines.MeshSurface.from_triangles(mesh.vertices, mesh.faces, mesh.face_material,
+                                                  (1.0, 1.0), materials=baked)
+    assert exact.triangles == len(mesh.faces) and exact.vertices_per_side is None
+    # 28 bytes a vertex, 3 a triangle (16 more: border walls and ring), 18 of placeholder maps.
+    assert exact.bytes == (len(mesh.faces) + 16) * 3 * 28 + 18 + 3 * 32
+    n = 257
+    maps = groovers.bake_maps(baked, 256)
+    grid = _baselines.MeshSurface(maps.height, maps.normal, maps.material, (1.0, 1.0), n,
+                                  materials=baked,
+                                  vertex_heights=_baselines.MeshSurface.exact_vertex_heights(baked, n))
+    scene_view = json.dumps({k: v for k, v in scene.items() if k not in ("mesh", "surface")})
+    w, h = 192, 144
+    aovs = ["color", "position", "normal", "material"]
+    truth = gpu.render(baked, scene_view, w, h, aovs)
+    keep = ~groundtruth.discontinuity_mask(truth, radius=1)
+    pos = truth["position"]
+    # The dovetail (half-width 0.03 at the top, 0.065 at the bottom, 0.06 deep): a hit below the
+    # base farther than 0.03 from a centreline lies under an overhang, where the top surface a
+    # height field holds is the base, h = 0.
+    lateral = _lateral(pos[..., :2].reshape(-1, 2).astype(float),
+                       scene["surface"]["paths"]).reshape(h, w)
+    under = keep & (pos[..., 3] == 1) & (pos[..., 2] < -1e-3) & (lateral > 0.03 + 2e-3)
+    assert under.sum() >= 100, under.sum()  # the view does look under the overhangs
+
+    def agree(f: dict[str, Any]) -> np.ndarray:
+        same_hit = (f["position"][..., 3] == 1) == (pos[..., 3] == 1)
+        d = np.abs(f["position"][..., :3] - pos[..., :3]).max(axis=-1)
+        return same_hit & ((pos[..., 3] == 0) | (d <= RASTER_POSITION_TOLERANCE))
+
+    f = baselines.render_mesh(exact, scene_view, w, h, aovs)
+    ok = agree(f)
+    assert ok[keep].mean() >= 0.999, ok[keep].mean()
+    assert ok[under].mean() >= 0.999, ok[under].mean()
+    hits = keep & (pos[..., 3] == 1)
+    assert (f["material"][hits] == truth["material"][hits]).mean() >= 0.999
+    # Flat faces: the normals are the faces' own (the dovetail has no curved surface).
+    np.testing.assert_allclose(f["normal"][hits][..., :3], truth["normal"][hits][..., :3],
+                               atol=1e-5)
+    # The same shading where both see the same point, normal and material (shadows off: a
+    # shadow map's edges are not groovers' shadow rays').
+    unshadowed = json.dumps({**json.loads(scene_view),
+                             "render": {**scene["render"], "shadows": False}})
+    colour = gpu.render(baked, unshadowed, w, h, ["color"])["color"].astype(int)
+    close = np.abs(baselines.render_mesh(exact, unshadowed, w, h, ["color"])["color"]
+                   - colour).max(-1) <= 1
+    assert close[keep].mean() >= 0.999, close[keep].mean()
+
+    g = baselines.render_mesh(grid, scene_view, w, h, aovs)
+    # The height field has the base where the overhang is: under it, it sees something else,
+    # whatever its density.
+    assert agree(g)[under].mean() <= 0.01, agree(g)[under].mean()
 
 
 # -------------------------------------------------------------------------------------------

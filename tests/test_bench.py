@@ -34,9 +34,10 @@ def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
     assert {"groovers", "textured plane"} <= methods
     assert any(m.startswith("relief") for m in methods) and any(m.startswith("geometry") for m in methods)
     assert any(m.startswith("relief") and m.endswith("(32+8)") for m in methods)
+    assert "geometry exact" in methods
     scenes = {r.scene for r in results}
-    assert {"bare base", "sparse grooves + 10× off-screen"} <= scenes
-    assert len({(r.scene, r.distance) for r in results}) == 10, "five scenes × two distances"
+    assert {"bare base", "sparse grooves + 10× off-screen", "dovetail (undercut)"} <= scenes
+    assert len({(r.scene, r.distance) for r in results}) == 12, "six scenes × two distances"
     for r in results:
         assert r.frame_ms > 0 and r.bytes > 0
         assert r.color_psnr_db is not None

@@ -83,10 +83,10 @@ impl MapsData {
 
 /// The material table and the base material: a BakedSurface's, an (M, 7) array of rows
 /// [diffuse r, g, b, specular r, g, b, shininess] and material 0, or (None) a neutral grey
-/// for every index the map uses and material 0.
-fn materials_of(obj: Option<&Bound<'_, PyAny>>, maps: &MapsData) -> PyResult<(Vec<Material>, u32)> {
+/// for every index up to `highest` (the highest the map or mesh uses) and material 0.
+fn materials_of(obj: Option<&Bound<'_, PyAny>>, highest: i32) -> PyResult<(Vec<Material>, u32)> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        let count = maps.materials.iter().copied().max().unwrap_or(0).max(0) as usize + 1;
+        let count = highest.max(0) as usize + 1;
         let grey = Material {
             diffuse: DVec3::splat(0.5),
             specular: DVec3::ZERO,
@@ -193,7 +193,8 @@ impl ReliefSurface {
         materials: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let maps = MapsData::new(height, normal, material)?;
-        let (materials, _) = materials_of(materials, &maps)?;
+        let highest = maps.materials.iter().copied().max().unwrap_or(0);
+        let (materials, _) = materials_of(materials, highest)?;
         maps.view()
             .validate(materials.len())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -242,16 +243,44 @@ impl ReliefSurface {
     }
 }
 
-/// A surface as a triangle mesh: an N × N vertex grid, with its normal and material maps.
+/// What a `MeshSurface` is made of: a vertex grid shaded from maps, or triangles of the solid
+/// with their own materials.
+enum MeshGeometry {
+    /// An N × N grid with its heights, and the maps it is shaded from.
+    Grid {
+        maps: MapsData,
+        vertex_heights: Vec<f32>,
+        n: u32,
+    },
+    /// A triangle mesh of the solid (texture space), its lowest point `bottom`.
+    Triangles {
+        vertices: Vec<[f64; 3]>,
+        triangles: Vec<[u32; 3]>,
+        materials: Vec<u32>,
+        bottom: f64,
+    },
+}
+
+/// A surface as a triangle mesh: an N × N vertex grid with its normal and material maps, or
+/// (`MeshSurface.from_triangles`) a mesh of the solid, such as `groovers.exact_mesh`'s.
 #[pyclass(frozen, module = "groovers._native._baselines")]
 pub struct MeshSurface {
-    maps: MapsData,
+    geometry: MeshGeometry,
     materials: Vec<Material>,
-    vertex_heights: Vec<f32>,
-    n: u32,
     base_material: u32,
     size: DVec2,
     upload: Upload<groovers_baselines::MeshSurface>,
+}
+
+/// The base material asked for, else `default`, checked against a table of `count`.
+fn base_of(asked: Option<u32>, default: u32, count: usize) -> PyResult<u32> {
+    let base_material = asked.unwrap_or(default);
+    if base_material as usize >= count {
+        return Err(PyValueError::new_err(format!(
+            "base_material {base_material}, but there are {count} materials"
+        )));
+    }
+    Ok(base_material)
 }
 
 #[pymethods]
@@ -277,17 +306,12 @@ impl MeshSurface {
         base_material: Option<u32>,
     ) -> PyResult<Self> {
         let maps = MapsData::new(height, normal, material)?;
-        let (materials, base) = materials_of(materials, &maps)?;
+        let highest = maps.materials.iter().copied().max().unwrap_or(0);
+        let (materials, base) = materials_of(materials, highest)?;
         maps.view()
             .validate(materials.len())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let base_material = base_material.unwrap_or(base);
-        if base_material as usize >= materials.len() {
-            return Err(PyValueError::new_err(format!(
-                "base_material {base_material}, but there are {} materials",
-                materials.len()
-            )));
-        }
+        let base_material = base_of(base_material, base, materials.len())?;
         let n = vertices_per_side;
         if n < 2 {
             return Err(PyValueError::new_err(format!(
@@ -308,12 +332,83 @@ impl MeshSurface {
             None => groovers_baselines::mesh::resample_vertex_heights(&maps.view(), n, size),
         };
         Ok(Self {
-            maps,
+            geometry: MeshGeometry::Grid {
+                maps,
+                vertex_heights,
+                n,
+            },
             materials,
-            vertex_heights,
-            n,
             base_material,
             size,
+            upload: Upload::default(),
+        })
+    }
+
+    /// A mesh of the solid itself: `vertices` (V, 3) in texture space (u, v, h), `faces` (T, 3)
+    /// vertex indices counter-clockwise from outside, `face_material` (T,) material indices,
+    /// over a plane of `size` — `groovers.exact_mesh(scene)`'s `vertices`, `faces` and
+    /// `face_material`, which hold undercuts that no height field can. Each triangle is shaded
+    /// with its own normal and material; beyond the rectangle lies bare base of `base_material`
+    /// (default: the BakedSurface's given as `materials`, else 0), walls on its sides down to
+    /// the mesh's lowest point and the base ring at h = 0.
+    #[staticmethod]
+    #[pyo3(signature = (vertices, faces, face_material, size, *, materials = None,
+                        base_material = None))]
+    fn from_triangles(
+        vertices: PyArrayLike2<'_, f64, AllowTypeChange>,
+        faces: PyArrayLike2<'_, i64, AllowTypeChange>,
+        face_material: numpy::PyArrayLike1<'_, i64, AllowTypeChange>,
+        size: (f64, f64),
+        materials: Option<&Bound<'_, PyAny>>,
+        base_material: Option<u32>,
+    ) -> PyResult<Self> {
+        if vertices.shape()[1] != 3 || faces.shape()[1] != 3 {
+            return Err(PyValueError::new_err(format!(
+                "vertices and faces: expected (V, 3) and (T, 3) arrays, got shapes {:?} and {:?}",
+                vertices.shape(),
+                faces.shape()
+            )));
+        }
+        let index = |i: i64| {
+            u32::try_from(i).map_err(|_| PyValueError::new_err(format!("faces: bad index {i}")))
+        };
+        let flat: Vec<f64> = vertices.as_array().iter().copied().collect();
+        let vertices: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let flat = faces
+            .as_array()
+            .iter()
+            .map(|&i| index(i))
+            .collect::<PyResult<Vec<u32>>>()?;
+        let triangles: Vec<[u32; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let face_materials = face_material
+            .as_array()
+            .iter()
+            .map(|&m| index(m))
+            .collect::<PyResult<Vec<u32>>>()?;
+        if face_materials.len() != triangles.len() {
+            return Err(PyValueError::new_err(format!(
+                "face_material: {} entries for {} faces",
+                face_materials.len(),
+                triangles.len()
+            )));
+        }
+        let highest = face_materials.iter().copied().max().unwrap_or(0) as i32;
+        let (materials, base) = materials_of(materials, highest)?;
+        let base_material = base_of(base_material, base, materials.len())?;
+        let bottom = vertices.iter().map(|v| v[2]).fold(0.0, f64::min);
+        if !bottom.is_finite() {
+            return Err(PyValueError::new_err("vertices: must be finite"));
+        }
+        Ok(Self {
+            geometry: MeshGeometry::Triangles {
+                vertices,
+                triangles,
+                materials: face_materials,
+                bottom,
+            },
+            materials,
+            base_material,
+            size: size_of(size),
             upload: Upload::default(),
         })
     }
@@ -342,41 +437,85 @@ impl MeshSurface {
             .into_any())
     }
 
-    /// Bytes on the GPU: vertices (12 each; N² + 4N + 8 with the sides and the base ring),
-    /// indices (6 of 4 bytes per quad; (N − 1)² + 4(N − 1) + 4 quads), normal and material maps
-    /// (18 per texel), 32 per material,
-    /// and the shadow maps the last renderer
-    /// allocated (2048² × 4 bytes per shadowed directional light; none before a render).
+    /// Bytes on the GPU. A grid: vertices (12 each; N² + 4N + 8 with the sides and the base
+    /// ring), indices (6 of 4 bytes per quad; (N − 1)² + 4(N − 1) + 4 quads), normal and
+    /// material maps (18 per texel), 32 per material. Triangles: 3 vertices of 28 bytes (position
+    /// 12, normal and material 16) a triangle, the mesh's and 16 more (border walls and base
+    /// ring), 18 for the placeholder maps, 32 per material. Both: the shadow maps the last
+    /// renderer allocated (2048² × 4 bytes per shadowed directional light; none before a render).
     #[getter]
     fn bytes(&self) -> usize {
         let layers = self.upload.current().map_or(0, |m| m.shadow_map_layers());
-        groovers_baselines::MeshSurface::fixed_bytes_for(
-            self.n,
-            self.maps.width,
-            self.maps.height,
-            self.materials.len(),
-        ) + layers as usize * SHADOW_MAP_LAYER_BYTES
+        let fixed = match &self.geometry {
+            MeshGeometry::Grid { maps, n, .. } => groovers_baselines::MeshSurface::fixed_bytes_for(
+                *n,
+                maps.width,
+                maps.height,
+                self.materials.len(),
+            ),
+            MeshGeometry::Triangles { triangles, .. } => {
+                groovers_baselines::MeshSurface::triangle_bytes_for(
+                    triangles.len(),
+                    self.materials.len(),
+                )
+            }
+        };
+        fixed + layers as usize * SHADOW_MAP_LAYER_BYTES
     }
 
-    /// Vertices per side of the grid.
+    /// Vertices per side of the grid; None for a triangle mesh.
     #[getter]
-    fn vertices_per_side(&self) -> u32 {
-        self.n
+    fn vertices_per_side(&self) -> Option<u32> {
+        match &self.geometry {
+            MeshGeometry::Grid { n, .. } => Some(*n),
+            MeshGeometry::Triangles { .. } => None,
+        }
+    }
+
+    /// The triangle mesh's triangles (without the border walls and base ring); None for a
+    /// grid.
+    #[getter]
+    fn triangles(&self) -> Option<usize> {
+        match &self.geometry {
+            MeshGeometry::Grid { .. } => None,
+            MeshGeometry::Triangles { triangles, .. } => Some(triangles.len()),
+        }
     }
 }
 
 impl MeshSurface {
     fn gpu(&self, ctx: &Arc<GpuContext>) -> Result<Arc<groovers_baselines::MeshSurface>, GpuError> {
-        self.upload.get(ctx, || {
-            groovers_baselines::MeshSurface::upload(
+        self.upload.get(ctx, || match &self.geometry {
+            MeshGeometry::Grid {
+                maps,
+                vertex_heights,
+                n,
+            } => groovers_baselines::MeshSurface::upload(
                 ctx,
-                &self.maps.view(),
-                &self.vertex_heights,
-                self.n,
+                &maps.view(),
+                vertex_heights,
+                *n,
                 &self.materials,
                 self.base_material,
                 self.size,
-            )
+            ),
+            MeshGeometry::Triangles {
+                vertices,
+                triangles,
+                materials,
+                bottom,
+            } => groovers_baselines::MeshSurface::upload_triangles(
+                ctx,
+                &groovers_baselines::mesh::TrianglesRef {
+                    vertices,
+                    triangles,
+                    materials,
+                },
+                &self.materials,
+                self.base_material,
+                self.size,
+                *bottom,
+            ),
         })
     }
 }

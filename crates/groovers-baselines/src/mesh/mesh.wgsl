@@ -1,6 +1,8 @@
 // mesh.wgsl — the real-geometry baseline (issue 4; docs/baselines.md): the surface as a triangle mesh
-// (an N × N vertex grid over the plane, z the height at each vertex), rasterised with a depth
-// buffer. Shaded exactly as the surface shaders (groovers-gpu's shared lighting.wgsl, through maps/shade.wgsl), written to the same AOVs.
+// (an N × N vertex grid over the plane, z the height at each vertex: vs_mesh, fs_mesh; or a
+// triangle list of the solid itself, such as the exact mesh, with a normal and a material per
+// triangle: vs_exact, fs_exact), rasterised with a depth buffer. Shaded exactly as the surface
+// shaders (groovers-gpu's shared lighting.wgsl, through maps/shade.wgsl), written to the same AOVs.
 //
 // Normals are per fragment, from the normal map filtered bilinearly: the map holds the exact
 // normals of the features (flat per profile edge, sharp at the creases), which per-vertex
@@ -146,5 +148,44 @@ fn fs_mesh(v: MeshVertex) -> @location(0) vec4<f32> {
     let color = shade(r, x, n, material);
     // x lies on the pixel's ray, so this is the distance along it (docs/semantics.md, AOV "depth").
     write_aovs(pixel_index(v.clip), x, n, dot(x - r.o, r.d), material);
+    return vec4<f32>(srgb_encode(color), 1.0);
+}
+
+// A triangle list's vertex: its triangle's normal and material ride along, flat (the same at
+// the three vertices of a triangle, which are its own).
+struct ExactVertex {
+    // Invariant and computed as in vs_mesh, whose depth pre-pass this pass is tested against.
+    @invariant @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) @interpolate(flat) normal: vec3<f32>,
+    @location(2) @interpolate(flat) material: u32,
+};
+
+@vertex
+fn vs_exact(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) material: u32,
+) -> ExactVertex {
+    return ExactVertex(frame.view_proj * vec4<f32>(position, 1.0), position, normal, material);
+}
+
+// The shading pass of a triangle list: as fs_mesh, with the triangle's own normal and material
+// instead of the maps' (the mesh has its walls, the border walls and the base ring in it).
+@fragment
+fn fs_exact(v: ExactVertex) -> @location(0) vec4<f32> {
+    // Derivatives first, in uniform control flow.
+    let g = cross(dpdx(v.world), dpdy(v.world));
+    triangle_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(g), dot(g, g) > 0.0);
+    if (v.clip.z > textureLoad(prepass_depth, vec2<i32>(v.clip.xy), 0) + DEPTH_TOLERANCE) {
+        discard;
+    }
+    let r = camera_ray(v.clip.xy);
+    if (!crosses_proxy(r)) {
+        discard;
+    }
+    let x = v.world;
+    let color = shade(r, x, v.normal, v.material);
+    write_aovs(pixel_index(v.clip), x, v.normal, dot(x - r.o, r.d), v.material);
     return vec4<f32>(srgb_encode(color), 1.0);
 }

@@ -1,11 +1,15 @@
-//! The real-geometry baseline (`mesh.wgsl`): the surface as an N × N vertex grid,
-//! rasterised with a depth buffer, shadowed by a 2048² shadow map per directional light,
-//! shaded and written out like the groovers shader.
+//! The real-geometry baseline (`mesh.wgsl`): the surface as triangles — an N × N vertex grid
+//! of the height field ([`geometry`]), or a mesh of the solid itself, such as the exact mesh of
+//! `groovers.exact_mesh`, which also holds undercuts ([`triangles`]) — rasterised with a depth
+//! buffer, shadowed by a 2048² shadow map per directional light, shaded and written out like
+//! the groovers shader.
 
 mod geometry;
+mod triangles;
 mod view;
 
 pub use geometry::{exact_vertex_heights, mesh_geometry_bytes, resample_vertex_heights};
+pub use triangles::{TrianglesRef, VertexAttributes, triangle_geometry_bytes};
 pub use view::{MeshUniform, SHADOW_MAP_LAYER_BYTES, SHADOW_MAP_SIDE};
 
 use crate::maps::{self, MapTextures, MapsRef, check_size, map_bytes};
@@ -16,6 +20,7 @@ use groovers_gpu::frame::{self, FrameImages, FrameRequest, layout};
 use groovers_gpu::uniforms::{FrameUniform, MAX_LIGHTS};
 use groovers_gpu::{GpuContext, GpuError, wgsl};
 use std::sync::Mutex;
+use triangles::{ATTRIBUTE_BYTES, triangle_geometry};
 use view::{box_corners, mesh_view_proj, shadow_uniform};
 use wgpu::util::DeviceExt;
 
@@ -46,14 +51,22 @@ struct ShadowMaps {
     layer_views: Vec<wgpu::TextureView>,
 }
 
-/// A surface as a triangle mesh on the GPU, with its normal and material maps.
+/// A surface as a triangle mesh on the GPU: a vertex grid with the normal and material maps it
+/// is shaded from, or a triangle list that carries its own normals and materials.
 pub struct MeshSurface {
     maps: MapTextures,
     vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
+    /// The grid's triangles; None for a triangle list (drawn in order, three vertices a
+    /// triangle).
+    indices: Option<wgpu::Buffer>,
+    /// A triangle list's normals and materials ([`VertexAttributes`], one a vertex); None for
+    /// the grid, which is shaded from the maps.
+    attributes: Option<wgpu::Buffer>,
+    /// Indices (the grid) or vertices (a triangle list) drawn.
     index_count: u32,
-    /// The indices of the shadow casters (the grid and its sides, not the base ring).
+    /// The indices or vertices of the shadow casters (all but the base ring).
     caster_count: u32,
+    /// Vertices per side of the grid; 0 for a triangle list.
     vertices_per_side: u32,
     size: DVec2,
     z_range: (f64, f64),
@@ -138,11 +151,12 @@ impl MeshSurface {
                     wgpu::BufferUsages::VERTEX,
                     bytemuck::cast_slice(&vertices),
                 ),
-                indices: buffer(
+                indices: Some(buffer(
                     "groovers mesh indices",
                     wgpu::BufferUsages::INDEX,
                     bytemuck::cast_slice(&indices),
-                ),
+                )),
+                attributes: None,
                 index_count: indices.len() as u32,
                 caster_count,
                 vertices_per_side: n,
@@ -154,6 +168,92 @@ impl MeshSurface {
                 shadow: Mutex::new(None),
             })
         })
+    }
+
+    /// Uploads a triangle mesh of the solid over a plane of `size` — positions in texture
+    /// space (u, v, h), triangles counter-clockwise from outside, a material per triangle, such
+    /// as `groovers.exact_mesh` builds — whose lowest point is `bottom`; each triangle is shaded
+    /// with its own normal and material (no maps). Beyond the rectangle lies bare base of
+    /// `base_material`: walls on its sides, from `bottom` to h = 0, and the base ring.
+    pub fn upload_triangles(
+        ctx: &GpuContext,
+        mesh: &TrianglesRef,
+        materials: &[Material],
+        base_material: u32,
+        size: DVec2,
+        bottom: f64,
+    ) -> Result<Self, GpuError> {
+        check_size(size)?;
+        triangles::validate(mesh, materials.len()).map_err(GpuError::InvalidInput)?;
+        if base_material as usize >= materials.len() || materials.len() > u16::MAX as usize + 1 {
+            return Err(GpuError::InvalidInput(format!(
+                "base material {base_material} of {} materials",
+                materials.len()
+            )));
+        }
+        if !bottom.is_finite() || bottom > 0.0 {
+            return Err(GpuError::InvalidInput(format!(
+                "bottom must be finite and at most 0, got {bottom}"
+            )));
+        }
+        let (positions, attributes, caster_count) =
+            triangle_geometry(mesh, size, bottom, base_material);
+        let max_buffer = ctx.limits().max_buffer_size;
+        let bytes = (attributes.len() * ATTRIBUTE_BYTES) as u64;
+        if bytes > max_buffer || positions.len() > u32::MAX as usize {
+            return Err(GpuError::TooLarge(format!(
+                "{} triangles need a {bytes}-byte vertex buffer, more than this adapter's \
+                 {max_buffer}",
+                mesh.triangles.len()
+            )));
+        }
+        let z_range = positions.iter().fold((bottom, 0.0f64), |(lo, hi), p| {
+            (lo.min(p[2] as f64), hi.max(p[2] as f64))
+        });
+        // The maps are not read: a 1 × 1 placeholder fills their bindings.
+        let placeholder = MapsRef {
+            width: 1,
+            height: 1,
+            heights: &[0.0],
+            normals: &[[0.0, 0.0, 1.0]],
+            materials: &[0],
+        };
+        ctx.checked(|| {
+            let buffer = |label, bytes: &[u8]| {
+                ctx.device()
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(label),
+                        contents: bytes,
+                        usage: wgpu::BufferUsages::VERTEX,
+                    })
+            };
+            Ok(Self {
+                maps: MapTextures::upload(ctx, &placeholder, materials),
+                vertices: buffer("groovers mesh vertices", bytemuck::cast_slice(&positions)),
+                indices: None,
+                attributes: Some(buffer(
+                    "groovers mesh vertex attributes",
+                    bytemuck::cast_slice(&attributes),
+                )),
+                index_count: positions.len() as u32,
+                caster_count,
+                vertices_per_side: 0,
+                size,
+                z_range,
+                h_top: z_range.1,
+                base_material,
+                fixed_bytes: Self::triangle_bytes_for(mesh.triangles.len(), materials.len()),
+                shadow: Mutex::new(None),
+            })
+        })
+    }
+
+    /// What [`MeshSurface::bytes`] is for a triangle mesh of `triangles` triangles and a
+    /// table of `materials`, before any shadow map: its vertex buffers
+    /// ([`triangle_geometry_bytes`]), the 1 × 1 placeholder maps (18 bytes) and the table (32
+    /// bytes a material).
+    pub fn triangle_bytes_for(triangles: usize, materials: usize) -> usize {
+        triangle_geometry_bytes(triangles) + map_bytes(1, 1, materials)
     }
 
     /// Bytes on the GPU: vertex and index buffers, normal and material maps, material table,
@@ -179,7 +279,7 @@ impl MeshSurface {
             .unwrap_or(0)
     }
 
-    /// Vertices per side of the grid.
+    /// Vertices per side of the grid; 0 for a triangle list.
     pub fn vertices_per_side(&self) -> u32 {
         self.vertices_per_side
     }
@@ -193,6 +293,9 @@ struct MeshPipeline {
     shadow_pipeline: wgpu::RenderPipeline,
     prepass_pipeline: wgpu::RenderPipeline,
     shade_pipeline: wgpu::RenderPipeline,
+    /// The shading pass of a triangle list (`vs_exact`, `fs_exact`: its own normals and
+    /// materials, from a second vertex buffer).
+    shade_exact_pipeline: wgpu::RenderPipeline,
     frame: wgpu::Buffer,
     shadows: wgpu::Buffer,
     /// Buffer k holds layer index k (`ShadowLayer` in the shader).
@@ -310,6 +413,34 @@ impl MeshPipeline {
                 ("vs_mesh", "fs_mesh"),
                 &buffers,
             );
+            let exact_attributes = [
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Float32x3,
+                    offset: 0,
+                    shader_location: 1,
+                },
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Uint32,
+                    offset: 12,
+                    shader_location: 2,
+                },
+            ];
+            let exact_buffers = [
+                buffers[0].clone(),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: ATTRIBUTE_BYTES as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &exact_attributes,
+                }),
+            ];
+            let shade_exact_pipeline = frame::color_pipeline(
+                device,
+                "groovers mesh shading (triangles)",
+                &shade_pipeline_layout,
+                module,
+                ("vs_exact", "fs_exact"),
+                &exact_buffers,
+            );
             let layer_buffers = (0..MAX_LIGHTS as u32)
                 .map(|k| {
                     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -325,6 +456,7 @@ impl MeshPipeline {
                 shadow_pipeline,
                 prepass_pipeline,
                 shade_pipeline,
+                shade_exact_pipeline,
                 frame: frame::uniform_buffer(
                     device,
                     "groovers mesh frame",
@@ -564,8 +696,7 @@ impl MeshSurface {
                     pass.set_pipeline(pipeline);
                     pass.set_bind_group(0, bind_group, &[]);
                     pass.set_vertex_buffer(0, surface.vertices.slice(..));
-                    pass.set_index_buffer(surface.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..count, 0, 0..1);
+                    surface.draw(&mut pass, count);
                 };
                 for (view, bind_group) in f.layer_views.iter().zip(&f.depth_passes) {
                     depth_pass(
@@ -591,12 +722,28 @@ impl MeshSurface {
                     targets,
                     uniform.background,
                 );
-                pass.set_pipeline(&p.shade_pipeline);
+                match &surface.attributes {
+                    Some(attributes) => {
+                        pass.set_pipeline(&p.shade_exact_pipeline);
+                        pass.set_vertex_buffer(1, attributes.slice(..));
+                    }
+                    None => pass.set_pipeline(&p.shade_pipeline),
+                }
                 pass.set_bind_group(0, &f.shading, &[]);
                 pass.set_vertex_buffer(0, surface.vertices.slice(..));
-                pass.set_index_buffer(surface.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..surface.index_count, 0, 0..1);
+                surface.draw(&mut pass, surface.index_count);
             },
         )
+    }
+
+    /// Draws the first `count` indices (the grid) or vertices (a triangle list).
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, count: u32) {
+        match &self.indices {
+            Some(indices) => {
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..count, 0, 0..1);
+            }
+            None => pass.draw(0..count, 0..1),
+        }
     }
 }
