@@ -583,9 +583,9 @@ def build(
             )
         if progress is not None:
             progress(i + 1, len(segments))
-    solid = m3.Manifold.batch_boolean(adds, m3.OpType.Add)
+    solid = _union(adds, sx, sy)
     if subs:
-        solid = solid - m3.Manifold.batch_boolean(subs, m3.OpType.Add)
+        solid = solid - _union(subs, sx, sy)
     # Clipped to the plane's column (beyond it the semantics' plane has no features); its walls are
     # the base's.
     solid = solid ^ _slab_box(builder, sx, sy, bottom - depth, top + depth, base)
@@ -601,6 +601,53 @@ def build(
         )
     hi = float(vertices[:, 2].max()) if len(vertices) else 0.0
     return ExactMesh(vertices, faces, face_material, list(geo["materials"]), (bottom, max(hi, 0.0)))
+
+
+#: Bits per axis of the Morton (Z-order) key `_union` sorts pieces by: a 1024 × 1024 lattice
+#: over the plane, far finer than any piece.
+_MORTON_BITS: Final = 10
+
+
+def _morton(u: Array, v: Array) -> Ints:
+    """Z-order keys of points (u, v) in [0, 1]²: the bits of the two lattice coordinates
+    interleaved, so that pieces near each other on the plane sort near each other."""
+    side = (1 << _MORTON_BITS) - 1
+    key = np.zeros(len(u), dtype=np.int64)
+    for axis, c in enumerate((u, v)):
+        q = np.clip(np.floor(c * side), 0, side).astype(np.int64)
+        for bit in range(_MORTON_BITS):
+            key |= ((q >> bit) & 1) << (2 * bit + axis)
+    return key
+
+
+def _union(pieces: list[manifold3d.Manifold], sx: float, sy: float) -> manifold3d.Manifold:
+    """The union of `pieces`, as a balanced binary tree over them in Z-order of their boxes'
+    centres: each union is of two neighbours on the plane, so the solids united stay local
+    and small until the last levels. One ``batch_boolean`` of all of them took 12.9 s at
+    1,000 scratches and 156 s at 3,000, this 10.8 s and 68 s, the same solid
+    (docs/export-mesh.md, "Cost").
+
+    manifold3d evaluates lazily and would flatten nested unions into one batch, so each level
+    is evaluated (``num_tri``) before the next is formed.
+    """
+    import manifold3d as m3
+
+    if len(pieces) <= 2:
+        return m3.Manifold.batch_boolean(pieces, m3.OpType.Add)
+    boxes = np.array([p.bounding_box() for p in pieces], dtype=np.float64)
+    centre = 0.5 * (boxes[:, :2] + boxes[:, 3:5])
+    order = np.argsort(_morton(centre[:, 0] / sx, centre[:, 1] / sy), kind="stable")
+    level = [pieces[i] for i in order]
+    while len(level) > 1:
+        paired = []
+        for i in range(0, len(level) - 1, 2):
+            united = level[i] + level[i + 1]
+            united.num_tri()
+            paired.append(united)
+        if len(level) % 2:
+            paired.append(level[-1])
+        level = paired
+    return level[0]
 
 
 def _cut_ridge_material(
