@@ -390,6 +390,14 @@ def test_bad_input_is_a_value_error() -> None:
         _baselines.MeshSurface(h, n, m, (1.0, 1.0), 5, materials=np.zeros((2, 3)))
     with pytest.raises(ValueError, match="rgba"):
         _baselines.TexturedPlane(np.zeros((4, 4, 3), np.uint8), (1.0, 1.0))
+    tri = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    with pytest.raises(ValueError, match="faces: index 3"):
+        _baselines.MeshSurface.from_triangles(tri, [[0, 1, 3]], [0], (1.0, 1.0))
+    with pytest.raises(ValueError, match="face_material"):
+        _baselines.MeshSurface.from_triangles(tri, [[0, 1, 2]], [0, 0], (1.0, 1.0))
+    with pytest.raises(ValueError, match="base_material 2"):
+        _baselines.MeshSurface.from_triangles(tri, [[0, 1, 2]], [1], (1.0, 1.0),
+                                              materials=MATERIALS, base_material=2)
 
 
 @pytest.mark.gpu

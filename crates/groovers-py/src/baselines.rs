@@ -380,6 +380,12 @@ impl MeshSurface {
             .map(|&i| index(i))
             .collect::<PyResult<Vec<u32>>>()?;
         let triangles: Vec<[u32; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        if let Some(&i) = flat.iter().find(|&&i| i as usize >= vertices.len()) {
+            return Err(PyValueError::new_err(format!(
+                "faces: index {i}, but there are {} vertices",
+                vertices.len()
+            )));
+        }
         let face_materials = face_material
             .as_array()
             .iter()

@@ -185,9 +185,9 @@ impl MeshSurface {
     ) -> Result<Self, GpuError> {
         check_size(size)?;
         triangles::validate(mesh, materials.len()).map_err(GpuError::InvalidInput)?;
-        if base_material as usize >= materials.len() || materials.len() > u16::MAX as usize + 1 {
+        if base_material as usize >= materials.len() {
             return Err(GpuError::InvalidInput(format!(
-                "base material {base_material} of {} materials",
+                "base material {base_material}, but there are {} materials",
                 materials.len()
             )));
         }
