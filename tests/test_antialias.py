@@ -1,7 +1,7 @@
-"""Antialiasing by supersampling (`render.antialias` = n; issue 9 items 1 and 4): the renderer's
-n x n samples against the ground-truth tracer's reference (docs/semantics.md "Antialiasing";
-`groundtruth.reference`), the AOVs that stay point-sampled, and the setting in the scene file,
-in `groovers.render` and on the command line.
+"""Antialiasing (`render.antialias`; issue 9 items 1, 2 and 4): the renderer's n x n samples and
+its adaptive "auto" mode against the ground-truth tracer's reference (docs/semantics.md
+"Antialiasing"; `groundtruth.reference`), the AOVs that stay point-sampled, and the setting in
+the scene file, in `groovers.render` and on the command line.
 
 Tolerances, and why: each of a supersampled pixel's samples is a point sample, on which the
 renderer and the tracer agree except for rays within a small fraction of a sample's spacing of an
@@ -11,6 +11,11 @@ levels at most, at a few pixels an image: colour PSNR >= 50 dB and at most 0.5 %
 off by more than 8 levels in any channel (issue 9's bar for "auto" is 42 dB and 0.5 %). Point
 sampling, held to the same reference, scores 18-26 dB with 13-26 % of the pixels off, so the
 comparison can tell an antialiased image from an aliased one.
+
+"auto" is held to issue 9's bars, 42 dB and 0.5 % off by more than 8 levels, on every test scene
+of `scenes.ALL` and every example: it is an approximation (it keeps the point sample where the
+pixel's footprint sees only bare base, and takes 4 x 4 samples where those agree), so it is not
+held to the 16 x 16 renderer's 50 dB.
 """
 
 from __future__ import annotations
@@ -33,10 +38,23 @@ from groovers.cli import main
 WIDTH, HEIGHT = 32, 24
 REFERENCE_SAMPLES = 16
 MIN_PSNR_DB = 50.0
+#: Issue 9's quality bar for "auto" (docs/semantics.md "Antialiasing").
+AUTO_MIN_PSNR_DB = 42.0
 MAX_OFF_SHARE = 0.005
 OFF_LEVELS = 8
 
 _REFERENCES: dict[str, np.ndarray] = {}
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+#: The examples' scene files, by name ("example:brick-wall").
+EXAMPLE_SCENES = {f"example:{p.stem}": p for p in sorted(EXAMPLES.glob("*.json"))}
+
+
+def scene_named(name: str) -> dict[str, Any]:
+    """A test scene of `scenes.ALL`, or an example's scene file ("example:NAME")."""
+    if name in EXAMPLE_SCENES:
+        return json.loads(EXAMPLE_SCENES[name].read_text())
+    return scenes.ALL[name]()
 
 
 def colour_psnr(a: np.ndarray, b: np.ndarray) -> float:
@@ -53,7 +71,7 @@ def off_share(a: np.ndarray, b: np.ndarray) -> float:
 
 def reference(name: str) -> np.ndarray:
     if name not in _REFERENCES:
-        _REFERENCES[name] = groundtruth.reference(scenes.ALL[name](), WIDTH, HEIGHT,
+        _REFERENCES[name] = groundtruth.reference(scene_named(name), WIDTH, HEIGHT,
                                                   REFERENCE_SAMPLES)
     return _REFERENCES[name]
 
@@ -68,6 +86,46 @@ def test_supersampling_agrees_with_the_reference(name: str) -> None:
     # The comparison has teeth: the point-sampled image of the same scene is far from it.
     point = groovers.render(scenes.ALL[name](), WIDTH, HEIGHT).color
     assert colour_psnr(point, ref) < MIN_PSNR_DB - 15, f"{name}: point sampling is not aliased?"
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
+def test_auto_meets_the_quality_bars(name: str) -> None:
+    ref = reference(name)
+    frame = groovers.render(scene_named(name), WIDTH, HEIGHT, antialias="auto")
+    psnr, off = colour_psnr(frame.color, ref), off_share(frame.color, ref)
+    assert psnr >= AUTO_MIN_PSNR_DB and off <= MAX_OFF_SHARE, f"{name}: {psnr:.1f} dB, {off:.2%} off"
+
+
+@pytest.mark.gpu
+def test_auto_keeps_the_point_sample_over_bare_base() -> None:
+    """Where a pixel's footprint sees only bare base, "auto" keeps its point sample exactly: on a
+    surface with no paths only the pixels across the plane's outline change."""
+    scene = scenes.ALL["oblique_crossing"]()
+    scene["surface"]["paths"] = []
+    size = (64, 48)
+    point = groovers.render(scene, *size, aovs=("color", "material"))
+    auto = groovers.render(scene, *size, antialias="auto").color
+    changed = np.any(auto != point.color, axis=-1)
+    hit = point.material >= 0
+    # Within a pixel of the outline: the hit flag differs somewhere in the 3 x 3 neighbourhood.
+    padded = np.pad(hit, 1, mode="edge")
+    windows = [padded[1 + dy:1 + dy + size[1], 1 + dx:1 + dx + size[0]]
+               for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+    outline = np.any([w != hit for w in windows], axis=0)
+    assert changed.any(), "the outline should be antialiased"
+    assert not (changed & ~outline).any()
+
+
+@pytest.mark.gpu
+def test_auto_keeps_the_other_aovs_point_sampled() -> None:
+    scene = scenes.ALL["ridge_cut_by_groove"]()
+    aovs = ("color", "position", "normal", "material", "depth")
+    point = groovers.render(scene, WIDTH, HEIGHT, aovs=aovs)
+    auto = groovers.render(scene, WIDTH, HEIGHT, aovs=aovs, antialias="auto")
+    for aov in aovs[1:]:
+        assert np.array_equal(point[aov], auto[aov]), aov
+    assert not np.array_equal(point.color, auto.color)
 
 
 @pytest.mark.gpu
@@ -120,22 +178,22 @@ def test_the_scene_setting_is_used_and_the_argument_overrides_it() -> None:
 
 def test_the_setting_round_trips_through_the_scene() -> None:
     d = scenes.ALL["oblique_crossing"]()
-    d["render"]["antialias"] = 4
-    scene = groovers.Scene.from_dict(d)
-    assert scene.render.antialias == 4
-    assert scene.to_dict()["render"]["antialias"] == 4
-    assert groovers.Scene.from_json(scene.to_json()).render.antialias == 4
+    for mode in (4, "auto"):
+        d["render"]["antialias"] = mode
+        scene = groovers.Scene.from_dict(d)
+        assert scene.render.antialias == mode
+        assert scene.to_dict()["render"]["antialias"] == mode
+        assert groovers.Scene.from_json(scene.to_json()).render.antialias == mode
     assert groovers.Scene.from_dict(scenes.ALL["oblique_crossing"]()).render.antialias == "none"
 
 
 @pytest.mark.parametrize(("value", "message"), [
-    ("auto", "not supported yet"),
     (0, "between 1 and 16, got 0"),
     (17, "between 1 and 16, got 17"),
     (2.5, "positive whole number"),
     (True, "got a boolean"),
-    ("smooth", 'expected "none" or a number n'),
-    (None, 'expected "none" or a number n'),
+    ("smooth", 'expected "none", "auto" or a number n'),
+    (None, 'expected "none", "auto" or a number n'),
 ])
 def test_bad_settings_name_the_field(value: Any, message: str) -> None:
     d = scenes.ALL["oblique_crossing"]()
@@ -151,13 +209,15 @@ def test_the_limit_is_the_cores() -> None:
 
 
 @pytest.mark.gpu
-def test_the_command_line_overrides_the_scene(tmp_path: pathlib.Path) -> None:
+@pytest.mark.parametrize("mode", ["2", "auto"])
+def test_the_command_line_overrides_the_scene(tmp_path: pathlib.Path, mode: str) -> None:
     d = copy.deepcopy(scenes.ALL["oblique_crossing"]())
     d["render"].update(width=WIDTH, height=HEIGHT)
     path = write_scene(tmp_path, d)
-    assert main(["render", str(path), "-o", str(tmp_path / "aa.png"), "--antialias", "2",
+    assert main(["render", str(path), "-o", str(tmp_path / "aa.png"), "--antialias", mode,
                  "--quiet"]) == 0
-    expected = groovers.render(d, antialias=2).color
+    expected = groovers.render(d, antialias=int(mode) if mode.isdigit() else mode).color
+    assert not np.array_equal(expected, groovers.render(d).color)
     from PIL import Image
 
     with Image.open(tmp_path / "aa.png") as image:
@@ -165,7 +225,7 @@ def test_the_command_line_overrides_the_scene(tmp_path: pathlib.Path) -> None:
     assert np.array_equal(written, expected)
 
 
-@pytest.mark.parametrize("text", ["0", "17", "auto", "smooth", "2.5"])
+@pytest.mark.parametrize("text", ["0", "17", "smooth", "2.5", "Auto"])
 def test_a_bad_command_line_value_is_a_usage_error(tmp_path: pathlib.Path, text: str,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
     path = write_scene(tmp_path, scenes.ALL["oblique_crossing"]())

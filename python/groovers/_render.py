@@ -181,10 +181,12 @@ def render(
         Which AOVs to render: some of "color", "position", "normal", "material", "depth"
         (docs/semantics.md, "Frames and AOVs"). Rendering fewer is faster.
     backend : {"auto", "vulkan", "metal", "dx12", "gl"}, default "auto"
-    antialias : "none" or int, optional
+    antialias : "none", "auto" or int, optional
         How a pixel's colour is sampled (docs/semantics.md, "Antialiasing"): ``"none"``, one
-        ray through its centre, or a number n, the mean of n x n stratified rays over the
-        pixel (1 to :data:`MAX_SUPERSAMPLING`; n x n times the work). The
+        ray through its centre; ``"auto"``, the paper's adaptive method (one ray where the
+        pixel's footprint sees only bare base, stratified rays where it meets a feature, a
+        shadow or the plane's outline); or a number n, the mean of n x n stratified rays over
+        the pixel (1 to :data:`MAX_SUPERSAMPLING`; n x n times the work). The
         other AOVs stay point-sampled at the centre. Default the scene's
         ``render.antialias``.
 

@@ -145,7 +145,7 @@ def _image_size(text: str) -> int:
 
 
 def _antialias(text: str) -> str | int:
-    """``render --antialias``: "none", or a whole number n of samples per pixel side, as the
+    """``render --antialias``: "none", "auto", or a whole number n of samples per pixel side, as the
     scene file's ``render.antialias`` takes them (the core checks the range)."""
     mode: str | int = int(text) if text.strip().lstrip("+-").isdigit() else text
     try:
@@ -336,7 +336,8 @@ def _parser() -> argparse.ArgumentParser:
         "--antialias",
         type=_antialias,
         metavar="MODE",
-        help='"none" (one ray a pixel) or n: the mean of n x n rays a pixel (default: the scene\'s)',
+        help='"none" (one ray a pixel), "auto" (rays only where the pixel\'s footprint meets detail) '
+             'or n: the mean of n x n rays a pixel (default: the scene\'s)',
     )
     r.add_argument("--backend", choices=BACKENDS, default="auto", help="wgpu backend (default: auto)")
     _quiet(r)

@@ -1063,10 +1063,10 @@ class RenderSettings:
         Pixels; :func:`groovers.render` may override them.
     shadows : bool, default True
         Trace shadow rays.
-    antialias : "none" or int, default "none"
+    antialias : "none", "auto" or int, default "none"
         How a pixel's colour is sampled (docs/semantics.md, "Antialiasing"): "none", one ray
-        through its centre, or a number n, the mean of n x n stratified rays over the pixel (1
-        to :data:`groovers.MAX_SUPERSAMPLING`). The core checks it when the scene is made.
+        through its centre; "auto", the paper's adaptive method (§4.6); or a number n, the mean
+        of n x n stratified rays over the pixel (1 to :data:`groovers.MAX_SUPERSAMPLING`). The core checks it when the scene is made.
 
     Examples
     --------
@@ -1090,7 +1090,7 @@ class RenderSettings:
         object.__setattr__(self, "height", _integer(height, "RenderSettings.height"))
         object.__setattr__(self, "shadows", _boolean(shadows, "RenderSettings.shadows"))
         object.__setattr__(self, "antialias", antialias if isinstance(antialias, str)
-                           else _integer(antialias, "RenderSettings.antialias (\"none\" or n)"))
+                           else _integer(antialias, "RenderSettings.antialias (\"none\", \"auto\" or n)"))
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of these settings."""

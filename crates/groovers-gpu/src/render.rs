@@ -7,6 +7,7 @@ use crate::frame::{self, FrameImages, FrameRequest, Targets, layout};
 use crate::shaders;
 use crate::surface::{GpuSurface, Passes};
 use crate::uniforms::FrameUniform;
+use groovers_core::scene::Antialias;
 use std::sync::Mutex;
 
 /// The compiled pipelines of the surface renderer (`shaders/surface/`, see [`crate::shaders`])
@@ -16,7 +17,10 @@ use std::sync::Mutex;
 /// proxy and finishes every pixel whose ray certainly sees bare base, queueing the others; the
 /// second traces the queued pixels, one compute invocation each, after a one-invocation pass
 /// that sizes its dispatch from the queue. A supersampled frame (`render.antialias` = n) is one
-/// compute pass over every pixel instead, n × n rays each.
+/// compute pass over every pixel instead, n × n rays each. An "auto" frame is the point-sampled
+/// frame, then compute passes that queue the pixels whose footprint needs samples, supersample
+/// the queued pixels and resolve them (`auto_classify.wgsl`, `auto_pass.wgsl`,
+/// `auto_resolve.wgsl`; paper §4.6).
 struct SurfacePipeline {
     /// Group 0 of both passes: frame uniform, grid and data textures, AOV buffers.
     layout: wgpu::BindGroupLayout,
@@ -28,6 +32,11 @@ struct SurfacePipeline {
     trace_layout: wgpu::BindGroupLayout,
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits and
+    /// the accumulator.
+    classify_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" sample pass: the queue, its length and the accumulator.
+    auto_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]).
     full: wgpu::RenderPipeline,
@@ -35,6 +44,12 @@ struct SurfacePipeline {
     trace: wgpu::ComputePipeline,
     supersample: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
+    auto_classify: wgpu::ComputePipeline,
+    /// The "auto" sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
+    prepare_auto: wgpu::ComputePipeline,
+    auto: wgpu::ComputePipeline,
+    /// The "auto" resolve; its group 1 is the supersampling passes'.
+    auto_resolve: wgpu::ComputePipeline,
     uniform: wgpu::Buffer,
 }
 
@@ -101,6 +116,23 @@ impl SurfacePipeline {
                 layout::storage_texture(1, compute, frame::COLOR_FORMAT),
             ],
         );
+        let classify_layout = group(
+            "groovers auto classify",
+            &[
+                layout::storage_in(0, compute, false),
+                layout::storage_in(1, compute, false),
+                texture(2, compute, uint),
+                layout::storage_in(3, compute, false),
+            ],
+        );
+        let auto_layout = group(
+            "groovers auto pass",
+            &[
+                layout::storage_in(0, compute, true),
+                layout::storage_in(1, compute, true),
+                layout::storage_in(2, compute, false),
+            ],
+        );
         let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
             frame::build_pipeline(device, label, &source, |module| {
                 let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
@@ -158,11 +190,37 @@ impl SurfacePipeline {
                 &[&group0, &supersample_layout],
                 "cs_resolve",
             )?,
+            auto_classify: compute_pass(
+                "groovers auto classify",
+                shaders::auto_classify(),
+                &[&group0, &classify_layout],
+                "cs_auto_classify",
+            )?,
+            prepare_auto: compute_pass(
+                "groovers prepare auto",
+                shaders::prepare(),
+                &[&prepare_layout],
+                "cs_prepare_auto",
+            )?,
+            auto: compute_pass(
+                "groovers auto pass",
+                shaders::auto_pass(),
+                &[&group0, &auto_layout],
+                "cs_auto",
+            )?,
+            auto_resolve: compute_pass(
+                "groovers auto resolve",
+                shaders::auto_resolve(),
+                &[&group0, &supersample_layout],
+                "cs_auto_resolve",
+            )?,
             layout: group0,
             first_layout,
             prepare_layout,
             trace_layout,
             supersample_layout,
+            classify_layout,
+            auto_layout,
             uniform: frame::uniform_buffer(
                 device,
                 "groovers frame",
@@ -214,19 +272,36 @@ impl TraceQueue {
 #[derive(Default)]
 struct SharedQueue(Mutex<Option<TraceQueue>>);
 
-/// What the two-pass frame binds beyond group 0.
+/// What the two-pass frame, and the "auto" passes, bind beyond group 0 (the queue's groups).
 struct TwoPass {
     first: wgpu::BindGroup,
     prepare: wgpu::BindGroup,
     trace: wgpu::BindGroup,
+    queue: wgpu::Buffer,
     queue_info: wgpu::Buffer,
     dispatch: wgpu::Buffer,
+}
+
+/// What the "auto" passes bind beyond group 0 (and the queue's groups).
+struct AutoPass {
+    /// The classifying pass's group 1: the queue, its length, the occupancy, the accumulator.
+    classify: wgpu::BindGroup,
+    /// The sample pass's group 1: the queue, its length, the accumulator.
+    sample: wgpu::BindGroup,
+    /// The resolve's group 1 (the supersampling passes' layout): accumulator and colour.
+    resolve: wgpu::BindGroup,
+    accumulator: wgpu::Buffer,
 }
 
 /// What every frame of a [`frame::run_frames`] call binds.
 struct Bound {
     surface: wgpu::BindGroup,
+    /// The queue's groups, when the frame has two passes or is "auto".
     two: Option<TwoPass>,
+    /// Whether the point-sampled frame takes two passes ([`Passes::Two`]).
+    two_pass: bool,
+    /// The "auto" passes' groups, when they follow the point-sampled frame.
+    auto: Option<AutoPass>,
     /// The supersampling passes' group 1 and accumulator, when the frame is supersampled (it
     /// then has no other pass).
     supersample: Option<(wgpu::BindGroup, wgpu::Buffer)>,
@@ -292,10 +367,18 @@ impl GpuContext {
                 } else {
                     None
                 };
-                let two = if surface.passes == Passes::Two && supersample.is_none() {
+                let is_auto = request.view.render.antialias == Antialias::Auto;
+                let two_pass = surface.passes == Passes::Two && supersample.is_none();
+                let two = if two_pass || is_auto {
                     Some(self.two_pass_groups(&p, &queues, surface, targets)?)
                 } else {
                     None
+                };
+                let auto = match &two {
+                    Some(two) if is_auto => {
+                        Some(self.auto_groups(&p, &accumulators, two, surface, targets)?)
+                    }
+                    _ => None,
                 };
                 let mut entries = vec![
                     wgpu::BindGroupEntry {
@@ -320,6 +403,8 @@ impl GpuContext {
                 Ok(Bound {
                     surface,
                     two,
+                    two_pass,
+                    auto,
                     supersample,
                 })
             },
@@ -344,7 +429,8 @@ impl GpuContext {
                     pass.dispatch_workgroups(gx, gy, 1);
                     return;
                 }
-                if let Some(two) = &bound.two {
+                let point_two = bound.two.as_ref().filter(|_| bound.two_pass);
+                if let Some(two) = point_two {
                     encoder.clear_buffer(&two.queue_info, 0, None);
                 }
                 {
@@ -354,18 +440,18 @@ impl GpuContext {
                         targets,
                         uniform.background,
                     );
-                    pass.set_pipeline(if bound.two.is_some() {
+                    pass.set_pipeline(if point_two.is_some() {
                         &p.first
                     } else {
                         &p.full
                     });
                     pass.set_bind_group(0, &bound.surface, &[]);
-                    if let Some(two) = &bound.two {
+                    if let Some(two) = point_two {
                         pass.set_bind_group(1, &two.first, &[]);
                     }
                     pass.draw(0..6, 0..1);
                 }
-                if let Some(two) = &bound.two {
+                if let Some(two) = point_two {
                     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("groovers trace"),
                         timestamp_writes: None,
@@ -377,6 +463,32 @@ impl GpuContext {
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, &two.trace, &[]);
                     pass.dispatch_workgroups_indirect(&two.dispatch, 0);
+                }
+                if let (Some(two), Some(auto)) = (&bound.two, &bound.auto) {
+                    // The point-sampled frame is done (its queue, if any, traced): the queue
+                    // now takes the pixels that need samples.
+                    encoder.clear_buffer(&two.queue_info, 0, None);
+                    encoder.clear_buffer(&auto.accumulator, 0, None);
+                    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some("groovers auto"),
+                        timestamp_writes: None,
+                    });
+                    let side = shaders::SUPERSAMPLE_GROUP_SIDE;
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    let (gx, gy) = (targets.width.div_ceil(side), targets.height.div_ceil(side));
+                    pass.set_pipeline(&p.auto_classify);
+                    pass.set_bind_group(1, &auto.classify, &[]);
+                    pass.dispatch_workgroups(gx, gy, 1);
+                    pass.set_pipeline(&p.prepare_auto);
+                    pass.set_bind_group(0, &two.prepare, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&p.auto);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, &auto.sample, &[]);
+                    pass.dispatch_workgroups_indirect(&two.dispatch, 0);
+                    pass.set_pipeline(&p.auto_resolve);
+                    pass.set_bind_group(1, &auto.resolve, &[]);
+                    pass.dispatch_workgroups(gx, gy, 1);
                 }
             },
         )
@@ -478,8 +590,58 @@ impl GpuContext {
                     wgpu::BindingResource::TextureView(&targets.color_view),
                 ],
             ),
+            queue: q.queue.clone(),
             queue_info: q.queue_info.clone(),
             dispatch: q.dispatch.clone(),
+        })
+    }
+
+    /// The "auto" passes' groups over the queue of `two` and the accumulator of `targets`' size
+    /// (shared with supersampling, made or remade here).
+    fn auto_groups(
+        &self,
+        p: &SurfacePipeline,
+        accumulators: &SharedAccumulator,
+        two: &TwoPass,
+        surface: &GpuSurface,
+        targets: &Targets,
+    ) -> Result<AutoPass, GpuError> {
+        let (resolve, accumulator) = self.supersample_group(p, accumulators, targets)?;
+        let group = |label, layout, entries: &[wgpu::BindGroupEntry]| {
+            self.device().create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries,
+            })
+        };
+        let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
+        let classify = group(
+            "groovers auto classify",
+            &p.classify_layout,
+            &[
+                entry(0, two.queue.as_entire_binding()),
+                entry(1, two.queue_info.as_entire_binding()),
+                entry(
+                    2,
+                    wgpu::BindingResource::TextureView(&surface.occupancy_view),
+                ),
+                entry(3, accumulator.as_entire_binding()),
+            ],
+        );
+        let sample = group(
+            "groovers auto samples",
+            &p.auto_layout,
+            &[
+                entry(0, two.queue.as_entire_binding()),
+                entry(1, two.queue_info.as_entire_binding()),
+                entry(2, accumulator.as_entire_binding()),
+            ],
+        );
+        Ok(AutoPass {
+            classify,
+            sample,
+            resolve,
+            accumulator,
         })
     }
 }

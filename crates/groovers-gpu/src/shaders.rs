@@ -19,6 +19,10 @@
 //! | `full_pass.wgsl` | one pass: every pixel traced whole in the fragment stage |
 //! | `supersample_pass.wgsl` | antialiasing, 1: each of a pixel's n × n sample rays, summed |
 //! | `supersample_resolve.wgsl` | antialiasing, 2: each pixel's mean, encoded |
+//! | `samples.wgsl` | what the antialiasing passes share: sample rays on the plane, the mean |
+//! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs samples, queued |
+//! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the queued pixels, summed |
+//! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
 
 use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
@@ -30,6 +34,13 @@ pub const TRACE_GROUP_SIZE: u32 = 64;
 pub const MAX_GROUPS_X: u32 = 32768;
 /// Pixels a side of the supersampling passes' square workgroups.
 pub const SUPERSAMPLE_GROUP_SIDE: u32 = 8;
+/// Samples per pixel side of "auto" antialiasing where a pixel needs them (auto_pass.wgsl): the
+/// reference's 16, at its positions.
+pub const AUTO_SIDE: u32 = 16;
+/// The bit of a pixel's hit count in the accumulator that marks it queued for "auto"
+/// antialiasing's samples (auto_classify.wgsl); the count itself stays below it.
+pub const AUTO_QUEUED: u32 = 1 << 31;
+const _: () = assert!(AUTO_SIDE * AUTO_SIDE <= MAX_SAMPLES && MAX_SAMPLES < AUTO_QUEUED);
 /// Fixed-point one of the supersampling accumulator (a sample's clamped linear colour × this,
 /// rounded): [`MAX_SAMPLES`] samples of 1 stay within a u32, and the rounding (2⁻¹⁷ a sample)
 /// stays far below an 8-bit level.
@@ -51,6 +62,10 @@ const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
 const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
 const SUPERSAMPLE_PASS: &str = include_str!("../shaders/surface/supersample_pass.wgsl");
 const SUPERSAMPLE_RESOLVE: &str = include_str!("../shaders/surface/supersample_resolve.wgsl");
+const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
+const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
+const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
+const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
 
 /// The constants every module starts with: the shared limits ([`wgsl::limits`]) and the
 /// surface renderer's own.
@@ -61,6 +76,8 @@ fn prelude() -> String {
         ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
         ("MAX_GROUPS_X", MAX_GROUPS_X),
         ("SUPERSAMPLE_GROUP_SIDE", SUPERSAMPLE_GROUP_SIDE),
+        ("AUTO_SIDE", AUTO_SIDE),
+        ("AUTO_QUEUED", AUTO_QUEUED),
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
         ("COUNT_MASK", cell_flags::COUNT_MASK),
@@ -81,7 +98,7 @@ pub fn first_pass() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, FIRST_PASS])
 }
 
-/// Between the passes: `cs_prepare`.
+/// Between the passes: `cs_prepare` (and `cs_prepare_auto`, the "auto" sample pass's).
 pub fn prepare() -> String {
     assemble(&[PREPARE])
 }
@@ -115,13 +132,30 @@ pub fn full_pass() -> String {
 /// Antialiasing by supersampling, 1: `cs_supersample`, the whole tracer for each sample ray.
 pub fn supersample_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.push(SUPERSAMPLE_PASS);
+    files.extend([SAMPLES, SUPERSAMPLE_PASS]);
     assemble(&files)
 }
 
 /// Antialiasing by supersampling, 2: `cs_resolve`, each pixel's mean encoded.
 pub fn supersample_resolve() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SUPERSAMPLE_RESOLVE])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SAMPLES, SUPERSAMPLE_RESOLVE])
+}
+
+/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs samples queued.
+pub fn auto_classify() -> String {
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
+}
+
+/// "auto" antialiasing, 2: `cs_auto`, the whole tracer for each sample of the queued pixels.
+pub fn auto_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.extend([SAMPLES, AUTO_PASS]);
+    assemble(&files)
+}
+
+/// "auto" antialiasing, 3: `cs_auto_resolve`, each queued pixel's mean encoded.
+pub fn auto_resolve() -> String {
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SAMPLES, AUTO_RESOLVE])
 }
 
 /// Every module of the surface renderer, named (for validation in the tests).
@@ -133,5 +167,8 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("full_pass", full_pass()),
         ("supersample_pass", supersample_pass()),
         ("supersample_resolve", supersample_resolve()),
+        ("auto_classify", auto_classify()),
+        ("auto_pass", auto_pass()),
+        ("auto_resolve", auto_resolve()),
     ]
 }

@@ -31,7 +31,7 @@ fn normalize_scene(py: Python<'_>, scene_json: &str, flatten: bool) -> PyResult<
 }
 
 /// Checks an antialiasing mode given on its own (a render call's or the command line's) as the
-/// scene file's `render.antialias` takes it: "none" or a number n of samples per pixel side, 1
+/// scene file's `render.antialias` takes it: "none", "auto" or a number n of samples per pixel side, 1
 /// to `MAX_SUPERSAMPLING`; a SceneError naming `field` otherwise.
 #[pyfunction]
 fn check_antialias(py: Python<'_>, value: Bound<'_, PyAny>, field: &str) -> PyResult<()> {

@@ -205,7 +205,7 @@ impl Renderer {
     /// returns the AOVs asked for as numpy arrays (docs/semantics.md, "Frames and AOVs"),
     /// plus "gpu_seconds". The surface is uploaded once per renderer, by its id. Releases
     /// the GIL while baking and rendering. `antialias`, when given, replaces the scene's
-    /// `render.antialias` (as the file gives it: "none" or n; a SceneError naming
+    /// `render.antialias` (as the file gives it: "none", "auto" or n; a SceneError naming
     /// `antialias` otherwise).
     #[pyo3(signature = (scene, width, height, aovs, antialias=None))]
     fn render_scene<'py>(

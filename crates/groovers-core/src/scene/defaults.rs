@@ -54,3 +54,6 @@ pub const RENDER: RenderSettings = RenderSettings {
 
 /// The name of `Antialias::None` in the file.
 pub const ANTIALIAS: &str = "none";
+
+/// The name of `Antialias::Auto` in the file.
+pub const ANTIALIAS_AUTO: &str = "auto";

@@ -245,7 +245,7 @@ pub struct Surface {
 }
 
 /// Antialiasing mode (`render.antialias`, docs/scene-format.md): how many rays a pixel's colour
-/// is the mean of. The paper's approximate method (§4.6, `"auto"`) is not built yet.
+/// is the mean of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Antialias {
     /// One ray through each pixel centre (`"none"`).
@@ -253,13 +253,18 @@ pub enum Antialias {
     /// n × n stratified samples a pixel (the number n, 1 to [`MAX_SUPERSAMPLING`]), box-filtered:
     /// the brute-force reference of docs/semantics.md "Antialiasing".
     Supersample(u32),
+    /// Adaptive (`"auto"`, paper §4.6; docs/semantics.md "Antialiasing"): point sampling where
+    /// the pixel's texture-space footprint sees only bare base, stratified samples in the
+    /// footprint elsewhere, more of them where those disagree.
+    Auto,
 }
 
 impl Antialias {
-    /// Samples per pixel side: 1 for point sampling.
+    /// Samples per pixel side of the brute-force modes: 1 for point sampling and for `Auto`
+    /// (whose first pass is point-sampled; the GPU renderer adds its samples).
     pub fn samples_per_side(self) -> u32 {
         match self {
-            Antialias::None => 1,
+            Antialias::None | Antialias::Auto => 1,
             Antialias::Supersample(n) => n,
         }
     }

@@ -815,18 +815,14 @@ fn parse_render(node: &Node) -> SceneResult<RenderSettings> {
     })
 }
 
-/// `render.antialias`: `"none"` or a whole number of samples per pixel side.
+/// `render.antialias`: `"none"`, `"auto"` or a whole number of samples per pixel side.
 fn parse_antialias(n: &Node) -> SceneResult<Antialias> {
     match n.value {
         Value::String(_) => match n.string()? {
-            "none" => Ok(Antialias::None),
-            "auto" => Err(n.error(
-                "\"auto\" (the paper's method) is not supported yet; this version does \
-                 \"none\" or a number n of samples per pixel side"
-                    .to_string(),
-            )),
+            defaults::ANTIALIAS => Ok(Antialias::None),
+            defaults::ANTIALIAS_AUTO => Ok(Antialias::Auto),
             other => Err(n.error(format!(
-                "expected \"none\" or a number n of samples per pixel side (1 to \
+                "expected \"none\", \"auto\" or a number n of samples per pixel side (1 to \
                  {MAX_SUPERSAMPLING}), got {other:?}"
             ))),
         },
@@ -834,7 +830,7 @@ fn parse_antialias(n: &Node) -> SceneResult<Antialias> {
             .positive_int(MAX_SUPERSAMPLING)
             .map(Antialias::Supersample),
         _ => Err(n.wrong_type(&format!(
-            "\"none\" or a number n of samples per pixel side (1 to {MAX_SUPERSAMPLING})"
+            "\"none\", \"auto\" or a number n of samples per pixel side (1 to {MAX_SUPERSAMPLING})"
         ))),
     }
 }

@@ -71,6 +71,7 @@ pub fn view_to_json(view: &View) -> Map<String, Value> {
             "antialias": match view.render.antialias {
                 Antialias::None => json!(defaults::ANTIALIAS),
                 Antialias::Supersample(n) => json!(n),
+                Antialias::Auto => json!(defaults::ANTIALIAS_AUTO),
             },
         }),
     );

@@ -2,7 +2,7 @@
 // shadow ray towards each light (§4.2's hard shadows, through the same data), Blinn-Phong
 // shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
 // (full_pass.wgsl) both call `shade_pixel`, each from one call site; the supersampling pass
-// (supersample_pass.wgsl) calls `shade_sample` from one.
+// (supersample_pass.wgsl) and the "auto" pass (auto_pass.wgsl) call `shade_sample` from one each.
 
 // What one ray through the image shows: whether it hits, and the hit's linear RGB colour
 // (before clamping).

@@ -6,24 +6,13 @@
 // The reference of docs/semantics.md "Antialiasing": sample (a, b) of pixel (i, j) lies at
 // (i + (a + ½)/n, j + (b + ½)/n) in pixel units and is clamped to [0, 1] in linear RGB before
 // the box filter's mean. The pass covers the whole image, not the proxy's rasterisation: a pixel
-// whose centre misses the proxy may still have samples on it, so each sample asks `meets_proxy`.
+// whose centre misses the proxy may still have samples on it, so each sample asks `meets_proxy` (pixel.wgsl).
 // The AOVs stay point-sampled at the centre: for odd n the centre is a sample; for even n one
 // more z slice traces the centre for them alone.
 
 // Per pixel: the sum of its hit samples' clamped linear RGB in fixed point (× ACCUMULATOR_ONE),
 // and how many samples hit. Integer sums, so the order of the atomic adds cannot change them.
 @group(1) @binding(0) var<storage, read_write> accumulator: array<atomic<u32>>;
-
-// Whether the ray meets the proxy (the plane lifted to h_top) in front of its origin: the
-// pixels the one-pass renderer's rasterised proxy covers (frame.wgsl `vs_proxy`).
-fn meets_proxy(r: Ray) -> bool {
-    if (r.d.z == 0.0) {
-        return false;
-    }
-    let t = (frame.proxy.z - r.o.z) / r.d.z;
-    let p = ray_at(r, t).xy;
-    return t > 0.0 && all(p >= vec2<f32>(0.0)) && all(p <= frame.proxy.xy);
-}
 
 @compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
 fn cs_supersample(@builtin(global_invocation_id) id: vec3<u32>) {

@@ -1,14 +1,10 @@
 // supersample_resolve.wgsl — antialiasing by brute force, pass 2 of 2: each pixel's mean over its
 // n × n samples (supersample_pass.wgsl summed the hits; every miss counts the background's
-// clamped linear colour and alpha), sRGB-encoded into the colour target.
+// clamped linear colour and alpha), sRGB-encoded into the colour target (`resolve_samples`,
+// samples.wgsl).
 
 @group(1) @binding(0) var<storage, read_write> accumulator: array<u32>;
 @group(1) @binding(1) var color_out: texture_storage_2d<rgba8unorm, write>;
-
-// The inverse of `srgb_encode` (frame.wgsl): the frame holds the background sRGB-encoded.
-fn srgb_decode(c: vec3<f32>) -> vec3<f32> {
-    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
-}
 
 @compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
 fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -20,16 +16,8 @@ fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = max(frame.flags.w, 1u);
     let count = f32(n * n);
     let hit_count = accumulator[4u * index + 3u];
-    var colour = frame.background;
-    if (hit_count > 0u) {
-        let sums = vec3<u32>(accumulator[4u * index], accumulator[4u * index + 1u],
-                             accumulator[4u * index + 2u]);
-        let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
-        let misses = count - f32(hit_count);
-        let background = clamp(srgb_decode(frame.background.xyz), vec3<f32>(0.0), vec3<f32>(1.0));
-        let rgb = (hits + misses * background) / count;
-        let alpha = (f32(hit_count) + misses * frame.background.w) / count;
-        colour = vec4<f32>(srgb_encode(rgb), alpha);
-    }
-    textureStore(color_out, id.xy, colour);
+    let sums = vec3<u32>(accumulator[4u * index], accumulator[4u * index + 1u],
+                         accumulator[4u * index + 2u]);
+    let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
+    textureStore(color_out, id.xy, resolve_samples(hits, f32(hit_count), count));
 }

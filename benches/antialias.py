@@ -1,0 +1,86 @@
+"""The cost of antialiasing (issue 9 item 5): the frame time of ``render.antialias`` = "auto"
+and = 4 (4 x 4 supersampling) against "none", on the bench scenes of benches/frame.py (its
+cameras, lights and settings), in one run on one adapter.
+
+For each scene and distance: the median frame time over ``frames`` frames after warm-up
+(submission to completion, no readback), the modes' frames interleaved, one of each in turn, so
+that a change of the machine's load falls on all of them alike and the ratios hold. Prints a
+markdown table; timings are never asserted anywhere.
+
+Run from a checkout: ``python benches/antialias.py [--size 1024] [--frames 5] [--scene NAME]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import frame  # noqa: E402  (benches/frame.py: the bench scenes)
+
+from groovers._render import _baked, _renderer, _view_json  # noqa: E402
+from groovers.scene import Scene  # noqa: E402
+
+#: The modes timed, "none" first (the ratios' denominator).
+MODES: tuple[str | int, ...] = ("none", "auto", 4)
+
+
+def run(size: int, frames: int, warmup: int, only: Sequence[str]) -> list[dict[str, object]]:
+    """Times every mode on every bench scene (or those named in `only`) and distance."""
+    r = _renderer("auto")
+    rows: list[dict[str, object]] = []
+    for name, (base, shift_v) in frame.scenes().items():
+        if only and name not in only:
+            continue
+        for distance, camera in frame.CAMERAS.items():
+            d = frame._with_view(base, camera, shift_v)
+            baked = _baked(Scene.from_dict(d))
+            views = []
+            for mode in MODES:
+                d["render"]["antialias"] = mode
+                views.append(_view_json(Scene.from_dict(d).to_dict()))
+            for view in views:
+                r.time_frames(baked, view, size, size, warmup)
+            times: list[list[float]] = [[] for _ in MODES]
+            for _ in range(frames):
+                for t, view in zip(times, views):
+                    t.extend(r.time_frames(baked, view, size, size, 1))
+            ms = [1e3 * statistics.median(t) for t in times]
+            row = {"scene": name, "distance": distance,
+                   **{f"{m} ms": v for m, v in zip(MODES, ms)},
+                   **{f"{m} / none": v / ms[0] for m, v in zip(MODES[1:], ms[1:])}}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    return rows
+
+
+def markdown(rows: Sequence[dict[str, object]]) -> str:
+    """The rows as a markdown table."""
+    keys = list(rows[0]) if rows else []
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for row in rows:
+        cells = [f"{v:.2f}" if isinstance(v, float) else str(v) for v in row.values()]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Command-line entry point."""
+    p = argparse.ArgumentParser(prog="benches/antialias.py",
+                                description="frame time of antialias auto and 4 against none")
+    p.add_argument("--size", type=int, default=1024, help="frame side in pixels (default 1024)")
+    p.add_argument("--frames", type=int, default=5, help="timed frames per mode (default 5)")
+    p.add_argument("--warmup", type=int, default=1, help="untimed frames per mode (default 1)")
+    p.add_argument("--scene", action="append", default=[], help="only this bench scene (repeatable)")
+    a = p.parse_args(argv)
+    print(markdown(run(a.size, a.frames, a.warmup, a.scene)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

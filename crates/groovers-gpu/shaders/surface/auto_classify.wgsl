@@ -1,0 +1,167 @@
+// auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), pass 1 of 3: which pixels need
+// more than their point sample. One compute invocation a pixel of the whole image; the pixels
+// that need samples are appended to the queue that auto_pass.wgsl samples, and marked in the
+// accumulator (bit AUTO_QUEUED of the hit count) for auto_resolve.wgsl.
+//
+// §4.6 starts from "the footprint of the pixel in texture space, just as in anisotropic texture
+// filtering". Here the footprint is taken exactly rather than from linearised ray differentials:
+// the pixel's square is a convex bundle of rays, so the texture-space region its rays cross
+// between the proxy (h_top) and the base (h = 0) lies in the bounding box of its four corner
+// rays' points at those two heights (a parallelogram's box under an orthographic camera, a
+// quadrilateral's under a perspective one). If every sub-cell that box touches is empty
+// (crates/groovers-core/src/bake/occupancy.rs: a clear bit promises no feature within a few ε),
+// every ray of the pixel hits bare base at h = 0 with the base's normal and material, so the
+// pixel's colour varies only as smooth Blinn-Phong shading does and its point sample stands for
+// the box filter's mean. Shadows count (§4.6.1): a protrusion can shade bare base, so the box
+// also grows along each light's direction by as far as a shadow ray from the base travels
+// before it leaves the slab (h_max), and the grown box must be empty too.
+//
+// Every test errs on the side of "needs samples": a pixel at the plane's outline, across the
+// horizon, with its eye inside the slab, or whose footprint spans more than
+// MAX_FOOTPRINT_CELLS cells, is queued.
+
+// The queue of pixel indices for auto_pass.wgsl, and [0] its length (atomic).
+@group(1) @binding(0) var<storage, read_write> queue: array<u32>;
+@group(1) @binding(1) var<storage, read_write> queue_info: array<atomic<u32>>;
+// Per cell, 8 × 8 sub-cell bits (bit 8·j + i, low word first), as first_pass.wgsl reads them.
+@group(1) @binding(2) var occupancy_tex: texture_2d<u32>;
+// auto_pass.wgsl's accumulator (cleared before this pass).
+@group(1) @binding(3) var<storage, read_write> accumulator: array<u32>;
+
+// Most cells a footprint box may touch and still be tested (bounds the loop); a pixel whose box
+// is larger (a distant or grazing view) is queued instead.
+const MAX_FOOTPRINT_CELLS: u32 = 16u;
+// How far the box grows, as a fraction of a cell: the corner rays are rounded in f32, and the
+// first pass keeps the same margin from cell lines (first_pass.wgsl `CELL_MARGIN`).
+const FOOTPRINT_MARGIN: f32 = 1e-3;
+
+// A texture-space box, lo ≤ hi.
+struct Box {
+    lo: vec2<f32>,
+    hi: vec2<f32>,
+};
+
+// Whether no sub-cell of the grid that box b (inside the grid) touches is occupied.
+fn box_is_empty(h: Header, b: Box) -> bool {
+    let last = vec2<f32>(f32(h.nx) - 1.0, f32(h.ny) - 1.0);
+    let g_lo = b.lo / h.cell;
+    let g_hi = b.hi / h.cell;
+    let c_lo = vec2<u32>(clamp(floor(g_lo), vec2<f32>(0.0), last));
+    let c_hi = vec2<u32>(clamp(floor(g_hi), vec2<f32>(0.0), last));
+    let span = c_hi - c_lo + vec2<u32>(1u);
+    if (span.x * span.y > MAX_FOOTPRINT_CELLS) {
+        return false;
+    }
+    let top = f32(SUB_CELLS) - 1.0;
+    for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
+        for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+            let words = textureLoad(occupancy_tex, vec2<u32>(cx, cy), 0);
+            if (words.x == 0u && words.y == 0u) {
+                continue;
+            }
+            // The box's sub-cells in this cell.
+            let cell = vec2<f32>(f32(cx), f32(cy));
+            let s_lo = vec2<u32>(clamp(floor((g_lo - cell) * f32(SUB_CELLS)), vec2<f32>(0.0), vec2<f32>(top)));
+            let s_hi = vec2<u32>(clamp(floor((g_hi - cell) * f32(SUB_CELLS)), vec2<f32>(0.0), vec2<f32>(top)));
+            // Sub-cells s_lo.x ..= s_hi.x of one row of 8 bits.
+            let row = (0xFFu >> (SUB_CELLS - 1u - s_hi.x)) & (0xFFu << s_lo.x);
+            for (var j = s_lo.y; j <= s_hi.y; j++) {
+                let word = select(words.x, words.y, j >= 4u);
+                if (((word >> (8u * (j % 4u))) & row) != 0u) {
+                    return false;
+                }
+            }
+        }
+    }
+    return true;
+}
+
+// Whether pixel `pixel` needs more than its point sample (see the header).
+fn needs_samples(pixel: vec2<u32>) -> bool {
+    let h = load_header();
+    var b = Box(vec2<f32>(INF), vec2<f32>(-INF));
+    var down = 0u;
+    for (var c = 0u; c < 4u; c++) {
+        let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
+        if (r.o.z <= frame.proxy.z) {
+            return true;
+        }
+        if (r.d.z >= 0.0) {
+            continue;
+        }
+        down++;
+        // From where the ray enters the slab to where it meets the base: a ray of a bare
+        // footprint hits the base there, and one that reached a feature first is in it.
+        let top = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
+        let bottom = ray_at(r, -r.o.z / r.d.z).xy;
+        b.lo = min(b.lo, min(top, bottom));
+        b.hi = max(b.hi, max(top, bottom));
+    }
+    // No corner looks down: d.z is linear across the pixel (camera_ray), so no ray of it does.
+    if (down == 0u) {
+        return false;
+    }
+    // Across the horizon: some of the pixel's rays run off to infinity.
+    if (down < 4u) {
+        return true;
+    }
+    let grow = FOOTPRINT_MARGIN * h.cell;
+    b.lo -= grow;
+    b.hi += grow;
+    // Wholly off the plane: every ray misses the proxy, the pixel is background.
+    if (any(b.hi < vec2<f32>(0.0)) || any(b.lo > frame.proxy.xy)) {
+        return false;
+    }
+    // Across the plane's outline: coverage varies within the pixel.
+    if (any(b.lo <= vec2<f32>(0.0)) || any(b.hi >= frame.proxy.xy)) {
+        return true;
+    }
+    // Shadows (§4.6.1): where the base's shadow rays run before they leave the slab. On a
+    // surface with nothing above the base (h_max ≤ 0) they leave at once (pixel.wgsl).
+    var lit = b;
+    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    if (frame.flags.y != 0u && h.h_max > 0.0) {
+        for (var i = 0u; i < n_lights; i++) {
+            let light = frame.lights[i];
+            if (light.kind.x == 1.0) {
+                // A point light: the base's points seen from it, on the plane h = h_max, are
+                // the box scaled about the light's foot by k (a central projection); a light
+                // below the slab's top is not bounded so.
+                let p = light.vector.xyz;
+                if (p.z <= h.h_max) {
+                    return true;
+                }
+                let k = (p.z - h.h_max) / p.z;
+                lit.lo = min(lit.lo, p.xy + (b.lo - p.xy) * k);
+                lit.hi = max(lit.hi, p.xy + (b.hi - p.xy) * k);
+            } else {
+                let l = light.vector.xyz;
+                // A light at or below the horizon lights no base point: no shadow to find.
+                if (l.z <= 0.0) {
+                    continue;
+                }
+                let shift = l.xy * (h.h_max / l.z);
+                lit.lo = min(lit.lo, b.lo + shift);
+                lit.hi = max(lit.hi, b.hi + shift);
+            }
+        }
+        // Past the plane's rectangle texture space is bare base (docs/semantics.md).
+        lit.lo = max(lit.lo - grow, vec2<f32>(0.0));
+        lit.hi = min(lit.hi + grow, h.extent);
+    }
+    return !box_is_empty(h, lit);
+}
+
+@compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
+fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
+    let width = u32(frame.view.x);
+    if (id.x >= width || id.y >= u32(frame.view.y)) {
+        return;
+    }
+    if (needs_samples(id.xy)) {
+        let slot = atomicAdd(&queue_info[0], 1u);
+        let index = id.y * width + id.x;
+        queue[slot] = index;
+        accumulator[4u * index + 3u] = AUTO_QUEUED;
+    }
+}

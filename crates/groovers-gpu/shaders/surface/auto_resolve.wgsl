@@ -1,0 +1,25 @@
+// auto_resolve.wgsl — `render.antialias` = "auto", pass 3 of 3: each queued pixel's mean over
+// its AUTO_SIDE × AUTO_SIDE samples (auto_pass.wgsl summed the hits), sRGB-encoded into the
+// colour target (`resolve_samples`, samples.wgsl). The pixels auto_classify.wgsl did not queue
+// keep the point-sampled colour the first pass gave them.
+
+@group(1) @binding(0) var<storage, read_write> accumulator: array<u32>;
+@group(1) @binding(1) var color_out: texture_storage_2d<rgba8unorm, write>;
+
+@compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
+fn cs_auto_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
+    let width = u32(frame.view.x);
+    if (id.x >= width || id.y >= u32(frame.view.y)) {
+        return;
+    }
+    let index = id.y * width + id.x;
+    let counted = accumulator[4u * index + 3u];
+    if ((counted & AUTO_QUEUED) == 0u) {
+        return;
+    }
+    let sums = vec3<u32>(accumulator[4u * index], accumulator[4u * index + 1u],
+                         accumulator[4u * index + 2u]);
+    let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
+    let hit_count = f32(counted & ~AUTO_QUEUED);
+    textureStore(color_out, id.xy, resolve_samples(hits, hit_count, f32(AUTO_SIDE * AUTO_SIDE)));
+}
