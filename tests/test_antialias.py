@@ -14,8 +14,8 @@ comparison can tell an antialiased image from an aliased one.
 
 "auto" is held to issue 9's bars, 42 dB and 0.5 % off by more than 8 levels, on every test scene
 of `scenes.ALL` and every example: it is an approximation (it keeps the point sample where the
-pixel's footprint sees only bare base, and takes 4 x 4 samples where those agree), so it is not
-held to the 16 x 16 renderer's 50 dB.
+pixel's footprint sees only bare base, which stands for the mean of a smoothly shaded pixel), so
+it is held to the issue's bar rather than the 16 x 16 renderer's 50 dB.
 """
 
 from __future__ import annotations

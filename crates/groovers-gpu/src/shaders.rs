@@ -138,7 +138,13 @@ pub fn supersample_pass() -> String {
 
 /// Antialiasing by supersampling, 2: `cs_resolve`, each pixel's mean encoded.
 pub fn supersample_resolve() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SAMPLES, SUPERSAMPLE_RESOLVE])
+    assemble(&[
+        wgsl::FRAME,
+        wgsl::LIGHTING,
+        COMMON,
+        SAMPLES,
+        SUPERSAMPLE_RESOLVE,
+    ])
 }
 
 /// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs samples queued.
