@@ -100,7 +100,9 @@ def test_auto_meets_the_quality_bars(name: str) -> None:
 @pytest.mark.gpu
 def test_auto_keeps_the_point_sample_over_bare_base() -> None:
     """Where a pixel's footprint sees only bare base, "auto" keeps its point sample exactly: on a
-    surface with no paths only the pixels across the plane's outline change."""
+    surface with no paths only the pixels across the plane's outline change (the pixels within
+    a pixel of a change of the hit flag, or on the image's border, where the outline may pass
+    just outside the image)."""
     scene = scenes.ALL["oblique_crossing"]()
     scene["surface"]["paths"] = []
     size = (64, 48)
@@ -113,6 +115,8 @@ def test_auto_keeps_the_point_sample_over_bare_base() -> None:
     windows = [padded[1 + dy:1 + dy + size[1], 1 + dx:1 + dx + size[0]]
                for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
     outline = np.any([w != hit for w in windows], axis=0)
+    outline[[0, -1], :] = True
+    outline[:, [0, -1]] = True
     assert changed.any(), "the outline should be antialiased"
     assert not (changed & ~outline).any()
 
