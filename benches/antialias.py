@@ -7,7 +7,8 @@ For each scene and distance: the median frame time over ``frames`` frames after 
 that a change of the machine's load falls on all of them alike and the ratios hold. Prints a
 markdown table; timings are never asserted anywhere.
 
-Run from a checkout: ``python benches/antialias.py [--size 1024] [--frames 5] [--scene NAME]``.
+Run from a checkout: ``python benches/antialias.py [--size 1024] [--frames 5] [--scene NAME]
+[--distance far|close]``.
 """
 
 from __future__ import annotations
@@ -30,14 +31,18 @@ from groovers.scene import Scene  # noqa: E402
 MODES: tuple[str | int, ...] = ("none", "auto", 4)
 
 
-def run(size: int, frames: int, warmup: int, only: Sequence[str]) -> list[dict[str, object]]:
-    """Times every mode on every bench scene (or those named in `only`) and distance."""
+def run(size: int, frames: int, warmup: int, only: Sequence[str],
+        distances: Sequence[str] = ()) -> list[dict[str, object]]:
+    """Times every mode on every bench scene (or those named in `only`) and distance (or those
+    named in `distances`)."""
     r = _renderer("auto")
     rows: list[dict[str, object]] = []
     for name, (base, shift_v) in frame.scenes().items():
         if only and name not in only:
             continue
         for distance, camera in frame.CAMERAS.items():
+            if distances and distance not in distances:
+                continue
             d = frame._with_view(base, camera, shift_v)
             baked = _baked(Scene.from_dict(d))
             views = []
@@ -77,8 +82,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--frames", type=int, default=5, help="timed frames per mode (default 5)")
     p.add_argument("--warmup", type=int, default=1, help="untimed frames per mode (default 1)")
     p.add_argument("--scene", action="append", default=[], help="only this bench scene (repeatable)")
+    p.add_argument("--distance", action="append", default=[], choices=sorted(frame.CAMERAS),
+                   help="only this camera distance (repeatable)")
     a = p.parse_args(argv)
-    print(markdown(run(a.size, a.frames, a.warmup, a.scene)))
+    print(markdown(run(a.size, a.frames, a.warmup, a.scene, a.distance)))
     return 0
 
 
