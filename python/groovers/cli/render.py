@@ -50,7 +50,8 @@ def add_parsers(commands: Any) -> None:
         "--antialias",
         type=_antialias,
         metavar="MODE",
-        help='"none" (one ray a pixel) or n: the mean of n x n rays a pixel (default: the scene\'s)',
+        help='"none" (one ray a pixel), "auto" (rays only where the pixel\'s footprint meets '
+             'detail) or n: the mean of n x n rays a pixel (default: the scene\'s)',
     )
     r.add_argument("--backend", choices=BACKENDS, default="auto", help="wgpu backend (default: auto)")
     _quiet(r)
@@ -63,8 +64,8 @@ def check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
 
 
 def _antialias(text: str) -> str | int:
-    """``render --antialias``: "none", or a whole number n of samples per pixel side, as the
-    scene file's ``render.antialias`` takes them (the core checks the range)."""
+    """``render --antialias``: "none", "auto", or a whole number n of samples per pixel side,
+    as the scene file's ``render.antialias`` takes them (the core checks the range)."""
     mode: str | int = int(text) if text.strip().lstrip("+-").isdigit() else text
     try:
         _native.check_antialias(mode, "antialias")
