@@ -8,7 +8,7 @@ use crate::shaders;
 use crate::surface::{GpuSurface, Passes};
 use crate::uniforms::FrameUniform;
 use groovers_core::scene::Antialias;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 /// The compiled pipelines of the surface renderer (`shaders/surface/`, see [`crate::shaders`])
 /// and their uniform buffer.
@@ -42,15 +42,42 @@ struct SurfacePipeline {
     full: wgpu::RenderPipeline,
     prepare: wgpu::ComputePipeline,
     trace: wgpu::ComputePipeline,
+    /// The supersampling passes, made when a frame first asks for them: each holds a copy of
+    /// the tracer, whose compilation a point-sampled renderer should not pay for.
+    supersampling: OnceLock<SupersamplePipelines>,
+    /// The "auto" passes, made when a frame first asks for them (as `supersampling`).
+    auto: OnceLock<AutoPipelines>,
+    uniform: wgpu::Buffer,
+}
+
+/// The passes of a supersampled frame (`render.antialias` = n).
+struct SupersamplePipelines {
     supersample: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
-    auto_classify: wgpu::ComputePipeline,
-    /// The "auto" sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
-    prepare_auto: wgpu::ComputePipeline,
-    auto: wgpu::ComputePipeline,
-    /// The "auto" resolve; its group 1 is the supersampling passes'.
-    auto_resolve: wgpu::ComputePipeline,
-    uniform: wgpu::Buffer,
+}
+
+/// The passes that follow the point-sampled frame of an "auto" frame.
+struct AutoPipelines {
+    classify: wgpu::ComputePipeline,
+    /// The sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
+    prepare: wgpu::ComputePipeline,
+    sample: wgpu::ComputePipeline,
+    /// Its group 1 is the supersampling passes'.
+    resolve: wgpu::ComputePipeline,
+}
+
+/// A compute pipeline of `source`'s `entry`, over bind groups of `groups`.
+fn compute_pass(
+    device: &wgpu::Device,
+    label: &str,
+    source: String,
+    groups: &[&wgpu::BindGroupLayout],
+    entry: &str,
+) -> Result<wgpu::ComputePipeline, GpuError> {
+    frame::build_pipeline(device, label, &source, |module| {
+        let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
+        frame::compute_pipeline(device, label, &pipeline_layout, module, entry)
+    })
 }
 
 impl SurfacePipeline {
@@ -148,10 +175,7 @@ impl SurfacePipeline {
         };
         let compute_pass =
             |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
-                frame::build_pipeline(device, label, &source, |module| {
-                    let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
-                    frame::compute_pipeline(device, label, &pipeline_layout, module, entry)
-                })
+                compute_pass(device, label, source, groups, entry)
             };
         Ok(Self {
             first: proxy(
@@ -178,42 +202,8 @@ impl SurfacePipeline {
                 &[&group0, &trace_layout],
                 "cs_trace",
             )?,
-            supersample: compute_pass(
-                "groovers supersample pass",
-                shaders::supersample_pass(),
-                &[&group0, &supersample_layout],
-                "cs_supersample",
-            )?,
-            resolve: compute_pass(
-                "groovers supersample resolve",
-                shaders::supersample_resolve(),
-                &[&group0, &supersample_layout],
-                "cs_resolve",
-            )?,
-            auto_classify: compute_pass(
-                "groovers auto classify",
-                shaders::auto_classify(),
-                &[&group0, &classify_layout],
-                "cs_auto_classify",
-            )?,
-            prepare_auto: compute_pass(
-                "groovers prepare auto",
-                shaders::prepare(),
-                &[&prepare_layout],
-                "cs_prepare_auto",
-            )?,
-            auto: compute_pass(
-                "groovers auto pass",
-                shaders::auto_pass(),
-                &[&group0, &auto_layout],
-                "cs_auto",
-            )?,
-            auto_resolve: compute_pass(
-                "groovers auto resolve",
-                shaders::auto_resolve(),
-                &[&group0, &supersample_layout],
-                "cs_auto_resolve",
-            )?,
+            supersampling: OnceLock::new(),
+            auto: OnceLock::new(),
             layout: group0,
             first_layout,
             prepare_layout,
@@ -227,6 +217,72 @@ impl SurfacePipeline {
                 std::mem::size_of::<FrameUniform>(),
             ),
         })
+    }
+}
+
+impl SurfacePipeline {
+    /// The supersampling passes, made on first use.
+    fn supersampling(&self, device: &wgpu::Device) -> Result<&SupersamplePipelines, GpuError> {
+        if let Some(made) = self.supersampling.get() {
+            return Ok(made);
+        }
+        let groups = [&self.layout, &self.supersample_layout];
+        let made = SupersamplePipelines {
+            supersample: compute_pass(
+                device,
+                "groovers supersample pass",
+                shaders::supersample_pass(),
+                &groups,
+                "cs_supersample",
+            )?,
+            resolve: compute_pass(
+                device,
+                "groovers supersample resolve",
+                shaders::supersample_resolve(),
+                &groups,
+                "cs_resolve",
+            )?,
+        };
+        // A thread that made them at the same time may have won: either is the same.
+        Ok(self.supersampling.get_or_init(|| made))
+    }
+
+    /// The "auto" passes, made on first use.
+    fn auto_passes(&self, device: &wgpu::Device) -> Result<&AutoPipelines, GpuError> {
+        if let Some(made) = self.auto.get() {
+            return Ok(made);
+        }
+        let made = AutoPipelines {
+            classify: compute_pass(
+                device,
+                "groovers auto classify",
+                shaders::auto_classify(),
+                &[&self.layout, &self.classify_layout],
+                "cs_auto_classify",
+            )?,
+            prepare: compute_pass(
+                device,
+                "groovers prepare auto",
+                shaders::prepare(),
+                &[&self.prepare_layout],
+                "cs_prepare_auto",
+            )?,
+            sample: compute_pass(
+                device,
+                "groovers auto pass",
+                shaders::auto_pass(),
+                &[&self.layout, &self.auto_layout],
+                "cs_auto",
+            )?,
+            resolve: compute_pass(
+                device,
+                "groovers auto resolve",
+                shaders::auto_resolve(),
+                &[&self.layout, &self.supersample_layout],
+                "cs_auto_resolve",
+            )?,
+        };
+        Ok(self.auto.get_or_init(|| made))
     }
 }
 
@@ -363,11 +419,15 @@ impl GpuContext {
                     .write_buffer(&p.uniform, 0, bytemuck::bytes_of(&uniform));
                 // One sample a side is the pixel centre: point sampling, as "none".
                 let supersample = if request.view.render.antialias.samples_per_side() > 1 {
+                    p.supersampling(self.device())?;
                     Some(self.supersample_group(&p, &accumulators, targets)?)
                 } else {
                     None
                 };
                 let is_auto = request.view.render.antialias == Antialias::Auto;
+                if is_auto {
+                    p.auto_passes(self.device())?;
+                }
                 let two_pass = surface.passes == Passes::Two && supersample.is_none();
                 let two = if two_pass || is_auto {
                     Some(self.two_pass_groups(&p, &queues, surface, targets)?)
@@ -423,9 +483,13 @@ impl GpuContext {
                     let slices = n * n + u32::from(n.is_multiple_of(2));
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, group, &[]);
-                    pass.set_pipeline(&p.supersample);
+                    let passes = p
+                        .supersampling
+                        .get()
+                        .expect("made when the frame was bound");
+                    pass.set_pipeline(&passes.supersample);
                     pass.dispatch_workgroups(gx, gy, slices);
-                    pass.set_pipeline(&p.resolve);
+                    pass.set_pipeline(&passes.resolve);
                     pass.dispatch_workgroups(gx, gy, 1);
                     return;
                 }
@@ -476,17 +540,18 @@ impl GpuContext {
                     let side = shaders::SUPERSAMPLE_GROUP_SIDE;
                     pass.set_bind_group(0, &bound.surface, &[]);
                     let (gx, gy) = (targets.width.div_ceil(side), targets.height.div_ceil(side));
-                    pass.set_pipeline(&p.auto_classify);
+                    let passes = p.auto.get().expect("made when the frame was bound");
+                    pass.set_pipeline(&passes.classify);
                     pass.set_bind_group(1, &auto.classify, &[]);
                     pass.dispatch_workgroups(gx, gy, 1);
-                    pass.set_pipeline(&p.prepare_auto);
+                    pass.set_pipeline(&passes.prepare);
                     pass.set_bind_group(0, &two.prepare, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
-                    pass.set_pipeline(&p.auto);
+                    pass.set_pipeline(&passes.sample);
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, &auto.sample, &[]);
                     pass.dispatch_workgroups_indirect(&two.dispatch, 0);
-                    pass.set_pipeline(&p.auto_resolve);
+                    pass.set_pipeline(&passes.resolve);
                     pass.set_bind_group(1, &auto.resolve, &[]);
                     pass.dispatch_workgroups(gx, gy, 1);
                 }
