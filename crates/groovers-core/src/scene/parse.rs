@@ -1424,7 +1424,8 @@ mod tests {
     fn path_errors_name_the_field() {
         assert_eq!(
             error(json!({"points": [[0, 0], [1, 1]], "d": "M 0 0 L 1 1"})),
-            "surface.paths[0]: give either \"points\" or \"d\", not both"
+            "surface.paths[0]: give one of \"points\", \"d\" and \"curve\", not \"points\" \
+             and \"d\""
         );
         assert!(error(json!({})).starts_with("surface.paths[0]: needs \"points\""));
         assert!(
