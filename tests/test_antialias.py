@@ -122,6 +122,25 @@ def test_auto_keeps_the_point_sample_over_bare_base() -> None:
 
 
 @pytest.mark.gpu
+@pytest.mark.parametrize("name", ["oblique_crossing", "low_sun_shadows", "example:brick-wall",
+                                  "example:ridge-and-groove"])
+def test_auto_is_point_sampling_or_the_reference_grid_pixel_by_pixel(name: str) -> None:
+    """Every pixel of an "auto" frame is exactly its point sample or exactly its 16 x 16 mean:
+    the shortcuts "auto" takes per sample (auto_pass.wgsl: open base shaded without tracing)
+    give what the tracer gives, to the bit. At 64 x 48 and 96 x 72 the footprints are small
+    enough that the queued pixels mix bare base and feature samples."""
+    scene = scene_named(name)
+    for size in ((64, 48), (96, 72)):
+        point = groovers.render(scene, *size).color
+        auto = groovers.render(scene, *size, antialias="auto").color
+        grid = groovers.render(scene, *size, antialias=16).color
+        as_point = np.all(auto == point, axis=-1)
+        as_grid = np.all(auto == grid, axis=-1)
+        assert (as_point | as_grid).all(), f"{name} at {size}: {np.sum(~(as_point | as_grid))} pixels"
+        assert (~as_point).any(), f"{name} at {size}: nothing antialiased"
+
+
+@pytest.mark.gpu
 def test_auto_keeps_the_other_aovs_point_sampled() -> None:
     scene = scenes.ALL["ridge_cut_by_groove"]()
     aovs = ("color", "position", "normal", "material", "depth")

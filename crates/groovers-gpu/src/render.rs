@@ -35,7 +35,8 @@ struct SurfacePipeline {
     /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits and
     /// the accumulator.
     classify_layout: wgpu::BindGroupLayout,
-    /// Group 1 of the "auto" sample pass: the queue, its length and the accumulator.
+    /// Group 1 of the "auto" sample pass: the queue, its length, the accumulator and the
+    /// occupancy bits.
     auto_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]).
@@ -158,6 +159,7 @@ impl SurfacePipeline {
                 layout::storage_in(0, compute, true),
                 layout::storage_in(1, compute, true),
                 layout::storage_in(2, compute, false),
+                texture(3, compute, uint),
             ],
         );
         let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
@@ -700,6 +702,10 @@ impl GpuContext {
                 entry(0, two.queue.as_entire_binding()),
                 entry(1, two.queue_info.as_entire_binding()),
                 entry(2, accumulator.as_entire_binding()),
+                entry(
+                    3,
+                    wgpu::BindingResource::TextureView(&surface.occupancy_view),
+                ),
             ],
         );
         Ok(AutoPass {

@@ -13,6 +13,7 @@
 //! | `csg.wgsl` | several features in a cell, exactly (§4.3) |
 //! | `grid_walk.wgsl` | the cells under the ray (§4.1) |
 //! | `pixel.wgsl` | one pixel whole: primary ray, shadow rays, shading, AOVs |
+//! | `open_base.wgsl` | the shortcut for a ray that certainly sees bare base |
 //! | `first_pass.wgsl` | two passes, 1: bare-base pixels finished, the rest queued |
 //! | `prepare.wgsl` | two passes: the trace pass's dispatch size from the queue |
 //! | `trace_pass.wgsl` | two passes, 2: the whole tracer over the queued pixels |
@@ -57,6 +58,7 @@ const CSG: &str = include_str!("../shaders/surface/csg.wgsl");
 const GRID_WALK: &str = include_str!("../shaders/surface/grid_walk.wgsl");
 const PIXEL: &str = include_str!("../shaders/surface/pixel.wgsl");
 const FULL_PASS: &str = include_str!("../shaders/surface/full_pass.wgsl");
+const OPEN_BASE: &str = include_str!("../shaders/surface/open_base.wgsl");
 const FIRST_PASS: &str = include_str!("../shaders/surface/first_pass.wgsl");
 const PREPARE: &str = include_str!("../shaders/surface/prepare.wgsl");
 const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
@@ -95,7 +97,7 @@ fn assemble(files: &[&str]) -> String {
 
 /// Pass 1: `vs_proxy` (wgsl::FRAME) and `fs_first`.
 pub fn first_pass() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, FIRST_PASS])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, OPEN_BASE, FIRST_PASS])
 }
 
 /// Between the passes: `cs_prepare` (and `cs_prepare_auto`, the "auto" sample pass's).
@@ -152,10 +154,11 @@ pub fn auto_classify() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
 }
 
-/// "auto" antialiasing, 2: `cs_auto`, the whole tracer for each sample of the queued pixels.
+/// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels shaded, by the open-base
+/// shortcut where it applies and the whole tracer elsewhere.
 pub fn auto_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.extend([SAMPLES, AUTO_PASS]);
+    files.extend([SAMPLES, OPEN_BASE, AUTO_PASS]);
     assemble(&files)
 }
 

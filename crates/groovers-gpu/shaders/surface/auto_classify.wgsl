@@ -32,7 +32,7 @@
 // is larger (a distant or grazing view) is queued instead.
 const MAX_FOOTPRINT_CELLS: u32 = 16u;
 // How far the box grows, as a fraction of a cell: the corner rays are rounded in f32, and the
-// first pass keeps the same margin from cell lines (first_pass.wgsl `CELL_MARGIN`).
+// first pass keeps the same margin from cell lines (open_base.wgsl `CELL_MARGIN`).
 const FOOTPRINT_MARGIN: f32 = 1e-3;
 
 // A texture-space box, lo ≤ hi.

@@ -17,6 +17,11 @@
 // projected length) is not built: every queued pixel is sampled as §4.6 samples the
 // intersections and special cells.
 //
+// A sample ray that certainly sees bare base (open_base.wgsl: on a surface of grooves only, it
+// enters the slab in an empty sub-cell) is shaded by the first pass's shortcut, which gives what
+// the tracer would: the queued pixels along the plane's outline, and the bare parts of those
+// near a feature, cost a grid lookup a sample instead of a traced ray.
+//
 // One invocation a sample, not a loop over a pixel's samples in one invocation: on lavapipe a
 // loop of 256 calls of the inlined tracer gave wrong, run-to-run different colours in some
 // pixels (not understood; the per-sample dispatch, as the supersampling pass uses, is exact).
@@ -27,6 +32,8 @@
 // Per pixel as supersample_pass.wgsl's: three fixed-point colour sums and a hit count, whose
 // bit AUTO_QUEUED auto_classify.wgsl set.
 @group(1) @binding(2) var<storage, read_write> accumulator: array<atomic<u32>>;
+// The occupancy bits, as first_pass.wgsl reads them (open_base.wgsl).
+@group(1) @binding(3) var occupancy_tex: texture_2d<u32>;
 
 @compute @workgroup_size(TRACE_GROUP_SIZE)
 fn cs_auto(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -40,12 +47,23 @@ fn cs_auto(@builtin(global_invocation_id) id: vec3<u32>) {
     let k = id.z;
     let offset = (vec2<f32>(f32(k % AUTO_SIDE), f32(k / AUTO_SIDE)) + 0.5) / f32(AUTO_SIDE);
     let pos = vec2<f32>(pixel) + offset;
-    if (!meets_proxy(camera_ray(pos))) {
+    let r = camera_ray(pos);
+    if (!meets_proxy(r)) {
         return;
     }
-    let s = shade_sample(pos, index, false);
-    if (s.hit) {
-        let c = clamp(s.color, vec3<f32>(0.0), vec3<f32>(1.0));
+    let h = load_header();
+    let t0 = (frame.proxy.z - r.o.z) / r.d.z;
+    var hit = true;
+    var color: vec3<f32>;
+    if (r.o.z > frame.proxy.z && sees_open_base(h, r, t0)) {
+        color = open_base_color(h, r, open_base_point(r, t0));
+    } else {
+        let s = shade_sample(pos, index, false);
+        hit = s.hit;
+        color = s.color;
+    }
+    if (hit) {
+        let c = clamp(color, vec3<f32>(0.0), vec3<f32>(1.0));
         let fixed = vec3<u32>(round(c * f32(ACCUMULATOR_ONE)));
         atomicAdd(&accumulator[4u * index], fixed.x);
         atomicAdd(&accumulator[4u * index + 1u], fixed.y);
