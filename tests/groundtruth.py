@@ -59,6 +59,7 @@ too-thin places), both used by `discontinuity_mask`.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -1160,7 +1161,14 @@ def reference(scene: dict, width: int | None = None, height: int | None = None,
               samples: int = 16) -> np.ndarray:
     """The antialiased colour (H, W, 4) uint8 of docs/semantics.md "Antialiasing": the box-filtered
     mean of `samples` x `samples` stratified rays a pixel, each clamped in linear RGBA first, then
-    sRGB-encoded (alpha as floor(255·a + 0.5)).
+    sRGB-encoded (alpha as floor(255·a + 0.5)). `box_mean(pixel_samples(...))`."""
+    return box_mean(pixel_samples(scene, width, height, samples))
+
+
+def pixel_samples(scene: dict, width: int | None = None, height: int | None = None,
+                  samples: int = 16) -> np.ndarray:
+    """(H, n, W, n, 4): the clamped linear RGBA of every pixel's n x n stratified sample rays
+    (n = `samples`), sample (a, b) of pixel (i, j) at [j, b, i, a].
 
     Sample (a, b) of pixel (i, j) lies at (i + (a + 1/2)/n, j + (b + 1/2)/n) in pixel units,
     which is the centre of pixel (n·i + a, n·j + b) of the image n times larger each way (the
@@ -1171,8 +1179,21 @@ def reference(scene: dict, width: int | None = None, height: int | None = None,
     W = int(width if width is not None else render["width"])
     H = int(height if height is not None else render["height"])
     n = int(samples)
-    fine = trace(scene, W * n, H * n)["linear"]
-    mean = fine.reshape(H, n, W, n, 4).mean(axis=(1, 3))
+    return trace(scene, W * n, H * n)["linear"].reshape(H, n, W, n, 4)
+
+
+def box_mean(samples: np.ndarray, pattern: Sequence[int] | None = None) -> np.ndarray:
+    """The (H, W, 4) uint8 box-filtered mean of `pixel_samples`' (H, n, W, n, 4) samples,
+    sRGB-encoded (alpha as floor(255·a + 0.5)): over all n x n of each pixel, or with `pattern`
+    over those only, each given as b·n + a (how "auto" antialiasing samples a pixel it
+    supersamples: ``groovers._native.AUTO_PATTERN``)."""
+    H, n, W, _, _ = samples.shape
+    if pattern is None:
+        mean = samples.mean(axis=(1, 3))
+    else:
+        picked = np.asarray(pattern)
+        # Two index arrays around a slice: numpy puts their axis first, (len(pattern), H, W, 4).
+        mean = samples[:, picked // n, :, picked % n].mean(axis=0)
     out = np.empty((H, W, 4), dtype=np.uint8)
     out[..., :3] = srgb_encode(mean[..., :3])
     out[..., 3] = np.floor(255 * mean[..., 3] + 0.5)

@@ -14,8 +14,11 @@ comparison can tell an antialiased image from an aliased one.
 
 "auto" is held to issue 9's bars, 42 dB and 0.5 % off by more than 8 levels, on every test scene
 of `scenes.ALL` and every example: it is an approximation (it keeps the point sample where the
-pixel's footprint sees only bare base, which stands for the mean of a smoothly shaded pixel), so
-it is held to the issue's bar rather than the 16 x 16 renderer's 50 dB.
+pixel's footprint sees only bare base, which stands for the mean of a smoothly shaded pixel, and
+elsewhere takes 64 of the reference's 256 positions, `_native.AUTO_PATTERN`), so it is held to
+the issue's bar rather than the 16 x 16 renderer's 50 dB. Against the mean of the tracer's own
+samples at the pattern's positions, which is what it computes, its supersampled pixels are held
+to the 16 x 16 renderer's bar.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ import pytest
 from test_cli import write_scene
 
 import groovers
+from groovers import _native
 import groundtruth
 import scenes
 from groovers.cli import main
@@ -43,7 +47,7 @@ AUTO_MIN_PSNR_DB = 42.0
 MAX_OFF_SHARE = 0.005
 OFF_LEVELS = 8
 
-_REFERENCES: dict[str, np.ndarray] = {}
+_SAMPLES: dict[str, np.ndarray] = {}
 
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 #: The examples' scene files, by name ("example:brick-wall").
@@ -69,11 +73,16 @@ def off_share(a: np.ndarray, b: np.ndarray) -> float:
     return float((diff > OFF_LEVELS).mean())
 
 
+def samples(name: str) -> np.ndarray:
+    """The ground-truth tracer's 16 x 16 samples of every pixel of scene `name` (cached)."""
+    if name not in _SAMPLES:
+        _SAMPLES[name] = groundtruth.pixel_samples(scene_named(name), WIDTH, HEIGHT,
+                                                   REFERENCE_SAMPLES)
+    return _SAMPLES[name]
+
+
 def reference(name: str) -> np.ndarray:
-    if name not in _REFERENCES:
-        _REFERENCES[name] = groundtruth.reference(scene_named(name), WIDTH, HEIGHT,
-                                                  REFERENCE_SAMPLES)
-    return _REFERENCES[name]
+    return groundtruth.box_mean(samples(name))
 
 
 @pytest.mark.gpu
@@ -122,22 +131,24 @@ def test_auto_keeps_the_point_sample_over_bare_base() -> None:
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", ["oblique_crossing", "low_sun_shadows", "example:brick-wall",
-                                  "example:ridge-and-groove"])
-def test_auto_is_point_sampling_or_the_reference_grid_pixel_by_pixel(name: str) -> None:
-    """Every pixel of an "auto" frame is exactly its point sample or exactly its 16 x 16 mean:
-    the shortcuts "auto" takes per sample (auto_pass.wgsl: open base shaded without tracing)
-    give what the tracer gives, to the bit. At 64 x 48 and 96 x 72 the footprints are small
-    enough that the queued pixels mix bare base and feature samples."""
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
+def test_auto_takes_the_mean_of_its_pattern_where_it_samples(name: str) -> None:
+    """Where "auto" supersamples a pixel (its colour is not the point sample's), the colour is
+    the mean of the tracer's samples at `AUTO_PATTERN`'s positions: each sample is traced, or
+    shaded by a shortcut (auto_pass.wgsl: open base), exactly as the tracer would. So the frame
+    with the point-sampled pixels kept and the others taken from the pattern's mean is held to
+    the 16 x 16 renderer's bar against the reference (the image's colour PSNR >= 50 dB, <= 0.5 %
+    of its pixels off by more than 8 levels; a wrong shortcut moves every queued pixel along
+    the plane's outline). The quality bars above hold the pattern itself to the reference."""
     scene = scene_named(name)
-    for size in ((64, 48), (96, 72)):
-        point = groovers.render(scene, *size).color
-        auto = groovers.render(scene, *size, antialias="auto").color
-        grid = groovers.render(scene, *size, antialias=16).color
-        as_point = np.all(auto == point, axis=-1)
-        as_grid = np.all(auto == grid, axis=-1)
-        assert (as_point | as_grid).all(), f"{name} at {size}: {np.sum(~(as_point | as_grid))} pixels"
-        assert (~as_point).any(), f"{name} at {size}: nothing antialiased"
+    point = groovers.render(scene, WIDTH, HEIGHT).color
+    auto = groovers.render(scene, WIDTH, HEIGHT, antialias="auto").color
+    sampled = np.any(auto != point, axis=-1)
+    assert sampled.any(), f"{name}: nothing antialiased"
+    expected = np.where(sampled[..., None],
+                        groundtruth.box_mean(samples(name), _native.AUTO_PATTERN), point)
+    psnr, off = colour_psnr(auto, expected), off_share(auto, expected)
+    assert psnr >= MIN_PSNR_DB and off <= MAX_OFF_SHARE, f"{name}: {psnr:.1f} dB, {off:.2%} off"
 
 
 @pytest.mark.gpu

@@ -44,6 +44,7 @@ __all__ = [
     "Renderer",
     "FORMAT_VERSION",
     "MAX_SUPERSAMPLING",
+    "AUTO_PATTERN",
 ]
 
 #: Version of the baked texture layout (also in BakedSurface.info()["format_version"]).
@@ -51,6 +52,10 @@ FORMAT_VERSION: int
 
 #: Most samples per pixel side of ``render.antialias`` = n (n x n rays a pixel).
 MAX_SUPERSAMPLING: int
+
+#: Where ``render.antialias`` = "auto" samples a pixel it supersamples: positions on the 16 x 16
+#: reference grid, each y * 16 + x (crates/groovers-gpu/src/auto_pattern.rs).
+AUTO_PATTERN: tuple[int, ...]
 
 def check_antialias(value: object, field: str) -> None:
     """Check an antialiasing mode as ``render.antialias`` takes it: "none" or a whole number n

@@ -7,6 +7,7 @@
 //! the frame loop, readback), [`shaders`] the surface renderer's WGSL, [`wgsl`] the WGSL every
 //! shader shares, [`export`] the technique written out for other engines; the comparison baselines (crate `groovers-baselines`) are built on both.
 
+pub mod auto_pattern;
 mod context;
 mod error;
 pub mod export;

@@ -25,6 +25,7 @@
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the queued pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
 
+use crate::auto_pattern::{self, AUTO_SAMPLES, REFERENCE_SIDE};
 use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
 use groovers_core::bake::pack::{DATA_TEXTURE_WIDTH, cell_flags};
@@ -35,13 +36,10 @@ pub const TRACE_GROUP_SIZE: u32 = 64;
 pub const MAX_GROUPS_X: u32 = 32768;
 /// Pixels a side of the supersampling passes' square workgroups.
 pub const SUPERSAMPLE_GROUP_SIDE: u32 = 8;
-/// Samples per pixel side of "auto" antialiasing where a pixel needs them (auto_pass.wgsl): the
-/// reference's 16, at its positions.
-pub const AUTO_SIDE: u32 = 16;
 /// The bit of a pixel's hit count in the accumulator that marks it queued for "auto"
 /// antialiasing's samples (auto_classify.wgsl); the count itself stays below it.
 pub const AUTO_QUEUED: u32 = 1 << 31;
-const _: () = assert!(AUTO_SIDE * AUTO_SIDE <= MAX_SAMPLES && MAX_SAMPLES < AUTO_QUEUED);
+const _: () = assert!(AUTO_SAMPLES <= MAX_SAMPLES && MAX_SAMPLES < AUTO_QUEUED);
 /// Fixed-point one of the supersampling accumulator (a sample's clamped linear colour × this,
 /// rounded): [`MAX_SAMPLES`] samples of 1 stay within a u32, and the rounding (2⁻¹⁷ a sample)
 /// stays far below an 8-bit level.
@@ -78,7 +76,8 @@ fn prelude() -> String {
         ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
         ("MAX_GROUPS_X", MAX_GROUPS_X),
         ("SUPERSAMPLE_GROUP_SIDE", SUPERSAMPLE_GROUP_SIDE),
-        ("AUTO_SIDE", AUTO_SIDE),
+        ("AUTO_SAMPLES", AUTO_SAMPLES),
+        ("REFERENCE_SIDE", REFERENCE_SIDE),
         ("AUTO_QUEUED", AUTO_QUEUED),
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
@@ -154,11 +153,12 @@ pub fn auto_classify() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
 }
 
-/// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels shaded, by the open-base
-/// shortcut where it applies and the whole tracer elsewhere.
+/// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels ([`auto_pattern`]) shaded,
+/// by the open-base shortcut where it applies and the whole tracer elsewhere.
 pub fn auto_pass() -> String {
+    let pattern = auto_pattern::wgsl();
     let mut files = TRACER.to_vec();
-    files.extend([SAMPLES, OPEN_BASE, AUTO_PASS]);
+    files.extend([SAMPLES, OPEN_BASE, &pattern, AUTO_PASS]);
     assemble(&files)
 }
 

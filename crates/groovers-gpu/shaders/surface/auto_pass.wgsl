@@ -6,12 +6,14 @@
 //
 // §4.6's supersampling evaluates "n samples within a parallelogram footprint" and blends them
 // with a filter. The footprint parallelogram is the image of the pixel's square in texture
-// space, so samples stratified over the square are samples in the footprint; placing them in the
+// space, so samples placed in the square are samples in the footprint; placing them in the
 // square itself follows the exact (perspective) footprint rather than its linearisation, and the
-// box filter is docs/semantics.md's. The samples are AUTO_SIDE × AUTO_SIDE at the reference's
-// own positions: fewer were measured to miss the bars where an edge runs along a pixel row (4 ×
-// 4 and 8 × 8 leave the plane's near edge 10–20 levels off; docs/performance.md
-// "Antialiasing").
+// box filter is docs/semantics.md's. The samples are AUTO_SAMPLES of the reference's 16 × 16
+// positions, four in every row and column (AUTO_PATTERN, crates/groovers-gpu/src/
+// auto_pattern.rs): along rows and columns they split an edge's pixel exactly as the reference
+// does, and at any angle within 4.3 % of it. A regular grid of as few samples was measured to
+// miss the bars where an edge runs along a pixel row (4 × 4 and 8 × 8 leave the plane's near
+// edge 10–20 levels off; docs/performance.md "Antialiasing").
 //
 // §4.2's line sampling (an isolated feature's visible facets solved in 2D, weighted by their
 // projected length) is not built: every queued pixel is sampled as §4.6 samples the
@@ -44,8 +46,10 @@ fn cs_auto(@builtin(global_invocation_id) id: vec3<u32>) {
     let index = queue[slot];
     let width = u32(frame.view.x);
     let pixel = vec2<u32>(index % width, index / width);
-    let k = id.z;
-    let offset = (vec2<f32>(f32(k % AUTO_SIDE), f32(k / AUTO_SIDE)) + 0.5) / f32(AUTO_SIDE);
+    var pattern = AUTO_PATTERN;
+    let at = pattern[id.z];
+    let offset = (vec2<f32>(f32(at % REFERENCE_SIDE), f32(at / REFERENCE_SIDE)) + 0.5)
+        / f32(REFERENCE_SIDE);
     let pos = vec2<f32>(pixel) + offset;
     let r = camera_ray(pos);
     if (!meets_proxy(r)) {

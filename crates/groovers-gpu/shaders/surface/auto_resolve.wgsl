@@ -1,5 +1,5 @@
 // auto_resolve.wgsl — `render.antialias` = "auto", pass 3 of 3: each queued pixel's mean over
-// its AUTO_SIDE × AUTO_SIDE samples (auto_pass.wgsl summed the hits), sRGB-encoded into the
+// its AUTO_SAMPLES samples (auto_pass.wgsl summed the hits), sRGB-encoded into the
 // colour target (`resolve_samples`, samples.wgsl). The pixels auto_classify.wgsl did not queue
 // keep the point-sampled colour the first pass gave them.
 
@@ -21,5 +21,5 @@ fn cs_auto_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
                          accumulator[4u * index + 2u]);
     let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
     let hit_count = f32(counted & ~AUTO_QUEUED);
-    textureStore(color_out, id.xy, resolve_samples(hits, hit_count, f32(AUTO_SIDE * AUTO_SIDE)));
+    textureStore(color_out, id.xy, resolve_samples(hits, hit_count, f32(AUTO_SAMPLES)));
 }

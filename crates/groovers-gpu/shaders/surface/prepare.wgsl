@@ -25,5 +25,5 @@ fn cs_prepare() {
 
 @compute @workgroup_size(1)
 fn cs_prepare_auto() {
-    size_dispatch(AUTO_SIDE * AUTO_SIDE);
+    size_dispatch(AUTO_SAMPLES);
 }
