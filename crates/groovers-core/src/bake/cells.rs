@@ -143,13 +143,16 @@ pub fn rasterise(
         }
     });
 
-    // Per segment what the per-cell figures need, together, so that a cell reads one array.
-    let per_segment: Vec<(usize, f32, f32)> = segments
+    // Per segment what the per-cell figures need, together, so that a cell reads one array:
+    // its path and profile in 8 bytes (each entry reads its segment's at random, so the array
+    // should stay small enough for the cache), the heights from the profiles' (a few).
+    let per_segment: Vec<(u32, u32)> = segments
         .par_iter()
-        .map(|s| {
-            let shape = &shapes[s.profile];
-            (s.path, shape.y_max as f32, shape.y_min as f32)
-        })
+        .map(|s| (s.path as u32, s.profile as u32))
+        .collect();
+    let heights_of: Vec<(f32, f32)> = shapes
+        .iter()
+        .map(|shape| (shape.y_max as f32, shape.y_min as f32))
         .collect();
     let (lists, special) = (built.lists, built.marks);
     let (flags, heights) = (0..grid.cell_count())
@@ -157,17 +160,19 @@ pub fn rasterise(
         .map(|c| {
             let items = lists.cell(c);
             let first = items.first().map(|&k| per_segment[k as usize].0);
-            let mixed = items
-                .iter()
-                .any(|&k| Some(per_segment[k as usize].0) != first);
+            // One read of each entry's segment for both figures; the heights folded in list
+            // order from (0, 0), as they always were.
+            let (mut mixed, mut range) = (false, (0.0f32, 0.0f32));
+            for &k in items {
+                let (path, profile) = per_segment[k as usize];
+                mixed |= Some(path) != first;
+                let (y_max, y_min) = heights_of[profile as usize];
+                range = (range.0.max(y_max), range.1.min(y_min));
+            }
             let mut flag = if mixed { cell_flags::CROSSING } else { 0 };
             if special[c] {
                 flag |= cell_flags::SPECIAL;
             }
-            let range = items.iter().fold((0.0f32, 0.0f32), |(hi, lo), &k| {
-                let (_, y_max, y_min) = per_segment[k as usize];
-                (hi.max(y_max), lo.min(y_min))
-            });
             (flag, range)
         })
         .unzip();

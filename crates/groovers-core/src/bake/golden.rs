@@ -318,3 +318,31 @@ fn bakes_match_their_golden_digests() {
     ];
     assert_eq!(got, expected, "got {got:#x?}");
 }
+
+/// The bake does not depend on how many threads run it: the same digests from a pool of one
+/// thread and from pools of three and eight (more threads than this machine may have, so that
+/// work is split and stolen differently).
+#[test]
+fn bakes_do_not_depend_on_the_thread_count() {
+    let unit = Mesh::Plane { size: DVec2::ONE };
+    let cases = [
+        (surface(scratches(20_000, 8, 1.0), GridSpec::Auto), unit),
+        (surface(polylines(2000, 9), GridSpec::Auto), unit),
+        (surface(brick_wall(20, 30), GridSpec::Auto), unit),
+    ];
+    let in_pool = |threads: usize| -> Vec<u64> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            cases
+                .iter()
+                .map(|(s, mesh)| digest(&BakedSurface::bake(s, mesh).expect("bakes")))
+                .collect()
+        })
+    };
+    let one = in_pool(1);
+    assert_eq!(in_pool(3), one);
+    assert_eq!(in_pool(8), one);
+}

@@ -7,6 +7,7 @@
 //! entry, e.g. "this segment has an end near this cell"), decided by the rasteriser while the
 //! item is at hand and kept parallel to the entries.
 
+use super::buckets::group_by_key;
 use super::grid::GridLayout;
 use rayon::prelude::*;
 
@@ -79,28 +80,6 @@ impl ByRow {
     }
 }
 
-/// A stable counting sort of `(row, value)` pairs by row: (offsets, values).
-fn group_by_row<T: Copy>(rows: u32, pairs: &[(u32, T)]) -> (Vec<u32>, Vec<T>) {
-    let mut offsets = vec![0u32; rows as usize + 1];
-    for &(j, _) in pairs {
-        offsets[j as usize + 1] += 1;
-    }
-    for j in 1..offsets.len() {
-        offsets[j] += offsets[j - 1];
-    }
-    let mut cursor = offsets.clone();
-    let mut values = Vec::with_capacity(pairs.len());
-    // Every slot is written exactly once below; filled with the first value until then.
-    if let Some(&(_, first)) = pairs.first() {
-        values.resize(pairs.len(), first);
-    }
-    for &(j, v) in pairs {
-        values[cursor[j as usize] as usize] = v;
-        cursor[j as usize] += 1;
-    }
-    (offsets, values)
-}
-
 impl RowSpans {
     fn new() -> Self {
         Self {
@@ -135,10 +114,10 @@ impl RowSpans {
 
     /// The spans grouped by row.
     fn by_row(self, rows: u32) -> ByRow {
-        let (list_offsets, list) = group_by_row(rows, &self.list);
+        let (list_offsets, list) = group_by_key(rows as usize, &self.list);
         let marks: Vec<(u32, (u32, u32))> =
             self.mark.iter().map(|&(j, lo, hi)| (j, (lo, hi))).collect();
-        let (mark_offsets, mark) = group_by_row(rows, &marks);
+        let (mark_offsets, mark) = group_by_key(rows as usize, &marks);
         ByRow {
             list_offsets,
             list,

@@ -2,6 +2,7 @@
 //! ends (docs/semantics.md), curved paths (SVG path data and its flattening into polylines), and
 //! the uniform grid that footprints and strips are rasterised into.
 
+pub mod buckets;
 pub mod cell_lists;
 pub mod clip;
 pub mod curves;

@@ -5,6 +5,7 @@
 //! centreline line of the segment it runs into; a free end the line through the endpoint
 //! perpendicular to the segment, with the path's cap beyond it (paper §4.4, Fig. 5).
 
+use super::buckets::group_by_key;
 use super::clip::{CapSector, ClipLine, Polygon, clip_polygon};
 use super::strip_index::{Strip, StripIndex};
 use crate::scene::{Cap, Surface};
@@ -334,16 +335,18 @@ fn t_junctions(
     let free_points = FreePoints::new(&index, free_points);
     // Each end with what the search reads of it, grouped by the cell it falls in, so that
     // consecutive ends read the same strips.
-    let mut queries: Vec<(u32, u32, u32, DVec2)> = pending
+    // A stable counting sort by cell (linear in the ends, where a comparison sort was n log n):
+    // within a cell the ends stay in the order of `pending`.
+    let by_cell: Vec<(u32, (u32, u32, u32, DVec2))> = pending
         .par_iter()
         .enumerate()
         .filter_map(|(q, &(k, e))| {
             let p = segs[k].endpoint(e);
-            let cell = index.cell_of(p)?;
-            Some((cell as u32, q as u32, segs[k].path as u32, p))
+            let cell = index.cell_of(p)? as u32;
+            Some((cell, (cell, q as u32, segs[k].path as u32, p)))
         })
         .collect();
-    queries.par_sort_unstable_by_key(|&(cell, q, _, _)| (cell, q));
+    let (_, queries) = group_by_key(index.cell_count(), &by_cell);
     queries
         .par_iter()
         .filter_map(|&(cell, q, path, end_point)| {
@@ -383,19 +386,13 @@ struct FreePoints {
 impl FreePoints {
     /// From (path, point) pairs.
     fn new(index: &StripIndex, pairs: &[(usize, DVec2)]) -> Self {
-        // (cell, point, path), sorted by cell (in parallel: a counting sort would scatter).
-        let mut placed: Vec<(u32, DVec2, u32)> = pairs
+        // (cell, (point, path)), grouped by cell by a counting sort (linear in the points; the
+        // order within a cell is irrelevant, as `paths_near` only collects a set).
+        let placed: Vec<(u32, (DVec2, u32))> = pairs
             .par_iter()
-            .map(|&(path, p)| (index.clamped_cell(p) as u32, p, path as u32))
+            .map(|&(path, p)| (index.clamped_cell(p) as u32, (p, path as u32)))
             .collect();
-        placed.par_sort_unstable_by_key(|&(c, _, _)| c);
-        // One pass over the sorted points and the cells together.
-        let mut offsets = Vec::with_capacity(index.cell_count() + 1);
-        for (i, &(c, _, _)) in placed.iter().enumerate() {
-            offsets.resize(c as usize + 1, i as u32);
-        }
-        offsets.resize(index.cell_count() + 1, placed.len() as u32);
-        let points = placed.par_iter().map(|&(_, p, path)| (p, path)).collect();
+        let (offsets, points) = group_by_key(index.cell_count(), &placed);
         Self { offsets, points }
     }
 

@@ -11,6 +11,7 @@
 //! search that visits the cells in order then reads strips that lie together in memory, where
 //! reading them in segment order would miss the cache on nearly every candidate.
 
+use super::buckets::group_by_key;
 use super::cell_lists::{self, CellLists};
 use super::grid::{GridLayout, MAX_AUTO_CELLS};
 use crate::scene::GridSpec;
@@ -115,25 +116,23 @@ impl StripIndex {
             lists,
             ordered: Vec::new(),
         };
-        // (cell of the midpoint, segment) in one word: sorted, the order of the copy.
-        let mut keys: Vec<u64> = strips
+        // (cell of the midpoint, segment), grouped by cell: the order of the copy. The counting
+        // sort is stable, so within a cell the segments stay ascending, as sorting by (cell,
+        // segment) orders them, in time linear in the strips (a comparison sort was n log n).
+        let cells: Vec<(u32, u32)> = strips
             .par_iter()
             .enumerate()
             .map(|(k, s)| {
                 let mid = s.a + s.dir * (0.5 * s.length);
-                let cell = index.cell_of(mid).unwrap_or(0) as u64;
-                (cell << 32) | k as u64
+                (index.cell_of(mid).unwrap_or(0) as u32, k as u32)
             })
             .collect();
-        keys.par_sort_unstable();
+        let (_, order) = group_by_key(index.cell_count(), &cells);
         let mut place = vec![0u32; strips.len()];
-        for (p, &key) in keys.iter().enumerate() {
-            place[(key & 0xffff_ffff) as usize] = p as u32;
+        for (p, &k) in order.iter().enumerate() {
+            place[k as usize] = p as u32;
         }
-        index.ordered = keys
-            .par_iter()
-            .map(|&key| strips[(key & 0xffff_ffff) as usize])
-            .collect();
+        index.ordered = order.par_iter().map(|&k| strips[k as usize]).collect();
         index
             .lists
             .items
