@@ -50,8 +50,11 @@ from groovers.maps import Maps, bake_maps
 from groovers.mesh_export import ExactMesh, exact_mesh, export_mesh
 from groovers.scene import (
     SCENE_VERSION,
+    Box,
     Camera,
+    Cylinder,
     DirectionalLight,
+    FileMesh,
     Light,
     Material,
     Mesh,
@@ -61,7 +64,9 @@ from groovers.scene import (
     Profile,
     RenderSettings,
     Scene,
+    Sphere,
     Surface,
+    TriangleMesh,
 )
 
 try:
@@ -77,10 +82,13 @@ __all__ = [
     "MAX_SUPERSAMPLING",
     "SCENE_VERSION",
     "BakedSurface",
+    "Box",
     "Camera",
+    "Cylinder",
     "DirectionalLight",
     "Export",
     "ExactMesh",
+    "FileMesh",
     "Frame",
     "GrooversError",
     "Light",
@@ -98,7 +106,9 @@ __all__ = [
     "Renderer",
     "Scene",
     "SceneError",
+    "Sphere",
     "Surface",
+    "TriangleMesh",
     "__version__",
     "adapter",
     "bake_maps",

@@ -28,6 +28,8 @@ __all__ = [
     "normalize_scene",
     "check_antialias",
     "defaults",
+    "mesh_triangles",
+    "tangent_frames",
     "export",
     "check_export_target",
     "Scene",
@@ -64,7 +66,30 @@ def normalize_scene(scene_json: str, flatten: bool = False) -> str:
 
 def defaults() -> dict[str, dict[str, Any]]:
     """The defaults of scene v1 by object ("camera", "light", "material", "scene", "plane",
-    "path", "surface", "render") and field, as the core applies them."""
+    "box", "sphere", "cylinder", "file", "path", "surface", "render") and field, as the core
+    applies them."""
+
+@type_check_only
+class _Triangles(TypedDict):
+    positions: npt.NDArray[np.float64]
+    normals: npt.NDArray[np.float64]
+    uvs: npt.NDArray[np.float64]
+    faces: npt.NDArray[np.uint32]
+
+@type_check_only
+class _TangentFrames(_Triangles):
+    tangents: npt.NDArray[np.float64]
+    height_scale: npt.NDArray[np.float64]
+
+def mesh_triangles(mesh: object) -> _Triangles:
+    """The triangles of a built-in mesh or a plane given as a scene's ``mesh`` value
+    (SceneError naming ``mesh.…`` when invalid; ValueError for a file mesh)."""
+
+def tangent_frames(
+    positions: npt.ArrayLike, normals: npt.ArrayLike, uvs: npt.ArrayLike, faces_in: npt.ArrayLike
+) -> _TangentFrames:
+    """MikkTSpace tangent frames (xyz, bitangent sign) and height scales per vertex; vertices
+    split where one has several frames."""
 
 @type_check_only
 class ExportInfo(TypedDict):

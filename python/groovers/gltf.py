@@ -27,7 +27,7 @@ from groovers._pbr import roughness_of
 from groovers._render import SceneLike, _scene
 from groovers.frame import _atomic_write
 from groovers.maps import DEFAULT_AO_SAMPLES, Maps, bake_maps
-from groovers.scene import Scene
+from groovers.scene import Plane
 
 if TYPE_CHECKING:
     import pygltflib  # type: ignore[import-untyped]  # no stubs, no py.typed
@@ -132,6 +132,11 @@ def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pyg
     from groovers import __version__, _gltf_file
 
     s = _scene(scene)
+    if not isinstance(s.mesh, Plane):
+        # The document is the textured quad of a plane; other meshes carry their own UVs.
+        raise ValueError(
+            f"mesh.type: glTF documents are made of plane meshes only, not {type(s.mesh).__name__}"
+        )
     if not isinstance(maps, Maps):
         raise TypeError(f"maps: expected groovers.Maps, got {type(maps).__name__}")
     _check_name(name)
@@ -141,17 +146,18 @@ def gltf_document(scene: SceneLike, maps: Maps, *, name: str = "surface") -> pyg
         normal=_pbr.normal_texels(maps),
         orm=_pbr.orm_texels(maps, roughness),
         occlusion=maps.ao is not None,
-        extras={"groovers": _extras(s, maps, roughness)},
+        extras={"groovers": _extras(s.mesh.size, maps, roughness)},
     )
     generator = f"groovers {__version__} (pygltflib {_gltf_file.PYGLTFLIB_VERSION})"
     return _gltf_file.document(name, _quad(s.mesh.size), textures, generator)
 
 
-def _extras(scene: Scene, maps: Maps, roughness: list[float]) -> dict[str, object]:
+def _extras(plane_size: tuple[float, float], maps: Maps,
+            roughness: list[float]) -> dict[str, object]:
     """What the material's ``extras.groovers`` records: sizes, conventions and the palette."""
     rows, cols = maps.shape
     return {
-        "plane_size": list(scene.mesh.size),
+        "plane_size": list(plane_size),
         "texture_size": [cols, rows],
         "axes": "texture (u, v, h) -> glTF (X, Y, Z) = (u, h, -v)",
         "uv": "TEXCOORD_0 = (u / sx, 1 - v / sy): row 0 of every texture is v = sy",

@@ -49,9 +49,10 @@ import operator
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Literal, TypeAlias, cast
+import sys
+from typing import TYPE_CHECKING, Any, Final, Literal, TypeAlias, cast
 
-from groovers import _native
+from groovers import _mesh_file, _native
 from groovers.errors import SceneError
 
 if TYPE_CHECKING:
@@ -64,6 +65,9 @@ __all__ = [
     "DirectionalLight",
     "Light",
     "Material",
+    "Box",
+    "Cylinder",
+    "FileMesh",
     "Mesh",
     "Path",
     "Plane",
@@ -71,7 +75,9 @@ __all__ = [
     "Profile",
     "RenderSettings",
     "Scene",
+    "Sphere",
     "Surface",
+    "TriangleMesh",
 ]
 
 #: The scene file version this package reads and writes (the ``groovers_scene`` key).
@@ -557,8 +563,8 @@ class Surface:
     profiles: Mapping[str, Profile]
     paths: tuple[Path, ...]
     grid: Grid
-    if TYPE_CHECKING:  # not fields: the native surfaces by mesh size, and the lazy source
-        _natives: dict[Vec2, _NativeSurface]
+    if TYPE_CHECKING:  # not fields: the native surfaces by core mesh, and the lazy source
+        _natives: dict[str, _NativeSurface]
         _lazy: _NativeSurface
 
     def __init__(
@@ -569,7 +575,7 @@ class Surface:
         paths: Iterable[Path] = (),
         grid: Literal["auto"] | Sequence[int] = _DEFAULTS["surface"]["grid"],
     ) -> None:
-        # The native surfaces this surface was validated as, by mesh size (Scene._validate).
+        # The native surfaces this surface was validated as, by core mesh (Scene._validate).
         object.__setattr__(self, "_natives", {})
         object.__setattr__(self, "base_material", _string(base_material, "Surface.base_material"))
         object.__setattr__(self, "materials", _named(materials, Material, "Surface.materials"))
@@ -591,13 +597,13 @@ class Surface:
 
     @classmethod
     def _from_native(
-        cls, native: _NativeSurface, head: Mapping[str, Any], mesh: Plane
+        cls, native: _NativeSurface, head: Mapping[str, Any], mesh: Mapping[str, Any]
     ) -> Surface:
         """The surface of a natively loaded scene: `head` is its canonical dict without the
         paths, which are made into :class:`Path` objects only when first read."""
         surface = cls.__new__(cls)
         base = head["base_material"]
-        object.__setattr__(surface, "_natives", {mesh.size: native})
+        object.__setattr__(surface, "_natives", {json.dumps(mesh): native})
         object.__setattr__(surface, "_lazy", native)
         object.__setattr__(surface, "base_material", base)
         object.__setattr__(surface, "materials", MappingProxyType({
@@ -1052,9 +1058,261 @@ class Plane:
         return {"type": "plane", "size": _list(self.size)}
 
 
-#: The meshes this version supports (scene v1 also names ``file``, ``sphere``, ``cylinder`` and
-#: ``box``, which the core rejects as "not supported yet").
-Mesh: TypeAlias = Plane
+_D_BOX, _D_SPHERE, _D_CYLINDER, _D_FILE = (
+    _DEFAULTS["box"], _DEFAULTS["sphere"], _DEFAULTS["cylinder"], _DEFAULTS["file"])
+
+
+def _segments(value: object, what: str) -> tuple[int, int]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"{what}: expected (around, along), got {type(value).__name__}")
+    items = tuple(_integer(x, what) for x in value)
+    if len(items) != 2:
+        raise ValueError(f"{what}: expected (around, along), got {len(items)} numbers")
+    return items
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Box:
+    """An axis-aligned box centred at the world origin.
+
+    Its faces lie side by side in texture space, in world units (docs/scene-format.md "Mesh"):
+    the four sides wrap around z in one band, u in [0, 2(x + y)] and v = z + z_size/2, then
+    the top and the bottom. Each face is a plane, so features on it render as on a plane.
+
+    Parameters
+    ----------
+    size : (x, y, z), default (1, 1, 1)
+        Edge lengths, all positive.
+
+    Examples
+    --------
+    >>> Box((1, 2, 3)).to_dict()
+    {'type': 'box', 'size': [1.0, 2.0, 3.0]}
+    """
+
+    size: Vec3
+
+    def __init__(self, size: Sequence[float] = _D_BOX["size"]) -> None:
+        object.__setattr__(self, "size", _vec3(size, "Box.size"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this mesh."""
+        return {"type": "box", "size": _list(self.size)}
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Sphere:
+    """A UV sphere centred at the world origin, its poles on the z axis.
+
+    Texture space: u = r·longitude in [0, 2πr], v = r·colatitude from the south pole in
+    [0, πr] (docs/scene-format.md "Mesh"): world units along the meridians and the equator.
+
+    Parameters
+    ----------
+    radius : float, default 0.5
+    segments : (around, along), default (64, 32)
+        Quads around the axis (at least 3) and from pole to pole (at least 2).
+
+    Examples
+    --------
+    >>> Sphere(2.0).to_dict()
+    {'type': 'sphere', 'radius': 2.0, 'segments': [64, 32]}
+    """
+
+    radius: float
+    segments: tuple[int, int]
+
+    def __init__(self, radius: float = _D_SPHERE["radius"],
+                 segments: Sequence[int] = _D_SPHERE["segments"]) -> None:
+        object.__setattr__(self, "radius", _number(radius, "Sphere.radius"))
+        object.__setattr__(self, "segments", _segments(segments, "Sphere.segments"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this mesh."""
+        return {"type": "sphere", "radius": self.radius, "segments": list(self.segments)}
+
+
+@dataclasses.dataclass(frozen=True, init=False)
+class Cylinder:
+    """A capped cylinder centred at the world origin, its axis along z.
+
+    Texture space: the side u = r·angle in [0, 2πr] (from +x towards +y), v = z + height/2;
+    the caps beside it (docs/scene-format.md "Mesh").
+
+    Parameters
+    ----------
+    radius : float, default 0.5
+    height : float, default 1
+    segments : (around, along), default (64, 1)
+        Quads around the axis (at least 3) and along it (at least 1).
+
+    Examples
+    --------
+    >>> Cylinder(0.25, 2).to_dict()
+    {'type': 'cylinder', 'radius': 0.25, 'height': 2.0, 'segments': [64, 1]}
+    """
+
+    radius: float
+    height: float
+    segments: tuple[int, int]
+
+    def __init__(self, radius: float = _D_CYLINDER["radius"],
+                 height: float = _D_CYLINDER["height"],
+                 segments: Sequence[int] = _D_CYLINDER["segments"]) -> None:
+        object.__setattr__(self, "radius", _number(radius, "Cylinder.radius"))
+        object.__setattr__(self, "height", _number(height, "Cylinder.height"))
+        object.__setattr__(self, "segments", _segments(segments, "Cylinder.segments"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this mesh."""
+        return {"type": "cylinder", "radius": self.radius, "height": self.height,
+                "segments": list(self.segments)}
+
+
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
+class FileMesh:
+    """Triangles from a file (OBJ, glTF, GLB or PLY), loaded with trimesh; they need UVs.
+
+    The file is read (``process=False``, so that trimesh keeps every vertex and its UV) when
+    the first Scene is made with this mesh, and kept; a file without UVs is a SceneError
+    naming it. Texture space is the UVs times `uv_scale`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file. A relative path is taken from the current directory, or, in a scene file
+        read by :meth:`Scene.from_json`, from that file's folder.
+    uv_scale : (su, sv), default (1, 1)
+        Texture units per UV unit: UVs in [0, 1] cover [0, su] x [0, sv] of texture space.
+
+    Examples
+    --------
+    >>> FileMesh("model.glb", (2, 1)).to_dict()
+    {'type': 'file', 'path': 'model.glb', 'uv_scale': [2.0, 1.0]}
+    """
+
+    path: str
+    uv_scale: Vec2
+    if TYPE_CHECKING:  # not a field: where the file is read from, and what it held
+        _resolved: str
+        _loaded: _mesh_file.Loaded | None
+
+    def __init__(self, path: str | os.PathLike[str],
+                 uv_scale: Sequence[float] = _D_FILE["uv_scale"]) -> None:
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"FileMesh.path: expected a path, got {type(path).__name__}")
+        object.__setattr__(self, "path", os.fspath(path))
+        object.__setattr__(self, "uv_scale", _vec2(uv_scale, "FileMesh.uv_scale"))
+        object.__setattr__(self, "_resolved", self.path)
+        object.__setattr__(self, "_loaded", None)
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, FileMesh) and self.path == other.path
+                and self.uv_scale == other.uv_scale and self._resolved == other._resolved)
+
+    def __hash__(self) -> int:
+        return hash((self.path, self.uv_scale, self._resolved))
+
+    def _relative_to(self, folder: str) -> FileMesh:
+        """This mesh with a relative `path` read from `folder` (a scene file's)."""
+        mesh = FileMesh(self.path, self.uv_scale)
+        object.__setattr__(mesh, "_resolved", os.path.join(folder, self.path))
+        return mesh
+
+    def triangles(self) -> _mesh_file.Loaded:
+        """The file's triangles (read on first use, then kept): positions, normals, UVs in
+        texture space (scaled by `uv_scale`) and faces, as numpy arrays."""
+        if self._loaded is None:
+            loaded = _mesh_file.load(self._resolved, self.uv_scale, "mesh.path")
+            object.__setattr__(self, "_loaded", loaded)
+        assert self._loaded is not None
+        return self._loaded
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this mesh."""
+        return {"type": "file", "path": self.path, "uv_scale": _list(self.uv_scale)}
+
+
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
+class TriangleMesh:
+    """A ``trimesh.Trimesh`` with UVs, as it is (``Scene(mesh=a_trimesh)`` wraps it in this).
+
+    It has no scene-file form: :meth:`to_dict` raises (export it, e.g. ``m.export("m.glb")``,
+    and use :class:`FileMesh`). Compared by identity, as the Trimesh is mutable.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        Its ``visual.uv`` gives one UV a vertex (a SceneError when it has none).
+    uv_scale : (su, sv), default (1, 1)
+        Texture units per UV unit.
+    """
+
+    mesh: Any
+    uv_scale: Vec2
+    if TYPE_CHECKING:
+        _loaded: _mesh_file.Loaded
+
+    def __init__(self, mesh: Any, uv_scale: Sequence[float] = _D_FILE["uv_scale"]) -> None:
+        object.__setattr__(self, "uv_scale", _vec2(uv_scale, "TriangleMesh.uv_scale"))
+        object.__setattr__(self, "mesh", mesh)
+        object.__setattr__(
+            self, "_loaded", _mesh_file.from_trimesh(mesh, self.uv_scale, "Scene.mesh"))
+
+    def triangles(self) -> _mesh_file.Loaded:
+        """The mesh's triangles as they were when this was made (positions, normals, UVs in
+        texture space, faces)."""
+        return self._loaded
+
+    def _core_dict(self) -> dict[str, Any]:
+        # The core validates a mesh's fields and takes its texture-space extent from them; it
+        # never opens a file mesh's path, so an in-memory mesh is a file mesh to it.
+        return {"type": "file", "path": "<trimesh.Trimesh>", "uv_scale": _list(self.uv_scale)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """Raises SceneError: an in-memory mesh has no scene-file form."""
+        raise SceneError(
+            "mesh: a trimesh.Trimesh has no scene-file form; export it (mesh.export('m.glb')) "
+            "and use groovers.FileMesh('m.glb')")
+
+
+#: The meshes a scene may have: a plane, the built-ins, a file, or a trimesh.Trimesh.
+Mesh: TypeAlias = Plane | Box | Sphere | Cylinder | FileMesh | TriangleMesh
+
+_MESH_TYPES: Final = (Plane, Box, Sphere, Cylinder, FileMesh, TriangleMesh)
+
+
+def _mesh(value: object) -> Mesh:
+    """`value` as a scene's mesh: a trimesh.Trimesh is wrapped in a TriangleMesh."""
+    if isinstance(value, _MESH_TYPES):
+        return value
+    trimesh = sys.modules.get("trimesh")  # a Trimesh exists only once trimesh is imported
+    if trimesh is not None and isinstance(value, trimesh.Trimesh):
+        return TriangleMesh(value)
+    raise TypeError(
+        "Scene.mesh: expected a Plane, Box, Sphere, Cylinder, FileMesh or trimesh.Trimesh, got "
+        f"{type(value).__name__}")
+
+
+def _core_dict(mesh: Mesh) -> dict[str, Any]:
+    """The mesh as the core validates it (an in-memory mesh as a file mesh)."""
+    return mesh._core_dict() if isinstance(mesh, TriangleMesh) else mesh.to_dict()
+
+
+def _mesh_from_dict(d: Mapping[str, Any]) -> Mesh:
+    """The mesh of a canonical scene dict (the core's, every default written out)."""
+    kind = d["type"]
+    if kind == "plane":
+        return Plane(d["size"])
+    if kind == "box":
+        return Box(d["size"])
+    if kind == "sphere":
+        return Sphere(d["radius"], d["segments"])
+    if kind == "cylinder":
+        return Cylinder(d["radius"], d["height"], d["segments"])
+    if kind == "file":
+        return FileMesh(d["path"], d["uv_scale"])
+    raise SceneError(f"mesh.type: {kind!r} is not supported by this version")
 
 
 @dataclasses.dataclass(frozen=True, init=False)
@@ -1128,7 +1386,10 @@ class Scene:
         Linear RGB ambient light.
     background : (r, g, b, a), default (0, 0, 0, 1)
         Linear RGB and alpha where a ray misses the mesh.
-    mesh : Plane, default Plane()
+    mesh : Plane, Box, Sphere, Cylinder, FileMesh, TriangleMesh or trimesh.Trimesh, default Plane()
+        The base surface; a ``trimesh.Trimesh`` (with UVs) is wrapped in a TriangleMesh. Only
+        planes render in this version; the others are validated (a FileMesh's file is read
+        when the scene is made).
     render : RenderSettings, default RenderSettings()
 
     Raises
@@ -1166,7 +1427,7 @@ class Scene:
         lights: Iterable[Light] = (),
         ambient: Sequence[float] = _DEFAULTS["scene"]["ambient"],
         background: Sequence[float] = _DEFAULTS["scene"]["background"],
-        mesh: Mesh | None = None,
+        mesh: Mesh | Any | None = None,
         render: RenderSettings | None = None,
     ) -> None:
         self._set(camera, surface, lights, ambient, background, mesh, render)
@@ -1187,14 +1448,18 @@ class Scene:
             "ambient": _list(self.ambient),
             "background": _list(self.background),
         }
-        surface, size = self.surface, self.mesh.size
+        surface, mesh = self.surface, _core_dict(self.mesh)
+        # The native surface depends on the mesh only through its fields (the core's mesh).
+        key = json.dumps(mesh)
         natives = surface._natives
-        native_surface = natives.get(size)
+        native_surface = natives.get(key)
         if native_surface is None:
             view = _plain(view, "")
-            doc = _plain({"mesh": self.mesh.to_dict(), "surface": surface.to_dict()}, "")
+            doc = _plain({"mesh": mesh, "surface": surface.to_dict()}, "")
             view["render"] = _plain(self.render.to_dict(), "render")
-            native_surface = natives[size] = _native.Surface(doc)
+            native_surface = natives[key] = _native.Surface(doc)
+            if isinstance(self.mesh, FileMesh):
+                self.mesh.triangles()  # read now, so that a missing file or UV is told here
         else:
             # The surface is valid already, so only the view can be wrong. The core takes it
             # as it is, refusing (TypeError) what is not plain data (a NaN, a lone surrogate,
@@ -1214,7 +1479,7 @@ class Scene:
         lights: Iterable[Light],
         ambient: Sequence[float],
         background: Sequence[float],
-        mesh: Mesh | None,
+        mesh: Mesh | Any | None,
         render: RenderSettings | None,
     ) -> None:
         if not isinstance(camera, Camera):
@@ -1228,9 +1493,7 @@ class Scene:
                     f"Scene.lights[{i}]: expected a DirectionalLight or PointLight, got "
                     f"{type(light).__name__}"
                 )
-        mesh = Plane() if mesh is None else mesh
-        if not isinstance(mesh, Plane):
-            raise TypeError(f"Scene.mesh: expected a Plane, got {type(mesh).__name__}")
+        mesh = Plane() if mesh is None else _mesh(mesh)
         render = RenderSettings() if render is None else render
         if not isinstance(render, RenderSettings):
             raise TypeError(
@@ -1374,6 +1637,7 @@ class Scene:
         ...     print(e)
         camera.eye[2]: expected a finite number, got NaN
         """
+        folder = None  # where a file mesh's relative path is read from
         if isinstance(path_or_text, bytes):
             text = path_or_text.decode("utf-8")
         elif isinstance(path_or_text, str) and path_or_text.lstrip().startswith("{"):
@@ -1381,6 +1645,7 @@ class Scene:
         elif isinstance(path_or_text, (str, os.PathLike)):
             with open(path_or_text, encoding="utf-8") as f:
                 text = f.read()
+            folder = os.path.dirname(os.path.abspath(path_or_text))
         else:
             raise TypeError(
                 f"Scene.from_json: expected a path or JSON text, got {type(path_or_text).__name__}"
@@ -1392,21 +1657,26 @@ class Scene:
         except UnicodeEncodeError:  # a lone surrogate in the str itself
             native = None
         if native is not None:
-            return cls._from_native(native)
+            return cls._from_native(native, folder)
         data = _loads(text)
         if not isinstance(data, dict):
             raise SceneError(f"expected an object, got {_describe(data)}")
-        return cls.from_dict(data)
+        return cls._from_native(_native.Scene.from_plain(_plain(data, "")), folder)
 
     @classmethod
-    def _from_native(cls, native: _NativeScene) -> Scene:
+    def _from_native(cls, native: _NativeScene, folder: str | None = None) -> Scene:
         """The scene of a native scene the core has validated (nothing is checked again):
-        the view's objects are made from its canonical dict, the surface's paths on demand."""
+        the view's objects are made from its canonical dict, the surface's paths on demand. A
+        file mesh's relative path is read from `folder` when given, and the file is read now."""
         d = native.view_dict()
         native_surface = native.surface
         head = native_surface.to_dict(paths=False)
-        mesh = Plane(head["mesh"]["size"])
-        surface = Surface._from_native(native_surface, head["surface"], mesh)
+        mesh = _mesh_from_dict(head["mesh"])
+        if folder is not None and isinstance(mesh, FileMesh) and not os.path.isabs(mesh.path):
+            mesh = mesh._relative_to(folder)
+        surface = Surface._from_native(native_surface, head["surface"], head["mesh"])
+        if isinstance(mesh, FileMesh):
+            mesh.triangles()
         c = d["camera"]
         camera = Camera(
             eye=c["eye"],

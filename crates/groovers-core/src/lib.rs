@@ -2,7 +2,8 @@
 //! Bosch & Patow, "Real-Time Path-Based Surface Detail".
 //!
 //! The scene model and its parser ([`scene`]), whole scenes loaded and validated ([`load`]),
-//! the texture-space geometry of features ([`geometry`]), baking into the grid and data
+//! the texture-space geometry of features ([`geometry`]), the meshes' triangles and tangent
+//! frames ([`mesh`]), baking into the grid and data
 //! textures ([`bake`]), the camera model shared with the GPU renderer ([`camera`]), the CPU
 //! counterparts of the shader's stages ([`cpu`]), height and normal map baking ([`maps`]), the ambient-occlusion map ([`occlusion`]),
 //! image output ([`image_io`]) and the resource limits checked before a bake ([`limits`]). No
@@ -17,6 +18,7 @@ pub mod image_io;
 pub mod limits;
 pub mod load;
 pub mod maps;
+pub mod mesh;
 pub mod occlusion;
 pub mod scene;
 

@@ -65,8 +65,8 @@ mod tests {
         let alone = json!({"mesh": d["mesh"], "surface": d["surface"]});
         let (mesh, surface, sources) = parse_surface_value(&alone).unwrap();
         assert_eq!(
-            (mesh, &surface, &sources),
-            (scene.mesh, &scene.surface, &scene.path_sources)
+            (&mesh, &surface, &sources),
+            (&scene.mesh, &scene.surface, &scene.path_sources)
         );
         // The canonical form of the parts is the canonical form of the whole.
         let whole = crate::scene_to_json(&scene);

@@ -6,7 +6,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyTuple};
 
 /// The defaults of scene file v1 by object ("camera", "light", "material", "scene", "plane",
-/// "path", "surface", "render") and field; vectors as tuples.
+/// "box", "sphere", "cylinder", "file", "path", "surface", "render") and field; vectors as
+/// tuples.
 #[pyfunction]
 pub fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let float = |x: f64| x.into_pyobject(py).map(|v| v.into_any());
@@ -52,6 +53,24 @@ pub fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         ],
     )?;
     table("plane", vec![("size", tuple(&d::PLANE_SIZE)?)])?;
+    let ints = |xs: &[u32]| PyTuple::new(py, xs).map(|v| v.into_any());
+    table("box", vec![("size", tuple(&d::BOX_SIZE)?)])?;
+    table(
+        "sphere",
+        vec![
+            ("radius", float(d::RADIUS)?),
+            ("segments", ints(&d::SPHERE_SEGMENTS)?),
+        ],
+    )?;
+    table(
+        "cylinder",
+        vec![
+            ("radius", float(d::RADIUS)?),
+            ("height", float(d::CYLINDER_HEIGHT)?),
+            ("segments", ints(&d::CYLINDER_SEGMENTS)?),
+        ],
+    )?;
+    table("file", vec![("uv_scale", tuple(&d::FILE_UV_SCALE)?)])?;
     table(
         "path",
         vec![

@@ -9,6 +9,7 @@ mod errors;
 mod export;
 mod images;
 mod maps;
+mod mesh;
 mod plain;
 mod renderer;
 mod scene;
@@ -47,6 +48,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(images::write_exr, m)?)?;
     m.add_function(wrap_pyfunction!(images::write_png16, m)?)?;
     maps::register(m)?;
+    m.add_function(wrap_pyfunction!(mesh::mesh_triangles, m)?)?;
+    m.add_function(wrap_pyfunction!(mesh::tangent_frames, m)?)?;
     m.add_function(wrap_pyfunction!(defaults::defaults, m)?)?;
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(export::check_export_target, m)?)?;

@@ -69,6 +69,11 @@ impl Surface {
         result.map_err(|e: String| errors::groovers_error(py, e))
     }
 
+    /// The mesh the surface was validated with.
+    pub(crate) fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
     /// The unique id of this surface (its renderer uploads are kept by it).
     pub(crate) fn key(&self) -> u64 {
         self.id

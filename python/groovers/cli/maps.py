@@ -35,7 +35,7 @@ from groovers.maps import (
     map_files,
 )
 from groovers.maps import _bake_maps as _bake_maps_counted
-from groovers.scene import Scene
+from groovers.scene import Plane, Scene
 
 
 def add_parsers(commands: Any) -> None:
@@ -234,8 +234,10 @@ def _export_gltf(args: argparse.Namespace) -> int:
     textures = "base colour, normal, occlusion/roughness/metallic" if maps.ao is not None else \
         "base colour, normal, roughness/metallic"
     _say(args, _baked_line(args, maps))
-    _say(args, f"wrote {args.output} ({kind} 2.0: the {scene.mesh.size[0]:.6g} x "
-         f"{scene.mesh.size[1]:.6g} plane, {cols}x{rows} textures: {textures})")
+    # gltf_document made a document of a plane only (it refuses other meshes).
+    sx, sy = scene.mesh.size if isinstance(scene.mesh, Plane) else (0.0, 0.0)
+    _say(args, f"wrote {args.output} ({kind} 2.0: the {sx:.6g} x {sy:.6g} plane, {cols}x{rows} "
+         f"textures: {textures})")
     return 0
 
 

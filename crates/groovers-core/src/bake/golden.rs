@@ -247,12 +247,13 @@ pub(super) fn brick_wall(courses: usize, per_course: usize) -> Vec<PathFeature> 
 /// The digest of the bake of each case, in order, and how many ends of each kind (butt, round,
 /// mitre, intersected) the bakes have in all.
 fn digests() -> (Vec<u64>, [usize; 4]) {
-    let unit = Mesh::Plane { size: DVec2::ONE };
+    // A closure, as a Mesh is not Copy (a file mesh holds its path).
+    let unit = || Mesh::Plane { size: DVec2::ONE };
     let cases: Vec<(Surface, Mesh)> = vec![
-        (surface(scratches(500, 1, 1.0), GridSpec::Auto), unit),
+        (surface(scratches(500, 1, 1.0), GridSpec::Auto), unit()),
         (
             surface(scratches(3000, 2, 1.0), GridSpec::Fixed { nx: 37, ny: 23 }),
-            unit,
+            unit(),
         ),
         // More segments than a rasterisation chunk holds, on a larger square.
         (
@@ -261,22 +262,22 @@ fn digests() -> (Vec<u64>, [usize; 4]) {
                 size: DVec2::splat(1.5),
             },
         ),
-        (surface(polylines(300, 4), GridSpec::Auto), unit),
+        (surface(polylines(300, 4), GridSpec::Auto), unit()),
         (
             surface(polylines(2000, 5), GridSpec::Fixed { nx: 50, ny: 70 }),
-            unit,
+            unit(),
         ),
-        (surface(polylines(4000, 6), GridSpec::Auto), unit),
+        (surface(polylines(4000, 6), GridSpec::Auto), unit()),
         (
             surface(polylines(40, 7), GridSpec::Fixed { nx: 1, ny: 1 }),
-            unit,
+            unit(),
         ),
-        (surface(brick_wall(20, 30), GridSpec::Auto), unit),
+        (surface(brick_wall(20, 30), GridSpec::Auto), unit()),
         (
             surface(brick_wall(30, 20), GridSpec::Fixed { nx: 64, ny: 64 }),
-            unit,
+            unit(),
         ),
-        (surface(Vec::new(), GridSpec::Auto), unit),
+        (surface(Vec::new(), GridSpec::Auto), unit()),
     ];
     let mut kinds = [0; 4];
     let digests = cases

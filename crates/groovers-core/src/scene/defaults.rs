@@ -35,6 +35,26 @@ pub const BACKGROUND: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
 /// A plane mesh's `size` when omitted.
 pub const PLANE_SIZE: [f64; 2] = [1.0, 1.0];
 
+/// A box mesh's `size` when omitted (the unit cube).
+pub const BOX_SIZE: [f64; 3] = [1.0, 1.0, 1.0];
+
+/// A sphere's or cylinder's `radius` when omitted.
+pub const RADIUS: f64 = 0.5;
+
+/// A sphere's `segments` when omitted: [around the axis, pole to pole]; fine enough that the
+/// facets' interpolated normals stay within 0.2° of the sphere's.
+pub const SPHERE_SEGMENTS: [u32; 2] = [64, 32];
+
+/// A cylinder's `height` when omitted.
+pub const CYLINDER_HEIGHT: f64 = 1.0;
+
+/// A cylinder's `segments` when omitted: [around the axis, along it] (the side is straight
+/// along z, so one row suffices).
+pub const CYLINDER_SEGMENTS: [u32; 2] = [64, 1];
+
+/// A file mesh's `uv_scale` when omitted: UV units are texture units.
+pub const FILE_UV_SCALE: [f64; 2] = [1.0, 1.0];
+
 /// A path's `closed` when omitted.
 pub const PATH_CLOSED: bool = false;
 

@@ -13,8 +13,8 @@ pub mod perturb;
 mod to_json;
 
 pub use parse::{
-    MAX_DIMENSION, MAX_LIGHTS, MAX_SUPERSAMPLING, parse_antialias_value, parse_view_json,
-    parse_view_value,
+    MAX_DIMENSION, MAX_LIGHTS, MAX_SEGMENTS, MAX_SUPERSAMPLING, parse_antialias_value,
+    parse_mesh_value, parse_view_json, parse_view_value,
 };
 pub(crate) use parse::{parse_fields_json, parse_fields_value, parse_surface_fields_value};
 pub use to_json::{scene_to_json, surface_to_json, view_to_json};
@@ -22,6 +22,7 @@ pub use to_json::{scene_to_json, surface_to_json, view_to_json};
 use crate::geometry::svg::Subpath;
 use glam::{DVec2, DVec3};
 pub use perturb::{Factor, Perturb};
+use std::f64::consts::PI;
 
 /// The scene file version this crate reads and writes.
 pub const SCENE_VERSION: u64 = 1;
@@ -129,21 +130,63 @@ pub enum Light {
     },
 }
 
-/// The mesh that carries the surface. Only planes exist in this version.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The mesh that carries the surface (docs/scene-format.md "Mesh"; DESIGN §8 "Meshes").
+///
+/// Every mesh maps texture space (u, v) onto its surface; the features live in the
+/// texture-space rectangle [0, e.x] × [0, e.y] of [`Mesh::uv_extent`]. The built-ins' UV layouts
+/// are in world units (`crate::mesh`), so that features keep their proportions where the
+/// parametrisation is uniform.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Mesh {
     /// The plane z = 0 over x ∈ [0, sx], y ∈ [0, sy], with u = x, v = y.
     Plane {
         /// Extent [sx, sy], both > 0.
         size: DVec2,
     },
+    /// An axis-aligned box centred at the origin; its six faces are laid out side by side in
+    /// texture space ([`crate::mesh`]).
+    Box {
+        /// Edge lengths [x, y, z], all > 0.
+        size: DVec3,
+    },
+    /// A UV sphere centred at the origin with its poles on the z axis.
+    Sphere {
+        /// Radius, > 0.
+        radius: f64,
+        /// Quads around the axis (≥ 3) and from pole to pole (≥ 2).
+        segments: [u32; 2],
+    },
+    /// A capped cylinder centred at the origin with its axis along z.
+    Cylinder {
+        /// Radius, > 0.
+        radius: f64,
+        /// Height along z, > 0.
+        height: f64,
+        /// Quads around the axis (≥ 3) and along it (≥ 1).
+        segments: [u32; 2],
+    },
+    /// Triangles loaded from a file (OBJ, glTF/GLB, PLY) by the Python package (trimesh); the
+    /// core never opens it. Texture space is the file's UVs scaled by `uv_scale`.
+    File {
+        /// The file, as written in the scene (relative paths are the caller's to resolve).
+        path: String,
+        /// Texture units per UV unit, [su, sv], both > 0: UVs in [0, 1]² cover [0, su] × [0, sv].
+        uv_scale: DVec2,
+    },
 }
 
 impl Mesh {
     /// The size of the texture-space rectangle the surface covers.
     pub fn uv_extent(&self) -> DVec2 {
-        match self {
-            Mesh::Plane { size } => *size,
+        // The built-ins' layouts are crate::mesh's (its module docs draw them).
+        match *self {
+            Mesh::Plane { size } => size,
+            Mesh::File { uv_scale, .. } => uv_scale,
+            Mesh::Box { size } => DVec2::new(4.0 * size.x + 2.0 * size.y, size.y.max(size.z)),
+            Mesh::Sphere { radius, .. } => DVec2::new(2.0 * PI * radius, PI * radius),
+            Mesh::Cylinder { radius, height, .. } => {
+                DVec2::new(2.0 * PI * radius + 4.0 * radius, height.max(2.0 * radius))
+            }
         }
     }
 

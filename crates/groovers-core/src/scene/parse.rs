@@ -24,6 +24,10 @@ pub const MAX_COORDINATE: f64 = 1e18;
 /// Smallest plane size accepted (ε = 1e-6 of it stays a normal f32).
 pub const MIN_SIZE: f64 = 1e-18;
 
+/// Most segments a built-in mesh may have along either direction (a 4096 × 4096 sphere is
+/// 33 M triangles, already far more than a render of features needs).
+pub const MAX_SEGMENTS: u64 = 4096;
+
 /// Most lights a scene may have (the shader's fixed light array).
 pub const MAX_LIGHTS: usize = 8;
 
@@ -91,6 +95,15 @@ pub fn parse_view_value(value: &Value) -> SceneResult<View> {
     ])?;
     check_version(&top)?;
     parse_view(&top)
+}
+
+/// Validates a scene's `mesh` value on its own; errors name `mesh.…` as in a whole scene.
+pub fn parse_mesh_value(value: &Value) -> SceneResult<Mesh> {
+    let root = Node::root(value);
+    parse_mesh(&Node {
+        value: root.value,
+        path: "mesh".to_string(),
+    })
 }
 
 /// Validates the fields of a document holding a scene's `mesh` and `surface` only (not the
@@ -254,34 +267,130 @@ fn parse_mesh(node: &Node) -> SceneResult<Mesh> {
         "plane" => {
             let obj = node.object(&["type", "size"])?;
             let size = match obj.optional("size") {
-                Some(n) => {
-                    let size = n.vec2()?;
-                    if !(size.x > 0.0 && size.y > 0.0) {
-                        return Err(n.error(format!(
-                            "must be positive in both directions, got [{}, {}]",
-                            size.x, size.y
-                        )));
-                    }
-                    if size.max_element() > MAX_COORDINATE || size.min_element() < MIN_SIZE {
-                        return Err(n.error(format!(
-                            "must lie between {MIN_SIZE:e} and {MAX_COORDINATE:e} in both \
-                             directions (the GPU computes in f32), got [{:e}, {:e}]",
-                            size.x, size.y
-                        )));
-                    }
-                    size
-                }
-                None => DVec2::from(defaults::PLANE_SIZE),
+                Some(n) => size_vector(&n, n.vec2()?.to_array())?,
+                None => defaults::PLANE_SIZE,
             };
-            Ok(Mesh::Plane { size })
+            Ok(Mesh::Plane {
+                size: DVec2::from(size),
+            })
         }
-        kind @ ("sphere" | "cylinder" | "box" | "file") => Err(kind_node.error(format!(
-            "{kind:?} meshes are not supported yet; this version renders \"plane\" meshes only"
-        ))),
+        "box" => {
+            let obj = node.object(&["type", "size"])?;
+            let size = match obj.optional("size") {
+                Some(n) => size_vector(&n, n.vec3()?.to_array())?,
+                None => defaults::BOX_SIZE,
+            };
+            Ok(Mesh::Box {
+                size: DVec3::from(size),
+            })
+        }
+        "sphere" => {
+            let obj = node.object(&["type", "radius", "segments"])?;
+            Ok(Mesh::Sphere {
+                radius: mesh_length(&obj, "radius", defaults::RADIUS)?,
+                segments: mesh_segments(&obj, defaults::SPHERE_SEGMENTS, 2)?,
+            })
+        }
+        "cylinder" => {
+            let obj = node.object(&["type", "radius", "height", "segments"])?;
+            Ok(Mesh::Cylinder {
+                radius: mesh_length(&obj, "radius", defaults::RADIUS)?,
+                height: mesh_length(&obj, "height", defaults::CYLINDER_HEIGHT)?,
+                segments: mesh_segments(&obj, defaults::CYLINDER_SEGMENTS, 1)?,
+            })
+        }
+        "file" => {
+            let obj = node.object(&["type", "path", "uv_scale"])?;
+            let path_node = obj.required("path")?;
+            let path = path_node.string()?;
+            if path.is_empty() {
+                return Err(path_node.error("must name a file (OBJ, glTF, GLB or PLY), got \"\""));
+            }
+            let uv_scale = match obj.optional("uv_scale") {
+                Some(n) => size_vector(&n, n.vec2()?.to_array())?,
+                None => defaults::FILE_UV_SCALE,
+            };
+            Ok(Mesh::File {
+                path: path.to_string(),
+                uv_scale: DVec2::from(uv_scale),
+            })
+        }
         other => Err(kind_node.error(format!(
-            "unknown mesh type {other:?}; expected \"plane\", \"sphere\", \"cylinder\", \"box\" or \"file\""
+            "unknown mesh type {other:?}; expected \"plane\", \"box\", \"sphere\", \"cylinder\" or \"file\""
         ))),
     }
+}
+
+/// A mesh's size-like vector (a plane's or box's `size`, a file's `uv_scale`): every component
+/// positive and within [`MIN_SIZE`, `MAX_COORDINATE`] (the GPU computes in f32, and ε = 1e-6
+/// of the size must stay a normal f32).
+fn size_vector<const N: usize>(n: &Node, v: [f64; N]) -> SceneResult<[f64; N]> {
+    let list = v.map(|x| format!("{x}")).join(", ");
+    if !v.iter().all(|&x| x > 0.0) {
+        let all = if N == 2 {
+            "both directions"
+        } else {
+            "every direction"
+        };
+        return Err(n.error(format!("must be positive in {all}, got [{list}]")));
+    }
+    if v.iter().any(|&x| !(MIN_SIZE..=MAX_COORDINATE).contains(&x)) {
+        let list = v.map(|x| format!("{x:e}")).join(", ");
+        let (all, got) = match N {
+            1 => ("", list),
+            2 => (" in both directions", format!("[{list}]")),
+            _ => (" in every direction", format!("[{list}]")),
+        };
+        return Err(n.error(format!(
+            "must lie between {MIN_SIZE:e} and {MAX_COORDINATE:e}{all} (the GPU computes in \
+             f32), got {got}"
+        )));
+    }
+    Ok(v)
+}
+
+/// A built-in's length (`radius`, `height`), `default` when absent; the bounds of
+/// [`size_vector`].
+fn mesh_length(obj: &Obj, key: &str, default: f64) -> SceneResult<f64> {
+    match obj.optional(key) {
+        Some(n) => {
+            let x = n.positive()?;
+            Ok(size_vector(&n, [x])?[0])
+        }
+        None => Ok(default),
+    }
+}
+
+/// A built-in's `segments` [around, along], `default` when absent: at least 3 around the axis
+/// (fewer encloses nothing) and `min_along` along it, at most [`MAX_SEGMENTS`] each.
+fn mesh_segments(obj: &Obj, default: [u32; 2], min_along: u32) -> SceneResult<[u32; 2]> {
+    let Some(n) = obj.optional("segments") else {
+        return Ok(default);
+    };
+    let items = match n.value {
+        Value::Array(_) => n.array()?,
+        _ => return Err(n.wrong_type("[around, along]")),
+    };
+    if items.len() != 2 {
+        return Err(n.error(format!(
+            "expected [around, along], got an array of {} items",
+            items.len()
+        )));
+    }
+    let mut out = [0u32; 2];
+    for (k, (item, min)) in items.iter().zip([3, min_along]).enumerate() {
+        let s = item.positive_int(MAX_SEGMENTS)?;
+        if s < min {
+            let which = if k == 0 {
+                "around the axis"
+            } else {
+                "along it"
+            };
+            return Err(item.error(format!("must be at least {min} ({which}), got {s}")));
+        }
+        out[k] = s;
+    }
+    Ok(out)
 }
 
 fn parse_surface(node: &Node, scale: f64) -> SceneResult<(Surface, Vec<PathSource>)> {

@@ -82,7 +82,6 @@ pub fn view_to_json(view: &View) -> Map<String, Value> {
 /// A mesh and its surface as the canonical `mesh` and `surface` values; `sources` says how
 /// each path was given (missing entries: as points).
 pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Value, Value) {
-    let Mesh::Plane { size } = *mesh;
     let material_name = |i: usize| json!(s.materials[i].0);
     let materials: Map<String, Value> = s
         .materials
@@ -154,7 +153,7 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
         GridSpec::Fixed { nx, ny } => json!([nx, ny]),
     };
     (
-        json!({"type": "plane", "size": v2(size)}),
+        mesh_to_json(mesh),
         json!({
             "base_material": s.materials[s.base_material].0,
             "materials": materials,
@@ -163,6 +162,25 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
             "grid": grid,
         }),
     )
+}
+
+/// A mesh as the file writes it, every default written out.
+fn mesh_to_json(mesh: &Mesh) -> Value {
+    match mesh {
+        Mesh::Plane { size } => json!({"type": "plane", "size": v2(*size)}),
+        Mesh::Box { size } => json!({"type": "box", "size": v3(*size)}),
+        Mesh::Sphere { radius, segments } => {
+            json!({"type": "sphere", "radius": radius, "segments": segments})
+        }
+        Mesh::Cylinder {
+            radius,
+            height,
+            segments,
+        } => json!({"type": "cylinder", "radius": radius, "height": height, "segments": segments}),
+        Mesh::File { path, uv_scale } => {
+            json!({"type": "file", "path": path, "uv_scale": v2(*uv_scale)})
+        }
+    }
 }
 
 /// A path's `perturb` as the file writes it: the factors other than 1.
