@@ -192,6 +192,14 @@ def test_rendering_other_meshes_says_it_is_not_drawn_yet() -> None:
         groovers.render(scene, 8, 8)
 
 
+def test_exporting_other_meshes_says_it_is_not_drawn_yet(tmp_path: Path) -> None:
+    """The engine export's shader draws a plane: a sphere's export refuses, and writes nothing."""
+    scene = Scene.from_dict(_scene_dict({"type": "sphere"}))
+    with pytest.raises(SceneError, match=r"^mesh\.type: only plane meshes export"):
+        groovers.export(scene, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
 # -- tangent frames ----------------------------------------------------------------------------
 
 

@@ -30,9 +30,11 @@ pub fn export<'py>(
     force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let started = Instant::now();
+    // The exported shader draws the plane.
+    let surface = scene.plane_surface(py, "export")?;
     groovers_gpu::export::check_target(&directory, force)
         .map_err(|e| errors::from_export(py, &e))?;
-    let baked = scene.native_surface().bake(py)?;
+    let baked = surface.bake(py)?;
     let view = scene.view.clone();
     let files = py
         .detach(|| groovers_gpu::export::export(&baked, &view, &directory, force))

@@ -222,17 +222,7 @@ impl Renderer {
         if let Some(value) = antialias {
             Arc::make_mut(&mut view).render.antialias = antialias_mode(py, &value, "antialias")?;
         }
-        let surface = scene.native_surface();
-        // The mesh renderer (issue 10, stage 3) is not written yet: rather than draw a plane
-        // where the scene asks for a sphere, say so.
-        if !matches!(surface.mesh(), groovers_core::scene::Mesh::Plane { .. }) {
-            return Err(errors::scene_error(
-                py,
-                "mesh.type: only plane meshes render in this version (box, sphere, cylinder and \
-                 file meshes are validated, and their triangles and tangent frames are made, but \
-                 not drawn yet)",
-            ));
-        }
+        let surface = scene.plane_surface(py, "render")?;
         let baked = surface.bake(py)?;
         let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
         self.frame(py, &gpu_surface, &view, width, height, aov_set)

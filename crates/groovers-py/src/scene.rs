@@ -166,6 +166,24 @@ impl Scene {
         self.surface.get()
     }
 
+    /// The scene's surface, where it lies on a plane: the mesh renderer (issue 10) is not
+    /// written yet, so `work` ("render", "export") refuses other meshes with a SceneError
+    /// naming `mesh.type` rather than draw a plane where the scene asks for a sphere.
+    pub(crate) fn plane_surface(&self, py: Python<'_>, work: &str) -> PyResult<&Surface> {
+        let surface = self.native_surface();
+        if !matches!(surface.mesh(), groovers_core::scene::Mesh::Plane { .. }) {
+            return Err(errors::scene_error(
+                py,
+                format!(
+                    "mesh.type: only plane meshes {work} in this version (box, sphere, cylinder \
+                     and file meshes are validated, and their triangles and tangent frames are \
+                     made, but not drawn yet)"
+                ),
+            ));
+        }
+        Ok(surface)
+    }
+
     fn from_core(py: Python<'_>, scene: groovers_core::Scene) -> PyResult<Self> {
         let view = scene.view();
         let surface = Py::new(
