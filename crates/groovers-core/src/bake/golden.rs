@@ -325,11 +325,11 @@ fn bakes_match_their_golden_digests() {
 /// work is split and stolen differently).
 #[test]
 fn bakes_do_not_depend_on_the_thread_count() {
-    let unit = Mesh::Plane { size: DVec2::ONE };
+    let unit = || Mesh::Plane { size: DVec2::ONE };
     let cases = [
-        (surface(scratches(20_000, 8, 1.0), GridSpec::Auto), unit),
-        (surface(polylines(2000, 9), GridSpec::Auto), unit),
-        (surface(brick_wall(20, 30), GridSpec::Auto), unit),
+        (surface(scratches(20_000, 8, 1.0), GridSpec::Auto), unit()),
+        (surface(polylines(2000, 9), GridSpec::Auto), unit()),
+        (surface(brick_wall(20, 30), GridSpec::Auto), unit()),
     ];
     let in_pool = |threads: usize| -> Vec<u64> {
         let pool = rayon::ThreadPoolBuilder::new()
