@@ -314,6 +314,9 @@ fn t_junctions(
     free_points: &[(usize, DVec2)],
     epsilon: f64,
 ) -> Vec<(usize, usize)> {
+    if pending.is_empty() {
+        return Vec::new();
+    }
     let records: Vec<Strip> = segs
         .par_iter()
         .enumerate()

@@ -18,6 +18,9 @@ use crate::scene::GridSpec;
 use glam::DVec2;
 use rayon::prelude::*;
 
+/// The most index cells per strip, on average: more only add empty cells to walk.
+const CELLS_PER_STRIP: f64 = 4.0;
+
 /// The grid of strip rectangles.
 pub struct StripIndex {
     origin: DVec2,
@@ -102,8 +105,15 @@ impl StripIndex {
             hi = DVec2::ONE;
         }
         let extent = (hi - lo).max(DVec2::splat(epsilon));
-        let mean_width =
-            (width / strips.len().max(1) as f64).max(extent.max_element() / MAX_AUTO_CELLS as f64);
+        // Cells about the mean strip width, but no more than CELLS_PER_STRIP per strip: a few
+        // narrow strips (or none) would otherwise ask for up to 4096 x 4096 cells, whose
+        // offsets alone cost a bare plane's bake most of a second. Cells only bound the
+        // candidates; the search's answer does not depend on them.
+        let fewest_cells_side =
+            (extent.x * extent.y / (CELLS_PER_STRIP * strips.len().max(1) as f64)).sqrt();
+        let mean_width = (width / strips.len().max(1) as f64)
+            .max(extent.max_element() / MAX_AUTO_CELLS as f64)
+            .max(fewest_cells_side);
         let grid = GridLayout::resolve(GridSpec::Auto, extent, Some(mean_width));
         let lists = cell_lists::build(&grid, strips.len(), |k, spans| {
             let polygon = rect(&strips[k]).map(|p| p - lo);
