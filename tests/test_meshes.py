@@ -181,17 +181,6 @@ def test_a_trimesh_is_taken_as_it_is() -> None:
         Scene(base.camera, base.surface, mesh=trimesh.creation.box())
 
 
-def test_rendering_other_meshes_says_it_is_not_drawn_yet() -> None:
-    """Until the mesh renderer exists, a render of a sphere refuses instead of drawing a plane."""
-    scene = Scene.from_dict(_scene_dict({"type": "sphere"}))
-    try:
-        groovers.adapter()
-    except groovers.NoAdapterError:
-        pytest.skip("no GPU adapter")
-    with pytest.raises(SceneError, match=r"^mesh\.type: only plane meshes render"):
-        groovers.render(scene, 8, 8)
-
-
 def test_exporting_other_meshes_says_it_is_not_drawn_yet(tmp_path: Path) -> None:
     """The engine export's shader draws a plane: a sphere's export refuses, and writes nothing."""
     scene = Scene.from_dict(_scene_dict({"type": "sphere"}))

@@ -291,10 +291,12 @@ class Renderer:
         height: int,
         aovs: list[str],
         antialias: str | int | None = None,
+        triangles: tuple[Any, Any, Any, Any] | None = None,
     ) -> dict[str, Any]:
         """The AOVs of `scene` asked for, as numpy arrays, and "gpu_seconds" (float); bakes
         and uploads its surface on first use. `antialias` replaces the scene's
-        ``render.antialias`` ("none" or n)."""
+        ``render.antialias`` ("none" or n). A file mesh's `triangles` (positions, normals,
+        texture-space UVs, faces), which the package reads, are taken on first upload."""
     def time_frames(
         self,
         surface: BakedSurface,

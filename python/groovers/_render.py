@@ -23,7 +23,7 @@ from groovers import _native
 from groovers._native import BakedSurface, Renderer
 from groovers.errors import AdapterWarning, RenderError
 from groovers.frame import AOVS, Frame
-from groovers.scene import Scene
+from groovers.scene import FileMesh, Scene, TriangleMesh
 
 __all__ = ["AOVS", "BACKENDS", "MAX_IMAGE_PIXELS", "MAX_IMAGE_SIZE", "MAX_SUPERSAMPLING", "adapter",
            "info", "render"]
@@ -101,6 +101,16 @@ def _baked(scene: Scene) -> BakedSurface:
     which keeps it, so every scene sharing that surface gets this same object. Threads that
     want a bake another thread is making wait for it (without the GIL)."""
     return scene._native.surface.baked()
+
+
+def _triangles(scene: Scene) -> tuple[Any, Any, Any, Any] | None:
+    """A file or in-memory mesh's triangles, which the package reads (the core never opens a
+    file): positions, normals, texture-space UVs, faces. None for the plane and the built-ins,
+    whose triangles the core makes."""
+    if not isinstance(scene.mesh, (FileMesh, TriangleMesh)):
+        return None
+    t = scene.mesh.triangles()
+    return (t.positions, t.normals, t.uvs, t.faces)
 
 
 def _view_json(d: Mapping[str, Any]) -> str:
@@ -258,7 +268,7 @@ def render(
             f"no more; see `groovers info --adapter`), got {w} x {h} = {w * h}"
         )
     try:
-        result = renderer.render_scene(s._native, w, h, list(names), antialias)
+        result = renderer.render_scene(s._native, w, h, list(names), antialias, _triangles(s))
     except RenderError:
         _forget_lost(backend, renderer)
         raise

@@ -81,9 +81,59 @@ fn compute_pass(
     })
 }
 
+/// Group 0 of every surface pass, the mesh's too: frame uniform, grid and data textures, AOV
+/// buffers.
+pub(crate) fn surface_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
+    let texture = |binding, sample_type| {
+        layout::texture_in(binding, shaded, sample_type, wgpu::TextureViewDimension::D2)
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("groovers surface"),
+        entries: &[
+            layout::uniform(0, wgpu::ShaderStages::VERTEX | shaded),
+            texture(1, wgpu::TextureSampleType::Uint),
+            texture(2, wgpu::TextureSampleType::Float { filterable: false }),
+            layout::storage_in(3, shaded, false),
+            layout::storage_in(4, shaded, false),
+            layout::storage_in(5, shaded, false),
+            layout::storage_in(6, shaded, false),
+        ],
+    })
+}
+
+/// Group 0 of a frame of `surface` into `targets` (layout [`surface_layout`]).
+pub(crate) fn surface_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform: &wgpu::Buffer,
+    surface: &GpuSurface,
+    targets: &Targets,
+) -> wgpu::BindGroup {
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: wgpu::BindingResource::TextureView(&surface.grid_view),
+        },
+        wgpu::BindGroupEntry {
+            binding: 2,
+            resource: wgpu::BindingResource::TextureView(&surface.data_view),
+        },
+    ];
+    entries.extend(targets.aov_entries(3));
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("groovers surface"),
+        layout,
+        entries: &entries,
+    })
+}
+
 impl SurfacePipeline {
     fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
-        let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let compute = wgpu::ShaderStages::COMPUTE;
         let group = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
@@ -101,19 +151,7 @@ impl SurfacePipeline {
             )
         };
         let uint = wgpu::TextureSampleType::Uint;
-        let float = wgpu::TextureSampleType::Float { filterable: false };
-        let group0 = group(
-            "groovers surface",
-            &[
-                layout::uniform(0, wgpu::ShaderStages::VERTEX | shaded),
-                texture(1, shaded, uint),
-                texture(2, shaded, float),
-                layout::storage_in(3, shaded, false),
-                layout::storage_in(4, shaded, false),
-                layout::storage_in(5, shaded, false),
-                layout::storage_in(6, shaded, false),
-            ],
-        );
+        let group0 = surface_layout(device);
         let first_layout = group(
             "groovers first pass",
             &[
@@ -400,6 +438,9 @@ impl GpuContext {
         count: usize,
         readback: bool,
     ) -> Result<Vec<FrameImages>, GpuError> {
+        if let Some(mesh) = &surface.mesh {
+            return self.render_mesh_frames(surface, mesh, request, count, readback);
+        }
         let p = self.resource(|ctx| SurfacePipeline::new(ctx.device()))?;
         let queues = self.resource(|_| Ok(SharedQueue::default()))?;
         let accumulators = self.resource(|_| Ok(SharedAccumulator::default()))?;
@@ -442,26 +483,7 @@ impl GpuContext {
                     }
                     _ => None,
                 };
-                let mut entries = vec![
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: p.uniform.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&surface.grid_view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::TextureView(&surface.data_view),
-                    },
-                ];
-                entries.extend(targets.aov_entries(3));
-                let surface = self.device().create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("groovers surface"),
-                    layout: &p.layout,
-                    entries: &entries,
-                });
+                let surface = surface_group(self.device(), &p.layout, &p.uniform, surface, targets);
                 Ok(Bound {
                     surface,
                     two,

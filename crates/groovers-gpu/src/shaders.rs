@@ -66,6 +66,7 @@ const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
+const MESH_PASS: &str = include_str!("../shaders/surface/mesh_pass.wgsl");
 
 /// The constants every module starts with: the shared limits ([`wgsl::limits`]) and the
 /// surface renderer's own.
@@ -167,6 +168,14 @@ pub fn auto_resolve() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SAMPLES, AUTO_RESOLVE])
 }
 
+/// A mesh's passes: `vs_shell`, `fs_shell_exit` and `fs_mesh`, the whole tracer in each
+/// fragment's tangent frame.
+pub fn mesh_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.push(MESH_PASS);
+    assemble(&files)
+}
+
 /// Every module of the surface renderer, named (for validation in the tests).
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
@@ -179,5 +188,6 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("auto_classify", auto_classify()),
         ("auto_pass", auto_pass()),
         ("auto_resolve", auto_resolve()),
+        ("mesh_pass", mesh_pass()),
     ]
 }

@@ -3,8 +3,10 @@
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::frame::upload_texture;
+use crate::mesh::GpuMesh;
 use groovers_core::BakedSurface;
 use groovers_core::bake::occupancy::occupancy;
+use groovers_core::mesh::TangentFrames;
 
 /// How a surface's frames are rendered (docs/performance.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,6 +55,8 @@ pub struct GpuSurface {
     pub bytes: usize,
     /// The texture-space rectangle the surface covers (the plane's size).
     pub extent: glam::DVec2,
+    /// The mesh the surface lies on, where it is not the plane (whose proxy the shaders make).
+    pub mesh: Option<GpuMesh>,
 }
 
 impl GpuSurface {
@@ -109,7 +113,20 @@ impl GpuSurface {
                 h_top: baked.slab.1,
                 bytes: baked.grid_bytes() + baked.data_bytes() + occupancy_bits.len() * 8,
                 extent: baked.grid.extent,
+                mesh: None,
             })
         })
+    }
+
+    /// Uploads `baked` lying on the mesh of `frames` (its triangles and tangent frames) to the
+    /// device of `ctx`: its frames are drawn by the mesh passes (`crate::mesh`).
+    pub fn upload_on_mesh(
+        ctx: &GpuContext,
+        baked: &BakedSurface,
+        frames: &TangentFrames,
+    ) -> Result<Self, GpuError> {
+        let mut surface = Self::upload(ctx, baked)?;
+        surface.mesh = Some(GpuMesh::upload(ctx, frames, surface.h_top)?);
+        Ok(surface)
     }
 }

@@ -87,12 +87,27 @@ impl FrameUniform {
         h_top: f64,
         aov_mask: u32,
     ) -> Self {
+        let corners = [(0.0, 0.0), (size.x, 0.0), (0.0, size.y), (size.x, size.y)]
+            .map(|(x, y)| DVec3::new(x, y, h_top));
+        Self::enclosing(scene, &corners, size, width, height, h_top, aov_mask)
+    }
+
+    /// As [`FrameUniform::new`] for a proxy that `corners` enclose (a mesh's shell: the
+    /// corners of its bounding box), over texture space of `size`.
+    pub fn enclosing(
+        scene: &View,
+        corners: &[DVec3],
+        size: DVec2,
+        width: u32,
+        height: u32,
+        h_top: f64,
+        aov_mask: u32,
+    ) -> Self {
         let frame = CameraFrame::new(&scene.camera);
         // Depth range enclosing the proxy from this eye: the proxy's depth only decides coverage.
-        let corners = [(0.0, 0.0), (size.x, 0.0), (0.0, size.y), (size.x, size.y)];
         let far = corners
             .iter()
-            .map(|&(x, y)| (DVec3::new(x, y, h_top) - frame.eye).length())
+            .map(|&c| (c - frame.eye).length())
             .fold(0.0, f64::max)
             * 2.0
             + 1.0;

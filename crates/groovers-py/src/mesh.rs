@@ -81,17 +81,17 @@ fn vectors<const N: usize>(
 /// "height_scale" (N,: world length of a texture unit of height) and "faces" (M, 3), vertices
 /// split where a vertex has more than one frame. ValueError naming the argument for arrays of
 /// the wrong shape, non-finite numbers or out-of-range indices.
-#[pyfunction]
-pub fn tangent_frames<'py>(
-    py: Python<'py>,
-    positions: PyArrayLike2<'py, f64, AllowTypeChange>,
-    normals: PyArrayLike2<'py, f64, AllowTypeChange>,
-    uvs: PyArrayLike2<'py, f64, AllowTypeChange>,
-    faces_in: PyArrayLike2<'py, i64, AllowTypeChange>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = vectors::<3>("positions", &positions, None)?;
-    let n = vectors::<3>("normals", &normals, Some(p.len()))?;
-    let uv = vectors::<2>("uvs", &uvs, Some(p.len()))?;
+/// An indexed triangle mesh from numpy arrays: ValueError naming the argument for arrays of
+/// the wrong shape, non-finite numbers or out-of-range indices.
+pub(crate) fn triangles_from(
+    positions: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    normals: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    uvs: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    faces_in: &PyArrayLike2<'_, i64, AllowTypeChange>,
+) -> PyResult<Triangles> {
+    let p = vectors::<3>("positions", positions, None)?;
+    let n = vectors::<3>("normals", normals, Some(p.len()))?;
+    let uv = vectors::<2>("uvs", uvs, Some(p.len()))?;
     if faces_in.shape()[1] != 3 {
         return Err(PyValueError::new_err(format!(
             "faces: expected an (M, 3) array, got shape {:?}",
@@ -113,7 +113,7 @@ pub fn tangent_frames<'py>(
                 })
         })
         .collect::<PyResult<Vec<u32>>>()?;
-    let mesh = Triangles {
+    Ok(Triangles {
         positions: p.into_iter().map(DVec3::from).collect(),
         normals: n
             .into_iter()
@@ -121,7 +121,23 @@ pub fn tangent_frames<'py>(
             .collect(),
         uvs: uv.into_iter().map(DVec2::from).collect(),
         indices: flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-    };
+    })
+}
+
+/// MikkTSpace tangent frames of an indexed triangle mesh (groovers_core::mesh::tangent_frames):
+/// a dict of "positions", "normals", "uvs", "tangents" (N, 4: xyz and the bitangent's sign),
+/// "height_scale" (N,: world length of a texture unit of height) and "faces" (M, 3), vertices
+/// split where a vertex has more than one frame. ValueError naming the argument for arrays of
+/// the wrong shape, non-finite numbers or out-of-range indices.
+#[pyfunction]
+pub fn tangent_frames<'py>(
+    py: Python<'py>,
+    positions: PyArrayLike2<'py, f64, AllowTypeChange>,
+    normals: PyArrayLike2<'py, f64, AllowTypeChange>,
+    uvs: PyArrayLike2<'py, f64, AllowTypeChange>,
+    faces_in: PyArrayLike2<'py, i64, AllowTypeChange>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mesh = triangles_from(&positions, &normals, &uvs, &faces_in)?;
     let f = py.detach(|| core_frames(&mesh));
     let d = triangle_dict(py, &f.positions, &f.normals, &f.uvs, &f.indices)?;
     d.set_item("tangents", rows(py, &f.tangents)?)?;

@@ -1,16 +1,28 @@
 //! `Renderer`: a GPU device with its pipeline and the surfaces uploaded to it.
 
 use crate::errors;
+use crate::mesh::triangles_from;
 use crate::plain;
 use crate::scene::Scene;
 use crate::surface::BakedSurface;
-use groovers_core::scene::{Antialias, View};
+use groovers_core::mesh::{Triangles, builtin_triangles, tangent_frames};
+use groovers_core::scene::{Antialias, Mesh, View};
 use groovers_gpu::{Aovs, Backend, FrameImages, FrameRequest, GpuContext, GpuSurface};
+use numpy::{AllowTypeChange, PyArrayLike2};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
+
+/// A file mesh's triangles as the Python package reads them: positions (N, 3), normals (N, 3),
+/// texture-space UVs (N, 2) and faces (M, 3).
+type MeshArrays<'py> = (
+    PyArrayLike2<'py, f64, AllowTypeChange>,
+    PyArrayLike2<'py, f64, AllowTypeChange>,
+    PyArrayLike2<'py, f64, AllowTypeChange>,
+    PyArrayLike2<'py, i64, AllowTypeChange>,
+);
 
 /// How many uploaded surfaces a renderer keeps (least recently used go first).
 const SURFACE_CACHE: usize = 16;
@@ -64,6 +76,7 @@ impl Renderer {
         py: Python<'_>,
         id: u64,
         baked: &Arc<groovers_core::BakedSurface>,
+        triangles: impl FnOnce() -> PyResult<Option<Triangles>>,
     ) -> PyResult<Arc<GpuSurface>> {
         let poisoned = |py| errors::groovers_error(py, "renderer state poisoned");
         {
@@ -77,8 +90,12 @@ impl Renderer {
         }
         let ctx = self.ctx.clone();
         let baked = baked.clone();
+        let triangles = triangles()?;
         let uploaded = py
-            .detach(|| GpuSurface::upload(&ctx, &baked))
+            .detach(|| match &triangles {
+                None => GpuSurface::upload(&ctx, &baked),
+                Some(t) => GpuSurface::upload_on_mesh(&ctx, &baked, &tangent_frames(t)),
+            })
             .map_err(|e| errors::from_gpu(py, &e))?;
         let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
         cache.clock += 1;
@@ -197,7 +214,7 @@ impl Renderer {
         let aov_set = parse_aovs(&aovs)?;
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked, || Ok(None))?;
         self.frame(py, &gpu_surface, &view, width, height, aov_set)
     }
 
@@ -206,8 +223,10 @@ impl Renderer {
     /// plus "gpu_seconds". The surface is uploaded once per renderer, by its id. Releases
     /// the GIL while baking and rendering. `antialias`, when given, replaces the scene's
     /// `render.antialias` (as the file gives it: "none", "auto" or n; a SceneError naming
-    /// `antialias` otherwise).
-    #[pyo3(signature = (scene, width, height, aovs, antialias=None))]
+    /// `antialias` otherwise). A file mesh's `triangles` (positions, normals, texture-space UVs,
+    /// faces) come from the Python package, which reads the file; they are read when the
+    /// surface is first uploaded.
+    #[pyo3(signature = (scene, width, height, aovs, antialias=None, triangles=None))]
     fn render_scene<'py>(
         &self,
         py: Python<'py>,
@@ -216,15 +235,42 @@ impl Renderer {
         height: u32,
         aovs: Vec<String>,
         antialias: Option<Bound<'py, PyAny>>,
+        triangles: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let aov_set = parse_aovs(&aovs)?;
         let mut view = scene.view.clone();
         if let Some(value) = antialias {
             Arc::make_mut(&mut view).render.antialias = antialias_mode(py, &value, "antialias")?;
         }
-        let surface = scene.plane_surface(py, "render")?;
+        let surface = scene.native_surface();
+        let mesh = surface.mesh();
+        let plane = matches!(mesh, Mesh::Plane { .. });
+        if !plane && view.render.antialias != Antialias::None {
+            return Err(errors::scene_error(
+                py,
+                "render.antialias: only \"none\" renders on meshes other than the plane in this \
+                 version (antialiasing is written for the plane)",
+            ));
+        }
         let baked = surface.bake(py)?;
-        let gpu_surface = self.gpu_surface(py, surface.key(), &baked)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &baked, || {
+            if plane {
+                return Ok(None);
+            }
+            match (builtin_triangles(mesh), &triangles) {
+                (Some(t), _) => Ok(Some(t)),
+                (None, Some(arrays)) => {
+                    // Taken apart only here, on the surface's first upload: a re-render
+                    // converts nothing.
+                    let (p, n, uv, f): MeshArrays<'_> = arrays.extract()?;
+                    triangles_from(&p, &n, &uv, &f).map(Some)
+                }
+                (None, None) => Err(errors::scene_error(
+                    py,
+                    "mesh: a file mesh renders with its triangles (the Python package reads them)",
+                )),
+            }
+        })?;
         self.frame(py, &gpu_surface, &view, width, height, aov_set)
     }
 
@@ -240,7 +286,7 @@ impl Renderer {
     ) -> PyResult<Vec<f64>> {
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
-        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked)?;
+        let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked, || Ok(None))?;
         let ctx = self.ctx.clone();
         let aovs = Aovs {
             color: true,

@@ -30,6 +30,9 @@ pub struct TangentFrames {
     pub tangents: Vec<[f64; 4]>,
     /// World length of one texture unit of height: the mean of |∂P/∂u| and |∂P/∂v| here.
     pub height_scale: Vec<f64>,
+    /// World lengths of one texture unit along u and along v here: |∂P/∂u| and |∂P/∂v|
+    /// (MikkTSpace's magnitudes), which turn a world direction into texture space.
+    pub uv_lengths: Vec<[f64; 2]>,
     /// Vertex indices, three a triangle (wound as the input's).
     pub indices: Vec<[u32; 3]>,
 }
@@ -82,28 +85,30 @@ pub fn tangent_frames(mesh: &Triangles) -> TangentFrames {
     let _ = generate_tangents(&mut corners);
     let mut out = TangentFrames::default();
     // (input vertex, the frame's bits) → output vertex: corners with the same frame share it.
-    let mut seen: HashMap<(u32, [u32; 4], u32), u32> = HashMap::new();
+    let mut seen: HashMap<(u32, [u32; 4], [u32; 2]), u32> = HashMap::new();
     for (face, tri) in mesh.indices.iter().enumerate() {
         let mut new = [0u32; 3];
         for (k, &v) in tri.iter().enumerate() {
             let n = mesh.normals[v as usize];
-            let (t, scale) = match corners.out[face * 3 + k] {
+            let (t, lengths) = match corners.out[face * 3 + k] {
                 Some(ts) => (
                     ts.tangent_encoded(),
-                    (ts.tangent_magnitude() + ts.bi_tangent_magnitude()) / 2.0,
+                    [ts.tangent_magnitude(), ts.bi_tangent_magnitude()],
                 ),
                 None => {
                     let t = n.any_orthonormal_vector().as_vec3();
-                    ([t.x, t.y, t.z, 1.0], 1.0)
+                    ([t.x, t.y, t.z, 1.0], [1.0, 1.0])
                 }
             };
-            let key = (v, t.map(f32::to_bits), scale.to_bits());
+            let scale = (lengths[0] + lengths[1]) / 2.0;
+            let key = (v, t.map(f32::to_bits), lengths.map(f32::to_bits));
             new[k] = *seen.entry(key).or_insert_with(|| {
                 out.positions.push(mesh.positions[v as usize]);
                 out.normals.push(n);
                 out.uvs.push(mesh.uvs[v as usize]);
                 out.tangents.push(t.map(f64::from));
                 out.height_scale.push(f64::from(scale));
+                out.uv_lengths.push(lengths.map(f64::from));
                 (out.positions.len() - 1) as u32
             });
         }
@@ -154,6 +159,7 @@ mod tests {
                     );
                     assert_eq!(t[3], 1.0, "{mesh:?}: (T, B, N) is right-handed");
                     assert!((f.height_scale[i] - 1.0).abs() < 1e-6);
+                    assert!(f.uv_lengths[i].iter().all(|l| (l - 1.0).abs() < 1e-6));
                 }
             }
         }

@@ -21,6 +21,53 @@ fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
     return vec4<f32>(srgb_encode(s.color), 1.0);
 }
 
+// How texture space sits in the world where a ray enters it (the paper's §3 local-planarity
+// assumption): texture point x lies at `world` + M (x − `tex`), M = [T·lu, B·lv, N·s] from the
+// unit frame (t, b, n) and `scale` = (lu, lv, s): the world lengths of a texture unit along u,
+// along v and of height. On the plane M is the identity, and `identity` skips every transform,
+// so that the plane's arithmetic, and its images, are what they were bit for bit.
+struct Local {
+    identity: bool,
+    world: vec3<f32>,
+    tex: vec3<f32>,
+    t: vec3<f32>,
+    b: vec3<f32>,
+    n: vec3<f32>,
+    scale: vec3<f32>,
+};
+
+// Texture space on the plane: the world itself.
+fn plane_local() -> Local {
+    let z = vec3<f32>(0.0);
+    return Local(true, z, z, z, z, z, vec3<f32>(1.0));
+}
+
+// A world direction in texture space (M⁻¹ w; not unit).
+fn texture_direction(l: Local, w: vec3<f32>) -> vec3<f32> {
+    if (l.identity) {
+        return w;
+    }
+    return vec3<f32>(dot(w, l.t), dot(w, l.b), dot(w, l.n)) / l.scale;
+}
+
+// The world point of texture point x.
+fn world_point(l: Local, x: vec3<f32>) -> vec3<f32> {
+    if (l.identity) {
+        return x;
+    }
+    let d = (x - l.tex) * l.scale;
+    return l.world + l.t * d.x + l.b * d.y + l.n * d.z;
+}
+
+// A texture-space normal in the world (M⁻ᵀ n, normalised).
+fn world_normal(l: Local, n: vec3<f32>) -> vec3<f32> {
+    if (l.identity) {
+        return n;
+    }
+    let m = n / l.scale;
+    return normalize(l.t * m.x + l.b * m.y + l.n * m.z);
+}
+
 // The whole tracer for the ray through `pos` (pixel units) of the pixel whose AOVs sit at
 // `index`: its linear colour, and with `aovs` its AOVs written.
 fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
@@ -49,11 +96,23 @@ fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
     if (r.d.z < 0.0) {
         t_end = (h.h_min - r.o.z) / r.d.z + 2.0 * past_floor(h, r);
     }
+    return shade_ray(h, eye_ray.d, r, t0, 1.0, t_end, plane_local(), index, aovs);
+}
+
+// The whole tracer for the texture-space ray `r` (unit direction), which the eye's ray (unit
+// world direction `view`) reaches at world distance `t0`; `world_per_texture` turns a length
+// along `r` into one along the eye's ray. The primary hit is looked for up to `t_end`; `local`
+// places texture space in the world, for the lights and the normal. Its linear colour, and
+// with `aovs` its AOVs written at `index`.
+fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32, t_end: f32,
+             local: Local, index: u32, aovs: bool) -> Sample {
+    let miss = Sample(false, vec3<f32>(0.0));
     // Ray 0 is the primary ray; ray i + 1 the shadow ray towards light i (§4.2). One call
     // site of `trace`, so that the shader compiler inlines the tracer once, not once per ray
     // kind: on a CPU rasteriser (lavapipe) the cost follows the code's size.
     var surface = no_hit();
     var x = vec3<f32>(0.0);
+    var n_world = vec3<f32>(0.0);
     var m = Material(vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
     var color = vec3<f32>(0.0);
     var ray = r;
@@ -64,19 +123,28 @@ fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
         var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
         var traced = true;
         if (ray_index > 0u) {
-            ls = light_sample(ray_index - 1u, x);
-            if (dot(surface.normal, ls.l) <= 0.0) {
+            ls = light_sample(ray_index - 1u, world_point(local, x));
+            // The light's direction and distance in texture space.
+            var l = ls.l;
+            var dist = ls.dist;
+            if (!local.identity) {
+                let d = texture_direction(local, ls.l);
+                let k = length(d);
+                l = d / k;
+                dist = select(ls.dist * k, INF, ls.dist >= INF);
+            }
+            if (dot(surface.normal, l) <= 0.0) {
                 continue;
             }
             // Leave the surface by a hair along its normal, so the shadow ray starts in air;
             // it runs until it leaves the feature slab upwards (or reaches the light), and
             // downwards it meets solid at the latest at h_min.
             let offset = 10.0 * h.epsilon;
-            ray = Ray(x + surface.normal * offset, ls.l);
+            ray = Ray(x + surface.normal * offset, l);
             t_start = 0.0;
-            t_stop = ls.dist;
-            if (ls.l.z > 0.0) {
-                t_stop = min(t_stop, (h.h_max - ray.o.z) / ls.l.z + offset);
+            t_stop = dist;
+            if (l.z > 0.0) {
+                t_stop = min(t_stop, (h.h_max - ray.o.z) / l.z + offset);
             }
             // A shadow ray that starts at or above the slab's top has nothing to cross (a hit
             // on the base of a surface with nothing above it, the commonest hit of all): it is
@@ -93,17 +161,18 @@ fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
             }
             surface = hit;
             x = ray_at(r, hit.t);
+            n_world = world_normal(local, hit.normal);
             m = load_material(h, hit.material);
             color = frame.ambient.xyz * m.diffuse;
         } else if (!hit.found) {
-            color += light_term(m, surface.normal, -r.d, ls, frame.lights[ray_index - 1u].radiance.xyz);
+            color += light_term(m, n_world, -view, ls, frame.lights[ray_index - 1u].radiance.xyz);
         }
     }
     let hit = surface;
 
     // Depth from the eye (or the image plane), as docs/semantics.md defines it.
     if (aovs) {
-        write_aovs(index, x, hit.normal, t0 + hit.t, hit.material);
+        write_aovs(index, x, n_world, t0 + hit.t * world_per_texture, hit.material);
     }
     return Sample(true, color);
 }

@@ -1,0 +1,184 @@
+"""Features rendered on meshes (issue 10 item 3): the mesh's shell rasterised, each fragment
+tracing texture space in its tangent frame.
+
+A box's faces are flat, so there the local-planarity assumption is exact and every face must show
+what the plane shows: each ground-truth plane scene is moved onto one face of a unit box (its
+features shifted to that face's place in the box's UV layout, its camera and lights carried by
+the face's rigid map from texture space to the world), rendered on the box, and compared with
+the ground-truth tracer's image of the plane scene, AOV by AOV with the plane tests' tolerances
+(agreement.py). The face's map comes from the box's triangles (``_native.mesh_triangles``), not
+from the renderer's tangent frames.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import pytest
+import trimesh
+
+import groovers
+import groundtruth
+import scenes
+from agreement import COLOR_TOL, NORMAL_TOL, POSITION_TOL
+from groovers import SceneError, _native
+
+pytestmark = pytest.mark.gpu
+
+AOVS = ("color", "position", "normal", "material", "depth")
+BOX = {"type": "box", "size": [1.0, 1.0, 1.0]}
+#: Faces of the unit box in its UV layout (docs/scene-format.md "Mesh"): +x, +y, −x, −y, top,
+#: bottom, each 1 × 1 from u = k.
+FACES = 6
+#: Compared hits lie this far inside their face (texture units): a ray that reaches the surface
+#: nearer the face's edge may have crossed it within the slab, where the box bends away and
+#: the plane goes on.
+EDGE_MARGIN = 0.1
+#: Depth agrees within this (world units; the plane tests' position tolerance).
+DEPTH_TOL = 1e-3
+
+
+def _face_map(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """(origin, R) of face k: texture point (u, v, h) of the face lies at origin + R @ (u − k,
+    v, h), from the face's triangles."""
+    t = _native.mesh_triangles(BOX)
+    uv, p, n = t["uvs"], t["positions"], t["normals"]
+    # The face's triangles are those whose UV centroid lies in its rectangle.
+    centroid_u = uv[t["faces"], 0].mean(axis=1)
+    mine = np.zeros(len(uv), bool)
+    mine[t["faces"][(centroid_u > k) & (centroid_u < k + 1)].ravel()] = True
+    normal = n[mine][0]
+    assert np.abs(n[mine] - normal).max() < 1e-12, "a face is flat"
+    # World = origin + du·T + dv·B: least squares over the face's four corners (exact).
+    a = np.column_stack([uv[mine, 0] - k, uv[mine, 1], np.ones(mine.sum())])
+    coef, *_ = np.linalg.lstsq(a, p[mine], rcond=None)
+    tangent, bitangent, origin = coef
+    r = np.column_stack([tangent, bitangent, normal])
+    np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-12)
+    return origin, r
+
+
+def _on_face(plane_scene: dict[str, Any], k: int) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(the plane scene with its features shifted to face k's place in the box's UV layout, the
+    same scene on the box, its camera and lights carried onto face k)."""
+    origin, r = _face_map(k)
+    shift = np.array([k, 0.0, 0.0])
+    point = lambda x: list(map(float, origin + r @ (np.asarray(x, float))))  # noqa: E731
+    direction = lambda d: list(map(float, r @ np.asarray(d, float)))  # noqa: E731
+
+    plane = copy.deepcopy(plane_scene)
+    plane["mesh"] = {"type": "plane", "size": [float(FACES), 1.0]}
+    for path in plane["surface"]["paths"]:
+        path["points"] = [[x + k, y] for x, y in path["points"]]
+    cam = plane["camera"]
+    for key in ("eye", "target"):
+        cam[key] = list(map(float, np.asarray(cam[key], float) + shift))
+    for light in plane.get("lights", []):
+        if light["type"] == "point":
+            light["position"] = list(map(float, np.asarray(light["position"], float) + shift))
+
+    box = copy.deepcopy(plane)
+    box["mesh"] = copy.deepcopy(BOX)
+    bcam = box["camera"]
+    bcam["eye"] = point(np.asarray(cam["eye"]) - shift)
+    bcam["target"] = point(np.asarray(cam["target"]) - shift)
+    bcam["up"] = direction(cam["up"])
+    for light, source in zip(box.get("lights", []), plane.get("lights", [])):
+        if light["type"] == "point":
+            light["position"] = point(np.asarray(source["position"]) - shift)
+        else:
+            light["to_light"] = direction(source["to_light"])
+    return plane, box
+
+
+#: (face, ground-truth scene): every scene on every face.
+CASES = [(k, name) for k in range(FACES) for name in sorted(scenes.ALL)]
+#: Feature pixels a case must compare at least (the grazing dovetail's view shows ~60 away from
+#: the face's edges).
+MIN_FEATURE_PIXELS = 50
+
+
+@pytest.mark.parametrize(("face", "name"), CASES)
+def test_every_box_face_shows_what_the_plane_shows(face: int, name: str) -> None:
+    plane, box = _on_face(scenes.ALL[name](), face)
+    width, height = 160, 120
+    truth = groundtruth.trace(plane, width, height)
+    frame = groovers.render(box, width, height, aovs=AOVS)
+    _, r = _face_map(face)
+
+    u, v = truth["position"][..., 0] - face, truth["position"][..., 1]
+    inside = (u > EDGE_MARGIN) & (u < 1 - EDGE_MARGIN) & (v > EDGE_MARGIN) & (v < 1 - EDGE_MARGIN)
+    keep = ~groundtruth.discontinuity_mask(truth, radius=1) & (truth["material"] >= 0) & inside
+    n = int(keep.sum())
+    assert n > 0.1 * width * height, f"face {face} must fill a tenth of the image ({n} pixels)"
+    features = keep & (truth["surface_id"] != 0)
+    assert features.sum() >= MIN_FEATURE_PIXELS, "the features must be seen"
+
+    hit = frame.material >= 0
+    dpos = np.abs(frame.position[..., :3] - truth["position"][..., :3]).max(axis=-1)
+    world_normal = truth["normal"][..., :3] @ r.T
+    dnrm = np.abs(frame.normal[..., :3] - world_normal).max(axis=-1)
+    dcol = np.abs(frame.color.astype(int) - truth["color"].astype(int)).max(axis=-1)
+    with np.errstate(invalid="ignore"):  # misses are infinitely far in both
+        ddep = np.abs(frame.depth - truth["depth"])
+    checks = {
+        "position": hit & (dpos <= POSITION_TOL),
+        "material": frame.material == truth["material"],
+        "normal": hit & (dnrm <= NORMAL_TOL),
+        "color": dcol <= COLOR_TOL,
+        "depth": hit & (ddep <= DEPTH_TOL),
+    }
+    for aov, ok in checks.items():
+        share = float((ok & keep).sum()) / n
+        feature_share = float((ok & features).sum()) / max(int(features.sum()), 1)
+        assert share >= 0.99 and feature_share >= 0.99, (
+            f"{name} on box face {face}: {aov} agrees in {share:.4f} of {n} pixels, "
+            f"{feature_share:.4f} of the feature pixels"
+        )
+
+
+def test_meshes_render_point_sampled_only() -> None:
+    """Antialiasing is written for the plane: a mesh asked for it says so, naming the field."""
+    scene = scenes.oblique_crossing()
+    scene["mesh"] = {"type": "sphere"}
+    scene["render"]["antialias"] = "auto"
+    with pytest.raises(SceneError, match=r"^render\.antialias: only \"none\" renders on meshes other than the plane"):
+        groovers.render(scene, 8, 8)
+    scene["render"]["antialias"] = "none"
+    frame = groovers.render(scene, 8, 8, antialias="none")
+    assert frame.color.shape == (8, 8, 4)
+
+
+def test_a_trimesh_renders_as_the_built_in_it_copies(tmp_path: Any) -> None:
+    """The built-in sphere's triangles as a trimesh.Trimesh (and saved to a GLB file) render
+    exactly as the built-in sphere: the package hands the renderer a file mesh's triangles."""
+    scene = scenes.oblique_crossing()
+    scene["mesh"] = {"type": "sphere", "radius": 0.5, "segments": [32, 16]}
+    scene["camera"] = {"eye": [1.2, -1.6, 1.0], "target": [0, 0, 0], "up": [0, 0, 1],
+                       "projection": "perspective", "fov_y_deg": 35.0}
+    built_in = groovers.render(scene, 64, 48, aovs=("color", "position"))
+    t = _native.mesh_triangles(scene["mesh"])
+    extent = np.array([np.pi, 0.5 * np.pi])
+    mesh = trimesh.Trimesh(t["positions"], t["faces"], vertex_normals=t["normals"], process=False,
+                           visual=trimesh.visual.TextureVisuals(uv=t["uvs"] / extent))
+    base = groovers.Scene.from_dict(scene)
+    in_memory = groovers.Scene(base.camera, base.surface, lights=base.lights, ambient=base.ambient,
+                               background=base.background,
+                               mesh=groovers.TriangleMesh(mesh, tuple(extent)))
+    glb = tmp_path / "sphere.glb"
+    mesh.export(glb)
+    from_file = copy.deepcopy(scene)
+    from_file["mesh"] = {"type": "file", "path": str(glb), "uv_scale": list(extent)}
+    assert (built_in.position[..., 3] > 0).mean() > 0.3
+    same = groovers.render(in_memory, 64, 48, aovs=("color", "position"))
+    np.testing.assert_array_equal(same.color, built_in.color)
+    np.testing.assert_array_equal(same.position, built_in.position)
+    # The file keeps float32 positions, normals and UVs: the same picture within that rounding.
+    read = groovers.render(from_file, 64, 48, aovs=("color", "position"))
+    hit = (read.position[..., 3] > 0) & (built_in.position[..., 3] > 0)
+    assert (hit == (built_in.position[..., 3] > 0)).mean() > 0.99
+    assert np.abs(read.position[hit] - built_in.position[hit]).max() < 1e-4
+    off = np.abs(read.color.astype(int) - built_in.color.astype(int)).max(axis=-1) > 8
+    assert off.mean() < 0.01
