@@ -182,3 +182,118 @@ def test_a_trimesh_renders_as_the_built_in_it_copies(tmp_path: Any) -> None:
     assert np.abs(read.position[hit] - built_in.position[hit]).max() < 1e-4
     off = np.abs(read.color.astype(int) - built_in.color.astype(int)).max(axis=-1) > 8
     assert off.mean() < 0.01
+
+
+# -- curved meshes against real geometry (mesh_truth.py) -------------------------------------
+
+#: The curved meshes' radius and the features' slab: 0.03 above the base to 0.03 below.
+RADIUS = 0.5
+SLAB = 0.06
+#: Pixels whose ray meets the surface within this angle's cosine of its normal are compared.
+COS_MIN = 0.8
+
+
+def _curved(kind: str, eye: list[float]) -> dict[str, Any]:
+    """Rings, flutes and a raised band on a cylinder or sphere of RADIUS; the ring crosses the
+    UV seam (u = 0, the +x side)."""
+    u = 2 * np.pi * RADIUS
+    v = np.pi * RADIUS if kind == "sphere" else 1.2
+    mesh = ({"type": "sphere", "radius": RADIUS, "segments": [64, 32]} if kind == "sphere"
+            else {"type": "cylinder", "radius": RADIUS, "height": 1.2, "segments": [64, 1]})
+    paths = [{"points": [[0.0, v / 2], [u, v / 2]], "profile": "v", "material": "groove"},
+             {"points": [[0.05, v / 4], [u - 0.05, v / 4 + 0.05]], "profile": "band",
+              "material": "ridge"}]
+    paths += [{"points": [[x, 0.1 * v], [x, 0.9 * v]], "profile": "v", "material": "groove"}
+              for x in np.arange(0.15, u, 0.35)]
+    scene = scenes.oblique_crossing()
+    scene["mesh"] = mesh
+    scene["camera"] = {"eye": eye, "target": [0, 0, 0], "up": [0, 0, 1],
+                       "projection": "perspective", "fov_y_deg": 40.0}
+    scene["surface"]["profiles"] = {
+        "v": {"points": [[-0.03, 0], [0, -0.03], [0.03, 0]]},
+        "band": {"points": [[-0.04, 0], [-0.02, 0.03], [0.02, 0.03], [0.04, 0]]},
+    }
+    scene["surface"]["paths"] = [{**p, "points": [list(map(float, q)) for q in p["points"]]}
+                                 for p in paths]
+    return scene
+
+
+def _planarity_bound(segments: int) -> float:
+    """How far (texture units) a tangent-plane trace may land from the real surface's hit at
+    COS_MIN: the real surface curves away from the tangent plane by L² / 2R over the L = SLAB /
+    COS_MIN a ray runs in the slab, and a facet's chord lies R(1 − cos(π/n)) inside the circle."""
+    run = SLAB / COS_MIN
+    return run * run / (2 * RADIUS) + RADIUS * (1 - np.cos(np.pi / segments))
+
+
+def _compare_curved(scene: dict[str, Any], width: int, height: int
+                    ) -> tuple[dict[str, np.ndarray], Any, np.ndarray]:
+    import mesh_truth
+
+    truth = mesh_truth.trace(scene, width, height, step=1e-3)
+    frame = groovers.render(scene, width, height, aovs=("color", "position"))
+    d = np.abs(frame.position[..., :3] - truth["position"][..., :3])
+    period = 2 * np.pi * RADIUS
+    d[..., 0] = np.minimum(d[..., 0], period - d[..., 0])  # u wraps at the seam
+    return truth, frame, d.max(axis=-1)
+
+
+@pytest.mark.parametrize("kind", ["cylinder", "sphere"])
+def test_curved_meshes_land_near_the_real_surface(kind: str) -> None:
+    """Away from silhouettes, hits lie within the local-planarity bound of the real geometry's."""
+    scene = _curved(kind, [2.0, -0.6, 0.5])
+    truth, frame, d = _compare_curved(scene, 96, 72)
+    hit = frame.position[..., 3] > 0
+    compared = truth["hit"] & ~truth["cap"] & (truth["cos"] >= COS_MIN)
+    assert compared.sum() > 500
+    assert hit[compared].all(), "a pixel facing the camera must hit"
+    bound = _planarity_bound(64)
+    share = float((d[compared] <= bound).mean())
+    assert share >= 0.99, f"{kind}: {share:.4f} of {compared.sum()} pixels within {bound:.2e}"
+
+
+def test_a_groove_crosses_the_cylinders_seam() -> None:
+    """The ring groove goes on across u = 0 (the +x side): no wall, no crack where the texture
+    space's two ends meet. The camera looks straight at the seam."""
+    scene = _curved("cylinder", [2.0, 0.0, 0.1])
+    truth, frame, d = _compare_curved(scene, 96, 72)
+    hit = frame.position[..., 3] > 0
+    u = truth["position"][..., 0]
+    period = 2 * np.pi * RADIUS
+    near_seam = (truth["hit"] & ~truth["cap"] & (np.minimum(u, period - u) < 0.1)
+                 & (truth["cos"] >= COS_MIN))
+    in_ring = near_seam & (np.abs(truth["position"][..., 1] - 0.6) < 0.03)
+    assert in_ring.sum() >= 10, "the ring must be seen at the seam"
+    assert hit[near_seam].all()
+    bound = _planarity_bound(64)
+    assert (d[near_seam] <= bound).mean() >= 0.99
+    assert (d[in_ring] <= bound).all(), f"the ring at the seam: up to {d[in_ring].max():.2e} off"
+
+
+@pytest.mark.parametrize("kind", ["cylinder", "sphere"])
+def test_the_outline_follows_the_real_one(kind: str) -> None:
+    """Rays that leave the shell unmet are discarded (silhouettes, beyond the paper): the image's
+    outline lies within the shell's width of the real geometry's, nowhere else differs in
+    coverage, and protrusions stand out of the base outline."""
+    scene = _curved(kind, [2.0, -0.6, 0.5])
+    truth, frame, _ = _compare_curved(scene, 96, 72)
+    hit = frame.position[..., 3] > 0
+    real = truth["hit"]
+    # The shell (0.03 above the base) seen 2.1 units away at 40° over 72 rows: ~1.1 pixels.
+    pixel = 2 * np.linalg.norm([2.0, -0.6, 0.5]) * np.tan(np.radians(20)) / 72
+    reach = int(np.ceil(0.03 / pixel)) + 1
+    outline = np.zeros_like(real)
+    for dy in range(-reach, reach + 1):
+        for dx in range(-reach, reach + 1):
+            outline |= np.roll(np.roll(real, dy, 0), dx, 1) != real
+    differ = hit != real
+    assert not (differ & ~outline).any(), f"{kind}: coverage differs away from the outline"
+    # The raised band: pixels whose ray passes by the base mesh but meets the band.
+    import groundtruth as gt
+    import mesh_truth
+
+    o, dirs = gt._camera_rays(scene["camera"], 96, 72)
+    lo, _ = mesh_truth._bounds(scene["mesh"], o, dirs, RADIUS)
+    misses_base = ~np.isfinite(lo).reshape(72, 96)
+    assert (real & misses_base).sum() >= 5, "the real band stands out of the base outline"
+    assert (hit & misses_base).sum() >= 5, "the rendered band stands out of the base outline"

@@ -29,6 +29,8 @@ pub struct GpuMesh {
     index_count: u32,
     /// The corners of the shell's bounding box (the frame's depth range encloses them).
     corners: [DVec3; 8],
+    /// `mesh_wrap` of mesh_pass.wgsl: the band whose u wraps around the mesh.
+    wrap: wgpu::Buffer,
 }
 
 /// Per vertex, the shell's direction: one unit of offset along it moves each face meeting at
@@ -65,8 +67,15 @@ fn shell_directions(frames: &TangentFrames) -> Vec<DVec3> {
 }
 
 impl GpuMesh {
-    /// Uploads `frames` to the device of `ctx`, its shell pushed out by `h_top` height units.
-    pub fn upload(ctx: &GpuContext, frames: &TangentFrames, h_top: f64) -> Result<Self, GpuError> {
+    /// Uploads `frames` to the device of `ctx`, its shell pushed out by `h_top` height units;
+    /// `wrap` is the band of texture space whose u wraps around the mesh, (period, v_max)
+    /// (`groovers_core::scene::Mesh::uv_wrap`).
+    pub fn upload(
+        ctx: &GpuContext,
+        frames: &TangentFrames,
+        h_top: f64,
+        wrap: Option<(f64, f64)>,
+    ) -> Result<Self, GpuError> {
         if frames.indices.is_empty() {
             return Err(GpuError::Wgpu("the mesh has no triangles".into()));
         }
@@ -89,6 +98,7 @@ impl GpuMesh {
             data.extend(v3(push[i]));
         }
         let indices: Vec<u32> = frames.indices.iter().flatten().copied().collect();
+        let (period, v_max) = wrap.unwrap_or((0.0, 0.0));
         let buffer = |label, usage, bytes: &[u8]| {
             let b = ctx.device().create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -120,6 +130,11 @@ impl GpuMesh {
                 ),
                 index_count: indices.len() as u32,
                 corners,
+                wrap: buffer(
+                    "groovers mesh wrap",
+                    wgpu::BufferUsages::UNIFORM,
+                    bytemuck::cast_slice(&[period as f32, v_max as f32, 0.0, 0.0]),
+                ),
             })
         })
     }
@@ -155,6 +170,7 @@ impl MeshPipeline {
                     wgpu::TextureSampleType::Float { filterable: false },
                     wgpu::TextureViewDimension::D2,
                 ),
+                layout::uniform(2, fragment),
             ],
         });
         let attributes = wgpu::vertex_attr_array![
@@ -356,6 +372,10 @@ impl GpuContext {
                         wgpu::BindGroupEntry {
                             binding: 1,
                             resource: wgpu::BindingResource::TextureView(&t.exit_view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: mesh.wrap.as_entire_binding(),
                         },
                     ],
                 });

@@ -119,14 +119,16 @@ impl GpuSurface {
     }
 
     /// Uploads `baked` lying on the mesh of `frames` (its triangles and tangent frames) to the
-    /// device of `ctx`: its frames are drawn by the mesh passes (`crate::mesh`).
+    /// device of `ctx`: its frames are drawn by the mesh passes (`crate::mesh`). `wrap` is the
+    /// band of texture space whose u wraps around the mesh (`Mesh::uv_wrap`).
     pub fn upload_on_mesh(
         ctx: &GpuContext,
         baked: &BakedSurface,
         frames: &TangentFrames,
+        wrap: Option<(f64, f64)>,
     ) -> Result<Self, GpuError> {
         let mut surface = Self::upload(ctx, baked)?;
-        surface.mesh = Some(GpuMesh::upload(ctx, frames, surface.h_top)?);
+        surface.mesh = Some(GpuMesh::upload(ctx, frames, surface.h_top, wrap)?);
         Ok(surface)
     }
 }

@@ -76,7 +76,7 @@ impl Renderer {
         py: Python<'_>,
         id: u64,
         baked: &Arc<groovers_core::BakedSurface>,
-        triangles: impl FnOnce() -> PyResult<Option<Triangles>>,
+        triangles: impl FnOnce() -> PyResult<Option<(Triangles, Option<(f64, f64)>)>>,
     ) -> PyResult<Arc<GpuSurface>> {
         let poisoned = |py| errors::groovers_error(py, "renderer state poisoned");
         {
@@ -94,7 +94,9 @@ impl Renderer {
         let uploaded = py
             .detach(|| match &triangles {
                 None => GpuSurface::upload(&ctx, &baked),
-                Some(t) => GpuSurface::upload_on_mesh(&ctx, &baked, &tangent_frames(t)),
+                Some((t, wrap)) => {
+                    GpuSurface::upload_on_mesh(&ctx, &baked, &tangent_frames(t), *wrap)
+                }
             })
             .map_err(|e| errors::from_gpu(py, &e))?;
         let mut cache = self.surfaces.lock().map_err(|_| poisoned(py))?;
@@ -258,12 +260,12 @@ impl Renderer {
                 return Ok(None);
             }
             match (builtin_triangles(mesh), &triangles) {
-                (Some(t), _) => Ok(Some(t)),
+                (Some(t), _) => Ok(Some((t, mesh.uv_wrap()))),
                 (None, Some(arrays)) => {
                     // Taken apart only here, on the surface's first upload: a re-render
                     // converts nothing.
                     let (p, n, uv, f): MeshArrays<'_> = arrays.extract()?;
-                    triangles_from(&p, &n, &uv, &f).map(Some)
+                    Ok(Some((triangles_from(&p, &n, &uv, &f)?, None)))
                 }
                 (None, None) => Err(errors::scene_error(
                     py,

@@ -190,6 +190,19 @@ impl Mesh {
         }
     }
 
+    /// The band of texture space whose u wraps around the mesh, as (period, v_max): u ∈
+    /// [0, period) over v ∈ [0, v_max], where u = period is u = 0 again (the sides of a box and
+    /// a cylinder, the whole sphere). `None` for the plane and file meshes, whose UVs may wrap
+    /// in any way.
+    pub fn uv_wrap(&self) -> Option<(f64, f64)> {
+        match *self {
+            Mesh::Plane { .. } | Mesh::File { .. } => None,
+            Mesh::Box { size } => Some((2.0 * (size.x + size.y), size.z)),
+            Mesh::Sphere { radius, .. } => Some((2.0 * PI * radius, PI * radius)),
+            Mesh::Cylinder { radius, height, .. } => Some((2.0 * PI * radius, height)),
+        }
+    }
+
     /// The length scale of the surface: ε of docs/semantics.md is 1e-6 times this.
     pub fn scale(&self) -> f64 {
         let e = self.uv_extent();

@@ -38,12 +38,15 @@ fn past_floor(h: Header, r: Ray) -> f32 {
 }
 
 // The first point in [t_start, t_end] where the ray passes from air into solid (§4.1: cells
-// under the ray's 2D projection, in order; cells the ray passes above are skipped).
-fn trace(h: Header, r: Ray, t_start: f32, t_end: f32) -> Hit {
+// under the ray's 2D projection, in order; cells the ray passes above are skipped). With
+// `seam_u`, the grid's sides of constant u are a seam, not the surface's end: the caller
+// (trace_wrapping, pixel.wgsl) keeps [t_start, t_end] within them and goes on across, so they
+// bound the walk but are no walls.
+fn trace(h: Header, r: Ray, t_start: f32, t_end: f32, seam_u: bool) -> Hit {
     // The ray's parameter range over the grid's rectangle [0, extent] (slab test).
     var t_gin = t_start;
     var t_gout = t_end;
-    for (var axis = 0u; axis < 2u; axis++) {
+    for (var axis = select(0u, 1u, seam_u); axis < 2u; axis++) {
         if (r.d[axis] != 0.0) {
             let ta = (0.0 - r.o[axis]) / r.d[axis];
             let tb = (h.extent[axis] - r.o[axis]) / r.d[axis];

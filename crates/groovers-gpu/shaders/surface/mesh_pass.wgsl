@@ -12,6 +12,8 @@
 
 @group(1) @binding(0) var entry_depth: texture_depth_2d;
 @group(1) @binding(1) var exit_distance: texture_2d<f32>;
+// xy: the band whose u wraps around the mesh, (period, v_max) (Mesh::uv_wrap; 0: none).
+@group(1) @binding(2) var<uniform> mesh_wrap: vec4<f32>;
 
 // A shell fragment whose depth lies farther than this behind its pixel's nearest entry is not
 // that entry. Both passes compute the position alike (`@invariant`), so this is a guard only.
@@ -75,7 +77,8 @@ fn fs_mesh(v: ShellVertex) -> @location(0) vec4<f32> {
     let n = normalize(v.normal);
     let t = normalize(v.tangent.xyz - n * dot(n, v.tangent.xyz));
     let b = select(-1.0, 1.0, v.tangent.w >= 0.0) * cross(n, t);
-    let local = Local(false, v.world, vec3<f32>(v.uv, frame.proxy.z), t, b, n, v.scale);
+    let local = Local(false, v.world, vec3<f32>(v.uv, frame.proxy.z), t, b, n, v.scale,
+                      mesh_wrap.xy);
     let d = texture_direction(local, eye_ray.d);
     let k = length(d);
     let r = Ray(local.tex, d / k);

@@ -25,7 +25,8 @@ fn shade_pixel(centre: vec2<f32>, index: u32) -> vec4<f32> {
 // assumption): texture point x lies at `world` + M (x − `tex`), M = [T·lu, B·lv, N·s] from the
 // unit frame (t, b, n) and `scale` = (lu, lv, s): the world lengths of a texture unit along u,
 // along v and of height. On the plane M is the identity, and `identity` skips every transform,
-// so that the plane's arithmetic, and its images, are what they were bit for bit.
+// so that the plane's arithmetic, and its images, are what they were bit for bit. `wrap` is the
+// band whose u wraps around the mesh (see `trace_wrapping`).
 struct Local {
     identity: bool,
     world: vec3<f32>,
@@ -34,12 +35,13 @@ struct Local {
     b: vec3<f32>,
     n: vec3<f32>,
     scale: vec3<f32>,
+    wrap: vec2<f32>,
 };
 
-// Texture space on the plane: the world itself.
+// Texture space on the plane: the world itself, and nothing wraps.
 fn plane_local() -> Local {
     let z = vec3<f32>(0.0);
-    return Local(true, z, z, z, z, z, vec3<f32>(1.0));
+    return Local(true, z, z, z, z, z, vec3<f32>(1.0), vec2<f32>(0.0));
 }
 
 // A world direction in texture space (M⁻¹ w; not unit).
@@ -66,6 +68,60 @@ fn world_normal(l: Local, n: vec3<f32>) -> vec3<f32> {
     }
     let m = n / l.scale;
     return normalize(l.t * m.x + l.b * m.y + l.n * m.z);
+}
+
+// Whether texture point x lies in the band [−∞, ∞) × [0, wrap.y] whose u wraps with period
+// wrap.x (Mesh::uv_wrap; wrap.x = 0: nothing wraps).
+fn in_wrap_band(x: vec3<f32>, wrap: vec2<f32>) -> bool {
+    return wrap.x > 0.0 && x.y >= 0.0 && x.y <= wrap.y;
+}
+
+// Texture point x with its u brought into [0, wrap.x) where it lies in the band.
+fn wrapped(x: vec3<f32>, wrap: vec2<f32>) -> vec3<f32> {
+    if (!in_wrap_band(x, wrap)) {
+        return x;
+    }
+    return vec3<f32>(x.x - floor(x.x / wrap.x) * wrap.x, x.y, x.z);
+}
+
+// Most pieces `trace_wrapping` cuts a ray into: a ray within the slab crosses the seam rarely
+// more than once.
+const MAX_WRAP_PIECES: u32 = 4u;
+
+// `trace` where texture space wraps (a mesh's sides: Mesh::uv_wrap): the ray is traced a piece
+// at a time, each within one period in u, and taken back by a period where it crosses the seam,
+// so that a feature crossing the seam goes on across it instead of ending in the grid's edge.
+// With nothing to wrap (the plane) this is one call of `trace` with the same arguments. The
+// one call site of `trace` stays one (see shade_ray).
+fn trace_wrapping(h: Header, r: Ray, t_start: f32, t_end: f32, wrap: vec2<f32>) -> Hit {
+    var ray = r;
+    // Into the period [0, wrap.x) once, at the start; later pieces are moved by whole periods.
+    let start = ray_at(r, t_start);
+    let in_band = in_wrap_band(start, wrap);
+    if (in_band) {
+        ray.o.x -= floor(start.x / wrap.x) * wrap.x;
+    }
+    var a = t_start;
+    var hit = no_hit();
+    for (var piece = 0u; piece < MAX_WRAP_PIECES; piece++) {
+        var b = t_end;
+        var shift = 0.0;
+        if (in_band && ray.d.x != 0.0) {
+            let edge = select(0.0, wrap.x, ray.d.x > 0.0);
+            let t_edge = max((edge - ray.o.x) / ray.d.x, a);
+            if (t_edge < b) {
+                b = t_edge;
+                shift = select(wrap.x, -wrap.x, ray.d.x > 0.0);
+            }
+        }
+        hit = trace(h, ray, a, b, in_band);
+        if (hit.found || shift == 0.0) {
+            break;
+        }
+        ray.o.x += shift;
+        a = b;
+    }
+    return hit;
 }
 
 // The whole tracer for the ray through `pos` (pixel units) of the pixel whose AOVs sit at
@@ -153,7 +209,7 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
         }
         var hit = no_hit();
         if (traced) {
-            hit = trace(h, ray, t_start, t_stop);
+            hit = trace_wrapping(h, ray, t_start, t_stop, local.wrap);
         }
         if (ray_index == 0u) {
             if (!hit.found) {
@@ -172,7 +228,8 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
 
     // Depth from the eye (or the image plane), as docs/semantics.md defines it.
     if (aovs) {
-        write_aovs(index, x, n_world, t0 + hit.t * world_per_texture, hit.material);
+        write_aovs(index, wrapped(x, local.wrap), n_world, t0 + hit.t * world_per_texture,
+                   hit.material);
     }
     return Sample(true, color);
 }
