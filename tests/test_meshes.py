@@ -181,7 +181,7 @@ def test_a_trimesh_is_taken_as_it_is() -> None:
         Scene(base.camera, base.surface, mesh=trimesh.creation.box())
 
 
-def test_exporting_other_meshes_says_it_is_not_drawn_yet(tmp_path: Path) -> None:
+def test_exporting_other_meshes_says_only_planes_export(tmp_path: Path) -> None:
     """The engine export's shader draws a plane: a sphere's export refuses, and writes nothing."""
     scene = Scene.from_dict(_scene_dict({"type": "sphere"}))
     with pytest.raises(SceneError, match=r"^mesh\.type: only plane meshes export"):

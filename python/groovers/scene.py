@@ -1387,9 +1387,10 @@ class Scene:
     background : (r, g, b, a), default (0, 0, 0, 1)
         Linear RGB and alpha where a ray misses the mesh.
     mesh : Plane, Box, Sphere, Cylinder, FileMesh, TriangleMesh or trimesh.Trimesh, default Plane()
-        The base surface; a ``trimesh.Trimesh`` (with UVs) is wrapped in a TriangleMesh. Only
-        planes render in this version; the others are validated (a FileMesh's file is read
-        when the scene is made).
+        The base surface; a ``trimesh.Trimesh`` (with UVs) is wrapped in a TriangleMesh (a
+        FileMesh's file is read when the scene is made). Meshes other than the plane render
+        point-sampled only in this version, and export takes planes only
+        (docs/semantics.md, "Meshes").
     render : RenderSettings, default RenderSettings()
 
     Raises

@@ -166,18 +166,18 @@ impl Scene {
         self.surface.get()
     }
 
-    /// The scene's surface, where it lies on a plane: the mesh renderer (issue 10) is not
-    /// written yet, so `work` ("render", "export") refuses other meshes with a SceneError
-    /// naming `mesh.type` rather than draw a plane where the scene asks for a sphere.
+    /// The scene's surface, where it lies on a plane: `work` ("export") is written for the
+    /// plane only (the exported shader draws the plane's proxy), so it refuses other meshes
+    /// with a SceneError naming `mesh.type` rather than draw a plane where the scene asks for
+    /// a sphere.
     pub(crate) fn plane_surface(&self, py: Python<'_>, work: &str) -> PyResult<&Surface> {
         let surface = self.native_surface();
         if !matches!(surface.mesh(), groovers_core::scene::Mesh::Plane { .. }) {
             return Err(errors::scene_error(
                 py,
                 format!(
-                    "mesh.type: only plane meshes {work} in this version (box, sphere, cylinder \
-                     and file meshes are validated, and their triangles and tangent frames are \
-                     made, but not drawn yet)"
+                    "mesh.type: only plane meshes {work} in this version (the exported shader \
+                     draws a plane; render draws every mesh)"
                 ),
             ));
         }

@@ -70,17 +70,16 @@ fn world_normal(l: Local, n: vec3<f32>) -> vec3<f32> {
     return normalize(l.t * m.x + l.b * m.y + l.n * m.z);
 }
 
-// Whether texture point x lies in the band [−∞, ∞) × [0, wrap.y] whose u wraps with period
-// wrap.x (Mesh::uv_wrap; wrap.x = 0: nothing wraps).
+// Whether texture point x lies in the band [0, wrap.x] × [0, wrap.y] whose u wraps with period
+// wrap.x (Mesh::uv_wrap; wrap.x = 0: nothing wraps). Asked of a ray's start: beyond it in u lie
+// other parts of the layout (a box's top, a cylinder's caps).
 fn in_wrap_band(x: vec3<f32>, wrap: vec2<f32>) -> bool {
-    return wrap.x > 0.0 && x.y >= 0.0 && x.y <= wrap.y;
+    return wrap.x > 0.0 && x.x >= 0.0 && x.x <= wrap.x && x.y >= 0.0 && x.y <= wrap.y;
 }
 
-// Texture point x with its u brought into [0, wrap.x) where it lies in the band.
+// Texture point x, reached by a ray that started in the wrapping band, with its u brought back
+// into [0, wrap.x).
 fn wrapped(x: vec3<f32>, wrap: vec2<f32>) -> vec3<f32> {
-    if (!in_wrap_band(x, wrap)) {
-        return x;
-    }
     return vec3<f32>(x.x - floor(x.x / wrap.x) * wrap.x, x.y, x.z);
 }
 
@@ -96,11 +95,7 @@ const MAX_WRAP_PIECES: u32 = 4u;
 fn trace_wrapping(h: Header, r: Ray, t_start: f32, t_end: f32, wrap: vec2<f32>) -> Hit {
     var ray = r;
     // Into the period [0, wrap.x) once, at the start; later pieces are moved by whole periods.
-    let start = ray_at(r, t_start);
-    let in_band = in_wrap_band(start, wrap);
-    if (in_band) {
-        ray.o.x -= floor(start.x / wrap.x) * wrap.x;
-    }
+    let in_band = in_wrap_band(ray_at(r, t_start), wrap);
     var a = t_start;
     var hit = no_hit();
     for (var piece = 0u; piece < MAX_WRAP_PIECES; piece++) {
@@ -168,6 +163,7 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
     // kind: on a CPU rasteriser (lavapipe) the cost follows the code's size.
     var surface = no_hit();
     var x = vec3<f32>(0.0);
+    var x_tex = vec3<f32>(0.0);
     var n_world = vec3<f32>(0.0);
     var m = Material(vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
     var color = vec3<f32>(0.0);
@@ -196,7 +192,7 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
             // it runs until it leaves the feature slab upwards (or reaches the light), and
             // downwards it meets solid at the latest at h_min.
             let offset = 10.0 * h.epsilon;
-            ray = Ray(x + surface.normal * offset, l);
+            ray = Ray(x_tex + surface.normal * offset, l);
             t_start = 0.0;
             t_stop = dist;
             if (l.z > 0.0) {
@@ -217,6 +213,12 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
             }
             surface = hit;
             x = ray_at(r, hit.t);
+            // In the wrapping band the hit may lie a period off (beyond the seam): its texture
+            // point is brought back; the world point stays where the ray went.
+            x_tex = x;
+            if (in_wrap_band(r.o, local.wrap)) {
+                x_tex = wrapped(x, local.wrap);
+            }
             n_world = world_normal(local, hit.normal);
             m = load_material(h, hit.material);
             color = frame.ambient.xyz * m.diffuse;
@@ -228,8 +230,7 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
 
     // Depth from the eye (or the image plane), as docs/semantics.md defines it.
     if (aovs) {
-        write_aovs(index, wrapped(x, local.wrap), n_world, t0 + hit.t * world_per_texture,
-                   hit.material);
+        write_aovs(index, x_tex, n_world, t0 + hit.t * world_per_texture, hit.material);
     }
     return Sample(true, color);
 }
