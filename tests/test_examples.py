@@ -35,6 +35,16 @@ def test_fig7_scenes_are_those_make_fig7_writes() -> None:
             f"examples/fig7/{name}.json is stale: run python examples/fig7/make_fig7.py")
 
 
+def test_mesh_scenes_are_those_make_meshes_writes() -> None:
+    made = runpy.run_path(str(ROOT / "examples" / "meshes" / "make_meshes.py"), run_name="example")
+    folder = ROOT / "examples" / "meshes"
+    assert sorted(made["SCENES"]) == sorted(p.stem for p in EXAMPLES if p.parent == folder)
+    for name, make in made["SCENES"].items():
+        stored = json.loads((folder / f"{name}.json").read_text())
+        assert stored == json.loads(json.dumps(make())), (
+            f"examples/meshes/{name}.json is stale: run python examples/meshes/make_meshes.py")
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize("path", EXAMPLES, ids=_id)
 def test_example_renders(path: Path) -> None:

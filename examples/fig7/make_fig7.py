@@ -10,8 +10,9 @@ Path-Based Surface Detail"), panel by panel, as scene files (docs/scene-format.m
 | grooves.json | bottom middle | a pattern of grooves: crossings, T-junctions, corners and free ends |
 | scratches.json | bottom right | many scratches with a multi-facet profile (burrs above the surface), on a metal plane |
 
-The paper puts the scratches on a sphere; groovers only has the plane so far (issue 10, mesh
-support), so they are on a plane here. The cracks and scratches are random but seeded, so the
+The paper puts the scratches on a sphere; here they are on a plane, beside the other panels'
+planes, and examples/meshes/scratched-sphere.json puts them on a sphere as the paper does. The
+cracks and scratches are random but seeded, so the
 files are the same on every run. Run from the repository root to write the scene files again:
 
     python examples/fig7/make_fig7.py

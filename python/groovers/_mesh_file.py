@@ -8,6 +8,7 @@ from here: one generator, in Rust.
 
 from __future__ import annotations
 
+import logging
 import os
 from collections.abc import Sequence
 from typing import Any, NamedTuple
@@ -62,13 +63,38 @@ def from_trimesh(mesh: Any, uv_scale: Sequence[float], field: str, name: str = "
         raise SceneError(f"{field}: {what}the mesh has no triangles")
     if faces.min() < 0 or faces.max() >= len(positions):
         raise SceneError(f"{field}: {what}a face refers to a vertex the mesh does not have")
-    # trimesh computes normals from the faces where the file gives none.
-    normals = np.array(mesh.vertex_normals, dtype=np.float64)
+    normals = _vertex_normals(mesh)
     for what_array, array in (("positions", positions), ("normals", normals), ("UVs", uv)):
         if not np.isfinite(array).all():
             raise SceneError(f"{field}: {what}the mesh's {what_array} are not all finite")
     scale = np.asarray(uv_scale, dtype=np.float64)
     return Loaded(positions, normals, uv * scale, faces.astype(np.uint32))
+
+
+def _placed(part: Loaded, transform: npt.NDArray[np.float64]) -> Loaded:
+    """`part` moved by the 4 x 4 `transform`: positions by it, normals by its linear part's
+    inverse transpose (renormalised), the winding reversed where it mirrors. The part's own
+    normals are kept: trimesh's scene dump would drop the file's and recompute them."""
+    if np.array_equal(transform, np.eye(4)):
+        return part
+    linear = transform[:3, :3]
+    positions = part.positions @ linear.T + transform[:3, 3]
+    normals = part.normals @ np.linalg.inv(linear)
+    normals /= np.maximum(np.linalg.norm(normals, axis=1), 1e-300)[:, None]
+    faces = part.faces if np.linalg.det(linear) > 0 else part.faces[:, ::-1].copy()
+    return Loaded(positions, normals, part.uvs, faces)
+
+
+def _vertex_normals(mesh: Any) -> npt.NDArray[np.float64]:
+    """The mesh's vertex normals: the file's, or where it gives none trimesh's, computed from
+    the faces (quietly: without scipy trimesh logs a traceback before its fallback)."""
+    logger = logging.getLogger("trimesh")
+    level = logger.level
+    logger.setLevel(logging.ERROR)
+    try:
+        return np.array(mesh.vertex_normals, dtype=np.float64)
+    finally:
+        logger.setLevel(level)
 
 
 def load(path: str | os.PathLike[str], uv_scale: Sequence[float], field: str) -> Loaded:
@@ -82,15 +108,19 @@ def load(path: str | os.PathLike[str], uv_scale: Sequence[float], field: str) ->
         loaded = trimesh.load(name, process=False)
     except (OSError, ValueError, KeyError, IndexError) as e:
         raise SceneError(f"{field}: cannot read {name!r}: {e}") from None
+    # Each part with the transform that places it (a scene's nodes; the identity for a mesh).
+    parts: list[tuple[Any, npt.NDArray[np.float64]]] = []
     if isinstance(loaded, trimesh.Scene):
-        parts = [g for g in loaded.dump(concatenate=False) if isinstance(g, trimesh.Trimesh)]
+        for node in loaded.graph.nodes_geometry:
+            transform, geometry = loaded.graph[node]
+            part = loaded.geometry.get(geometry)
+            if isinstance(part, trimesh.Trimesh):
+                parts.append((part, np.asarray(transform, dtype=np.float64)))
     elif isinstance(loaded, trimesh.Trimesh):
-        parts = [loaded]
-    else:
-        parts = []
+        parts = [(loaded, np.eye(4))]
     if not parts:
         raise SceneError(f"{field}: {name!r} holds no triangle mesh")
-    arrays = [from_trimesh(p, uv_scale, field, repr(name)) for p in parts]
+    arrays = [_placed(from_trimesh(p, uv_scale, field, repr(name)), m) for p, m in parts]
     offsets = np.cumsum([0] + [len(a.positions) for a in arrays[:-1]])
     return Loaded(
         np.concatenate([a.positions for a in arrays]),

@@ -297,6 +297,16 @@ class Renderer:
         and uploads its surface on first use. `antialias` replaces the scene's
         ``render.antialias`` ("none" or n). A file mesh's `triangles` (positions, normals,
         texture-space UVs, faces), which the package reads, are taken on first upload."""
+    def time_scene_frames(
+        self,
+        scene: Scene,
+        width: int,
+        height: int,
+        count: int,
+        triangles: tuple[Any, Any, Any, Any] | None = None,
+    ) -> list[float]:
+        """Each of `count` frames' GPU seconds (no readback) of `scene` on its mesh; a file
+        mesh's `triangles` as for :meth:`render_scene`."""
     def time_frames(
         self,
         surface: BakedSurface,

@@ -124,6 +124,47 @@ impl Renderer {
 }
 
 impl Renderer {
+    /// The upload of `scene`'s surface on its mesh, baked and uploaded on first use (a file
+    /// mesh's `triangles` are read then). A SceneError for antialiasing on a mesh other than
+    /// the plane (`view` is the frame's, with any override), which renders point-sampled only.
+    fn scene_surface(
+        &self,
+        py: Python<'_>,
+        scene: &Scene,
+        view: &View,
+        triangles: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Arc<GpuSurface>> {
+        let surface = scene.native_surface();
+        let mesh = surface.mesh();
+        let plane = matches!(mesh, Mesh::Plane { .. });
+        if !plane && view.render.antialias != Antialias::None {
+            return Err(errors::scene_error(
+                py,
+                "render.antialias: only \"none\" renders on meshes other than the plane in this \
+                 version (antialiasing is written for the plane)",
+            ));
+        }
+        let baked = surface.bake(py)?;
+        self.gpu_surface(py, surface.key(), &baked, || {
+            if plane {
+                return Ok(None);
+            }
+            match (builtin_triangles(mesh), &triangles) {
+                (Some(t), _) => Ok(Some((t, mesh.uv_wrap()))),
+                (None, Some(arrays)) => {
+                    // Taken apart only here, on the surface's first upload: a re-render
+                    // converts nothing.
+                    let (p, n, uv, f): MeshArrays<'_> = arrays.extract()?;
+                    Ok(Some((triangles_from(&p, &n, &uv, &f)?, None)))
+                }
+                (None, None) => Err(errors::scene_error(
+                    py,
+                    "mesh: a file mesh renders with its triangles (the Python package reads them)",
+                )),
+            }
+        })
+    }
+
     /// Renders one frame of an uploaded surface with `view` (the GIL released) and returns
     /// its AOVs as a dict of numpy arrays, plus "gpu_seconds".
     fn frame<'py>(
@@ -244,36 +285,43 @@ impl Renderer {
         if let Some(value) = antialias {
             Arc::make_mut(&mut view).render.antialias = antialias_mode(py, &value, "antialias")?;
         }
-        let surface = scene.native_surface();
-        let mesh = surface.mesh();
-        let plane = matches!(mesh, Mesh::Plane { .. });
-        if !plane && view.render.antialias != Antialias::None {
-            return Err(errors::scene_error(
-                py,
-                "render.antialias: only \"none\" renders on meshes other than the plane in this \
-                 version (antialiasing is written for the plane)",
-            ));
-        }
-        let baked = surface.bake(py)?;
-        let gpu_surface = self.gpu_surface(py, surface.key(), &baked, || {
-            if plane {
-                return Ok(None);
-            }
-            match (builtin_triangles(mesh), &triangles) {
-                (Some(t), _) => Ok(Some((t, mesh.uv_wrap()))),
-                (None, Some(arrays)) => {
-                    // Taken apart only here, on the surface's first upload: a re-render
-                    // converts nothing.
-                    let (p, n, uv, f): MeshArrays<'_> = arrays.extract()?;
-                    Ok(Some((triangles_from(&p, &n, &uv, &f)?, None)))
-                }
-                (None, None) => Err(errors::scene_error(
-                    py,
-                    "mesh: a file mesh renders with its triangles (the Python package reads them)",
-                )),
-            }
-        })?;
+        let gpu_surface = self.scene_surface(py, scene, &view, triangles)?;
         self.frame(py, &gpu_surface, &view, width, height, aov_set)
+    }
+
+    /// Renders `count` frames of `scene` (a native `Scene`, on its mesh; `triangles` as for
+    /// `render_scene`) at `width` x `height` without readback and returns each one's GPU
+    /// seconds (the benches).
+    #[pyo3(signature = (scene, width, height, count, triangles=None))]
+    fn time_scene_frames(
+        &self,
+        py: Python<'_>,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        count: usize,
+        triangles: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Vec<f64>> {
+        let view = scene.view.clone();
+        let gpu_surface = self.scene_surface(py, scene, &view, triangles)?;
+        let ctx = self.ctx.clone();
+        let aovs = Aovs {
+            color: true,
+            ..Default::default()
+        };
+        py.detach(|| {
+            ctx.time_frames(
+                &gpu_surface,
+                &FrameRequest {
+                    view: &view,
+                    width,
+                    height,
+                    aovs,
+                },
+                count,
+            )
+        })
+        .map_err(|e| errors::from_gpu(py, &e))
     }
 
     /// Renders `count` frames without readback and returns each one's GPU seconds (benches).
