@@ -1,15 +1,18 @@
 """Renders the README's pictures into docs/images: the six examples of its table with
-``antialias="auto"`` at their own sizes, and the brick wall's close-up pair (point sampling
+``antialias="auto"`` at their own sizes, the brick wall's close-up pair (point sampling
 beside "auto", a crop of the far wall enlarged 3 times with each pixel kept square, so the
-stair-steps of "none" and their absence under "auto" show).
+stair-steps of "none" and their absence under "auto" show), and the examples on meshes
+(examples/meshes/, point-sampled: antialiasing is the plane's only so far).
 
 Run from a checkout after scripts/setup.sh: ``.venv/bin/python scripts/readme_images.py``
-(several minutes on lavapipe: "auto" traces 64 rays for each pixel near a feature).
+(several minutes on lavapipe: "auto" traces 64 rays for each pixel near a feature);
+``--meshes`` renders the mesh examples only.
 """
 
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -29,9 +32,22 @@ CLOSE_UP = (420, 228, 180, 120)
 ENLARGE = 3
 #: Between the pair, in pixels of the enlarged image.
 GAP = 8
+#: The examples on meshes, in the README's order, and the size they are shown at.
+MESH_EXAMPLES = ("scratched-sphere", "fluted-column", "torus-model")
+MESH_SIZE = (512, 384)
+
+
+def meshes() -> None:
+    for name in MESH_EXAMPLES:
+        path = ROOT / "examples" / "meshes" / f"{name}.json"
+        groovers.render(path, *MESH_SIZE).save_png(IMAGES / f"mesh-{name}.png")
+        print(f"docs/images/mesh-{name}.png", flush=True)
 
 
 def main() -> None:
+    meshes()
+    if "--meshes" in sys.argv[1:]:
+        return
     for name in EXAMPLES:
         scene = json.loads((ROOT / "examples" / f"{name}.json").read_text())
         groovers.render(scene, antialias="auto").save_png(IMAGES / f"{name}.png")

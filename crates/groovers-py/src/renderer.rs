@@ -165,6 +165,32 @@ impl Renderer {
         })
     }
 
+    /// Renders `count` colour-only frames of an uploaded surface with `view` (the GIL released)
+    /// without readback and returns each one's GPU seconds.
+    fn time(
+        &self,
+        py: Python<'_>,
+        gpu_surface: &GpuSurface,
+        view: &View,
+        width: u32,
+        height: u32,
+        count: usize,
+    ) -> PyResult<Vec<f64>> {
+        let ctx = self.ctx.clone();
+        let aovs = Aovs {
+            color: true,
+            ..Default::default()
+        };
+        let request = FrameRequest {
+            view,
+            width,
+            height,
+            aovs,
+        };
+        py.detach(|| ctx.time_frames(gpu_surface, &request, count))
+            .map_err(|e| errors::from_gpu(py, &e))
+    }
+
     /// Renders one frame of an uploaded surface with `view` (the GIL released) and returns
     /// its AOVs as a dict of numpy arrays, plus "gpu_seconds".
     fn frame<'py>(
@@ -304,24 +330,7 @@ impl Renderer {
     ) -> PyResult<Vec<f64>> {
         let view = scene.view.clone();
         let gpu_surface = self.scene_surface(py, scene, &view, triangles)?;
-        let ctx = self.ctx.clone();
-        let aovs = Aovs {
-            color: true,
-            ..Default::default()
-        };
-        py.detach(|| {
-            ctx.time_frames(
-                &gpu_surface,
-                &FrameRequest {
-                    view: &view,
-                    width,
-                    height,
-                    aovs,
-                },
-                count,
-            )
-        })
-        .map_err(|e| errors::from_gpu(py, &e))
+        self.time(py, &gpu_surface, &view, width, height, count)
     }
 
     /// Renders `count` frames without readback and returns each one's GPU seconds (benches).
@@ -337,24 +346,7 @@ impl Renderer {
         let view = groovers_core::scene::parse_view_json(view_json)
             .map_err(|e| errors::from_scene(py, &e))?;
         let gpu_surface = self.gpu_surface(py, surface.key(), &surface.baked, || Ok(None))?;
-        let ctx = self.ctx.clone();
-        let aovs = Aovs {
-            color: true,
-            ..Default::default()
-        };
-        py.detach(|| {
-            ctx.time_frames(
-                &gpu_surface,
-                &FrameRequest {
-                    view: &view,
-                    width,
-                    height,
-                    aovs,
-                },
-                count,
-            )
-        })
-        .map_err(|e| errors::from_gpu(py, &e))
+        self.time(py, &gpu_surface, &view, width, height, count)
     }
 }
 
