@@ -13,6 +13,7 @@ mod error;
 pub mod export;
 pub mod frame;
 mod mesh;
+mod mesh_render;
 mod render;
 pub mod shaders;
 mod surface;

@@ -5,7 +5,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::frame::{self, FrameImages, FrameRequest, Targets, layout};
 use crate::shaders;
-use crate::surface::{GpuSurface, Passes};
+use crate::surface::{GpuSurface, Passes, surface_group, surface_layout};
 use crate::uniforms::FrameUniform;
 use groovers_core::scene::Antialias;
 use std::sync::{Mutex, OnceLock};
@@ -78,57 +78,6 @@ fn compute_pass(
     frame::build_pipeline(device, label, &source, |module| {
         let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
         frame::compute_pipeline(device, label, &pipeline_layout, module, entry)
-    })
-}
-
-/// Group 0 of every surface pass, the mesh's too: frame uniform, grid and data textures, AOV
-/// buffers.
-pub(crate) fn surface_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
-    let texture = |binding, sample_type| {
-        layout::texture_in(binding, shaded, sample_type, wgpu::TextureViewDimension::D2)
-    };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("groovers surface"),
-        entries: &[
-            layout::uniform(0, wgpu::ShaderStages::VERTEX | shaded),
-            texture(1, wgpu::TextureSampleType::Uint),
-            texture(2, wgpu::TextureSampleType::Float { filterable: false }),
-            layout::storage_in(3, shaded, false),
-            layout::storage_in(4, shaded, false),
-            layout::storage_in(5, shaded, false),
-            layout::storage_in(6, shaded, false),
-        ],
-    })
-}
-
-/// Group 0 of a frame of `surface` into `targets` (layout [`surface_layout`]).
-pub(crate) fn surface_group(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    uniform: &wgpu::Buffer,
-    surface: &GpuSurface,
-    targets: &Targets,
-) -> wgpu::BindGroup {
-    let mut entries = vec![
-        wgpu::BindGroupEntry {
-            binding: 0,
-            resource: uniform.as_entire_binding(),
-        },
-        wgpu::BindGroupEntry {
-            binding: 1,
-            resource: wgpu::BindingResource::TextureView(&surface.grid_view),
-        },
-        wgpu::BindGroupEntry {
-            binding: 2,
-            resource: wgpu::BindingResource::TextureView(&surface.data_view),
-        },
-    ];
-    entries.extend(targets.aov_entries(3));
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("groovers surface"),
-        layout,
-        entries: &entries,
     })
 }
 

@@ -2,7 +2,7 @@
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::frame::upload_texture;
+use crate::frame::{Targets, layout, upload_texture};
 use crate::mesh::GpuMesh;
 use groovers_core::BakedSurface;
 use groovers_core::bake::occupancy::occupancy;
@@ -131,4 +131,55 @@ impl GpuSurface {
         surface.mesh = Some(GpuMesh::upload(ctx, frames, surface.h_top, wrap)?);
         Ok(surface)
     }
+}
+
+/// Group 0 of every surface pass, the mesh's too: frame uniform, grid and data textures, AOV
+/// buffers.
+pub(crate) fn surface_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
+    let texture = |binding, sample_type| {
+        layout::texture_in(binding, shaded, sample_type, wgpu::TextureViewDimension::D2)
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("groovers surface"),
+        entries: &[
+            layout::uniform(0, wgpu::ShaderStages::VERTEX | shaded),
+            texture(1, wgpu::TextureSampleType::Uint),
+            texture(2, wgpu::TextureSampleType::Float { filterable: false }),
+            layout::storage_in(3, shaded, false),
+            layout::storage_in(4, shaded, false),
+            layout::storage_in(5, shaded, false),
+            layout::storage_in(6, shaded, false),
+        ],
+    })
+}
+
+/// Group 0 of a frame of `surface` into `targets` (layout [`surface_layout`]).
+pub(crate) fn surface_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform: &wgpu::Buffer,
+    surface: &GpuSurface,
+    targets: &Targets,
+) -> wgpu::BindGroup {
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: wgpu::BindingResource::TextureView(&surface.grid_view),
+        },
+        wgpu::BindGroupEntry {
+            binding: 2,
+            resource: wgpu::BindingResource::TextureView(&surface.data_view),
+        },
+    ];
+    entries.extend(targets.aov_entries(3));
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("groovers surface"),
+        layout,
+        entries: &entries,
+    })
 }
