@@ -128,3 +128,45 @@ impl GpuMesh {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use groovers_core::mesh::{builtin_triangles, tangent_frames};
+    use groovers_core::scene::Mesh;
+
+    fn directions(mesh: Mesh) -> (TangentFrames, Vec<DVec3>) {
+        let frames = tangent_frames(&builtin_triangles(&mesh).expect("a built-in"));
+        let push = shell_directions(&frames);
+        (frames, push)
+    }
+
+    /// On a box every vertex is a corner: each moves along the corner's diagonal, so each face
+    /// moves out by exactly one unit along its own normal and the faces still meet.
+    #[test]
+    fn a_box_pushes_its_corners_along_their_diagonals() {
+        let (frames, push) = directions(Mesh::Box {
+            size: DVec3::new(1.0, 2.0, 3.0),
+        });
+        for ((p, n), d) in frames.positions.iter().zip(&frames.normals).zip(&push) {
+            assert!((*d - p.signum()).length() < 1e-12, "{p}: {d}");
+            assert!(
+                (d.dot(*n) - 1.0).abs() < 1e-12,
+                "the face moves one unit out"
+            );
+        }
+    }
+
+    /// On a smooth mesh the shell moves along the normal (the sphere's seam and poles, whose
+    /// vertices are split by UVs alone, included).
+    #[test]
+    fn a_sphere_pushes_along_its_normals() {
+        let (frames, push) = directions(Mesh::Sphere {
+            radius: 0.5,
+            segments: [16, 8],
+        });
+        for (n, d) in frames.normals.iter().zip(&push) {
+            assert!((*d - *n).length() < 1e-9, "{n}: {d}");
+        }
+    }
+}
