@@ -71,10 +71,9 @@ impl GpuMesh {
         let push = shell_directions(frames);
         let mut data = Vec::with_capacity(frames.positions.len() * VERTEX_FLOATS);
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for i in 0..frames.positions.len() {
-            let p = frames.positions[i];
+        for (i, (&p, &push)) in frames.positions.iter().zip(&push).enumerate() {
             let scale = frames.height_scale[i];
-            let shell = p + push[i] * (scale * h_top);
+            let shell = p + push * (scale * h_top);
             lo = lo.min(shell).min(p);
             hi = hi.max(shell).max(p);
             let [lu, lv] = frames.uv_lengths[i];
@@ -84,7 +83,7 @@ impl GpuMesh {
             data.extend(frames.tangents[i].map(|x| x as f32));
             data.extend(frames.uvs[i].as_vec2().to_array());
             data.extend(Vec3::new(lu as f32, lv as f32, scale as f32).to_array());
-            data.extend(v3(push[i]));
+            data.extend(v3(push));
         }
         let indices: Vec<u32> = frames.indices.iter().flatten().copied().collect();
         let (period, v_max) = wrap.unwrap_or((0.0, 0.0));

@@ -296,6 +296,7 @@ impl Renderer {
     /// faces) come from the Python package, which reads the file; they are read when the
     /// surface is first uploaded.
     #[pyo3(signature = (scene, width, height, aovs, antialias=None, triangles=None))]
+    #[allow(clippy::too_many_arguments)] // the Python method's arguments, as the stub lists them
     fn render_scene<'py>(
         &self,
         py: Python<'py>,

@@ -180,7 +180,7 @@ mod tests {
         });
         for (i, p) in f.positions.iter().enumerate() {
             let theta = f.uvs[i].y / r;
-            if theta < 0.3 || theta > std::f64::consts::PI - 0.3 {
+            if !(0.3..=std::f64::consts::PI - 0.3).contains(&theta) {
                 continue; // the pole fans, whose frames MikkTSpace averages over few triangles
             }
             let on_seam = f.uvs[i].x < 1e-9 || f.uvs[i].x > 2.0 * std::f64::consts::PI * r - 1e-9;
