@@ -94,7 +94,8 @@ const MAX_WRAP_PIECES: u32 = 4u;
 // one call site of `trace` stays one (see shade_ray).
 fn trace_wrapping(h: Header, r: Ray, t_start: f32, t_end: f32, wrap: vec2<f32>) -> Hit {
     var ray = r;
-    // Into the period [0, wrap.x) once, at the start; later pieces are moved by whole periods.
+    // A ray that starts in the band starts within one period; each later piece is moved back
+    // by a whole period as it crosses the seam.
     let in_band = in_wrap_band(ray_at(r, t_start), wrap);
     var a = t_start;
     var hit = no_hit();
