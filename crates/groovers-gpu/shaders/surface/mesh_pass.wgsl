@@ -2,7 +2,7 @@
 // mesh pushed out by the highest protrusion, and each of its fragments traces texture space as
 // on a plane, in the fragment's tangent frame (the paper's local-planarity assumption).
 //
-// Three passes over the shell (crates/groovers-gpu/src/mesh.rs):
+// Three passes over the shell (crates/groovers-gpu/src/mesh_render.rs):
 // 1. its back faces (`fs_shell_exit`): the distance along each pixel's ray to where the ray
 //    leaves the shell, nearest first;
 // 2. its front faces, depth only: the nearest entry of each pixel;
