@@ -7,6 +7,7 @@ use crate::error::GpuError;
 use glam::{DVec3, Vec3};
 use groovers_core::mesh::TangentFrames;
 use std::collections::HashMap;
+use wgpu::util::DeviceExt;
 
 /// Floats a vertex: position 3, normal 3, tangent 4, uv 2, scale 3, push 3 (`vs_shell`).
 pub(crate) const VERTEX_FLOATS: usize = 18;
@@ -88,14 +89,12 @@ impl GpuMesh {
         let indices: Vec<u32> = frames.indices.iter().flatten().copied().collect();
         let (period, v_max) = wrap.unwrap_or((0.0, 0.0));
         let buffer = |label, usage, bytes: &[u8]| {
-            let b = ctx.device().create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: bytes.len() as u64,
-                usage: usage | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            ctx.queue().write_buffer(&b, 0, bytes);
-            b
+            ctx.device()
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents: bytes,
+                    usage,
+                })
         };
         let corners = [0, 1, 2, 3, 4, 5, 6, 7].map(|k| {
             DVec3::new(
