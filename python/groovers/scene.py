@@ -148,6 +148,9 @@ def _vector(value: object, n: int, what: str) -> tuple[float, ...]:
     if type(value) is tuple and len(value) == n and all(type(x) is float for x in value):
         return cast(tuple[float, ...], value)
     if type(value) is tuple or type(value) is list:
+        # Plain floats and ints, as a camera made per frame is written, without _number.
+        if len(value) == n and all(type(x) is float or type(x) is int for x in value):
+            return tuple(float(x) for x in value)
         items = tuple(cast(Sequence[object], value))
     elif isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise TypeError(f"{what}: expected {n} numbers, got {type(value).__name__}")
@@ -1299,6 +1302,27 @@ def _core_dict(mesh: Mesh) -> dict[str, Any]:
     return mesh._core_dict() if isinstance(mesh, TriangleMesh) else mesh.to_dict()
 
 
+def _mesh_key(mesh: Mesh) -> str:
+    """The key of the native surfaces a Surface keeps by mesh: the core's mesh as JSON text,
+    made once per mesh object (kept on it; a camera-only re-render passes the same mesh)."""
+    key = mesh.__dict__.get("_core_key")
+    if key is None:
+        key = json.dumps(_core_dict(mesh))
+        object.__setattr__(mesh, "_core_key", key)
+    return cast(str, key)
+
+
+def _plain_of(part: Camera | Light | RenderSettings) -> dict[str, Any]:
+    """`part.to_dict()`, made once per object and kept on it (the parts are immutable, and
+    a camera-only re-render passes the same lights and settings): for the core to read only,
+    never to hand out."""
+    d = part.__dict__.get("_plain")
+    if d is None:
+        d = part.to_dict()
+        object.__setattr__(part, "_plain", d)
+    return cast(dict[str, Any], d)
+
+
 def _mesh_from_dict(d: Mapping[str, Any]) -> Mesh:
     """The mesh of a canonical scene dict (the core's, every default written out)."""
     kind = d["type"]
@@ -1444,19 +1468,19 @@ class Scene:
         (mesh, surface, then the view), so the same scene gives the same first error.
         """
         view: dict[str, Any] = {
-            "camera": self.camera.to_dict(),
-            "lights": [light.to_dict() for light in self.lights],
-            "ambient": _list(self.ambient),
-            "background": _list(self.background),
+            "camera": _plain_of(self.camera),
+            "lights": [_plain_of(light) for light in self.lights],
+            "ambient": self.ambient,
+            "background": self.background,
         }
-        surface, mesh = self.surface, _core_dict(self.mesh)
+        surface = self.surface
         # The native surface depends on the mesh only through its fields (the core's mesh).
-        key = json.dumps(mesh)
+        key = _mesh_key(self.mesh)
         natives = surface._natives
         native_surface = natives.get(key)
         if native_surface is None:
             view = _plain(view, "")
-            doc = _plain({"mesh": mesh, "surface": surface.to_dict()}, "")
+            doc = _plain({"mesh": _core_dict(self.mesh), "surface": surface.to_dict()}, "")
             view["render"] = _plain(self.render.to_dict(), "render")
             native_surface = natives[key] = _native.Surface(doc)
             if isinstance(self.mesh, FileMesh):
@@ -1465,7 +1489,7 @@ class Scene:
             # The surface is valid already, so only the view can be wrong. The core takes it
             # as it is, refusing (TypeError) what is not plain data (a NaN, a lone surrogate,
             # a huge integer), which _plain then reports with its field path.
-            view["render"] = self.render.to_dict()
+            view["render"] = _plain_of(self.render)
         try:
             native = _native.Scene(native_surface, view)
         except TypeError:

@@ -101,11 +101,10 @@ pub fn check_bake(surface: &Surface, mesh: &Mesh) -> SceneResult<BakeSize> {
     // A perturbed surface adds two texels of profile factors per segment (bake::pack).
     let perturbed = prepared.scales.iter().any(Option::is_some);
     let segment_texels = (SEGMENT_TEXELS as u64 + 2 * u64::from(perturbed)) * segments;
-    // Each cell's list takes ceil(len / 4) ≤ len texels.
     let mut size = BakeSize {
         cells,
         entries: bound,
-        texels: fixed + segment_texels + bound,
+        texels: fixed + segment_texels + list_texel_bound(bound, cells),
         exact: false,
     };
     if !size.fits() {
@@ -156,6 +155,15 @@ pub fn check_bake(surface: &Surface, mesh: &Mesh) -> SceneResult<BakeSize> {
         ));
     }
     Ok(size)
+}
+
+/// An upper bound of the list texels of `entries` cell-list entries over `cells` cells: a
+/// list of n entries takes ceil(n / 4) ≤ (n + 3) / 4 texels, and at most min(cells, entries)
+/// lists are not empty; the sum is a whole number, so the floor of the bound holds.
+/// (Bounding them by `entries` alone, as before, sent dense scenes of short scratches to the
+/// exact count, which took as long as their bake: issue 8.)
+fn list_texel_bound(entries: u64, cells: u64) -> u64 {
+    (entries + 3 * cells.min(entries)) / 4
 }
 
 /// (segments, an upper bound of the cell-list entries): per segment, the cells of its
@@ -296,5 +304,36 @@ mod tests {
             false
         });
         assert_eq!(exact.0, baked.lists.items.len() as u64);
+        assert!(list_texel_bound(size.entries, size.cells) >= exact.1);
+        assert!(list_texel_bound(exact.0, size.cells) >= exact.1);
+    }
+
+    #[test]
+    fn the_list_texel_bound_is_reached_by_its_worst_case() {
+        // One entry in each of `cells` lists: one texel each; four in one list: one texel.
+        assert_eq!(list_texel_bound(10, 10), 10);
+        assert_eq!(list_texel_bound(4, 1), 1);
+        assert_eq!(list_texel_bound(5, 2), 2);
+        assert_eq!(list_texel_bound(0, 100), 0);
+    }
+
+    #[test]
+    fn long_diagonals_are_bounded_without_the_exact_count() {
+        // Each diagonal's box is the whole 1000 x 1000 grid: 20 of them bound more entries
+        // than the format has texels, but their lists' texels (a quarter of that, plus one a
+        // cell) fit, so no exact count is needed.
+        let paths: Vec<String> = (0..20)
+            .map(|i| {
+                let d = 0.001 * f64::from(i);
+                format!(
+                    r#"{{"points": [[0.01, {}], [0.99, {}]], "profile": "v"}}"#,
+                    0.01 + d,
+                    0.99 - d
+                )
+            })
+            .collect();
+        let s = parse_scene_json(&scene("[1000, 1000]", &paths.join(","), 0.002)).unwrap();
+        let size = check_bake(&s.surface, &s.mesh).unwrap();
+        assert!(!size.exact && size.entries > MAX_DATA_TEXELS, "{size:?}");
     }
 }
