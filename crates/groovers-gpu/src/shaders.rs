@@ -21,6 +21,7 @@
 //! | `supersample_pass.wgsl` | antialiasing, 1: each of a pixel's n × n sample rays, summed |
 //! | `supersample_resolve.wgsl` | antialiasing, 2: each pixel's mean, encoded |
 //! | `samples.wgsl` | what the antialiasing passes share: sample rays on the plane, the mean |
+//! | `accumulate.wgsl` | what the sampling passes share: a sample added into its pixel's sums |
 //! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs samples, queued |
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the queued pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
@@ -63,6 +64,7 @@ const TRACE_PASS: &str = include_str!("../shaders/surface/trace_pass.wgsl");
 const SUPERSAMPLE_PASS: &str = include_str!("../shaders/surface/supersample_pass.wgsl");
 const SUPERSAMPLE_RESOLVE: &str = include_str!("../shaders/surface/supersample_resolve.wgsl");
 const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
+const ACCUMULATE: &str = include_str!("../shaders/surface/accumulate.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
@@ -134,7 +136,7 @@ pub fn full_pass() -> String {
 /// Antialiasing by supersampling, 1: `cs_supersample`, the whole tracer for each sample ray.
 pub fn supersample_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.extend([SAMPLES, SUPERSAMPLE_PASS]);
+    files.extend([SAMPLES, ACCUMULATE, SUPERSAMPLE_PASS]);
     assemble(&files)
 }
 
@@ -159,7 +161,7 @@ pub fn auto_classify() -> String {
 pub fn auto_pass() -> String {
     let pattern = auto_pattern::wgsl();
     let mut files = TRACER.to_vec();
-    files.extend([SAMPLES, OPEN_BASE, &pattern, AUTO_PASS]);
+    files.extend([SAMPLES, ACCUMULATE, OPEN_BASE, &pattern, AUTO_PASS]);
     assemble(&files)
 }
 

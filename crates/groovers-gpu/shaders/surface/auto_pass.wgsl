@@ -2,7 +2,8 @@
 // auto_classify.wgsl queued (their footprint meets a feature, a shadow a feature may cast, or
 // the plane's outline) supersampled, one compute invocation a sample of a queued pixel (the z
 // of the dispatch is the sample), each sample's clamped linear colour added into the pixel's
-// accumulator as supersample_pass.wgsl adds it. The mean is auto_resolve.wgsl's.
+// accumulator as supersample_pass.wgsl adds it (accumulate.wgsl). The mean is
+// auto_resolve.wgsl's.
 //
 // §4.6's supersampling evaluates "n samples within a parallelogram footprint" and blends them
 // with a filter. The footprint parallelogram is the image of the pixel's square in texture
@@ -67,11 +68,6 @@ fn cs_auto(@builtin(global_invocation_id) id: vec3<u32>) {
         color = s.color;
     }
     if (hit) {
-        let c = clamp(color, vec3<f32>(0.0), vec3<f32>(1.0));
-        let fixed = vec3<u32>(round(c * f32(ACCUMULATOR_ONE)));
-        atomicAdd(&accumulator[4u * index], fixed.x);
-        atomicAdd(&accumulator[4u * index + 1u], fixed.y);
-        atomicAdd(&accumulator[4u * index + 2u], fixed.z);
-        atomicAdd(&accumulator[4u * index + 3u], 1u);
+        accumulate(index, color);
     }
 }

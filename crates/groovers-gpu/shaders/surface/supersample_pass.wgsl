@@ -36,11 +36,6 @@ fn cs_supersample(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let s = shade_sample(pos, index, k == centre_at);
     if (k < count && s.hit) {
-        let c = clamp(s.color, vec3<f32>(0.0), vec3<f32>(1.0));
-        let fixed = vec3<u32>(round(c * f32(ACCUMULATOR_ONE)));
-        atomicAdd(&accumulator[4u * index], fixed.x);
-        atomicAdd(&accumulator[4u * index + 1u], fixed.y);
-        atomicAdd(&accumulator[4u * index + 2u], fixed.z);
-        atomicAdd(&accumulator[4u * index + 3u], 1u);
+        accumulate(index, s.color);
     }
 }
