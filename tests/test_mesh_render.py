@@ -184,6 +184,38 @@ def test_a_trimesh_renders_as_the_built_in_it_copies(tmp_path: Any) -> None:
     assert off.mean() < 0.01
 
 
+def _as_trimesh(mesh: dict[str, Any]) -> Any:
+    """A built-in mesh's triangles as a trimesh.Trimesh with its texture-space UVs."""
+    t = _native.mesh_triangles(mesh)
+    return trimesh.Trimesh(t["positions"], t["faces"], vertex_normals=t["normals"], process=False,
+                           visual=trimesh.visual.TextureVisuals(uv=t["uvs"]))
+
+
+def test_one_surface_on_two_trimeshes_draws_each() -> None:
+    """A Surface's native surface is uploaded with the triangles of the mesh it first renders
+    on; another trimesh under the same Surface must draw its own triangles, not those."""
+    scene = scenes.oblique_crossing()
+    scene["camera"] = {"eye": [1.2, -1.6, 1.0], "target": [0, 0, 0], "up": [0, 0, 1],
+                       "projection": "perspective", "fov_y_deg": 35.0}
+    sphere = {"type": "sphere", "radius": 0.5, "segments": [32, 16]}
+    cylinder = {"type": "cylinder", "radius": 0.5, "height": 0.8, "segments": [32, 1]}
+
+    def on(base: groovers.Scene, mesh: dict[str, Any]) -> Any:
+        s = groovers.Scene(base.camera, base.surface, base.lights, base.ambient,
+                           base.background, mesh=_as_trimesh(mesh))
+        return groovers.render(s, 48, 32, aovs=("position",)).position
+
+    shared = groovers.Scene.from_dict(scene)
+    first, second = on(shared, sphere), on(shared, cylinder)
+    alone = on(groovers.Scene.from_dict(scene), cylinder)
+    assert not np.array_equal(first[..., 3] > 0, second[..., 3] > 0)
+    np.testing.assert_array_equal(second, alone)
+    # Each new trimesh keys a bake of its own; the Surface keeps only the latest few.
+    for _ in range(6):
+        groovers.Scene(shared.camera, shared.surface, mesh=_as_trimesh(sphere))
+    assert len(shared.surface._natives) <= 1 + 4
+
+
 # -- curved meshes against real geometry (mesh_truth.py) -------------------------------------
 
 #: The curved meshes' radius and the features' slab: 0.03 above the base to 0.03 below.

@@ -42,6 +42,7 @@ True
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 import math
 import numbers
@@ -1243,6 +1244,10 @@ class TriangleMesh:
     It has no scene-file form: :meth:`to_dict` raises (export it, e.g. ``m.export("m.glb")``,
     and use :class:`FileMesh`). Compared by identity, as the Trimesh is mutable.
 
+    Its triangles are copied when it is made, and each TriangleMesh is baked and uploaded on
+    its own: to render again without either, pass the same TriangleMesh (``scene.mesh``), not
+    the Trimesh again, which makes a new one.
+
     Parameters
     ----------
     mesh : trimesh.Trimesh
@@ -1302,14 +1307,39 @@ def _core_dict(mesh: Mesh) -> dict[str, Any]:
     return mesh._core_dict() if isinstance(mesh, TriangleMesh) else mesh.to_dict()
 
 
+#: Numbers the in-memory meshes, each of which keys native surfaces of its own (_mesh_key),
+#: with keys that start so (the others are JSON objects, which start with "{").
+_TRIANGLE_MESHES = itertools.count()
+_TRIANGLE_MESH_KEY: Final = "trimesh #"
+
+
 def _mesh_key(mesh: Mesh) -> str:
     """The key of the native surfaces a Surface keeps by mesh: the core's mesh as JSON text,
-    made once per mesh object (kept on it; a camera-only re-render passes the same mesh)."""
+    made once per mesh object (kept on it; a camera-only re-render passes the same mesh).
+
+    To the core every in-memory mesh is the same file mesh, but a native surface is uploaded
+    with the triangles of the first mesh it renders on, so each TriangleMesh gets its own key:
+    the same Surface on another trimesh must not draw the first one's triangles."""
     key = mesh.__dict__.get("_core_key")
     if key is None:
         key = json.dumps(_core_dict(mesh))
+        if isinstance(mesh, TriangleMesh):
+            key = f"{_TRIANGLE_MESH_KEY}{next(_TRIANGLE_MESHES)} {key}"
         object.__setattr__(mesh, "_core_key", key)
     return cast(str, key)
+
+
+#: How many in-memory meshes' native surfaces (and bakes) a Surface keeps, the latest ones.
+_KEPT_TRIANGLE_MESHES = 4
+
+
+def _forget_old_triangle_meshes(natives: dict[str, Any]) -> None:
+    """Drop all but the latest _KEPT_TRIANGLE_MESHES in-memory meshes' entries of a Surface's
+    native surfaces (dicts keep their insertion order): each new TriangleMesh keys its own, so
+    a loop wrapping a new trimesh for every render would otherwise keep every bake."""
+    keys = [k for k in natives if k.startswith(_TRIANGLE_MESH_KEY)]
+    for k in keys[:-_KEPT_TRIANGLE_MESHES]:
+        del natives[k]
 
 
 def _plain_of(part: Camera | Light | RenderSettings) -> dict[str, Any]:
@@ -1483,6 +1513,8 @@ class Scene:
             doc = _plain({"mesh": _core_dict(self.mesh), "surface": surface.to_dict()}, "")
             view["render"] = _plain(self.render.to_dict(), "render")
             native_surface = natives[key] = _native.Surface(doc)
+            if isinstance(self.mesh, TriangleMesh):
+                _forget_old_triangle_meshes(natives)
             if isinstance(self.mesh, FileMesh):
                 self.mesh.triangles()  # read now, so that a missing file or UV is told here
         else:
