@@ -4,7 +4,8 @@ Rust bake of it, and the Python overhead of a re-render where only the camera ch
 - ``from_json``: ``Scene.from_json`` of the text of a generated scene of ``--paths`` short
   polylines (default 100,000), best of ``--repeat``, against the bake time the core reports
   for the same surface (``groovers.info(scene)["bake_seconds"]``, measured in Rust around
-  the bake alone) in the same process: the ratio is from_json / bake.
+  the bake alone) in the same process: the ratio is from_json / bake. Then ``from_dict`` of
+  the same scene as a dict.
 - ``re-render``: for scenes of 10 and 10,000 paths, each call builds a new ``Camera`` and a
   new ``Scene`` from the old one's parts and renders it 16 x 16; the whole call is timed and
   its GPU part (``Frame.gpu_seconds``: submit to readback) subtracted, so what is left is
@@ -60,19 +61,26 @@ def scene_dict(paths: int, seed: int = 1) -> dict[str, Any]:
     }
 
 
-def from_json(paths: int, repeat: int) -> None:
-    text = json.dumps(scene_dict(paths))
-    times = []
-    scene = None
+def _best(load: Any, repeat: int) -> tuple[float, Any]:
+    """(the shortest of `repeat` calls of `load()`, in seconds; its last result)."""
+    times, result = [], None
     for _ in range(repeat):
         t = time.perf_counter()
-        scene = groovers.Scene.from_json(text)
+        result = load()
         times.append(time.perf_counter() - t)
-    assert scene is not None
+    return min(times), result
+
+
+def from_json(paths: int, repeat: int) -> None:
+    d = scene_dict(paths)
+    text = json.dumps(d)
+    best, scene = _best(lambda: groovers.Scene.from_json(text), repeat)
     bake = groovers.info(scene)["bake_seconds"]
-    best = min(times)
     print(f"from_json: {paths} paths, {len(text) / 1e6:.1f} MB of JSON: {best:.3f} s (best of "
           f"{repeat}); Rust bake {bake:.3f} s; ratio {best / bake:.2f}")
+    best, _ = _best(lambda: groovers.Scene.from_dict(d), repeat)
+    print(f"from_dict: the same scene as a dict: {best:.3f} s (best of {repeat}); ratio to the "
+          f"bake {best / bake:.2f}")
 
 
 class _TimedRenderer:

@@ -46,6 +46,7 @@ __all__ = [
     "Renderer",
     "FORMAT_VERSION",
     "MAX_SUPERSAMPLING",
+    "MAX_NESTING",
     "AUTO_PATTERN",
 ]
 
@@ -54,6 +55,10 @@ FORMAT_VERSION: int
 
 #: Most samples per pixel side of ``render.antialias`` = n (n x n rays a pixel).
 MAX_SUPERSAMPLING: int
+
+#: How deeply scene data may nest: deeper data (or a container holding itself) is not plain
+#: data to the core.
+MAX_NESTING: int
 
 #: Where ``render.antialias`` = "auto" samples a pixel it supersamples: positions on the 16 x 16
 #: reference grid, each y * 16 + x (crates/groovers-gpu/src/auto_pattern.rs).

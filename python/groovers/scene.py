@@ -48,10 +48,10 @@ import math
 import numbers
 import operator
 import os
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from types import MappingProxyType
 import sys
-from typing import TYPE_CHECKING, Any, Final, Literal, TypeAlias, cast
+from typing import TYPE_CHECKING, Any, Final, Literal, TypeAlias, TypeVar, cast
 
 from groovers import _mesh_file, _native
 from groovers.errors import SceneError
@@ -1495,7 +1495,10 @@ class Scene:
         by the Surface); the view, small, every time. The checks run in the order a whole
         scene's would: plain-data checks (non-finite numbers, ...) field by field in document
         order (camera, lights, ambient, background, mesh, surface, render), then the core's
-        (mesh, surface, then the view), so the same scene gives the same first error.
+        (mesh, surface, then the view), so the same scene gives the same first error. (One
+        exception: the render settings' plain check, which only a lone surrogate in
+        `antialias` fails, comes after the surface's core checks, which read the surface as
+        it is when it is plain data.)
         """
         view: dict[str, Any] = {
             "camera": _plain_of(self.camera),
@@ -1510,9 +1513,9 @@ class Scene:
         native_surface = natives.get(key)
         if native_surface is None:
             view = _plain(view, "")
-            doc = _plain({"mesh": _core_dict(self.mesh), "surface": surface.to_dict()}, "")
+            native_surface = natives[key] = _native_plain(
+                _native.Surface, {"mesh": _core_dict(self.mesh), "surface": surface.to_dict()})
             view["render"] = _plain(self.render.to_dict(), "render")
-            native_surface = natives[key] = _native.Surface(doc)
             if isinstance(self.mesh, TriangleMesh):
                 _forget_old_triangle_meshes(natives)
             if isinstance(self.mesh, FileMesh):
@@ -1664,8 +1667,10 @@ class Scene:
         """
         if not isinstance(d, Mapping):
             raise TypeError(f"Scene.from_dict: expected a mapping, got {type(d).__name__}")
-        # _plain reports what is not plain data with its field path; the core walks the rest.
-        return cls._from_native(_native.Scene.from_plain(_plain(d, "")))
+        # The core reads plain data as it is. What it refuses as not plain (a NaN, a numpy
+        # array, a tuple-keyed dict, a cycle...) _plain then reports with its field path, or
+        # converts (numpy data) for the core to read.
+        return cls._from_native(_native_plain(_native.Scene.from_plain, d))
 
     @classmethod
     def from_json(cls, path_or_text: str | bytes | os.PathLike[str]) -> Scene:
@@ -1791,9 +1796,9 @@ def _pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 #: int() refuses more than 4300 by default, with a ValueError that names no field).
 _MAX_INT_DIGITS = 400
 
-#: How deeply scene data may nest (the schema itself needs 5 levels; a little room for
-#: newer keys): deeper data is reported instead of exhausting Python's recursion limit.
-_MAX_NESTING = 32
+#: How deeply scene data may nest (the core's limit): deeper data is reported instead of
+#: exhausting Python's recursion limit.
+_MAX_NESTING: Final[int] = _native.MAX_NESTING
 
 
 class _HugeInt(str):
@@ -1835,6 +1840,21 @@ def _describe(value: object) -> str:
 
 def _nonfinite(x: float) -> str:
     return "NaN" if math.isnan(x) else ("Infinity" if x > 0 else "-Infinity")
+
+
+_T = TypeVar("_T")
+
+
+def _native_plain(make: Callable[[Any], _T], doc: Mapping[str, Any]) -> _T:
+    """`make(doc)`, a native constructor that validates plain data, given `doc` as it is; where
+    the core refuses it as not plain data (TypeError: a NaN, a numpy array, a key that is not a
+    string, a cycle, ...), `make(_plain(doc))`, which reports that with its field path or
+    converts it (numpy data). The Python walk is paid only by data that needs it."""
+    try:
+        return make(doc)
+    except TypeError:
+        pass
+    return make(_plain(doc, ""))
 
 
 def _plain(value: Any, path: str, depth: int = 0, active: frozenset[int] = frozenset()) -> Any:

@@ -62,6 +62,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     baselines::register(m)?;
     m.add("FORMAT_VERSION", groovers_core::bake::pack::FORMAT_VERSION)?;
     m.add("MAX_SUPERSAMPLING", groovers_core::scene::MAX_SUPERSAMPLING)?;
+    m.add("MAX_NESTING", plain::MAX_NESTING)?;
     m.add(
         "AUTO_PATTERN",
         pyo3::types::PyTuple::new(m.py(), groovers_gpu::auto_pattern::AUTO_PATTERN)?,

@@ -12,20 +12,30 @@ use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visit
 use serde_json::{Map, Number, Value};
 use std::fmt;
 
+/// How deeply scene data may nest, in containers (the schema itself needs 9, to a curve's arc
+/// centre; the rest is room for newer keys). `groovers.scene` reads it as `_native.MAX_NESTING`.
+pub const MAX_NESTING: usize = 32;
+
 /// `obj` as a `Value`, or a `TypeError` for anything that is not plain data: non-finite
-/// floats, integers beyond f64, strings that are not valid Unicode, other types (the caller's
-/// `groovers.scene._plain` then names the field). Python-made containers are trees (JSON-like
-/// data from the builders), so there is no cycle check here.
+/// floats, integers beyond f64, strings that are not valid Unicode, other types, containers
+/// nested deeper than [`MAX_NESTING`] (which is also how a container that holds itself ends);
+/// the caller's `groovers.scene._plain` then names the field.
 pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    from_py_within(obj, MAX_NESTING)
+}
+
+/// [`from_py`] with `room` more levels of containers allowed.
+fn from_py_within(obj: &Bound<'_, PyAny>, room: usize) -> PyResult<Value> {
     // Dispatch on cheap type checks (a failed cast makes an error object), the commonest
     // kinds of scene data first.
     if let Ok(f) = obj.cast_exact::<PyFloat>() {
         return finite(f.value());
     }
     if let Ok(list) = obj.cast_exact::<PyList>() {
+        let room = inner(room)?;
         return list
             .iter()
-            .map(|x| from_py(&x))
+            .map(|x| from_py_within(&x, room))
             .collect::<PyResult<_>>()
             .map(Value::Array);
     }
@@ -59,6 +69,7 @@ pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
     }
     if obj.is_instance_of::<PyDict>() {
         let dict = obj.cast::<PyDict>()?;
+        let room = inner(room)?;
         let mut map = Map::new();
         for (k, v) in dict.iter() {
             let key = k
@@ -66,18 +77,25 @@ pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
                 .map_err(|_| not_plain("a key that is not a string"))?
                 .to_str()
                 .map_err(|_| not_plain("a key that is not valid Unicode"))?;
-            map.insert(key.to_owned(), from_py(&v)?);
+            map.insert(key.to_owned(), from_py_within(&v, room)?);
         }
         return Ok(Value::Object(map));
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let room = inner(room)?;
         let items = obj.try_iter()?;
         return items
-            .map(|x| from_py(&x?))
+            .map(|x| from_py_within(&x?, room))
             .collect::<PyResult<_>>()
             .map(Value::Array);
     }
     Err(not_plain(&format!("a {}", obj.get_type().name()?)))
+}
+
+/// The room left inside one more container, or a `TypeError` where there is none.
+fn inner(room: usize) -> PyResult<usize> {
+    room.checked_sub(1)
+        .ok_or_else(|| not_plain("data nested too deeply"))
 }
 
 fn finite(x: f64) -> PyResult<Value> {
