@@ -42,7 +42,6 @@ True
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import json
 import math
 import numbers
@@ -568,7 +567,7 @@ class Surface:
     paths: tuple[Path, ...]
     grid: Grid
     if TYPE_CHECKING:  # not fields: the native surfaces by core mesh, and the lazy source
-        _natives: dict[str, _NativeSurface]
+        _natives: dict[Mesh, _NativeSurface]
         _lazy: _NativeSurface
 
     def __init__(
@@ -600,14 +599,12 @@ class Surface:
             object.__setattr__(self, "grid", g)
 
     @classmethod
-    def _from_native(
-        cls, native: _NativeSurface, head: Mapping[str, Any], mesh: Mapping[str, Any]
-    ) -> Surface:
-        """The surface of a natively loaded scene: `head` is its canonical dict without the
-        paths, which are made into :class:`Path` objects only when first read."""
+    def _from_native(cls, native: _NativeSurface, head: Mapping[str, Any], mesh: Mesh) -> Surface:
+        """The surface of a natively loaded scene on `mesh`: `head` is its canonical dict
+        without the paths, which are made into :class:`Path` objects only when first read."""
         surface = cls.__new__(cls)
         base = head["base_material"]
-        object.__setattr__(surface, "_natives", {json.dumps(mesh): native})
+        object.__setattr__(surface, "_natives", {mesh: native})
         object.__setattr__(surface, "_lazy", native)
         object.__setattr__(surface, "base_material", base)
         object.__setattr__(surface, "materials", MappingProxyType({
@@ -1307,37 +1304,16 @@ def _core_dict(mesh: Mesh) -> dict[str, Any]:
     return mesh._core_dict() if isinstance(mesh, TriangleMesh) else mesh.to_dict()
 
 
-#: Numbers the in-memory meshes, each of which keys native surfaces of its own (_mesh_key),
-#: with keys that start so (the others are JSON objects, which start with "{").
-_TRIANGLE_MESHES = itertools.count()
-_TRIANGLE_MESH_KEY: Final = "trimesh #"
-
-
-def _mesh_key(mesh: Mesh) -> str:
-    """The key of the native surfaces a Surface keeps by mesh: the core's mesh as JSON text,
-    made once per mesh object (kept on it; a camera-only re-render passes the same mesh).
-
-    To the core every in-memory mesh is the same file mesh, but a native surface is uploaded
-    with the triangles of the first mesh it renders on, so each TriangleMesh gets its own key:
-    the same Surface on another trimesh must not draw the first one's triangles."""
-    key = mesh.__dict__.get("_core_key")
-    if key is None:
-        key = json.dumps(_core_dict(mesh))
-        if isinstance(mesh, TriangleMesh):
-            key = f"{_TRIANGLE_MESH_KEY}{next(_TRIANGLE_MESHES)} {key}"
-        object.__setattr__(mesh, "_core_key", key)
-    return cast(str, key)
-
-
 #: How many in-memory meshes' native surfaces (and bakes) a Surface keeps, the latest ones.
 _KEPT_TRIANGLE_MESHES = 4
 
 
-def _forget_old_triangle_meshes(natives: dict[str, Any]) -> None:
+def _forget_old_triangle_meshes(natives: dict[Mesh, Any]) -> None:
     """Drop all but the latest _KEPT_TRIANGLE_MESHES in-memory meshes' entries of a Surface's
-    native surfaces (dicts keep their insertion order): each new TriangleMesh keys its own, so
-    a loop wrapping a new trimesh for every render would otherwise keep every bake."""
-    keys = [k for k in natives if k.startswith(_TRIANGLE_MESH_KEY)]
+    native surfaces (dicts keep their insertion order): each TriangleMesh keys its own (by
+    identity), so a loop wrapping a new trimesh for every render would otherwise keep every
+    bake."""
+    keys = [k for k in natives if isinstance(k, TriangleMesh)]
     for k in keys[:-_KEPT_TRIANGLE_MESHES]:
         del natives[k]
 
@@ -1506,9 +1482,11 @@ class Scene:
             "ambient": self.ambient,
             "background": self.background,
         }
-        surface = self.surface
-        # The native surface depends on the mesh only through its fields (the core's mesh).
-        key = _mesh_key(self.mesh)
+        surface, key = self.surface, self.mesh
+        # Keyed by the mesh itself: equal meshes have equal fields (a FileMesh its file too),
+        # and a TriangleMesh is equal only to itself. A native surface is uploaded with the
+        # triangles of the mesh it first renders on, so another file or trimesh under the same
+        # Surface must not find it.
         natives = surface._natives
         native_surface = natives.get(key)
         if native_surface is None:
@@ -1736,7 +1714,7 @@ class Scene:
         mesh = _mesh_from_dict(head["mesh"])
         if folder is not None and isinstance(mesh, FileMesh) and not os.path.isabs(mesh.path):
             mesh = mesh._relative_to(folder)
-        surface = Surface._from_native(native_surface, head["surface"], head["mesh"])
+        surface = Surface._from_native(native_surface, head["surface"], mesh)
         if isinstance(mesh, FileMesh):
             mesh.triangles()
         c = d["camera"]
