@@ -52,3 +52,27 @@ def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
     assert len(data["results"]) == len(results) and data["meta"]["adapter"]["name"]
     table = (tmp_path / "results.md").read_text()
     assert table.count("\n| ") == len(results) + 1
+
+
+def _load_shimmer():  # type: ignore[no-untyped-def]
+    """benches/shimmer.py as a module (it puts benches/ on the path for its `import frame`)."""
+    spec = importlib.util.spec_from_file_location("shimmer_bench", ROOT / "benches" / "shimmer.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.gpu
+def test_shimmer_bench_measures_every_mode_against_the_reference() -> None:
+    shimmer = _load_shimmer()
+    rows = shimmer.run(size=8, frames=3, only=["sparse grooves"])
+    assert len(rows) == 1
+    row = rows[0]
+    for mode in shimmer.MODES:
+        assert row[f"{mode}"] >= 0 and row[f"{mode} s/frame"] > 0
+    for mode in shimmer.MODES[:-1]:
+        assert row[f"{mode} excess"] == row[f"{mode}"] - row[f"{shimmer.MODES[-1]}"]
+    # The pan moves the image: even the reference changes from frame to frame.
+    assert row[f"{shimmer.MODES[-1]}"] > 0
+    assert len(shimmer.markdown(rows).splitlines()) == 2 + len(rows)
