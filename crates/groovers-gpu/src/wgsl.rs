@@ -44,7 +44,7 @@ pub fn limits(extra: &[(&str, u32)]) -> String {
     out
 }
 
-/// A shader: [`limits`] with `extra`, then `parts` in order (e.g. [`FRAME`], [`SHADING`], the
+/// A shader: [`limits`] with `extra`, then `parts` in order (e.g. [`FRAME`], [`LIGHTING`], the
 /// includer's own helpers and its entry points).
 pub fn assemble(extra: &[(&str, u32)], parts: &[&str]) -> String {
     let mut out = limits(extra);

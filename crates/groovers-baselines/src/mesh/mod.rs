@@ -1,6 +1,6 @@
 //! The real-geometry baseline (`mesh.wgsl`): the surface as triangles — an N × N vertex grid
-//! of the height field ([`geometry`]), or a mesh of the solid itself, such as the exact mesh of
-//! `groovers.exact_mesh`, which also holds undercuts ([`triangles`]) — rasterised with a depth
+//! of the height field (`geometry`), or a mesh of the solid itself, such as the exact mesh of
+//! `groovers.exact_mesh`, which also holds undercuts (`triangles`) — rasterised with a depth
 //! buffer, shadowed by a 2048² shadow map per directional light, shaded and written out like
 //! the groovers shader.
 

@@ -50,7 +50,7 @@ pub struct Built {
 
 /// What a chunk of items reported: while rasterising, every span in one vector each (one
 /// growing vector, where one a row would reallocate thousands of small ones); then grouped by
-/// row, in report order within each row, by [`RowSpans::by_row`].
+/// row, in report order within each row, by `RowSpans::by_row`.
 pub struct RowSpans {
     /// (row, span) of the cells that list an item, in report order.
     list: Vec<(u32, Span)>,

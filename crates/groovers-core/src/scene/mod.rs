@@ -1,6 +1,6 @@
 //! The scene model (scene file v1, docs/scene-format.md): validated, with every default applied.
 //!
-//! Values are only ever built by [`parse`] (from JSON, through [`crate::load`], which checks
+//! Values are only ever built by the `parse` module (from JSON, through [`crate::load`], which checks
 //! the resource limits after the fields) so every `Scene` in the program has
 //! passed validation: indices are in range, vectors are finite and non-zero where they must be,
 //! profiles are simple polygons. Names (materials, profiles) keep the order the file lists them,

@@ -3,7 +3,7 @@
 //! one-pass renderer as one WGSL module (`groovers.wgsl`, [`module`]) and `manifest.json`
 //! ([`manifest`]): versions, checksums, extents, the binding interface as naga reads it from
 //! the module ([`interface`]), the draw call and the scene's view. Written atomically
-//! ([`write`]).
+//! ([`mod@write`]).
 
 mod error;
 pub mod interface;

@@ -42,7 +42,7 @@ const HEADER: &str = "\
 
 ";
 
-/// The exported module: [`HEADER`]'s notes, then the one-pass renderer's WGSL.
+/// The exported module: the `HEADER` notes, then the one-pass renderer's WGSL.
 pub fn module_source() -> String {
     format!("{HEADER}{}", shaders::full_pass())
 }

@@ -1,6 +1,6 @@
 //! What every pipeline's frame shares, written once: the request and its images, bind-group
 //! layout entries, shader and pipeline creation, the output targets, the frame loop (clears,
-//! submission, timing) and the readback. The surface renderer ([`crate::render`]) and the
+//! submission, timing) and the readback. The surface renderer (`crate::render`) and the
 //! comparison baselines (crate `groovers-baselines`) are built from these.
 
 mod images;
