@@ -566,7 +566,7 @@ class Surface:
     profiles: Mapping[str, Profile]
     paths: tuple[Path, ...]
     grid: Grid
-    if TYPE_CHECKING:  # not fields: the native surfaces by core mesh, and the lazy source
+    if TYPE_CHECKING:  # not fields: the native surfaces by mesh, and the lazy source
         _natives: dict[Mesh, _NativeSurface]
         _lazy: _NativeSurface
 
