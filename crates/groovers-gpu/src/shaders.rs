@@ -22,6 +22,7 @@
 //! | `supersample_resolve.wgsl` | antialiasing, 2: each pixel's mean, encoded |
 //! | `samples.wgsl` | what the antialiasing passes share: sample rays on the plane, the mean |
 //! | `accumulate.wgsl` | what the sampling passes share: a sample added into its pixel's sums |
+//! | `queued.wgsl` | what the passes over a queue share: the queue, and an invocation's pixel |
 //! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs samples, queued |
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the queued pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
@@ -65,6 +66,7 @@ const SUPERSAMPLE_PASS: &str = include_str!("../shaders/surface/supersample_pass
 const SUPERSAMPLE_RESOLVE: &str = include_str!("../shaders/surface/supersample_resolve.wgsl");
 const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
 const ACCUMULATE: &str = include_str!("../shaders/surface/accumulate.wgsl");
+const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
@@ -122,7 +124,7 @@ const TRACER: [&str; 8] = [
 /// Pass 2: `cs_trace`, the whole tracer over the queued pixels.
 pub fn trace_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.push(TRACE_PASS);
+    files.extend([QUEUED, TRACE_PASS]);
     assemble(&files)
 }
 
@@ -161,7 +163,7 @@ pub fn auto_classify() -> String {
 pub fn auto_pass() -> String {
     let pattern = auto_pattern::wgsl();
     let mut files = TRACER.to_vec();
-    files.extend([SAMPLES, ACCUMULATE, OPEN_BASE, &pattern, AUTO_PASS]);
+    files.extend([SAMPLES, ACCUMULATE, OPEN_BASE, &pattern, QUEUED, AUTO_PASS]);
     assemble(&files)
 }
 

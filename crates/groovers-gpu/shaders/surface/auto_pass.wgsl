@@ -29,9 +29,7 @@
 // loop of 256 calls of the inlined tracer gave wrong, run-to-run different colours in some
 // pixels (not understood; the per-sample dispatch, as the supersampling pass uses, is exact).
 
-@group(1) @binding(0) var<storage, read> queue: array<u32>;
-// [0]: queued pixels; [1]: invocations per row of the dispatch grid (prepare.wgsl).
-@group(1) @binding(1) var<storage, read> queue_info: array<u32>;
+// Bindings 0 and 1, the queue, are queued.wgsl's.
 // Per pixel as supersample_pass.wgsl's: three fixed-point colour sums and a hit count, whose
 // bit AUTO_QUEUED auto_classify.wgsl set.
 @group(1) @binding(2) var<storage, read_write> accumulator: array<atomic<u32>>;
@@ -40,13 +38,12 @@
 
 @compute @workgroup_size(TRACE_GROUP_SIZE)
 fn cs_auto(@builtin(global_invocation_id) id: vec3<u32>) {
-    let slot = id.y * queue_info[1] + id.x;
-    if (slot >= queue_info[0]) {
+    let q = queued_pixel(id);
+    if (!q.taken) {
         return;
     }
-    let index = queue[slot];
-    let width = u32(frame.view.x);
-    let pixel = vec2<u32>(index % width, index / width);
+    let index = q.index;
+    let pixel = q.pixel;
     var pattern = AUTO_PATTERN;
     let at = pattern[id.z];
     let offset = (vec2<f32>(f32(at % REFERENCE_SIDE), f32(at / REFERENCE_SIDE)) + 0.5)

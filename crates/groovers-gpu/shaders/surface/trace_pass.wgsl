@@ -8,20 +8,17 @@
 // rasteriser (lavapipe) a group costs as much as its slowest lane, and in a fragment pass most
 // lanes of a group near a feature would be bare base.
 
-@group(1) @binding(0) var<storage, read> queue: array<u32>;
-// [0]: queued pixels; [1]: invocations per row of the dispatch grid (first_pass.wgsl).
-@group(1) @binding(1) var<storage, read> queue_info: array<u32>;
+// Bindings 0 and 1, the queue, are queued.wgsl's.
 @group(1) @binding(2) var color_out: texture_storage_2d<rgba8unorm, write>;
 
 @compute @workgroup_size(TRACE_GROUP_SIZE)
 fn cs_trace(@builtin(global_invocation_id) id: vec3<u32>) {
-    let slot = id.y * queue_info[1] + id.x;
-    if (slot >= queue_info[0]) {
+    let q = queued_pixel(id);
+    if (!q.taken) {
         return;
     }
-    let index = queue[slot];
-    let width = u32(frame.view.x);
-    let pixel = vec2<u32>(index % width, index / width);
+    let index = q.index;
+    let pixel = q.pixel;
     // The pixel's centre, as the fragment stage's @builtin(position) gives it.
     let colour = shade_pixel(vec2<f32>(pixel) + vec2<f32>(0.5), index);
     textureStore(color_out, pixel, colour);
