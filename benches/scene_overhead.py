@@ -5,7 +5,8 @@ Rust bake of it, and the Python overhead of a re-render where only the camera ch
   polylines (default 100,000), best of ``--repeat``, against the bake time the core reports
   for the same surface (``groovers.info(scene)["bake_seconds"]``, measured in Rust around
   the bake alone) in the same process: the ratio is from_json / bake. Then ``from_dict`` of
-  the same scene as a dict.
+  the same scene as a dict, and ``builders``: the same scene made in Python of ``Path``
+  objects (their making timed apart from the ``Scene`` made of them, which validates them).
 - ``re-render``: for scenes of 10 and 10,000 paths, each call builds a new ``Camera`` and a
   new ``Scene`` from the old one's parts and renders it 16 x 16; the whole call is timed and
   its GPU part (``Frame.gpu_seconds``: submit to readback) subtracted, so what is left is
@@ -81,6 +82,27 @@ def from_json(paths: int, repeat: int) -> None:
     best, _ = _best(lambda: groovers.Scene.from_dict(d), repeat)
     print(f"from_dict: the same scene as a dict: {best:.3f} s (best of {repeat}); ratio to the "
           f"bake {best / bake:.2f}")
+    made, paths_made = _best(lambda: builder_paths(d), repeat)
+    best, _ = _best(lambda: builder_scene(d, paths_made), repeat)
+    print(f"builders: {paths} Path objects made in {made:.3f} s, the Scene of them in "
+          f"{best:.3f} s (best of {repeat}); ratio of the Scene to the bake {best / bake:.2f}")
+
+
+def builder_paths(d: dict[str, Any]) -> list[groovers.Path]:
+    """The scene's paths as :class:`groovers.Path` objects."""
+    return [groovers.Path(p["points"], p["profile"]) for p in d["surface"]["paths"]]
+
+
+def builder_scene(d: dict[str, Any], paths: list[groovers.Path]) -> groovers.Scene:
+    """The scene of `d` made with the builders, of `paths` (a new Surface, so validated)."""
+    c = d["camera"]
+    surface = groovers.Surface(
+        "stone", {"stone": groovers.Material((0.6, 0.55, 0.5))},
+        {"v": groovers.Profile(d["surface"]["profiles"]["v"]["points"])}, paths)
+    return groovers.Scene(
+        groovers.Camera(c["eye"], c["target"], fov_y_deg=c["fov_y_deg"]), surface,
+        [groovers.DirectionalLight((0.3, -0.4, 0.85))],
+        render=groovers.RenderSettings(16, 16))
 
 
 class _TimedRenderer:

@@ -107,3 +107,96 @@ def test_defaults_are_the_cores() -> None:
     assert loaded.render == groovers.RenderSettings()
     assert (loaded.ambient, loaded.background) == (d["scene"]["ambient"], d["scene"]["background"])
     assert loaded.surface.materials["stone"] == Material((0.6, 0.55, 0.5))
+
+
+# -------------------------------------------------------------------------------------------
+# The parts wrap native parts (issue 8, item 1)
+# -------------------------------------------------------------------------------------------
+
+def _parts() -> list[Any]:
+    return [
+        Material((0.6, 0.55, 0.5), specular=(0.1, 0.1, 0.1), shininess=8),
+        Profile([(-0.02, 0), (0, -0.015), (0.02, 0)], facet_materials=["rust", None]),
+        Path([(0.1, 0.2), (0.9, 0.8)], "v", "groove", cap="butt", tolerance=0.001,
+             perturb={"width": {"linear": [1, 0]}}),
+        Path.cubic((0.1, 0.5), [((0.3, 0.9), (0.7, 0.1), (0.9, 0.5))], "v"),
+        Camera((0.5, -0.6, 0.8), (0.5, 0.5, 0), projection="orthographic", ortho_height=1.5),
+        groovers.DirectionalLight((0, 0, 2), color=(1, 0.9, 0.8), intensity=2),
+        groovers.PointLight((0.2, 0.2, 1.0), intensity=1.5),
+    ]
+
+
+@pytest.mark.parametrize("part", _parts(), ids=lambda p: type(p).__name__)
+def test_each_part_holds_its_native_part(part: Any) -> None:
+    native = part._native
+    assert type(native) is getattr(_native, type(part).__name__)
+    assert part.to_dict() == native.to_dict()
+    for name in part._FIELDS:
+        assert getattr(part, name) == getattr(native, name)
+    # Immutable, compared and hashed by value, and copied and pickled through its fields.
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        part.color = (0, 0, 0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        del part._native
+    import pickle
+
+    for twin in (copy.copy(part), copy.deepcopy(part), pickle.loads(pickle.dumps(part))):
+        assert twin == part and hash(twin) == hash(part) and twin._native is not native
+    assert repr(part).startswith(f"{type(part).__name__}(")
+    assert eval(repr(part), vars(groovers)) == part
+
+
+def test_parts_compare_by_every_field() -> None:
+    assert Material((0.5, 0.5, 0.5)) != Material((0.5, 0.5, 0.5), shininess=2)
+    assert Material((0.5, 0.5, 0.5)) != Camera((0, 0, 1), (1, 1, 0))
+    assert Path([(0, 0), (1, 1)], "v") != Path([(0, 0), (1, 1)], "v", "stone")
+    assert Path([(0, 0), (1, 1)], "v", perturb={"depth": {"linear": [1, 0]}}) != Path(
+        [(0, 0), (1, 1)], "v", perturb={"depth": {"linear": [1, 0.5]}})
+    assert {Path([(0, 0), (1, 1)], "v"), Path([(0.0, 0.0), (1.0, 1.0)], "v")} == {
+        Path([(0, 0), (1, 1)], "v")}
+    assert hash(Material((0.0, 0, 0))) == hash(Material((-0.0, 0, 0)))
+    # A part keeps its own copy of the plain data it was given.
+    perturb = {"width": {"linear": [1, 0]}}
+    path = Path([(0, 0), (1, 1)], "v", perturb=perturb)
+    perturb["width"]["linear"][0] = 5
+    assert path.perturb == {"width": {"linear": [1, 0]}}
+    got = path.perturb
+    assert got is not None
+    got["width"] = None
+    assert path.perturb == {"width": {"linear": [1, 0]}}
+
+
+def test_a_scene_of_plain_parts_is_validated_from_the_parts(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # The core reads the native parts: the Python walk of the document is not needed.
+    def walked(self: Scene) -> None:
+        raise AssertionError("the scene was walked in Python")
+
+    monkeypatch.setattr(Scene, "_validate_plain", walked)
+    built = Scene(Camera((0.5, -0.6, 0.8), (0.5, 0.5, 0), fov_y_deg=40),
+                  Surface("stone", {"stone": Material((0.6, 0.55, 0.5))},
+                          {"v": Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
+                          [Path([(0.1, 0.2), (0.9, 0.8)], "v"),
+                           Path(None, "v", cap="butt", d="M 0.1 0.5 Q 0.5 0.9 0.9 0.5")]))
+    loaded = Scene.from_dict(grooved())
+    assert Scene.from_dict(built.to_dict()) == loaded  # loaded: defaults filled in
+    # A loaded surface's paths are native parts made by the core, equal to the builders'.
+    assert [type(p._native) for p in loaded.surface.paths] == [_native.Path, _native.Path]
+    assert loaded.surface.paths[0] == Path([(0.1, 0.2), (0.9, 0.8)], "v", "stone")
+    with pytest.raises(SceneError, match=r"^surface\.paths\[2\]\.profile: unknown profile"):
+        Scene(built.camera, dataclasses.replace(
+            built.surface, paths=[*built.surface.paths, Path([(0.1, 0.2), (0.9, 0.8)], "w")]))
+
+
+def test_a_part_holding_what_is_not_plain_is_named_by_the_python_walk() -> None:
+    surface = Surface("stone", {"stone": Material((0.6, 0.55, 0.5))},
+                      {"v": Profile([(-0.02, 0), (0, -0.015), (0.02, 0)])},
+                      [Path([(0.1, 0.2), (0.9, 0.8)], "v",
+                            perturb={"width": {"linear": [1, math.inf]}})])
+    with pytest.raises(SceneError, match=r"^surface\.paths\[0\]\.perturb\.width\.linear\[1\]: "
+                                         r"expected a finite number, got Infinity$"):
+        Scene(Camera((0.5, -0.6, 0.8), (0.5, 0.5, 0)), surface)
+    assert math.isinf(surface.paths[0].to_dict()["perturb"]["width"]["linear"][1])
+    with pytest.raises(SceneError, match=r"^lights\[0\]\.intensity: expected a finite number"):
+        Scene(Camera((0.5, -0.6, 0.8), (0.5, 0.5, 0)), surface,
+              [groovers.DirectionalLight((0, 0, 1), intensity=math.nan)])

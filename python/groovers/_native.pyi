@@ -32,6 +32,12 @@ __all__ = [
     "tangent_frames",
     "export",
     "check_export_target",
+    "Material",
+    "Profile",
+    "Path",
+    "Camera",
+    "DirectionalLight",
+    "PointLight",
     "Scene",
     "Surface",
     "encode_png",
@@ -116,6 +122,136 @@ def check_export_target(directory: str | os.PathLike[str], force: bool = False) 
     """Check that `directory` can receive an export, as `export` does before its bake
     (FileExistsError, NotADirectoryError or FileNotFoundError otherwise)."""
 
+_V2 = tuple[float, float]
+_V3 = tuple[float, float, float]
+
+@final
+class Material:
+    """A material's typed values (groovers.Material holds one)."""
+
+    def __new__(cls, diffuse: _V3, specular: _V3, shininess: float) -> Self: ...
+    @property
+    def diffuse(self) -> _V3: ...
+    @property
+    def specular(self) -> _V3: ...
+    @property
+    def shininess(self) -> float: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class Profile:
+    """A profile's typed values (groovers.Profile holds one)."""
+
+    def __new__(
+        cls, points: tuple[_V2, ...], facet_materials: tuple[str | None, ...] | None = None
+    ) -> Self: ...
+    @property
+    def points(self) -> tuple[_V2, ...]: ...
+    @property
+    def facet_materials(self) -> tuple[str | None, ...] | None: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class Path:
+    """A path's typed values (groovers.Path holds one)."""
+
+    def __new__(
+        cls,
+        points: tuple[_V2, ...] | None,
+        profile: str,
+        material: str | None,
+        closed: bool,
+        cap: str,
+        d: str | None,
+        tolerance: float | None,
+        perturb: dict[str, Any] | None,
+        curve: dict[str, Any] | None,
+    ) -> Self: ...
+    @property
+    def points(self) -> tuple[_V2, ...] | None: ...
+    @property
+    def profile(self) -> str: ...
+    @property
+    def material(self) -> str | None: ...
+    @property
+    def closed(self) -> bool: ...
+    @property
+    def cap(self) -> str: ...
+    @property
+    def d(self) -> str | None: ...
+    @property
+    def tolerance(self) -> float | None: ...
+    @property
+    def perturb(self) -> dict[str, Any] | None: ...
+    @property
+    def curve(self) -> dict[str, Any] | None: ...
+    def to_dict(self, base_material: str | None = None) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class Camera:
+    """A camera's typed values (groovers.Camera holds one)."""
+
+    def __new__(
+        cls,
+        eye: _V3,
+        target: _V3,
+        up: _V3,
+        projection: str,
+        fov_y_deg: float,
+        ortho_height: float | None,
+    ) -> Self: ...
+    @property
+    def eye(self) -> _V3: ...
+    @property
+    def target(self) -> _V3: ...
+    @property
+    def up(self) -> _V3: ...
+    @property
+    def projection(self) -> str: ...
+    @property
+    def fov_y_deg(self) -> float: ...
+    @property
+    def ortho_height(self) -> float | None: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class DirectionalLight:
+    """A directional light's typed values (groovers.DirectionalLight holds one)."""
+
+    def __new__(cls, to_light: _V3, color: _V3, intensity: float) -> Self: ...
+    @property
+    def to_light(self) -> _V3: ...
+    @property
+    def color(self) -> _V3: ...
+    @property
+    def intensity(self) -> float: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class PointLight:
+    """A point light's typed values (groovers.PointLight holds one)."""
+
+    def __new__(cls, position: _V3, color: _V3, intensity: float) -> Self: ...
+    @property
+    def position(self) -> _V3: ...
+    @property
+    def color(self) -> _V3: ...
+    @property
+    def intensity(self) -> float: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
 @final
 class Surface:
     """A mesh and surface, validated (limits included); bakes itself on first use."""
@@ -130,8 +266,19 @@ class Surface:
         """How many paths the surface has."""
     def to_dict(self, paths: bool = True) -> dict[str, Any]:
         """The canonical {"mesh": ..., "surface": ...}; without "paths" when `paths` is False."""
-    def paths(self) -> list[dict[str, Any]]:
-        """The canonical paths."""
+    @staticmethod
+    def from_parts(
+        mesh: dict[str, Any],
+        base_material: str,
+        materials: list[tuple[str, Material]],
+        profiles: list[tuple[str, Profile]],
+        paths: list[Path],
+        grid: str | list[int],
+    ) -> Surface:
+        """Validate a surface made of native parts on `mesh` (raises SceneError; TypeError
+        where a part holds what is not plain data)."""
+    def path_parts(self) -> list[Path]:
+        """The canonical paths as native parts."""
     def baked(self) -> BakedSurface:
         """The bake, made on first use and then always the same object."""
 
@@ -141,6 +288,25 @@ class Scene:
 
     def __new__(cls, surface: Surface, view: dict[str, Any]) -> Self:
         """Validate plain view data {"camera": ..., "lights": ..., ...} (raises SceneError)."""
+    @staticmethod
+    def from_parts(
+        surface: Surface,
+        camera: Camera,
+        lights: list[DirectionalLight | PointLight],
+        ambient: tuple[float, ...],
+        background: tuple[float, ...],
+        render: dict[str, Any],
+    ) -> Scene:
+        """Validate a view of native parts on `surface` (raises SceneError; TypeError where a
+        part holds what is not plain data)."""
+    @staticmethod
+    def check_plain_view(
+        camera: Camera,
+        lights: list[DirectionalLight | PointLight],
+        ambient: tuple[float, ...],
+        background: tuple[float, ...],
+    ) -> None:
+        """TypeError where the view's parts hold what is not plain data."""
     @staticmethod
     def from_plain(doc: dict[str, Any]) -> Scene:
         """Validate a whole scene document given as plain data (raises SceneError)."""

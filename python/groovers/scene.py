@@ -1,8 +1,15 @@
-"""Scene builders: scene file version 1 (docs/scene-format.md) as small frozen dataclasses.
+"""Scene builders: scene file version 1 (docs/scene-format.md) as small immutable values.
 
 A :class:`Scene` is a camera, lights and a :class:`Surface` (materials, profiles and the paths
 swept with them) on a mesh. Build one in Python, or load one with :meth:`Scene.from_json` /
 :meth:`Scene.from_dict`; :meth:`Scene.to_dict` and :meth:`Scene.to_json` give scene v1 back.
+
+The parts (:class:`Material`, :class:`Profile`, :class:`Path`, :class:`Camera` and the lights)
+each hold a native part (``groovers._native.Material``, ...) with the typed values they were
+made with; their constructors check the kinds of their arguments only. The core reads those
+native parts directly when a Scene is made of them, and each writes its own scene v1 form
+(``to_dict``). :class:`Scene` and :class:`Surface` are frozen dataclasses around the native
+scene and surfaces.
 
 Every scene is validated once, by the native core, when it is made, so an invalid one raises
 :class:`~groovers.SceneError` whose message starts with the path of the offending field
@@ -50,12 +57,18 @@ import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from types import MappingProxyType
 import sys
-from typing import TYPE_CHECKING, Any, Final, Literal, TypeAlias, TypeVar, cast
+from typing import TYPE_CHECKING, Any, ClassVar, Final, Literal, TypeAlias, TypeVar, cast
 
 from groovers import _mesh_file, _native
 from groovers.errors import SceneError
 
 if TYPE_CHECKING:
+    from groovers._native import Camera as _NativeCamera
+    from groovers._native import DirectionalLight as _NativeDirectionalLight
+    from groovers._native import Material as _NativeMaterial
+    from groovers._native import Path as _NativePath
+    from groovers._native import PointLight as _NativePointLight
+    from groovers._native import Profile as _NativeProfile
     from groovers._native import Scene as _NativeScene
     from groovers._native import Surface as _NativeSurface
 
@@ -184,12 +197,61 @@ def _list(v: Sequence[float]) -> list[float]:
 
 
 # -------------------------------------------------------------------------------------------
+# Parts: each holds its native part (groovers._native.Material, ...), the typed values it was
+# made with; the native part writes the scene v1 form and compares and hashes by value.
+# -------------------------------------------------------------------------------------------
+
+_PartT = TypeVar("_PartT", bound="_Part")
+
+
+class _Part:
+    """An immutable scene part wrapping its native part (``_native``), compared by value."""
+
+    __slots__ = ("_native",)
+    #: The fields, in the order of the constructor (repr and copies use them).
+    _FIELDS: ClassVar[tuple[str, ...]] = ()
+    _native: Any
+
+    @classmethod
+    def _wrap(cls: type[_PartT], native: Any) -> _PartT:
+        """The part of a native part (valid already: nothing is checked again)."""
+        part = object.__new__(cls)
+        object.__setattr__(part, "_native", native)
+        return part
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise dataclasses.FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise dataclasses.FrozenInstanceError(f"cannot delete field {name!r}")
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return self is other or bool(self._native == other._native)
+
+    def __hash__(self) -> int:
+        return hash(self._native)
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._FIELDS)
+        return f"{type(self).__name__}({fields})"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Copies and pickles are made again from the fields, through the constructor.
+        return (_remake, (type(self), {name: getattr(self, name) for name in self._FIELDS}))
+
+
+def _remake(cls: type[_PartT], fields: dict[str, Any]) -> _PartT:
+    return cls(**fields)
+
+
+# -------------------------------------------------------------------------------------------
 # Surface content
 # -------------------------------------------------------------------------------------------
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class Material:
+class Material(_Part):
     """A Blinn-Phong material, in linear RGB.
 
     Parameters
@@ -207,9 +269,9 @@ class Material:
     {'diffuse': [0.6, 0.55, 0.5], 'specular': [0.1, 0.1, 0.1], 'shininess': 16.0}
     """
 
-    diffuse: Vec3
-    specular: Vec3
-    shininess: float
+    __slots__ = ()
+    _FIELDS = ("diffuse", "specular", "shininess")
+    _native: _NativeMaterial
 
     def __init__(
         self,
@@ -217,21 +279,33 @@ class Material:
         specular: Sequence[float] = _D_MATERIAL["specular"],
         shininess: float = _D_MATERIAL["shininess"],
     ) -> None:
-        object.__setattr__(self, "diffuse", _vec3(diffuse, "Material.diffuse"))
-        object.__setattr__(self, "specular", _vec3(specular, "Material.specular"))
-        object.__setattr__(self, "shininess", _number(shininess, "Material.shininess"))
+        object.__setattr__(self, "_native", _native.Material(
+            _vec3(diffuse, "Material.diffuse"),
+            _vec3(specular, "Material.specular"),
+            _number(shininess, "Material.shininess"),
+        ))
+
+    @property
+    def diffuse(self) -> Vec3:
+        """Diffuse reflectance."""
+        return self._native.diffuse
+
+    @property
+    def specular(self) -> Vec3:
+        """Specular reflectance."""
+        return self._native.specular
+
+    @property
+    def shininess(self) -> float:
+        """Blinn-Phong exponent."""
+        return self._native.shininess
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this material."""
-        return {
-            "diffuse": _list(self.diffuse),
-            "specular": _list(self.specular),
-            "shininess": self.shininess,
-        }
+        return self._native.to_dict()
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class Profile:
+class Profile(_Part):
     """A feature's cross-section: a polyline of (x, y) points (docs/semantics.md).
 
     ``x`` is the lateral offset from the path's centreline, positive to the left of the
@@ -255,15 +329,16 @@ class Profile:
     {'points': [[-0.02, 0.0], [0.0, -0.015], [0.02, 0.0]], 'facet_materials': ['rust', None]}
     """
 
-    points: tuple[Vec2, ...]
-    facet_materials: tuple[str | None, ...] | None
+    __slots__ = ()
+    _FIELDS = ("points", "facet_materials")
+    _native: _NativeProfile
 
     def __init__(
         self,
         points: Iterable[Sequence[float]],
         facet_materials: Iterable[str | None] | None = None,
     ) -> None:
-        object.__setattr__(self, "points", _points(points, "Profile.points"))
+        polyline = _points(points, "Profile.points")
         facets: tuple[str | None, ...] | None = None
         if facet_materials is not None:
             if isinstance(facet_materials, str):
@@ -272,22 +347,28 @@ class Profile:
                 None if m is None else _string(m, f"Profile.facet_materials[{i}]")
                 for i, m in enumerate(facet_materials)
             )
-        object.__setattr__(self, "facet_materials", facets)
+        object.__setattr__(self, "_native", _native.Profile(polyline, facets))
+
+    @property
+    def points(self) -> tuple[Vec2, ...]:
+        """The polyline's (x, y) points."""
+        return self._native.points
+
+    @property
+    def facet_materials(self) -> tuple[str | None, ...] | None:
+        """One material name (None: the path's) per edge, or None where none was given."""
+        return self._native.facet_materials
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this profile (``facet_materials`` only when one is named)."""
-        d: dict[str, Any] = {"points": [_list(p) for p in self.points]}
-        if self.facet_materials is not None and any(m is not None for m in self.facet_materials):
-            d["facet_materials"] = list(self.facet_materials)
-        return d
+        return self._native.to_dict()
 
 
 def _ends_in_z(d: str) -> bool:
     return d.rstrip().endswith(("z", "Z"))
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class Path:
+class Path(_Part):
     """A feature: a polyline or curve in texture space swept with a named profile.
 
     A path is given by `points` (a polyline), by `d`, SVG path data such as Inkscape writes
@@ -339,16 +420,10 @@ class Path:
     {'d': 'M 0.1 0.5 Q 0.5 0.9 0.9 0.5', 'tolerance': 0.001, 'profile': 'v', 'closed': False, 'cap': 'round'}
     """
 
-    points: tuple[Vec2, ...] | None
-    profile: str
-    material: str | None
-    closed: bool
-    cap: Cap
-    d: str | None
-    tolerance: float | None
-    # Plain data (checked by the core); left out of the hash, as dicts are unhashable.
-    perturb: Mapping[str, Any] | None = dataclasses.field(hash=False)
-    curve: Mapping[str, Any] | None = dataclasses.field(hash=False)
+    __slots__ = ()
+    _FIELDS = ("points", "profile", "material", "closed", "cap", "d", "tolerance", "perturb",
+               "curve")
+    _native: _NativePath
 
     def __init__(
         self,
@@ -366,25 +441,63 @@ class Path:
         if points is None and d is None and curve is None:
             raise TypeError("Path: expected points (a polyline), d (SVG path data) or curve "
                             "(segments), got none")
-        object.__setattr__(
-            self, "points", None if points is None else _points(points, "Path.points")
-        )
-        object.__setattr__(self, "profile", _string(profile, "Path.profile"))
-        object.__setattr__(
-            self, "material", None if material is None else _string(material, "Path.material")
-        )
+        polyline = None if points is None else _points(points, "Path.points")
+        profile = _string(profile, "Path.profile")
+        material = None if material is None else _string(material, "Path.material")
         closed = _boolean(closed, "Path.closed")
         if d is not None:
             d = _string(d, "Path.d")
             closed = closed or _ends_in_z(d)
-        object.__setattr__(self, "closed", closed)
-        object.__setattr__(self, "cap", cast(Cap, _string(cap, "Path.cap")))
-        object.__setattr__(self, "d", d)
-        object.__setattr__(
-            self, "tolerance", None if tolerance is None else _number(tolerance, "Path.tolerance")
-        )
-        object.__setattr__(self, "perturb", _plain_mapping(perturb, "Path.perturb"))
-        object.__setattr__(self, "curve", _plain_mapping(curve, "Path.curve"))
+        object.__setattr__(self, "_native", _native.Path(
+            polyline, profile, material, closed, _string(cap, "Path.cap"), d,
+            None if tolerance is None else _number(tolerance, "Path.tolerance"),
+            _plain_mapping(perturb, "Path.perturb"), _plain_mapping(curve, "Path.curve"),
+        ))
+
+    @property
+    def points(self) -> tuple[Vec2, ...] | None:
+        """The centreline's (u, v) points; None for a path given by `d` or `curve`."""
+        return self._native.points
+
+    @property
+    def profile(self) -> str:
+        """The name of the path's profile."""
+        return self._native.profile
+
+    @property
+    def material(self) -> str | None:
+        """The name of the path's material; None for the surface's base material."""
+        return self._native.material
+
+    @property
+    def closed(self) -> bool:
+        """Whether the last point joins the first."""
+        return self._native.closed
+
+    @property
+    def cap(self) -> Cap:
+        """How free ends look: "round" or "butt"."""
+        return cast(Cap, self._native.cap)
+
+    @property
+    def d(self) -> str | None:
+        """The SVG path data, or None."""
+        return self._native.d
+
+    @property
+    def tolerance(self) -> float | None:
+        """The largest distance between the curve and its polyline, or None (the default)."""
+        return self._native.tolerance
+
+    @property
+    def perturb(self) -> dict[str, Any] | None:
+        """How the profile is scaled along the path (a new copy of the plain data), or None."""
+        return self._native.perturb
+
+    @property
+    def curve(self) -> dict[str, Any] | None:
+        """The curve's start and segments (a new copy of the plain data), or None."""
+        return self._native.curve
 
     @classmethod
     def from_svg(
@@ -513,24 +626,7 @@ class Path:
             Written as ``material`` when the path has none of its own (the default the core
             applies); without it the key is left out.
         """
-        d: dict[str, Any] = {}
-        if self.points is not None:
-            d["points"] = [_list(p) for p in self.points]
-        if self.d is not None:
-            d["d"] = self.d
-        if self.curve is not None:
-            d["curve"] = json.loads(json.dumps(self.curve))
-        if self.tolerance is not None:
-            d["tolerance"] = self.tolerance
-        d["profile"] = self.profile
-        material = self.material if self.material is not None else base_material
-        if material is not None:
-            d["material"] = material
-        d["closed"] = self.closed
-        d["cap"] = self.cap
-        if self.perturb is not None:
-            d["perturb"] = json.loads(json.dumps(self.perturb))
-        return d
+        return self._native.to_dict(base_material)
 
 
 @dataclasses.dataclass(frozen=True, init=False, eq=False, repr=False)
@@ -624,10 +720,27 @@ class Surface:
         # on first read (a scene of 100,000 paths loads without making 100,000 Paths).
         lazy = self.__dict__.get("_lazy")
         if name == "paths" and lazy is not None:
-            paths = tuple(_canonical_path(p) for p in lazy.paths())
+            paths = tuple(Path._wrap(p) for p in lazy.path_parts())
             object.__setattr__(self, "paths", paths)
             return paths
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _native_parts(self, mesh: dict[str, Any]) -> _NativeSurface:
+        """This surface validated on `mesh` (its core dict) from its native parts: a
+        TypeError where a part holds what is not plain data."""
+        lazy = self.__dict__.get("_lazy")
+        if lazy is not None and "paths" not in self.__dict__:
+            # Loaded natively on another mesh and its paths never read: the core's own
+            # canonical form, without making a Path of each.
+            return _native_plain(_native.Surface, {"mesh": mesh, "surface": self.to_dict()})
+        return _native.Surface.from_parts(
+            mesh,
+            self.base_material,
+            [(name, m._native) for name, m in self.materials.items()],
+            [(name, p._native) for name, p in self.profiles.items()],
+            [p._native for p in self.paths],
+            self.grid if self.grid == "auto" else list(self.grid),
+        )
 
     def material_index(self, name: str) -> int:
         """Index of material `name` in the ``material`` AOV (its position in `materials`)."""
@@ -853,31 +966,12 @@ def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
     return MappingProxyType(out)
 
 
-def _canonical_path(p: Mapping[str, Any]) -> Path:
-    """A :class:`Path` of a canonical path dict from the core (valid, every key present), made
-    without re-checking it."""
-    path = Path.__new__(Path)
-    points = p.get("points")
-    set_ = object.__setattr__
-    set_(path, "points", None if points is None else tuple((x, y) for x, y in points))
-    set_(path, "profile", p["profile"])
-    set_(path, "material", p["material"])
-    set_(path, "closed", p["closed"])
-    set_(path, "cap", p["cap"])
-    set_(path, "d", p.get("d"))
-    set_(path, "tolerance", p.get("tolerance"))
-    set_(path, "perturb", p.get("perturb"))
-    set_(path, "curve", p.get("curve"))
-    return path
-
-
 # -------------------------------------------------------------------------------------------
 # Camera, lights, mesh, render settings
 # -------------------------------------------------------------------------------------------
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class Camera:
+class Camera(_Part):
     """A pinhole or orthographic camera (docs/scene-format.md gives the exact ray of each pixel).
 
     Parameters
@@ -899,12 +993,9 @@ class Camera:
     {'eye': [0.5, 0.5, 1.0], 'target': [0.5, 0.5, 0.0], 'up': [0.0, 1.0, 0.0], 'projection': 'orthographic', 'ortho_height': 1.2}
     """
 
-    eye: Vec3
-    target: Vec3
-    up: Vec3
-    projection: Projection
-    fov_y_deg: float
-    ortho_height: float | None
+    __slots__ = ()
+    _FIELDS = ("eye", "target", "up", "projection", "fov_y_deg", "ortho_height")
+    _native: _NativeCamera
 
     def __init__(
         self,
@@ -915,37 +1006,82 @@ class Camera:
         fov_y_deg: float = _DEFAULT_FOV_Y_DEG,
         ortho_height: float | None = None,
     ) -> None:
-        object.__setattr__(self, "eye", _vec3(eye, "Camera.eye"))
-        object.__setattr__(self, "target", _vec3(target, "Camera.target"))
-        object.__setattr__(self, "up", _vec3(up, "Camera.up"))
-        object.__setattr__(
-            self, "projection", cast(Projection, _string(projection, "Camera.projection"))
-        )
-        object.__setattr__(self, "fov_y_deg", _number(fov_y_deg, "Camera.fov_y_deg"))
-        object.__setattr__(
-            self,
-            "ortho_height",
+        object.__setattr__(self, "_native", _native.Camera(
+            _vec3(eye, "Camera.eye"),
+            _vec3(target, "Camera.target"),
+            _vec3(up, "Camera.up"),
+            _string(projection, "Camera.projection"),
+            _number(fov_y_deg, "Camera.fov_y_deg"),
             None if ortho_height is None else _number(ortho_height, "Camera.ortho_height"),
-        )
+        ))
+
+    @property
+    def eye(self) -> Vec3:
+        """Where the camera is, in world space."""
+        return self._native.eye
+
+    @property
+    def target(self) -> Vec3:
+        """The point it looks at."""
+        return self._native.target
+
+    @property
+    def up(self) -> Vec3:
+        """The world direction the image's up leans towards."""
+        return self._native.up
+
+    @property
+    def projection(self) -> Projection:
+        """"perspective" or "orthographic"."""
+        return cast(Projection, self._native.projection)
+
+    @property
+    def fov_y_deg(self) -> float:
+        """The vertical field of view, in degrees (perspective)."""
+        return self._native.fov_y_deg
+
+    @property
+    def ortho_height(self) -> float | None:
+        """The view's height in world units (orthographic), or None."""
+        return self._native.ortho_height
 
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form: ``fov_y_deg`` for a perspective camera, ``ortho_height`` for an
         orthographic one (the other only when it was set to something else than its default)."""
-        d: dict[str, Any] = {
-            "eye": _list(self.eye),
-            "target": _list(self.target),
-            "up": _list(self.up),
-            "projection": self.projection,
-        }
-        if self.projection != "orthographic" or self.fov_y_deg != _DEFAULT_FOV_Y_DEG:
-            d["fov_y_deg"] = self.fov_y_deg
-        if self.ortho_height is not None:
-            d["ortho_height"] = self.ortho_height
-        return d
+        return self._native.to_dict()
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class DirectionalLight:
+class _Light(_Part):
+    """What the two kinds of light share: a colour and an intensity."""
+
+    __slots__ = ()
+    _native: _NativeDirectionalLight | _NativePointLight
+
+    def _make(self, native: Callable[[Vec3, Vec3, float], Any], place: Sequence[float],
+              color: Sequence[float], intensity: float) -> None:
+        kind, where = type(self).__name__, self._FIELDS[0]
+        object.__setattr__(self, "_native", native(
+            _vec3(place, f"{kind}.{where}"),
+            _vec3(color, f"{kind}.color"),
+            _number(intensity, f"{kind}.intensity"),
+        ))
+
+    @property
+    def color(self) -> Vec3:
+        """Linear RGB."""
+        return self._native.color
+
+    @property
+    def intensity(self) -> float:
+        """The colour's multiplier."""
+        return self._native.intensity
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene v1 form of this light."""
+        return self._native.to_dict()
+
+
+class DirectionalLight(_Light):
     """A light at infinity.
 
     Parameters
@@ -963,9 +1099,9 @@ class DirectionalLight:
     {'type': 'directional', 'to_light': [0.0, 0.0, 2.0], 'color': [1.0, 1.0, 1.0], 'intensity': 1.0}
     """
 
-    to_light: Vec3
-    color: Vec3
-    intensity: float
+    __slots__ = ()
+    _FIELDS = ("to_light", "color", "intensity")
+    _native: _NativeDirectionalLight
 
     def __init__(
         self,
@@ -973,22 +1109,15 @@ class DirectionalLight:
         color: Sequence[float] = _D_LIGHT["color"],
         intensity: float = _D_LIGHT["intensity"],
     ) -> None:
-        object.__setattr__(self, "to_light", _vec3(to_light, "DirectionalLight.to_light"))
-        object.__setattr__(self, "color", _vec3(color, "DirectionalLight.color"))
-        object.__setattr__(self, "intensity", _number(intensity, "DirectionalLight.intensity"))
+        self._make(_native.DirectionalLight, to_light, color, intensity)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The scene v1 form of this light."""
-        return {
-            "type": "directional",
-            "to_light": _list(self.to_light),
-            "color": _list(self.color),
-            "intensity": self.intensity,
-        }
+    @property
+    def to_light(self) -> Vec3:
+        """The world-space direction from the surface towards the light."""
+        return self._native.to_light
 
 
-@dataclasses.dataclass(frozen=True, init=False)
-class PointLight:
+class PointLight(_Light):
     """A point light, falling off with 1/d².
 
     Parameters
@@ -1005,9 +1134,9 @@ class PointLight:
     {'type': 'point', 'position': [0.2, 0.2, 1.0], 'color': [1.0, 1.0, 1.0], 'intensity': 1.5}
     """
 
-    position: Vec3
-    color: Vec3
-    intensity: float
+    __slots__ = ()
+    _FIELDS = ("position", "color", "intensity")
+    _native: _NativePointLight
 
     def __init__(
         self,
@@ -1015,18 +1144,12 @@ class PointLight:
         color: Sequence[float] = _D_LIGHT["color"],
         intensity: float = _D_LIGHT["intensity"],
     ) -> None:
-        object.__setattr__(self, "position", _vec3(position, "PointLight.position"))
-        object.__setattr__(self, "color", _vec3(color, "PointLight.color"))
-        object.__setattr__(self, "intensity", _number(intensity, "PointLight.intensity"))
+        self._make(_native.PointLight, position, color, intensity)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The scene v1 form of this light."""
-        return {
-            "type": "point",
-            "position": _list(self.position),
-            "color": _list(self.color),
-            "intensity": self.intensity,
-        }
+    @property
+    def position(self) -> Vec3:
+        """The world-space position."""
+        return self._native.position
 
 
 Light: TypeAlias = DirectionalLight | PointLight
@@ -1318,10 +1441,10 @@ def _forget_old_triangle_meshes(natives: dict[Mesh, Any]) -> None:
         del natives[k]
 
 
-def _plain_of(part: Camera | Light | RenderSettings) -> dict[str, Any]:
-    """`part.to_dict()`, made once per object and kept on it (the parts are immutable, and
-    a camera-only re-render passes the same lights and settings): for the core to read only,
-    never to hand out."""
+def _plain_of(part: RenderSettings) -> dict[str, Any]:
+    """`part.to_dict()`, made once per object and kept on it (the settings are immutable, and
+    a camera-only re-render passes the same ones): for the core to read only, never to hand
+    out."""
     d = part.__dict__.get("_plain")
     if d is None:
         d = part.to_dict()
@@ -1475,40 +1598,69 @@ class Scene:
         exception: the render settings' plain check, which only a lone surrogate in
         `antialias` fails, comes after the surface's core checks, which read the surface as
         it is when it is plain data.)
+
+        The core reads the native parts themselves. Where one holds what is not plain data
+        (the core refuses it with a TypeError), :meth:`_validate_plain` walks the scene's
+        document instead, to name the field.
         """
-        view: dict[str, Any] = {
-            "camera": _plain_of(self.camera),
-            "lights": [_plain_of(light) for light in self.lights],
-            "ambient": self.ambient,
-            "background": self.background,
-        }
-        surface, key = self.surface, self.mesh
+        camera = self.camera._native
+        lights = [light._native for light in self.lights]
         # Keyed by the mesh itself: equal meshes have equal fields (a FileMesh its file too),
         # and a TriangleMesh is equal only to itself. A native surface is uploaded with the
         # triangles of the mesh it first renders on, so another file or trimesh under the same
         # Surface must not find it.
-        natives = surface._natives
-        native_surface = natives.get(key)
+        natives = self.surface._natives
+        try:
+            native_surface = natives.get(self.mesh)
+            if native_surface is None:
+                _native.Scene.check_plain_view(camera, lights, self.ambient, self.background)
+                native_surface = self._new_native_surface(self.surface._native_parts)
+            native = _native.Scene.from_parts(native_surface, camera, lights, self.ambient,
+                                              self.background, _plain_of(self.render))
+        except TypeError:
+            native = self._validate_plain()
+        object.__setattr__(self, "_native", native)
+
+    def _new_native_surface(
+        self, make: Callable[[dict[str, Any]], _NativeSurface]
+    ) -> _NativeSurface:
+        """The surface validated on this scene's mesh by `make` (of the mesh's core dict),
+        kept by the Surface."""
+        natives = self.surface._natives
+        native_surface = natives[self.mesh] = make(_core_dict(self.mesh))
+        if isinstance(self.mesh, TriangleMesh):
+            _forget_old_triangle_meshes(natives)
+        if isinstance(self.mesh, FileMesh):
+            self.mesh.triangles()  # read now, so that a missing file or UV is told here
+        return native_surface
+
+    def _validate_plain(self) -> _NativeScene:
+        """The native scene, validated as a plain document walked in Python: the same checks
+        as :meth:`_validate`'s, for a scene whose parts hold what is not plain data, which
+        this names with its field path (or converts, numpy data)."""
+        view: dict[str, Any] = {
+            "camera": self.camera.to_dict(),
+            "lights": [light.to_dict() for light in self.lights],
+            "ambient": self.ambient,
+            "background": self.background,
+        }
+        natives = self.surface._natives
+        native_surface = natives.get(self.mesh)
         if native_surface is None:
             view = _plain(view, "")
-            native_surface = natives[key] = _native_plain(
-                _native.Surface, {"mesh": _core_dict(self.mesh), "surface": surface.to_dict()})
+            native_surface = self._new_native_surface(lambda mesh: _native_plain(
+                _native.Surface, {"mesh": mesh, "surface": self.surface.to_dict()}))
             view["render"] = _plain(self.render.to_dict(), "render")
-            if isinstance(self.mesh, TriangleMesh):
-                _forget_old_triangle_meshes(natives)
-            if isinstance(self.mesh, FileMesh):
-                self.mesh.triangles()  # read now, so that a missing file or UV is told here
         else:
             # The surface is valid already, so only the view can be wrong. The core takes it
             # as it is, refusing (TypeError) what is not plain data (a NaN, a lone surrogate,
             # a huge integer), which _plain then reports with its field path.
             view["render"] = _plain_of(self.render)
         try:
-            native = _native.Scene(native_surface, view)
+            return _native.Scene(native_surface, view)
         except TypeError:
             _plain(view, "")
             raise
-        object.__setattr__(self, "_native", native)
 
     def _set(
         self,

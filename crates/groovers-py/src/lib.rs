@@ -10,6 +10,7 @@ mod export;
 mod images;
 mod maps;
 mod mesh;
+mod parts;
 mod plain;
 mod renderer;
 mod scene;
@@ -53,6 +54,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(defaults::defaults, m)?)?;
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(export::check_export_target, m)?)?;
+    parts::register(m)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<scene::Surface>()?;
     m.add_class::<surface::BakedSurface>()?;

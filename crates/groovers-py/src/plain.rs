@@ -104,7 +104,7 @@ fn finite(x: f64) -> PyResult<Value> {
         .ok_or_else(|| not_plain("a non-finite number"))
 }
 
-fn not_plain(what: &str) -> PyErr {
+pub(crate) fn not_plain(what: &str) -> PyErr {
     PyTypeError::new_err(format!("scene data: not plain data ({what})"))
 }
 

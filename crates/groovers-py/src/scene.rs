@@ -8,6 +8,7 @@
 //! surface, and each renderer keeps its upload by the surface's id.
 
 use crate::errors;
+use crate::parts::{self, Material, Part, Path, Plain, Profile};
 use crate::plain::{from_py, strict_json, to_py};
 use crate::surface::{BakedSurface, next_id};
 use groovers_core::scene::{Mesh, PathSource, Surface as CoreSurface, View};
@@ -93,6 +94,57 @@ impl Surface {
         Ok(Self::new(mesh, surface, sources))
     }
 
+    /// Validates a surface made of parts on `mesh` (plain data): the document the parts
+    /// write (`groovers.Surface.to_dict`'s) is checked as `Surface(doc)` checks it. A
+    /// `TypeError` where a part holds what is not plain data (a NaN, say), for the caller to
+    /// name the field by walking the document in Python.
+    #[staticmethod]
+    fn from_parts(
+        py: Python<'_>,
+        mesh: &Bound<'_, PyAny>,
+        base_material: &str,
+        materials: Vec<(String, Bound<'_, Material>)>,
+        profiles: Vec<(String, Bound<'_, Profile>)>,
+        paths: Vec<Bound<'_, Path>>,
+        grid: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let named = |parts: Vec<(String, Plain)>| -> PyResult<Value> {
+            let mut map = serde_json::Map::new();
+            for (name, part) in parts {
+                map.insert(name, part.to_value(py)?);
+            }
+            Ok(Value::Object(map))
+        };
+        let materials = named(
+            materials
+                .into_iter()
+                .map(|(k, m)| (k, m.get().plain(py)))
+                .collect(),
+        )?;
+        let profiles = named(
+            profiles
+                .into_iter()
+                .map(|(k, p)| (k, p.get().plain(py)))
+                .collect(),
+        )?;
+        let paths = paths
+            .iter()
+            .map(|p| p.get().plain_on(py, Some(base_material)).to_value(py))
+            .collect::<PyResult<Vec<Value>>>()?;
+        let surface = serde_json::json!({
+            "base_material": base_material,
+            "materials": materials,
+            "profiles": profiles,
+            "paths": paths,
+            "grid": from_py(grid)?,
+        });
+        let doc = serde_json::json!({"mesh": from_py(mesh)?, "surface": surface});
+        let (mesh, surface, sources) = py
+            .detach(|| groovers_core::parse_surface_value(&doc))
+            .map_err(|e| errors::from_scene(py, &e))?;
+        Ok(Self::new(mesh, surface, sources))
+    }
+
     /// Unique per surface: equal ids mean the same validated surface and the same bake.
     #[getter]
     fn id(&self) -> u64 {
@@ -132,11 +184,16 @@ impl Surface {
         Ok(d)
     }
 
-    /// The canonical paths (as in `to_dict()["surface"]["paths"]`).
-    fn paths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    /// The canonical paths as native parts (valid: nothing is checked again).
+    fn path_parts(&self, py: Python<'_>) -> PyResult<Vec<Py<Path>>> {
         let (_, surface) =
             groovers_core::scene::surface_to_json(&self.mesh, &self.surface, &self.sources);
-        to_py(py, &surface["paths"])
+        let empty = Vec::new();
+        let paths = surface["paths"].as_array().unwrap_or(&empty);
+        paths
+            .iter()
+            .map(|p| Py::new(py, Path::from_canonical(p)))
+            .collect()
     }
 
     /// The bake of this surface, made on first use and then always the same object.
@@ -219,6 +276,43 @@ impl Scene {
         })
     }
 
+    /// Validates the view made of parts (`camera` a native Camera, `lights` native lights;
+    /// `ambient`, `background` and `render` plain data) and makes the scene of it and
+    /// `surface`, as `Scene(surface, view)` does. A `TypeError` where a part holds what is not
+    /// plain data, for the caller to name the field.
+    #[staticmethod]
+    fn from_parts(
+        py: Python<'_>,
+        surface: Py<Surface>,
+        camera: &Bound<'_, parts::Camera>,
+        lights: Vec<Bound<'_, PyAny>>,
+        ambient: &Bound<'_, PyAny>,
+        background: &Bound<'_, PyAny>,
+        render: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let value = view_value(py, camera, &lights, ambient, background, Some(render))?;
+        let view = groovers_core::scene::parse_view_value(&value)
+            .map_err(|e| errors::from_scene(py, &e))?;
+        Ok(Self {
+            view: Arc::new(view),
+            surface,
+        })
+    }
+
+    /// Checks that the view's parts hold plain data only (a `TypeError` where not), as
+    /// `from_parts` would find them, but nothing else: for a caller that must report the
+    /// view's plain-data errors before its surface's.
+    #[staticmethod]
+    fn check_plain_view(
+        py: Python<'_>,
+        camera: &Bound<'_, parts::Camera>,
+        lights: Vec<Bound<'_, PyAny>>,
+        ambient: &Bound<'_, PyAny>,
+        background: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        view_value(py, camera, &lights, ambient, background, None).map(|_| ())
+    }
+
     /// Validates a whole scene document given as plain data (as `Scene.from_dict` makes it).
     #[staticmethod]
     fn from_plain(py: Python<'_>, doc: &Bound<'_, PyAny>) -> PyResult<Self> {
@@ -259,4 +353,33 @@ impl Scene {
         doc.shift_remove("groovers_scene");
         to_py(py, &Value::Object(doc))
     }
+}
+
+/// The view document of parts, as `Scene(surface, view)` reads it (the version added), or a
+/// `TypeError` where something is not plain data.
+fn view_value(
+    py: Python<'_>,
+    camera: &Bound<'_, parts::Camera>,
+    lights: &[Bound<'_, PyAny>],
+    ambient: &Bound<'_, PyAny>,
+    background: &Bound<'_, PyAny>,
+    render: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Value> {
+    let lights = lights
+        .iter()
+        .map(|l| parts::light_plain(l)?.to_value(py))
+        .collect::<PyResult<Vec<Value>>>()?;
+    let mut doc = serde_json::Map::new();
+    doc.insert(
+        "groovers_scene".into(),
+        groovers_core::scene::SCENE_VERSION.into(),
+    );
+    doc.insert("camera".into(), camera.get().plain(py).to_value(py)?);
+    doc.insert("lights".into(), Value::Array(lights));
+    doc.insert("ambient".into(), from_py(ambient)?);
+    doc.insert("background".into(), from_py(background)?);
+    if let Some(render) = render {
+        doc.insert("render".into(), from_py(render)?);
+    }
+    Ok(Value::Object(doc))
 }
