@@ -145,6 +145,12 @@ def test_builders_coerce_to_tuples_of_floats() -> None:
     assert Material([np.float64(0.5), 1, 0]).diffuse == (0.5, 1.0, 0.0)
     assert RenderSettings(np.int64(64), 48).width == 64
     assert Surface("s", {"s": Material((1, 1, 1))}, {}, grid=[4, 3]).grid == (4, 3)
+    # What the core does not take as it is (numpy rows and scalars, iterators, huge ints) the
+    # Python coercion makes into the same tuples of floats.
+    assert Path((p for p in [(0, 0), (1, 1)]), "v").points == ((0.0, 0.0), (1.0, 1.0))
+    assert Path(np.array([[0, 0], [1, 1]]), "v").points == ((0.0, 0.0), (1.0, 1.0))
+    assert Path([[np.float64(0), 0], (1, np.int32(1))], "v").points == ((0.0, 0.0), (1.0, 1.0))
+    assert Path([(0, 2**64), (1, 1)], "v").points == ((0.0, 2.0**64), (1.0, 1.0))
 
 
 @pytest.mark.parametrize(
@@ -154,6 +160,10 @@ def test_builders_coerce_to_tuples_of_floats() -> None:
         (lambda: Material((1, 0)), ValueError, "Material.diffuse: expected 3 numbers, got 2"),
         (lambda: Material((1, 0, True)), TypeError, "Material.diffuse"),
         (lambda: Profile([(0, 0, 0)]), ValueError, "Profile.points[0]"),
+        (lambda: Profile([(0, 0), (1, True)]), TypeError, "Profile.points[1]"),
+        (lambda: Path([(0, 0), [1, "1"]], "v"), TypeError, "Path.points[1]"),
+        (lambda: Path([(0, 0), (1, 10**400)], "v"), OverflowError, "int too large"),
+        (lambda: Path("0 0 1 1", "v"), TypeError, "Path.points"),
         (lambda: Profile([(0, 0)], facet_materials="stone"), TypeError, "facet_materials"),
         (lambda: Path([(0, 0), (1, 1)], profile=3), TypeError, "Path.profile"),
         (lambda: Path([(0, 0), (1, 1)], "v", closed=1), TypeError, "Path.closed"),

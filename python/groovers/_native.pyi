@@ -145,8 +145,10 @@ class Profile:
     """A profile's typed values (groovers.Profile holds one)."""
 
     def __new__(
-        cls, points: tuple[_V2, ...], facet_materials: tuple[str | None, ...] | None = None
-    ) -> Self: ...
+        cls, points: object, facet_materials: tuple[str | None, ...] | None = None
+    ) -> Self:
+        """`points` a list or tuple of (x, y) lists or tuples of floats or ints (TypeError
+        otherwise)."""
     @property
     def points(self) -> tuple[_V2, ...]: ...
     @property
@@ -161,7 +163,7 @@ class Path:
 
     def __new__(
         cls,
-        points: tuple[_V2, ...] | None,
+        points: object,
         profile: str,
         material: str | None,
         closed: bool,

@@ -106,6 +106,8 @@ Projection: TypeAlias = Literal["perspective", "orthographic"]
 Cap: TypeAlias = Literal["round", "butt"]
 Grid: TypeAlias = Literal["auto"] | tuple[int, int]
 
+_NativeT = TypeVar("_NativeT")
+
 #: The defaults of scene v1, by object and field, as the core applies them.
 _DEFAULTS: dict[str, dict[str, Any]] = _native.defaults()
 _D_CAMERA, _D_LIGHT, _D_MATERIAL = _DEFAULTS["camera"], _DEFAULTS["light"], _DEFAULTS["material"]
@@ -190,6 +192,16 @@ def _points(value: object, what: str) -> tuple[Vec2, ...]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise TypeError(f"{what}: expected a sequence of (x, y) points, got {type(value).__name__}")
     return tuple(_vec2(p, f"{what}[{i}]") for i, p in enumerate(value))
+
+
+def _native_points(make: Callable[[Any], _NativeT], points: object, what: str) -> _NativeT:
+    """`make(points)`, the native part of `points` as given where the core takes them as
+    they are (plain lists or tuples of floats and ints: it refuses anything else with a
+    TypeError, unread), else of the points :func:`_points` makes of them, or its error."""
+    try:
+        return make(points)
+    except TypeError:
+        return make(_points(points, what))
 
 
 def _list(v: Sequence[float]) -> list[float]:
@@ -338,7 +350,6 @@ class Profile(_Part):
         points: Iterable[Sequence[float]],
         facet_materials: Iterable[str | None] | None = None,
     ) -> None:
-        polyline = _points(points, "Profile.points")
         facets: tuple[str | None, ...] | None = None
         if facet_materials is not None:
             if isinstance(facet_materials, str):
@@ -347,7 +358,8 @@ class Profile(_Part):
                 None if m is None else _string(m, f"Profile.facet_materials[{i}]")
                 for i, m in enumerate(facet_materials)
             )
-        object.__setattr__(self, "_native", _native.Profile(polyline, facets))
+        object.__setattr__(self, "_native", _native_points(
+            lambda xy: _native.Profile(xy, facets), points, "Profile.points"))
 
     @property
     def points(self) -> tuple[Vec2, ...]:
@@ -441,18 +453,23 @@ class Path(_Part):
         if points is None and d is None and curve is None:
             raise TypeError("Path: expected points (a polyline), d (SVG path data) or curve "
                             "(segments), got none")
-        polyline = None if points is None else _points(points, "Path.points")
         profile = _string(profile, "Path.profile")
         material = None if material is None else _string(material, "Path.material")
         closed = _boolean(closed, "Path.closed")
         if d is not None:
             d = _string(d, "Path.d")
             closed = closed or _ends_in_z(d)
-        object.__setattr__(self, "_native", _native.Path(
-            polyline, profile, material, closed, _string(cap, "Path.cap"), d,
-            None if tolerance is None else _number(tolerance, "Path.tolerance"),
-            _plain_mapping(perturb, "Path.perturb"), _plain_mapping(curve, "Path.curve"),
-        ))
+        cap_name = _string(cap, "Path.cap")
+        tolerance = None if tolerance is None else _number(tolerance, "Path.tolerance")
+        perturb = _plain_mapping(perturb, "Path.perturb")
+        curve = _plain_mapping(curve, "Path.curve")
+
+        def make(xy: Any) -> _NativePath:
+            return _native.Path(xy, profile, material, closed, cap_name, d, tolerance, perturb,
+                                curve)
+
+        object.__setattr__(self, "_native", make(None) if points is None
+                           else _native_points(make, points, "Path.points"))
 
     @property
     def points(self) -> tuple[Vec2, ...] | None:

@@ -40,29 +40,30 @@ impl Plain {
     }
 
     /// The tree as the validator's document, or a `TypeError` (not plain data) where a number
-    /// is not finite or data is not plain.
-    pub(crate) fn to_value(&self, py: Python<'_>) -> PyResult<Value> {
+    /// is not finite or data is not plain. (It takes the tree, so that its strings and lists
+    /// move into the document: a surface's paths are many.)
+    pub(crate) fn into_value(self, py: Python<'_>) -> PyResult<Value> {
         Ok(match self {
             Plain::Null => Value::Null,
-            Plain::Bool(b) => Value::Bool(*b),
-            Plain::Float(x) => Number::from_f64(*x)
+            Plain::Bool(b) => Value::Bool(b),
+            Plain::Float(x) => Number::from_f64(x)
                 .map(Value::Number)
                 .ok_or_else(|| not_plain("a non-finite number"))?,
-            Plain::Str(s) => Value::String(s.clone()),
+            Plain::Str(s) => Value::String(s),
             Plain::List(items) => Value::Array(
                 items
-                    .iter()
-                    .map(|p| p.to_value(py))
+                    .into_iter()
+                    .map(|p| p.into_value(py))
                     .collect::<PyResult<_>>()?,
             ),
             Plain::Map(entries) => {
-                let mut map = Map::new();
+                let mut map = Map::with_capacity(entries.len());
                 for (k, v) in entries {
-                    map.insert((*k).to_owned(), v.to_value(py)?);
+                    map.insert(k.to_owned(), v.into_value(py)?);
                 }
                 Value::Object(map)
             }
-            Plain::Json(v) => v.clone(),
+            Plain::Json(v) => v,
             Plain::Data(obj) => from_py(obj.bind(py))?,
         })
     }
@@ -170,6 +171,41 @@ fn data(obj: Option<&Bound<'_, PyAny>>) -> Option<Plain> {
     })
 }
 
+/// `obj` as (x, y) points where it is a list or tuple of lists or tuples of two plain floats
+/// or ints, as points are usually given; otherwise a `TypeError`, for the caller to coerce it
+/// in Python (which names what is wrong, or accepts numpy data and other iterables) and pass
+/// the tuples it makes. Nothing is consumed where it fails: an iterator is refused unread.
+fn plain_points(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
+    let refuse = || pyo3::exceptions::PyTypeError::new_err("points: not plain (x, y) numbers");
+    let number = |x: Bound<'_, PyAny>| -> PyResult<f64> {
+        if x.is_exact_instance_of::<pyo3::types::PyFloat>()
+            || x.is_exact_instance_of::<pyo3::types::PyInt>()
+        {
+            x.extract::<f64>().map_err(|_| refuse())
+        } else {
+            Err(refuse())
+        }
+    };
+    let pair = |p: Bound<'_, PyAny>| -> PyResult<[f64; 2]> {
+        let items: Vec<Bound<'_, PyAny>> = if let Ok(t) = p.cast_exact::<PyTuple>() {
+            t.iter().collect()
+        } else if let Ok(l) = p.cast_exact::<PyList>() {
+            l.iter().collect()
+        } else {
+            return Err(refuse());
+        };
+        let [x, y]: [Bound<'_, PyAny>; 2] = items.try_into().map_err(|_| refuse())?;
+        Ok([number(x)?, number(y)?])
+    };
+    if let Ok(t) = obj.cast_exact::<PyTuple>() {
+        t.iter().map(pair).collect()
+    } else if let Ok(l) = obj.cast_exact::<PyList>() {
+        l.iter().map(pair).collect()
+    } else {
+        Err(refuse())
+    }
+}
+
 fn pairs(points: &[[f64; 2]]) -> Plain {
     Plain::List(points.iter().map(|p| Plain::floats(p)).collect())
 }
@@ -266,14 +302,18 @@ impl Part for Profile {
 
 #[pymethods]
 impl Profile {
-    /// The profile of these values (checked when a Surface is made of it).
+    /// The profile of these values (checked when a Surface is made of it); `points` a list
+    /// or tuple of (x, y) lists or tuples of floats or ints, else a `TypeError`.
     #[new]
     #[pyo3(signature = (points, facet_materials = None))]
-    fn new(points: Vec<[f64; 2]>, facet_materials: Option<Vec<Option<String>>>) -> Self {
-        Self {
-            points,
+    fn new(
+        points: &Bound<'_, PyAny>,
+        facet_materials: Option<Vec<Option<String>>>,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            points: plain_points(points)?,
             facet_materials,
-        }
+        })
     }
 
     /// The polyline's (x, y) points.
@@ -393,12 +433,13 @@ impl Part for Path {
 
 #[pymethods]
 impl Path {
-    /// The path of these values (checked when a Surface is made of it).
+    /// The path of these values (checked when a Surface is made of it); `points` None or a
+    /// list or tuple of (x, y) lists or tuples of floats or ints, else a `TypeError`.
     #[new]
     #[pyo3(signature = (points, profile, material, closed, cap, d, tolerance, perturb, curve))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        points: Option<Vec<[f64; 2]>>,
+        points: Option<&Bound<'_, PyAny>>,
         profile: String,
         material: Option<String>,
         closed: bool,
@@ -407,9 +448,9 @@ impl Path {
         tolerance: Option<f64>,
         perturb: Option<Bound<'_, PyAny>>,
         curve: Option<Bound<'_, PyAny>>,
-    ) -> Self {
-        Self {
-            points,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            points: points.map(plain_points).transpose()?,
             profile,
             material,
             closed,
@@ -418,7 +459,7 @@ impl Path {
             tolerance,
             perturb: data(perturb.as_ref()),
             curve: data(curve.as_ref()),
-        }
+        })
     }
 
     /// The centreline's (u, v) points, or None.

@@ -111,7 +111,7 @@ impl Surface {
         let named = |parts: Vec<(String, Plain)>| -> PyResult<Value> {
             let mut map = serde_json::Map::new();
             for (name, part) in parts {
-                map.insert(name, part.to_value(py)?);
+                map.insert(name, part.into_value(py)?);
             }
             Ok(Value::Object(map))
         };
@@ -129,16 +129,19 @@ impl Surface {
         )?;
         let paths = paths
             .iter()
-            .map(|p| p.get().plain_on(py, Some(base_material)).to_value(py))
+            .map(|p| p.get().plain_on(py, Some(base_material)).into_value(py))
             .collect::<PyResult<Vec<Value>>>()?;
-        let surface = serde_json::json!({
-            "base_material": base_material,
-            "materials": materials,
-            "profiles": profiles,
-            "paths": paths,
-            "grid": from_py(grid)?,
-        });
-        let doc = serde_json::json!({"mesh": from_py(mesh)?, "surface": surface});
+        // Built by moving the parts in (`json!` would copy them: a surface's paths are many).
+        let mut surface = serde_json::Map::with_capacity(5);
+        surface.insert("base_material".into(), base_material.into());
+        surface.insert("materials".into(), materials);
+        surface.insert("profiles".into(), profiles);
+        surface.insert("paths".into(), Value::Array(paths));
+        surface.insert("grid".into(), from_py(grid)?);
+        let mut doc = serde_json::Map::with_capacity(2);
+        doc.insert("mesh".into(), from_py(mesh)?);
+        doc.insert("surface".into(), Value::Object(surface));
+        let doc = Value::Object(doc);
         let (mesh, surface, sources) = py
             .detach(|| groovers_core::parse_surface_value(&doc))
             .map_err(|e| errors::from_scene(py, &e))?;
@@ -367,14 +370,14 @@ fn view_value(
 ) -> PyResult<Value> {
     let lights = lights
         .iter()
-        .map(|l| parts::light_plain(l)?.to_value(py))
+        .map(|l| parts::light_plain(l)?.into_value(py))
         .collect::<PyResult<Vec<Value>>>()?;
     let mut doc = serde_json::Map::new();
     doc.insert(
         "groovers_scene".into(),
         groovers_core::scene::SCENE_VERSION.into(),
     );
-    doc.insert("camera".into(), camera.get().plain(py).to_value(py)?);
+    doc.insert("camera".into(), camera.get().plain(py).into_value(py)?);
     doc.insert("lights".into(), Value::Array(lights));
     doc.insert("ambient".into(), from_py(ambient)?);
     doc.insert("background".into(), from_py(background)?);
