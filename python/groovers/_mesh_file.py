@@ -1,6 +1,7 @@
-"""Triangle meshes from files and from ``trimesh.Trimesh`` objects, with their UVs (DESIGN §7:
+"""Triangle meshes from files and from ``trimesh.Trimesh`` objects, with their UVs
+(docs/semantics.md "Meshes"):
 trimesh loses UVs in several load paths, so files are read with ``process=False`` and every
-part is checked for UVs before its arrays are joined by hand, never by trimesh's concatenate).
+part is checked for UVs before its arrays are joined by hand, never by trimesh's concatenate.
 
 The built-in meshes' triangles come from the core (``groovers._native.mesh_triangles``), not
 from here: one generator, in Rust.

@@ -1,7 +1,7 @@
 //! The one rasterisation of the segments' footprints (paper §3.1): per cell, the segments it
 //! lists, its flags and its height range.
 //!
-//! A cell lists exactly the segments whose footprint (DESIGN §3: the strip between the
+//! A cell lists exactly the segments whose footprint (docs/semantics.md "The surface": the strip between the
 //! segment's clip lines and its round caps' quarter discs, everything it can classify as other
 //! than NONE) overlaps the cell grown by ε. The same pass marks the cells an end zone touches
 //! (the part of a footprint within the mitre reach of an end line, and the caps), which are

@@ -746,7 +746,7 @@ mod end_tests {
         assert_eq!(s[1].start.kind, EndKind::Free(Cap::Round));
     }
 
-    /// The T-junction search tested against every segment, in index order, by DESIGN §3's
+    /// The T-junction search tested against every segment, in index order, by docs/semantics.md's
     /// rule as written: on random crossing lines, with every end asking and random free points.
     #[test]
     fn t_junction_search_matches_testing_every_segment() {

@@ -1,5 +1,5 @@
 //! Which segments' strips may hold a point, found without testing them all: the T-junction
-//! search of [`super::segments`] (DESIGN §3 "intersected ends") asks it for every free end.
+//! search of [`super::segments`] (docs/semantics.md "Intersected end") asks it for every free end.
 //!
 //! A segment's strip rectangle is s ∈ [0, L], x ∈ [x_min, x_max], grown by ε. The rectangles
 //! are rasterised exactly into a uniform grid over their bounding box (cells about the mean

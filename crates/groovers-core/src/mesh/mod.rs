@@ -1,4 +1,4 @@
-//! Triangles of the meshes features are drawn on (DESIGN §8 "Meshes"): the built-ins' geometry
+//! Triangles of the meshes features are drawn on (docs/semantics.md "Meshes"): the built-ins' geometry
 //! and UV layouts, written once here (the GPU renderer and the Python package take them from
 //! here), and the per-vertex tangent frames of any triangle mesh.
 //!

@@ -1,12 +1,12 @@
 //! Per-vertex tangent frames by MikkTSpace (`bevy_mikktspace`), as glTF, Blender and Unity
-//! compute them (DESIGN §7, §8), and the height scale of each vertex.
+//! compute them (docs/semantics.md "Meshes"), and the height scale of each vertex.
 //!
 //! A fragment traces its rays in the tangent frame (T, B, N) interpolated from its triangle's
 //! vertices: the paper's §3 local-planarity assumption, exact where the mesh is flat. MikkTSpace
 //! may give one vertex different frames in different triangles (at UV seams, mirrored UVs and
 //! hard edges); such a vertex is split, so each output vertex has one frame.
 //!
-//! Height scale (DESIGN §8): a texture unit of height spans the local mean of |∂P/∂u| and
+//! Height scale (docs/semantics.md "Meshes"): a texture unit of height spans the local mean of |∂P/∂u| and
 //! |∂P/∂v|. MikkTSpace reports exactly these magnitudes per vertex (its `fMagS`, `fMagT`: the
 //! lengths of ∂P/∂u and ∂P/∂v projected into the tangent plane, averaged over the triangles
 //! sharing the vertex's frame), so the scale is their mean.

@@ -130,7 +130,7 @@ pub enum Light {
     },
 }
 
-/// The mesh that carries the surface (docs/scene-format.md "Mesh"; DESIGN §8 "Meshes").
+/// The mesh that carries the surface (docs/scene-format.md "Mesh"; docs/semantics.md "Meshes").
 ///
 /// Every mesh maps texture space (u, v) onto its surface; the features live in the
 /// texture-space rectangle [0, e.x] × [0, e.y] of [`Mesh::uv_extent`]. The built-ins' UV layouts

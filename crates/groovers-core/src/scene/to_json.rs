@@ -152,16 +152,17 @@ pub fn surface_to_json(mesh: &Mesh, s: &Surface, sources: &[PathSource]) -> (Val
         GridSpec::Auto => json!("auto"),
         GridSpec::Fixed { nx, ny } => json!([nx, ny]),
     };
-    (
-        mesh_to_json(mesh),
-        json!({
-            "base_material": s.materials[s.base_material].0,
-            "materials": materials,
-            "profiles": profiles,
-            "paths": paths,
-            "grid": grid,
-        }),
-    )
+    // Built by moving the parts in: `json!` would copy them, and the paths may be many.
+    let mut surface = Map::with_capacity(5);
+    surface.insert(
+        "base_material".into(),
+        json!(s.materials[s.base_material].0),
+    );
+    surface.insert("materials".into(), Value::Object(materials));
+    surface.insert("profiles".into(), Value::Object(profiles));
+    surface.insert("paths".into(), Value::Array(paths));
+    surface.insert("grid".into(), grid);
+    (mesh_to_json(mesh), Value::Object(surface))
 }
 
 /// A mesh as the file writes it, every default written out.

@@ -32,7 +32,7 @@ const SEGMENT_TEXELS: u32 = 4u;
 // End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
 const END_ROUND: f32 = 1.0;
 
-// Event kinds, in the order that wins ties between coincident surfaces (DESIGN §3 "Which
+// Event kinds, in the order that wins ties between coincident surfaces (docs/semantics.md "Which
 // surface is seen": the wedge-cut wall first, then profile edges, the base, other walls).
 const KIND_WEDGE: u32 = 0u;
 const KIND_EDGE: u32 = 1u;
@@ -66,7 +66,7 @@ struct Header {
     h_min: f32,
     h_max: f32,
     base_material: u32,
-    // ε of DESIGN §3 (1e-6 × surface size): the tie tolerance between events, in world units.
+    // ε of docs/semantics.md "Precision" (1e-6 × surface size): the tie tolerance between events, in world units.
     epsilon: f32,
     // Where the segments' profile factors start (perturbed surfaces; 0: none is perturbed).
     scales_at: u32,

@@ -98,7 +98,7 @@ fn facing(n: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
 }
 
 // A groove's wall (wedge, end plane, cap cylinder) that cuts through another feature's ridge
-// has the cut feature's material, and this rule comes first (DESIGN §3): the lowest-index
+// has the cut feature's material, and this rule comes first (docs/semantics.md): the lowest-index
 // segment adding material just past the wall; else `own`, the wall's segment's material.
 fn cut_material(inside: Solidity, own: u32) -> u32 {
     return select(own, inside.add_material, inside.add_material != NO_MATERIAL);

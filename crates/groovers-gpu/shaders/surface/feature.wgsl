@@ -7,7 +7,7 @@
 // ray mapped into that plane. Round ends (§4.4) are in ends.wgsl.
 
 // ---------------------------------------------------------------------------------------------
-// Classification (DESIGN §3)
+// Classification (docs/semantics.md "The surface")
 
 const CLASS_NONE: u32 = 0u;
 const CLASS_ADD: u32 = 1u;
@@ -46,7 +46,7 @@ fn within_ends(s: Segment, xy: vec2<f32>) -> bool {
 }
 
 // The cross-section point of x for segment s: (lateral offset, height) between the end lines;
-// past a round cap the revolved coordinate (±√(x² + t²), y) of DESIGN §3 "Free end"; w is 0
+// past a round cap the revolved coordinate (±√(x² + t²), y) of docs/semantics.md "Free end"; w is 0
 // where the segment has no say (past any other end).
 fn section_point(s: Segment, x: vec3<f32>) -> vec3<f32> {
     let lateral = dot(x.xy - s.a, s.left);
@@ -181,7 +181,7 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
         }
     }
 
-    // Round caps: the profile revolved about the endpoint (DESIGN §3 "Free end"). One call
+    // Round caps: the profile revolved about the endpoint (docs/semantics.md "Free end"). One call
     // site, so that the shader compiler inlines the cap code once.
     // A perturbed end revolves the profile scaled at it; at a factor 0 there is no cap.
     for (var which = 0u; which < 2u; which++) {

@@ -5,8 +5,8 @@
 // Beyond the grid's rectangle there are no features (docs/semantics.md).
 
 const MAX_CELL_STEPS: u32 = 32768u;
-// Solid beyond the grid: no features there, so solid iff below the base (DESIGN §3 is silent;
-// docs/semantics.md). The first solid point of [t0, t1] outside the grid, if any.
+// Solid beyond the grid: no features there, so solid iff below the base (docs/semantics.md,
+// "Beyond the plane's rectangle"). The first solid point of [t0, t1] outside the grid, if any.
 fn outside_hit(h: Header, r: Ray, t0: f32, t1: f32) -> Hit {
     let base_material = h.base_material;
     if (t1 < t0) {
