@@ -131,8 +131,14 @@ def test_each_part_holds_its_native_part(part: Any) -> None:
     native = part._native
     assert type(native) is getattr(_native, type(part).__name__)
     assert part.to_dict() == native.to_dict()
-    for name in part._FIELDS:
-        assert getattr(part, name) == getattr(native, name)
+    for field in dataclasses.fields(part):
+        assert getattr(part, field.name) == getattr(native, field.name)
+    # Dataclasses still: replace makes a new part of the fields, changed and not.
+    assert dataclasses.replace(part) == part
+    assert dataclasses.asdict(part) == {f.name: getattr(part, f.name)
+                                        for f in dataclasses.fields(part)}
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        part.nothing  # noqa: B018
     # Immutable, compared and hashed by value, and copied and pickled through its fields.
     with pytest.raises(dataclasses.FrozenInstanceError):
         part.color = (0, 0, 0)
@@ -147,6 +153,9 @@ def test_each_part_holds_its_native_part(part: Any) -> None:
 
 
 def test_parts_compare_by_every_field() -> None:
+    moved = dataclasses.replace(Path([(0, 0), (1, 1)], "v"), material="rust", cap="butt")
+    assert moved == Path([(0, 0), (1, 1)], "v", "rust", cap="butt")
+    assert dataclasses.replace(Material((1, 1, 1)), shininess=4).shininess == 4.0
     assert Material((0.5, 0.5, 0.5)) != Material((0.5, 0.5, 0.5), shininess=2)
     assert Material((0.5, 0.5, 0.5)) != Camera((0, 0, 1), (1, 1, 0))
     assert Path([(0, 0), (1, 1)], "v") != Path([(0, 0), (1, 1)], "v", "stone")

@@ -8,8 +8,9 @@ The parts (:class:`Material`, :class:`Profile`, :class:`Path`, :class:`Camera` a
 each hold a native part (``groovers._native.Material``, ...) with the typed values they were
 made with; their constructors check the kinds of their arguments only. The core reads those
 native parts directly when a Scene is made of them, and each writes its own scene v1 form
-(``to_dict``). :class:`Scene` and :class:`Surface` are frozen dataclasses around the native
-scene and surfaces.
+(``to_dict``). Every class here is a frozen dataclass (``dataclasses.replace`` makes a changed
+copy); the parts' fields are read from their native parts, and :class:`Scene` and
+:class:`Surface` hold the native scene and surfaces they were validated as.
 
 Every scene is validated once, by the native core, when it is made, so an invalid one raises
 :class:`~groovers.SceneError` whose message starts with the path of the offending field
@@ -57,7 +58,7 @@ import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from types import MappingProxyType
 import sys
-from typing import TYPE_CHECKING, Any, ClassVar, Final, Literal, TypeAlias, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Final, Literal, TypeAlias, TypeVar, cast
 
 from groovers import _mesh_file, _native
 from groovers.errors import SceneError
@@ -217,12 +218,22 @@ _PartT = TypeVar("_PartT", bound="_Part")
 
 
 class _Part:
-    """An immutable scene part wrapping its native part (``_native``), compared by value."""
+    """An immutable scene part wrapping its native part (``_native``), compared by value.
+
+    Each part is a frozen dataclass whose fields live in the native part: they are read from
+    it, so ``dataclasses.replace``, ``fields`` and ``asdict`` work as on any dataclass.
+    """
 
     __slots__ = ("_native",)
-    #: The fields, in the order of the constructor (repr and copies use them).
-    _FIELDS: ClassVar[tuple[str, ...]] = ()
     _native: Any
+
+    if not TYPE_CHECKING:  # hidden from mypy, which would let any name through it
+
+        def __getattr__(self, name: str) -> Any:
+            # Reached only for what is not found otherwise: the fields, read from the part.
+            if name in type(self).__dataclass_fields__:
+                return getattr(object.__getattribute__(self, "_native"), name)
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @classmethod
     def _wrap(cls: type[_PartT], native: Any) -> _PartT:
@@ -245,13 +256,10 @@ class _Part:
     def __hash__(self) -> int:
         return hash(self._native)
 
-    def __repr__(self) -> str:
-        fields = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._FIELDS)
-        return f"{type(self).__name__}({fields})"
-
     def __reduce__(self) -> tuple[Any, ...]:
         # Copies and pickles are made again from the fields, through the constructor.
-        return (_remake, (type(self), {name: getattr(self, name) for name in self._FIELDS}))
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(cast(Any, self))}
+        return (_remake, (type(self), fields))
 
 
 def _remake(cls: type[_PartT], fields: dict[str, Any]) -> _PartT:
@@ -263,6 +271,7 @@ def _remake(cls: type[_PartT], fields: dict[str, Any]) -> _PartT:
 # -------------------------------------------------------------------------------------------
 
 
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class Material(_Part):
     """A Blinn-Phong material, in linear RGB.
 
@@ -282,8 +291,11 @@ class Material(_Part):
     """
 
     __slots__ = ()
-    _FIELDS = ("diffuse", "specular", "shininess")
-    _native: _NativeMaterial
+    diffuse: Vec3
+    specular: Vec3
+    shininess: float
+    if TYPE_CHECKING:
+        _native: _NativeMaterial
 
     def __init__(
         self,
@@ -297,26 +309,12 @@ class Material(_Part):
             _number(shininess, "Material.shininess"),
         ))
 
-    @property
-    def diffuse(self) -> Vec3:
-        """Diffuse reflectance."""
-        return self._native.diffuse
-
-    @property
-    def specular(self) -> Vec3:
-        """Specular reflectance."""
-        return self._native.specular
-
-    @property
-    def shininess(self) -> float:
-        """Blinn-Phong exponent."""
-        return self._native.shininess
-
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this material."""
         return self._native.to_dict()
 
 
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class Profile(_Part):
     """A feature's cross-section: a polyline of (x, y) points (docs/semantics.md).
 
@@ -342,8 +340,10 @@ class Profile(_Part):
     """
 
     __slots__ = ()
-    _FIELDS = ("points", "facet_materials")
-    _native: _NativeProfile
+    points: tuple[Vec2, ...]
+    facet_materials: tuple[str | None, ...] | None
+    if TYPE_CHECKING:
+        _native: _NativeProfile
 
     def __init__(
         self,
@@ -361,16 +361,6 @@ class Profile(_Part):
         object.__setattr__(self, "_native", _native_points(
             lambda xy: _native.Profile(xy, facets), points, "Profile.points"))
 
-    @property
-    def points(self) -> tuple[Vec2, ...]:
-        """The polyline's (x, y) points."""
-        return self._native.points
-
-    @property
-    def facet_materials(self) -> tuple[str | None, ...] | None:
-        """One material name (None: the path's) per edge, or None where none was given."""
-        return self._native.facet_materials
-
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this profile (``facet_materials`` only when one is named)."""
         return self._native.to_dict()
@@ -380,6 +370,7 @@ def _ends_in_z(d: str) -> bool:
     return d.rstrip().endswith(("z", "Z"))
 
 
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class Path(_Part):
     """A feature: a polyline or curve in texture space swept with a named profile.
 
@@ -433,9 +424,18 @@ class Path(_Part):
     """
 
     __slots__ = ()
-    _FIELDS = ("points", "profile", "material", "closed", "cap", "d", "tolerance", "perturb",
-               "curve")
-    _native: _NativePath
+    points: tuple[Vec2, ...] | None
+    profile: str
+    material: str | None
+    closed: bool
+    cap: Cap
+    d: str | None
+    tolerance: float | None
+    #: Plain data (checked by the core); each read gives a new copy.
+    perturb: dict[str, Any] | None
+    curve: dict[str, Any] | None
+    if TYPE_CHECKING:
+        _native: _NativePath
 
     def __init__(
         self,
@@ -470,51 +470,6 @@ class Path(_Part):
 
         object.__setattr__(self, "_native", make(None) if points is None
                            else _native_points(make, points, "Path.points"))
-
-    @property
-    def points(self) -> tuple[Vec2, ...] | None:
-        """The centreline's (u, v) points; None for a path given by `d` or `curve`."""
-        return self._native.points
-
-    @property
-    def profile(self) -> str:
-        """The name of the path's profile."""
-        return self._native.profile
-
-    @property
-    def material(self) -> str | None:
-        """The name of the path's material; None for the surface's base material."""
-        return self._native.material
-
-    @property
-    def closed(self) -> bool:
-        """Whether the last point joins the first."""
-        return self._native.closed
-
-    @property
-    def cap(self) -> Cap:
-        """How free ends look: "round" or "butt"."""
-        return cast(Cap, self._native.cap)
-
-    @property
-    def d(self) -> str | None:
-        """The SVG path data, or None."""
-        return self._native.d
-
-    @property
-    def tolerance(self) -> float | None:
-        """The largest distance between the curve and its polyline, or None (the default)."""
-        return self._native.tolerance
-
-    @property
-    def perturb(self) -> dict[str, Any] | None:
-        """How the profile is scaled along the path (a new copy of the plain data), or None."""
-        return self._native.perturb
-
-    @property
-    def curve(self) -> dict[str, Any] | None:
-        """The curve's start and segments (a new copy of the plain data), or None."""
-        return self._native.curve
 
     @classmethod
     def from_svg(
@@ -988,6 +943,7 @@ def _named(value: object, kind: type, what: str) -> Mapping[str, Any]:
 # -------------------------------------------------------------------------------------------
 
 
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class Camera(_Part):
     """A pinhole or orthographic camera (docs/scene-format.md gives the exact ray of each pixel).
 
@@ -1011,8 +967,14 @@ class Camera(_Part):
     """
 
     __slots__ = ()
-    _FIELDS = ("eye", "target", "up", "projection", "fov_y_deg", "ortho_height")
-    _native: _NativeCamera
+    eye: Vec3
+    target: Vec3
+    up: Vec3
+    projection: Projection
+    fov_y_deg: float
+    ortho_height: float | None
+    if TYPE_CHECKING:
+        _native: _NativeCamera
 
     def __init__(
         self,
@@ -1032,36 +994,6 @@ class Camera(_Part):
             None if ortho_height is None else _number(ortho_height, "Camera.ortho_height"),
         ))
 
-    @property
-    def eye(self) -> Vec3:
-        """Where the camera is, in world space."""
-        return self._native.eye
-
-    @property
-    def target(self) -> Vec3:
-        """The point it looks at."""
-        return self._native.target
-
-    @property
-    def up(self) -> Vec3:
-        """The world direction the image's up leans towards."""
-        return self._native.up
-
-    @property
-    def projection(self) -> Projection:
-        """"perspective" or "orthographic"."""
-        return cast(Projection, self._native.projection)
-
-    @property
-    def fov_y_deg(self) -> float:
-        """The vertical field of view, in degrees (perspective)."""
-        return self._native.fov_y_deg
-
-    @property
-    def ortho_height(self) -> float | None:
-        """The view's height in world units (orthographic), or None."""
-        return self._native.ortho_height
-
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form: ``fov_y_deg`` for a perspective camera, ``ortho_height`` for an
         orthographic one (the other only when it was set to something else than its default)."""
@@ -1069,35 +1001,26 @@ class Camera(_Part):
 
 
 class _Light(_Part):
-    """What the two kinds of light share: a colour and an intensity."""
+    """What the two kinds of light share: how they are made and written."""
 
     __slots__ = ()
     _native: _NativeDirectionalLight | _NativePointLight
 
     def _make(self, native: Callable[[Vec3, Vec3, float], Any], place: Sequence[float],
               color: Sequence[float], intensity: float) -> None:
-        kind, where = type(self).__name__, self._FIELDS[0]
+        kind, where = type(self).__name__, dataclasses.fields(cast(Any, self))[0].name
         object.__setattr__(self, "_native", native(
             _vec3(place, f"{kind}.{where}"),
             _vec3(color, f"{kind}.color"),
             _number(intensity, f"{kind}.intensity"),
         ))
 
-    @property
-    def color(self) -> Vec3:
-        """Linear RGB."""
-        return self._native.color
-
-    @property
-    def intensity(self) -> float:
-        """The colour's multiplier."""
-        return self._native.intensity
-
     def to_dict(self) -> dict[str, Any]:
         """The scene v1 form of this light."""
         return self._native.to_dict()
 
 
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class DirectionalLight(_Light):
     """A light at infinity.
 
@@ -1117,8 +1040,11 @@ class DirectionalLight(_Light):
     """
 
     __slots__ = ()
-    _FIELDS = ("to_light", "color", "intensity")
-    _native: _NativeDirectionalLight
+    to_light: Vec3
+    color: Vec3
+    intensity: float
+    if TYPE_CHECKING:
+        _native: _NativeDirectionalLight
 
     def __init__(
         self,
@@ -1128,12 +1054,8 @@ class DirectionalLight(_Light):
     ) -> None:
         self._make(_native.DirectionalLight, to_light, color, intensity)
 
-    @property
-    def to_light(self) -> Vec3:
-        """The world-space direction from the surface towards the light."""
-        return self._native.to_light
 
-
+@dataclasses.dataclass(frozen=True, init=False, eq=False)
 class PointLight(_Light):
     """A point light, falling off with 1/d².
 
@@ -1152,8 +1074,11 @@ class PointLight(_Light):
     """
 
     __slots__ = ()
-    _FIELDS = ("position", "color", "intensity")
-    _native: _NativePointLight
+    position: Vec3
+    color: Vec3
+    intensity: float
+    if TYPE_CHECKING:
+        _native: _NativePointLight
 
     def __init__(
         self,
@@ -1162,11 +1087,6 @@ class PointLight(_Light):
         intensity: float = _D_LIGHT["intensity"],
     ) -> None:
         self._make(_native.PointLight, position, color, intensity)
-
-    @property
-    def position(self) -> Vec3:
-        """The world-space position."""
-        return self._native.position
 
 
 Light: TypeAlias = DirectionalLight | PointLight
