@@ -5,7 +5,8 @@ Rust bake of it, and the Python overhead of a re-render where only the camera ch
   polylines (default 100,000), best of ``--repeat``, against the bake time the core reports
   for the same surface (``groovers.info(scene)["bake_seconds"]``, measured in Rust around
   the bake alone) in the same process: the ratio is from_json / bake. Then ``from_dict`` of
-  the same scene as a dict, and ``builders``: the same scene made in Python of ``Path``
+  the same scene as a dict; ``first frame``, from the text to a 64 x 64 render (load, bake,
+  upload; the shaders compiled before); and ``builders``: the same scene made in Python of ``Path``
   objects (their making timed apart from the ``Scene`` made of them, which validates them).
 - ``re-render``: for scenes of 10 and 10,000 paths, each call builds a new ``Camera`` and a
   new ``Scene`` from the old one's parts and renders it 16 x 16; the whole call is timed and
@@ -62,6 +63,11 @@ def scene_dict(paths: int, seed: int = 1) -> dict[str, Any]:
     }
 
 
+def scene_json(paths: int) -> str:
+    """The text of :func:`scene_dict`'s scene."""
+    return json.dumps(scene_dict(paths))
+
+
 def _best(load: Any, repeat: int) -> tuple[float, Any]:
     """(the shortest of `repeat` calls of `load()`, in seconds; its last result)."""
     times, result = [], None
@@ -82,6 +88,10 @@ def from_json(paths: int, repeat: int) -> None:
     best, _ = _best(lambda: groovers.Scene.from_dict(d), repeat)
     print(f"from_dict: the same scene as a dict: {best:.3f} s (best of {repeat}); ratio to the "
           f"bake {best / bake:.2f}")
+    groovers.render(groovers.Scene.from_json(scene_json(8)), 16, 16)  # compile the shaders
+    best, _ = _best(lambda: groovers.render(groovers.Scene.from_json(text), 64, 64), repeat)
+    print(f"first frame: from_json, bake, upload and a 64 x 64 render: {best:.3f} s (best of "
+          f"{repeat})")
     made, paths_made = _best(lambda: builder_paths(d), repeat)
     best, _ = _best(lambda: builder_scene(d, paths_made), repeat)
     print(f"builders: {paths} Path objects made in {made:.3f} s, the Scene of them in "
