@@ -11,6 +11,7 @@ use crate::geometry::curves::{FlattenError, Flattening, flatten_subpath};
 use crate::geometry::polyline::{segments_cross, strictly_collinear_reversal};
 use crate::geometry::svg::{Subpath, parse_subpath};
 use serde_json::{Map, Value};
+use std::rc::Rc;
 
 mod curve;
 
@@ -102,7 +103,7 @@ pub fn parse_mesh_value(value: &Value) -> SceneResult<Mesh> {
     let root = Node::root(value);
     parse_mesh(&Node {
         value: root.value,
-        path: "mesh".to_string(),
+        path: FieldPath::named("mesh"),
     })
 }
 
@@ -871,7 +872,7 @@ impl Commands<'_> {
     fn name(&self, offset: usize) -> String {
         match self {
             Commands::Svg => format!("the command at character {}", offset + 1),
-            Commands::Segments(nodes) => nodes[offset].path.clone(),
+            Commands::Segments(nodes) => nodes[offset].path.render(),
         }
     }
 
@@ -1010,34 +1011,100 @@ fn parse_antialias(n: &Node) -> SceneResult<Antialias> {
 pub fn parse_antialias_value(value: &Value, field: &str) -> SceneResult<Antialias> {
     parse_antialias(&Node {
         value,
-        path: field.to_string(),
+        path: FieldPath::named(field),
     })
+}
+
+/// Where a node lies in the document (`surface.paths[3].points[0]`), as the steps from the
+/// root, each node's shared by the nodes below it; written out only for an error message.
+/// (Writing out every node's path as the parser went took a large share of a large scene's
+/// validation, for messages almost never shown.)
+#[derive(Clone, Default)]
+struct FieldPath<'a>(Option<Rc<Step<'a>>>);
+
+struct Step<'a> {
+    parent: FieldPath<'a>,
+    kind: StepKind<'a>,
+}
+
+enum StepKind<'a> {
+    /// The whole path of a document checked on its own (`mesh`, or a field given by name).
+    Named(String),
+    Key(&'a str),
+    Index(usize),
+}
+
+impl<'a> FieldPath<'a> {
+    fn named(path: &str) -> Self {
+        FieldPath(None).then(StepKind::Named(path.to_string()))
+    }
+
+    fn then(&self, kind: StepKind<'a>) -> Self {
+        FieldPath(Some(Rc::new(Step {
+            parent: self.clone(),
+            kind,
+        })))
+    }
+
+    fn key(&self, key: &'a str) -> Self {
+        self.then(StepKind::Key(key))
+    }
+
+    fn index(&self, i: usize) -> Self {
+        self.then(StepKind::Index(i))
+    }
+
+    /// The path as error messages name it: keys joined by dots, indices in brackets.
+    fn render(&self) -> String {
+        let mut steps = Vec::new();
+        let mut at = &self.0;
+        while let Some(step) = at {
+            steps.push(&step.kind);
+            at = &step.parent.0;
+        }
+        let mut out = String::new();
+        for kind in steps.into_iter().rev() {
+            match kind {
+                StepKind::Named(path) => out.push_str(path),
+                StepKind::Key(key) => {
+                    if !out.is_empty() {
+                        out.push('.');
+                    }
+                    out.push_str(key);
+                }
+                StepKind::Index(i) => out.push_str(&format!("[{i}]")),
+            }
+        }
+        out
+    }
 }
 
 /// A JSON value together with its field path, for error messages.
 #[derive(Clone)]
 struct Node<'a> {
     value: &'a Value,
-    path: String,
+    path: FieldPath<'a>,
 }
 
 impl<'a> Node<'a> {
     fn root(value: &'a Value) -> Self {
         Node {
             value,
-            path: String::new(),
+            path: FieldPath::default(),
         }
     }
 
     fn error(&self, message: impl Into<String>) -> SceneError {
-        SceneError::new(self.path.clone(), message)
+        SceneError::new(self.path.render(), message)
     }
 
+    /// The path of this node's field `key` (which it may lack), written out.
     fn child_key(&self, key: &str) -> String {
-        if self.path.is_empty() {
+        let path = self.path.render();
+        if path.is_empty() {
             key.to_string()
         } else {
-            format!("{}.{key}", self.path)
+            format!("{path}.{key}")
         }
     }
 
@@ -1092,7 +1159,7 @@ impl<'a> Node<'a> {
                 .enumerate()
                 .map(|(i, value)| Node {
                     value,
-                    path: format!("{}[{i}]", self.path),
+                    path: self.path.index(i),
                 })
                 .collect()),
             _ => Err(self.wrong_type("an array")),
@@ -1233,9 +1300,10 @@ struct Obj<'a> {
 
 impl<'a> Obj<'a> {
     fn optional(&self, key: &str) -> Option<Node<'a>> {
-        self.map.get(key).map(|value| Node {
+        // The path takes the document's own key, which lives as long as the node.
+        self.map.get_key_value(key).map(|(key, value)| Node {
             value,
-            path: self.node.child_key(key),
+            path: self.node.path.key(key),
         })
     }
 
@@ -1262,7 +1330,7 @@ impl<'a> Obj<'a> {
                 k.as_str(),
                 Node {
                     value,
-                    path: self.node.child_key(k),
+                    path: self.node.path.key(k),
                 },
             )
         })
