@@ -1,5 +1,6 @@
-"""The cost of antialiasing (issue 9 item 5): the frame time of ``render.antialias`` = "auto"
-and = 4 (4 x 4 supersampling) against "none", on the bench scenes of benches/frame.py (its
+"""The cost of antialiasing (issue 9 item 5): the frame time of ``render.antialias`` = "auto",
+of "auto" with its line sampling off (``GROOVERS_AUTO_LINES=off``: every queued pixel sampled)
+and of = 4 (4 x 4 supersampling) against "none", on the bench scenes of benches/frame.py (its
 cameras, lights and settings), in one run on one adapter.
 
 For each scene and distance: the median frame time over ``frames`` frames after warm-up
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import sys
 from collections.abc import Sequence
@@ -27,8 +29,23 @@ import frame  # noqa: E402  (benches/frame.py: the bench scenes)
 from groovers._render import _baked, _renderer, _view_json  # noqa: E402
 from groovers.scene import Scene  # noqa: E402
 
-#: The modes timed, "none" first (the ratios' denominator).
-MODES: tuple[str | int, ...] = ("none", "auto", 4)
+#: The modes timed, "none" first (the ratios' denominator): their label, `render.antialias`,
+#: and whether "auto" line-samples (crates/groovers-gpu/shaders/surface/lines.wgsl).
+MODES: tuple[tuple[str, str | int, bool], ...] = (
+    ("none", "none", True), ("auto", "auto", True), ("auto, sampled", "auto", False),
+    ("4x4", 4, True))
+
+
+def _time(r: object, baked: object, view: str, size: int, count: int, lines: bool) -> list[float]:
+    """`count` frames' seconds, with "auto"'s line sampling on or off."""
+    if lines:
+        os.environ.pop("GROOVERS_AUTO_LINES", None)
+    else:
+        os.environ["GROOVERS_AUTO_LINES"] = "off"
+    try:
+        return r.time_frames(baked, view, size, size, count)  # type: ignore[attr-defined]
+    finally:
+        os.environ.pop("GROOVERS_AUTO_LINES", None)
 
 
 def run(size: int, frames: int, warmup: int, only: Sequence[str],
@@ -46,19 +63,20 @@ def run(size: int, frames: int, warmup: int, only: Sequence[str],
             d = frame._with_view(base, camera, shift_v)
             baked = _baked(Scene.from_dict(d))
             views = []
-            for mode in MODES:
+            for _, mode, lines in MODES:
                 d["render"]["antialias"] = mode
-                views.append(_view_json(Scene.from_dict(d).to_dict()))
-            for view in views:
-                r.time_frames(baked, view, size, size, warmup)
+                views.append((_view_json(Scene.from_dict(d).to_dict()), lines))
+            for view, lines in views:
+                _time(r, baked, view, size, warmup, lines)
             times: list[list[float]] = [[] for _ in MODES]
             for _ in range(frames):
-                for t, view in zip(times, views):
-                    t.extend(r.time_frames(baked, view, size, size, 1))
+                for t, (view, lines) in zip(times, views):
+                    t.extend(_time(r, baked, view, size, 1, lines))
             ms = [1e3 * statistics.median(t) for t in times]
+            labels = [label for label, _, _ in MODES]
             row = {"scene": name, "distance": distance,
-                   **{f"{m} ms": v for m, v in zip(MODES, ms)},
-                   **{f"{m} / none": v / ms[0] for m, v in zip(MODES[1:], ms[1:])}}
+                   **{f"{m} ms": v for m, v in zip(labels, ms)},
+                   **{f"{m} / none": v / ms[0] for m, v in zip(labels[1:], ms[1:])}}
             rows.append(row)
             print(json.dumps(row), flush=True)
     return rows

@@ -18,7 +18,8 @@ pixel's footprint sees only bare base, which stands for the mean of a smoothly s
 elsewhere takes 64 of the reference's 256 positions, `_native.AUTO_PATTERN`), so it is held to
 the issue's bar rather than the 16 x 16 renderer's 50 dB. Against the mean of the tracer's own
 samples at the pattern's positions, which is what it computes, its supersampled pixels are held
-to the 16 x 16 renderer's bar.
+to the 16 x 16 renderer's bar, and its line-sampled pixels (an isolated feature's strips,
+exact coverage) to within 8 levels of the reference.
 """
 
 from __future__ import annotations
@@ -132,14 +133,18 @@ def test_auto_keeps_the_point_sample_over_bare_base() -> None:
 
 @pytest.mark.gpu
 @pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
-def test_auto_takes_the_mean_of_its_pattern_where_it_samples(name: str) -> None:
+def test_auto_takes_the_mean_of_its_pattern_where_it_samples(
+        name: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """Where "auto" supersamples a pixel (its colour is not the point sample's), the colour is
     the mean of the tracer's samples at `AUTO_PATTERN`'s positions: each sample is traced, or
     shaded by a shortcut (auto_pass.wgsl: open base), exactly as the tracer would. So the frame
     with the point-sampled pixels kept and the others taken from the pattern's mean is held to
     the 16 x 16 renderer's bar against the reference (the image's colour PSNR >= 50 dB, <= 0.5 %
     of its pixels off by more than 8 levels; a wrong shortcut moves every queued pixel along
-    the plane's outline). The quality bars above hold the pattern itself to the reference."""
+    the plane's outline). The quality bars above hold the pattern itself to the reference.
+    Line sampling is turned off here (`GROOVERS_AUTO_LINES=off`), so that every pixel that needs
+    more than its point sample is sampled; the next test holds the line-sampled pixels."""
+    monkeypatch.setenv("GROOVERS_AUTO_LINES", "off")
     scene = scene_named(name)
     point = groovers.render(scene, WIDTH, HEIGHT).color
     auto = groovers.render(scene, WIDTH, HEIGHT, antialias="auto").color
@@ -149,6 +154,28 @@ def test_auto_takes_the_mean_of_its_pattern_where_it_samples(name: str) -> None:
                         groundtruth.box_mean(samples(name), _native.AUTO_PATTERN), point)
     psnr, off = colour_psnr(auto, expected), off_share(auto, expected)
     assert psnr >= MIN_PSNR_DB and off <= MAX_OFF_SHARE, f"{name}: {psnr:.1f} dB, {off:.2%} off"
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
+def test_line_sampled_pixels_are_the_reference(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where "auto" line-samples a pixel (lines.wgsl: its rays see one feature's infinite
+    prism), the colour is the box filter's mean up to the reference's own sampling: each strip
+    of the pixel's square sees one facet under one set of lights, so its area is the exact
+    coverage, and the reference's 16 x 16 grid splits a pixel at a straight edge within half a
+    row of samples, 1/32 of the pixel, which is 8 levels at a black-to-white edge. So every
+    line-sampled pixel (those that change when line sampling is turned off) is within
+    OFF_LEVELS of the reference in every channel, and line sampling takes some pixels of every
+    scene with a feature in the open."""
+    scene = scene_named(name)
+    lines = groovers.render(scene, WIDTH, HEIGHT, antialias="auto").color
+    monkeypatch.setenv("GROOVERS_AUTO_LINES", "off")
+    sampled = groovers.render(scene_named(name), WIDTH, HEIGHT, antialias="auto").color
+    taken = np.any(lines != sampled, axis=-1)
+    if name != "example:engraved-text":  # its letters are too close together at this size
+        assert taken.any(), f"{name}: line sampling took no pixel"
+    diff = np.abs(lines[..., :3].astype(int) - reference(name)[..., :3].astype(int)).max(axis=-1)
+    assert diff[taken].max(initial=0) <= OFF_LEVELS, f"{name}: {diff[taken].max()} levels off"
 
 
 @pytest.mark.gpu

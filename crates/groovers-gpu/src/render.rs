@@ -32,12 +32,15 @@ struct SurfacePipeline {
     trace_layout: wgpu::BindGroupLayout,
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
-    /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits and
-    /// the accumulator.
+    /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits, the
+    /// accumulator, and the line-sampled pixels' queue, its length and their segments.
     classify_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" sample pass: the queue, its length, the accumulator and the
     /// occupancy bits.
     auto_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" line pass: the line-sampled pixels' queue, its length, the
+    /// accumulator and their segments.
+    lines_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]).
     full: wgpu::RenderPipeline,
@@ -49,6 +52,12 @@ struct SurfacePipeline {
     /// The "auto" passes, made when a frame first asks for them (as `supersampling`).
     auto: OnceLock<AutoPipelines>,
     uniform: wgpu::Buffer,
+}
+
+/// Whether "auto" line-samples the pixels of isolated features (lines.wgsl): yes unless
+/// `GROOVERS_AUTO_LINES=off` (for the tests and benches, which compare it with sampling).
+fn auto_lines() -> bool {
+    std::env::var("GROOVERS_AUTO_LINES").as_deref() != Ok("off")
 }
 
 /// The passes of a supersampled frame (`render.antialias` = n).
@@ -63,6 +72,10 @@ struct AutoPipelines {
     /// The sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
     prepare: wgpu::ComputePipeline,
     sample: wgpu::ComputePipeline,
+    /// The line pass's dispatch size (`cs_prepare_lines`).
+    prepare_lines: wgpu::ComputePipeline,
+    /// The line-sampled pixels' strips (`lines_pass.wgsl`).
+    lines: wgpu::ComputePipeline,
     /// Its group 1 is the supersampling passes'.
     resolve: wgpu::ComputePipeline,
 }
@@ -138,6 +151,9 @@ impl SurfacePipeline {
                 layout::storage_in(1, compute, false),
                 texture(2, compute, uint),
                 layout::storage_in(3, compute, false),
+                layout::storage_in(4, compute, false),
+                layout::storage_in(5, compute, false),
+                layout::storage_in(6, compute, false),
             ],
         );
         let auto_layout = group(
@@ -147,6 +163,15 @@ impl SurfacePipeline {
                 layout::storage_in(1, compute, true),
                 layout::storage_in(2, compute, false),
                 texture(3, compute, uint),
+            ],
+        );
+        let lines_layout = group(
+            "groovers auto lines",
+            &[
+                layout::storage_in(0, compute, true),
+                layout::storage_in(1, compute, true),
+                layout::storage_in(2, compute, false),
+                layout::storage_in(3, compute, true),
             ],
         );
         let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
@@ -200,6 +225,7 @@ impl SurfacePipeline {
             supersample_layout,
             classify_layout,
             auto_layout,
+            lines_layout,
             uniform: frame::uniform_buffer(
                 device,
                 "groovers frame",
@@ -263,6 +289,20 @@ impl SurfacePipeline {
                 &[&self.layout, &self.auto_layout],
                 "cs_auto",
             )?,
+            prepare_lines: compute_pass(
+                device,
+                "groovers prepare lines",
+                shaders::prepare(),
+                &[&self.prepare_layout],
+                "cs_prepare_lines",
+            )?,
+            lines: compute_pass(
+                device,
+                "groovers auto lines",
+                shaders::lines_pass(),
+                &[&self.layout, &self.lines_layout],
+                "cs_lines",
+            )?,
             resolve: compute_pass(
                 device,
                 "groovers auto resolve",
@@ -317,6 +357,11 @@ impl TraceQueue {
 #[derive(Default)]
 struct SharedQueue(Mutex<Option<TraceQueue>>);
 
+/// The "auto" line-sampled pixels' queue of the last image size, and per slot the segment
+/// whose prism the pixel sees; shared as [`SharedQueue`] is.
+#[derive(Default)]
+struct SharedLineQueue(Mutex<Option<(TraceQueue, wgpu::Buffer)>>);
+
 /// What the two-pass frame, and the "auto" passes, bind beyond group 0 (the queue's groups).
 struct TwoPass {
     first: wgpu::BindGroup,
@@ -333,6 +378,12 @@ struct AutoPass {
     classify: wgpu::BindGroup,
     /// The sample pass's group 1: the queue, its length, the accumulator.
     sample: wgpu::BindGroup,
+    /// The line pass's sizing group: the line queue's length and its dispatch arguments.
+    prepare_lines: wgpu::BindGroup,
+    /// The line pass's group 1: the line queue, its length, the accumulator, the segments.
+    lines: wgpu::BindGroup,
+    line_queue_info: wgpu::Buffer,
+    line_dispatch: wgpu::Buffer,
     /// The resolve's group 1 (the supersampling passes' layout): accumulator and colour.
     resolve: wgpu::BindGroup,
     accumulator: wgpu::Buffer,
@@ -393,7 +444,8 @@ impl GpuContext {
         let p = self.resource(|ctx| SurfacePipeline::new(ctx.device()))?;
         let queues = self.resource(|_| Ok(SharedQueue::default()))?;
         let accumulators = self.resource(|_| Ok(SharedAccumulator::default()))?;
-        let uniform = FrameUniform::new(
+        let line_queues = self.resource(|_| Ok(SharedLineQueue::default()))?;
+        let mut uniform = FrameUniform::new(
             request.view,
             surface.extent,
             request.width,
@@ -401,6 +453,9 @@ impl GpuContext {
             surface.h_top,
             frame::aov_mask(request.aovs),
         );
+        if request.view.render.antialias == Antialias::Auto && !auto_lines() {
+            uniform.flags[3] |= shaders::AUTO_LINES_OFF;
+        }
         frame::run_frames(
             self,
             request,
@@ -427,9 +482,14 @@ impl GpuContext {
                     None
                 };
                 let auto = match &two {
-                    Some(two) if is_auto => {
-                        Some(self.auto_groups(&p, &accumulators, two, surface, targets)?)
-                    }
+                    Some(two) if is_auto => Some(self.auto_groups(
+                        &p,
+                        &accumulators,
+                        &line_queues,
+                        two,
+                        surface,
+                        targets,
+                    )?),
                     _ => None,
                 };
                 let surface = surface_group(self.device(), &p.layout, &p.uniform, surface, targets);
@@ -505,6 +565,7 @@ impl GpuContext {
                     // The point-sampled frame is done (its queue, if any, traced): the queue
                     // now takes the pixels that need samples.
                     encoder.clear_buffer(&two.queue_info, 0, None);
+                    encoder.clear_buffer(&auto.line_queue_info, 0, None);
                     encoder.clear_buffer(&auto.accumulator, 0, None);
                     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("groovers auto"),
@@ -524,6 +585,13 @@ impl GpuContext {
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, &auto.sample, &[]);
                     pass.dispatch_workgroups_indirect(&two.dispatch, 0);
+                    pass.set_pipeline(&passes.prepare_lines);
+                    pass.set_bind_group(0, &auto.prepare_lines, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&passes.lines);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, &auto.lines, &[]);
+                    pass.dispatch_workgroups_indirect(&auto.line_dispatch, 0);
                     pass.set_pipeline(&passes.resolve);
                     pass.set_bind_group(1, &auto.resolve, &[]);
                     pass.dispatch_workgroups(gx, gy, 1);
@@ -634,17 +702,33 @@ impl GpuContext {
         })
     }
 
-    /// The "auto" passes' groups over the queue of `two` and the accumulator of `targets`' size
-    /// (shared with supersampling, made or remade here).
+    /// The "auto" passes' groups over the queue of `two`, the accumulator of `targets`' size
+    /// (shared with supersampling) and the line queue of that size (both made or remade here).
     fn auto_groups(
         &self,
         p: &SurfacePipeline,
         accumulators: &SharedAccumulator,
+        line_queues: &SharedLineQueue,
         two: &TwoPass,
         surface: &GpuSurface,
         targets: &Targets,
     ) -> Result<AutoPass, GpuError> {
         let (resolve, accumulator) = self.supersample_group(p, accumulators, targets)?;
+        let pixels = u64::from(targets.width) * u64::from(targets.height);
+        let mut slot = line_queues
+            .0
+            .lock()
+            .map_err(|_| GpuError::Wgpu("a previous frame failed mid-way".into()))?;
+        if slot.as_ref().is_none_or(|(q, _)| q.pixels != pixels) {
+            let segments = frame::storage_buffer(
+                self.device(),
+                "groovers line segments",
+                pixels * 4,
+                wgpu::BufferUsages::empty(),
+            );
+            *slot = Some((TraceQueue::new(self.device(), pixels), segments));
+        }
+        let (lines, segments) = slot.as_ref().expect("the line queue was just made");
         let group = |label, layout, entries: &[wgpu::BindGroupEntry]| {
             self.device().create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
@@ -664,6 +748,9 @@ impl GpuContext {
                     wgpu::BindingResource::TextureView(&surface.occupancy_view),
                 ),
                 entry(3, accumulator.as_entire_binding()),
+                entry(4, lines.queue.as_entire_binding()),
+                entry(5, lines.queue_info.as_entire_binding()),
+                entry(6, segments.as_entire_binding()),
             ],
         );
         let sample = group(
@@ -679,9 +766,31 @@ impl GpuContext {
                 ),
             ],
         );
+        let prepare_lines = group(
+            "groovers prepare lines",
+            &p.prepare_layout,
+            &[
+                entry(0, lines.queue_info.as_entire_binding()),
+                entry(1, lines.dispatch.as_entire_binding()),
+            ],
+        );
+        let line_pass = group(
+            "groovers auto lines",
+            &p.lines_layout,
+            &[
+                entry(0, lines.queue.as_entire_binding()),
+                entry(1, lines.queue_info.as_entire_binding()),
+                entry(2, accumulator.as_entire_binding()),
+                entry(3, segments.as_entire_binding()),
+            ],
+        );
         Ok(AutoPass {
             classify,
             sample,
+            prepare_lines,
+            lines: line_pass,
+            line_queue_info: lines.queue_info.clone(),
+            line_dispatch: lines.dispatch.clone(),
             resolve,
             accumulator,
         })

@@ -23,8 +23,10 @@
 //! | `samples.wgsl` | what the antialiasing passes share: sample rays on the plane, the mean |
 //! | `accumulate.wgsl` | what the sampling passes share: a sample added into its pixel's sums |
 //! | `queued.wgsl` | what the passes over a queue share: the queue, and an invocation's pixel |
-//! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs samples, queued |
-//! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the queued pixels, summed |
+//! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued |
+//! | `lines.wgsl` | "auto" antialiasing: which pixels see one feature's prism, and their strips (§4.2, §4.6) |
+//! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the sampled pixels, summed |
+//! | `lines_pass.wgsl` | "auto" antialiasing, 2: each strip's ray of the line-sampled pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
 
 use crate::auto_pattern::{self, AUTO_SAMPLES, REFERENCE_SIDE};
@@ -41,6 +43,19 @@ pub const SUPERSAMPLE_GROUP_SIDE: u32 = 8;
 /// The bit of a pixel's hit count in the accumulator that marks it queued for "auto"
 /// antialiasing's samples (auto_classify.wgsl); the count itself stays below it.
 pub const AUTO_QUEUED: u32 = 1 << 31;
+/// With [`AUTO_QUEUED`]: the pixel is line-sampled (lines.wgsl), its sums weighted by its strips'
+/// areas, with no hit count.
+pub const AUTO_LINE: u32 = 1 << 30;
+/// A bit of the frame's `flags.w` (otherwise the samples a side, 1 for "auto") that turns "auto"'s
+/// line sampling off, so that every queued pixel is sampled (`GROOVERS_AUTO_LINES=off`, for the
+/// tests and benches).
+pub const AUTO_LINES_OFF: u32 = 1 << 16;
+/// Most strips a line-sampled pixel's square may be cut into (lines.wgsl): the z slices of the
+/// line pass's dispatch. A pixel cut into more is sampled instead.
+pub const MAX_LINE_REGIONS: u32 = 8;
+const _: () = assert!(
+    (groovers_core::scene::MAX_SUPERSAMPLING as u32) < AUTO_LINES_OFF && MAX_SAMPLES < AUTO_LINE
+);
 const _: () = assert!(AUTO_SAMPLES <= MAX_SAMPLES && MAX_SAMPLES < AUTO_QUEUED);
 /// Fixed-point one of the supersampling accumulator (a sample's clamped linear colour × this,
 /// rounded): [`MAX_SAMPLES`] samples of 1 stay within a u32, and the rounding (2⁻¹⁷ a sample)
@@ -69,6 +84,8 @@ const ACCUMULATE: &str = include_str!("../shaders/surface/accumulate.wgsl");
 const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
+const LINES: &str = include_str!("../shaders/surface/lines.wgsl");
+const LINES_PASS: &str = include_str!("../shaders/surface/lines_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
 const MESH_PASS: &str = include_str!("../shaders/surface/mesh_pass.wgsl");
 
@@ -84,6 +101,9 @@ fn prelude() -> String {
         ("AUTO_SAMPLES", AUTO_SAMPLES),
         ("REFERENCE_SIDE", REFERENCE_SIDE),
         ("AUTO_QUEUED", AUTO_QUEUED),
+        ("AUTO_LINE", AUTO_LINE),
+        ("AUTO_LINES_OFF", AUTO_LINES_OFF),
+        ("MAX_LINE_REGIONS", MAX_LINE_REGIONS),
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
         ("COUNT_MASK", cell_flags::COUNT_MASK),
@@ -153,9 +173,10 @@ pub fn supersample_resolve() -> String {
     ])
 }
 
-/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs samples queued.
+/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs more queued,
+/// to be line-sampled or sampled.
 pub fn auto_classify() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, LINES, AUTO_CLASSIFY])
 }
 
 /// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels ([`auto_pattern`]) shaded,
@@ -164,6 +185,14 @@ pub fn auto_pass() -> String {
     let pattern = auto_pattern::wgsl();
     let mut files = TRACER.to_vec();
     files.extend([SAMPLES, ACCUMULATE, OPEN_BASE, &pattern, QUEUED, AUTO_PASS]);
+    assemble(&files)
+}
+
+/// "auto" antialiasing, 2: `cs_lines`, the ray through each strip of the line-sampled pixels,
+/// traced by the whole tracer.
+pub fn lines_pass() -> String {
+    let mut files = TRACER.to_vec();
+    files.extend([ACCUMULATE, QUEUED, LINES, LINES_PASS]);
     assemble(&files)
 }
 
@@ -191,6 +220,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("supersample_resolve", supersample_resolve()),
         ("auto_classify", auto_classify()),
         ("auto_pass", auto_pass()),
+        ("lines_pass", lines_pass()),
         ("auto_resolve", auto_resolve()),
         ("mesh_pass", mesh_pass()),
     ]

@@ -1,7 +1,9 @@
-// auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), pass 1 of 3: which pixels need
-// more than their point sample. One compute invocation a pixel of the whole image; the pixels
-// that need samples are appended to the queue that auto_pass.wgsl samples, and marked in the
-// accumulator (bit AUTO_QUEUED of the hit count) for auto_resolve.wgsl.
+// auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), its first pass: which pixels
+// need more than their point sample, and how they get it. One compute invocation a pixel of the
+// whole image; a pixel that needs more is appended to one of two queues: that of line-sampled
+// pixels (lines.wgsl: the pixel sees one feature's infinite prism, traced by lines_pass.wgsl a
+// ray a strip), or that of the pixels auto_pass.wgsl samples. It is marked in the accumulator
+// (bits AUTO_QUEUED, and AUTO_LINE for the first queue, of the hit count) for auto_resolve.wgsl.
 //
 // §4.6 starts from "the footprint of the pixel in texture space, just as in anisotropic texture
 // filtering". Here the footprint is taken exactly rather than from linearised ray differentials:
@@ -27,6 +29,11 @@
 @group(1) @binding(2) var occupancy_tex: texture_2d<u32>;
 // auto_pass.wgsl's accumulator (cleared before this pass).
 @group(1) @binding(3) var<storage, read_write> accumulator: array<u32>;
+// The queue of line-sampled pixels for lines_pass.wgsl, [0] of its info its length (atomic),
+// and per slot the segment whose prism the pixel sees.
+@group(1) @binding(4) var<storage, read_write> line_queue: array<u32>;
+@group(1) @binding(5) var<storage, read_write> line_queue_info: array<atomic<u32>>;
+@group(1) @binding(6) var<storage, read_write> line_segments: array<u32>;
 
 // Most cells a footprint box may touch and still be tested (bounds the loop); a pixel whose box
 // is larger (a distant or grazing view) is queued instead.
@@ -158,10 +165,26 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
     if (id.x >= width || id.y >= u32(frame.view.y)) {
         return;
     }
-    if (needs_samples(id.xy)) {
-        let slot = atomicAdd(&queue_info[0], 1u);
-        let index = id.y * width + id.x;
-        queue[slot] = index;
-        accumulator[4u * index + 3u] = AUTO_QUEUED;
+    if (!needs_samples(id.xy)) {
+        return;
     }
+    let index = id.y * width + id.x;
+    // An isolated feature's pixel is line-sampled (lines.wgsl) where its strips are few enough.
+    if ((frame.flags.w & AUTO_LINES_OFF) == 0u) {
+        let h = load_header();
+        let seg = line_segment(h, id.xy);
+        if (seg != 0u) {
+            let s = load_segment(h, seg - 1u);
+            if (!pixel_crossings(s, load_profile(s.profile), id.xy).overflow) {
+                let slot = atomicAdd(&line_queue_info[0], 1u);
+                line_queue[slot] = index;
+                line_segments[slot] = seg - 1u;
+                accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE;
+                return;
+            }
+        }
+    }
+    let slot = atomicAdd(&queue_info[0], 1u);
+    queue[slot] = index;
+    accumulator[4u * index + 3u] = AUTO_QUEUED;
 }

@@ -1,6 +1,6 @@
-// auto_pass.wgsl — `render.antialias` = "auto" (paper §4.6), pass 2 of 3: the pixels
-// auto_classify.wgsl queued (their footprint meets a feature, a shadow a feature may cast, or
-// the plane's outline) supersampled, one compute invocation a sample of a queued pixel (the z
+// auto_pass.wgsl — `render.antialias` = "auto" (paper §4.6), the sampled pixels: those
+// auto_classify.wgsl queued for samples (their footprint meets more than one feature's prism, an
+// end, a shadow a feature may cast from elsewhere, or the plane's outline) supersampled, one compute invocation a sample of a queued pixel (the z
 // of the dispatch is the sample), each sample's clamped linear colour added into the pixel's
 // accumulator as supersample_pass.wgsl adds it (accumulate.wgsl). The mean is
 // auto_resolve.wgsl's.
@@ -16,9 +16,8 @@
 // miss the bars where an edge runs along a pixel row (4 × 4 and 8 × 8 leave the plane's near
 // edge 10–20 levels off; docs/performance.md "Antialiasing").
 //
-// §4.2's line sampling (an isolated feature's visible facets solved in 2D, weighted by their
-// projected length) is not built: every queued pixel is sampled as §4.6 samples the
-// intersections and special cells.
+// The pixels of an isolated feature are line-sampled instead (lines.wgsl, lines_pass.wgsl);
+// these are sampled as §4.6 samples the intersections and special cells.
 //
 // A sample ray that certainly sees bare base (open_base.wgsl: on a surface of grooves only, it
 // enters the slab in an empty sub-cell) is shaded by the first pass's shortcut, which gives what

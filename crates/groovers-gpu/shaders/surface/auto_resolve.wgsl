@@ -1,6 +1,6 @@
-// auto_resolve.wgsl — `render.antialias` = "auto", pass 3 of 3: each queued pixel's mean over
-// its AUTO_SAMPLES samples (auto_pass.wgsl summed the hits), sRGB-encoded into the
-// colour target (`resolve_samples`, samples.wgsl). The pixels auto_classify.wgsl did not queue
+// auto_resolve.wgsl — `render.antialias` = "auto", the last pass: each queued pixel's mean over
+// its AUTO_SAMPLES samples (auto_pass.wgsl summed the hits), or over its strips (lines_pass.wgsl
+// summed them weighted), sRGB-encoded into the colour target (`resolve_samples`, samples.wgsl). The pixels auto_classify.wgsl did not queue
 // keep the point-sampled colour the first pass gave them.
 
 @group(1) @binding(0) var<storage, read_write> accumulator: array<u32>;
@@ -20,6 +20,12 @@ fn cs_auto_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     let sums = vec3<u32>(accumulator[4u * index], accumulator[4u * index + 1u],
                          accumulator[4u * index + 2u]);
     let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
+    // A line-sampled pixel's sums are already its mean, and all of it is on the plane
+    // (lines.wgsl keeps such footprints inside the outline).
+    if ((counted & AUTO_LINE) != 0u) {
+        textureStore(color_out, id.xy, vec4<f32>(srgb_encode(hits), 1.0));
+        return;
+    }
     let hit_count = f32(counted & ~AUTO_QUEUED);
     textureStore(color_out, id.xy, resolve_samples(hits, hit_count, f32(AUTO_SAMPLES)));
 }

@@ -51,13 +51,25 @@ fn ray_at(r: Ray, t: f32) -> vec3<f32> {
 
 // The ray through a pixel centre, exactly as docs/scene-format.md ("camera") defines it.
 fn camera_ray(pixel: vec2<f32>) -> Ray {
+    let r = camera_ray_linear(pixel);
+    if (frame.view.w == 0.0) {
+        return Ray(r.o, normalize(r.d));
+    }
+    return r;
+}
+
+// `camera_ray` before its direction is normalised: its origin and direction are each linear
+// (affine) in the pixel position, which "auto" antialiasing's line sampling relies on
+// (lines.wgsl). A perspective camera's origin is the eye, an orthographic one's direction is
+// `forward` (a unit vector).
+fn camera_ray_linear(pixel: vec2<f32>) -> Ray {
     let size = frame.view.xy;
     let ndc = vec2<f32>(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
     let aspect = size.x / size.y;
     let k = frame.view.z;
     if (frame.view.w == 0.0) {
         let d = frame.forward.xyz + frame.right.xyz * (ndc.x * aspect * k) + frame.up.xyz * (ndc.y * k);
-        return Ray(frame.eye.xyz, normalize(d));
+        return Ray(frame.eye.xyz, d);
     }
     let o = frame.eye.xyz + frame.right.xyz * (ndc.x * aspect * k) + frame.up.xyz * (ndc.y * k);
     return Ray(o, frame.forward.xyz);

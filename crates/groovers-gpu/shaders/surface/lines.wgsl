@@ -1,0 +1,373 @@
+// lines.wgsl — "auto" antialiasing's line sampling of an isolated feature (paper §4.2, §4.6):
+// which queued pixels it takes (auto_classify.wgsl) and the regions of their square that
+// lines_pass.wgsl traces, one ray each.
+//
+// Where every ray of a pixel, and every shadow ray from where it hits, stays in cells that list
+// one segment s as a plain entry (no end near it: an infinite prism there, docs/performance.md)
+// or in empty cells that s's strip does not reach, what the pixel shows is s's infinite prism:
+// its cross-section (the profile polygon R and the base line, docs/semantics.md) swept along
+// s's axis. In the plane across the axis the pixel's rays are a fan of 2D rays (from the eye's
+// point for a perspective camera, parallel for an orthographic one), and what a ray sees
+// changes only where it passes through a vertex of the cross-section (its visible facet
+// changes: §4.2's visible parts of each facet) or through a point where a shadow boundary meets
+// a facet: where a light's ray grazing a vertex lands (§4.6.1). Each such point is a line
+// parallel to the axis in 3D (for a point light too: the plane through the light and a vertex's
+// line contains the axis), and the pixel positions whose rays meet it form a straight line
+// across the pixel's square, since the side of the point a ray passes, cross(d(p), q − o(p)) in
+// the cross-section plane, is linear in the pixel position p (`camera_ray_linear`). Every ray
+// looks down, so these sides are thresholds of one quantity (the ray's angle, or its offset when
+// the rays are parallel): the lines do not cross inside the square, and sorted by the area on
+// their positive side they cut it into nested strips. In each strip every ray sees the same
+// facet, lit by the same lights. The pixel's box-filtered colour is the sum over the strips of
+// the strip's area times the colour of the ray through its centroid, traced by the whole
+// tracer: exact coverage, with the shading inside a strip (which varies only smoothly, as a
+// highlight or a point light's distance does) taken at its centroid. That is this method's
+// approximation.
+//
+// The candidate points are a superset of those that bound anything: every vertex of the
+// profile, and every point where a vertex's shadow line (from the vertex, away from the light)
+// meets a profile edge or the base line. A point that bounds nothing only splits a strip in
+// two, which costs a ray, not accuracy.
+
+// Most profile points a line-sampled feature may have: its candidates number n + lights · n².
+const LINE_MAX_POINTS: u32 = 8u;
+// Most cells a line-sampled pixel's footprint, grown along its shadow rays, may touch, and
+// most entries each of them may list (bounding the loops).
+const LINE_MAX_CELLS: u32 = 16u;
+const LINE_MAX_ENTRIES: u32 = 4u;
+// A strip with less than this share of the pixel is skipped: its two lines lie within rounding
+// of each other (the same point twice, or a shadow line through a vertex), so its centroid is
+// noise, and its weight at most this.
+const LINE_MIN_AREA: f32 = 1e-6;
+// How far the footprint grows, as a fraction of a cell (auto_classify.wgsl's margin).
+const LINE_MARGIN: f32 = 1e-3;
+
+fn cross2(a: vec2<f32>, b: vec2<f32>) -> f32 {
+    return a.x * b.y - a.y * b.x;
+}
+
+// A texture-space point in segment s's cross-section plane: (lateral offset, height).
+fn section_point_of(s: Segment, x: vec3<f32>) -> vec2<f32> {
+    return vec2<f32>(dot(x.xy - s.a, s.left), x.z);
+}
+
+// A direction in s's cross-section plane.
+fn section_direction(s: Segment, d: vec3<f32>) -> vec2<f32> {
+    return vec2<f32>(dot(d.xy, s.left), d.z);
+}
+
+// The pixel's rays in s's cross-section plane at three corners of its square: (0, 0), (1, 0)
+// and (0, 1) in pixel units from the pixel's top-left corner. Origins and directions are linear
+// in the pixel position (`camera_ray_linear`), so these three give the fan across the square.
+struct Fan {
+    o0: vec2<f32>,
+    o1: vec2<f32>,
+    o2: vec2<f32>,
+    d0: vec2<f32>,
+    d1: vec2<f32>,
+    d2: vec2<f32>,
+};
+
+fn pixel_fan(s: Segment, pixel: vec2<u32>) -> Fan {
+    let p = vec2<f32>(pixel);
+    let r0 = camera_ray_linear(p);
+    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
+    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
+    return Fan(section_point_of(s, r0.o), section_point_of(s, r1.o), section_point_of(s, r2.o),
+               section_direction(s, r0.d), section_direction(s, r1.d),
+               section_direction(s, r2.d));
+}
+
+// A function linear over the pixel's square (p in [0, 1]²): c + g·p.
+struct Linear {
+    c: f32,
+    g: vec2<f32>,
+};
+
+// Which side of cross-section point q the ray through p passes: positive where q lies
+// counterclockwise of the ray's direction.
+fn side_of(f: Fan, q: vec2<f32>) -> Linear {
+    let f0 = cross2(f.d0, q - f.o0);
+    let f1 = cross2(f.d1, q - f.o1);
+    let f2 = cross2(f.d2, q - f.o2);
+    return Linear(f0, vec2<f32>(f1 - f0, f2 - f0));
+}
+
+// Whether l's zero line passes through the inside of the square.
+fn crosses_square(l: Linear) -> bool {
+    let f = vec4<f32>(l.c, l.c + l.g.x, l.c + l.g.y, l.c + l.g.x + l.g.y);
+    return min(min(f.x, f.y), min(f.z, f.w)) < 0.0 && max(max(f.x, f.y), max(f.z, f.w)) > 0.0;
+}
+
+// The part of the square where l > 0: its area and its first moments (area × centroid).
+fn positive_part(l: Linear) -> vec3<f32> {
+    var corners = array<vec2<f32>, 4>(vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0),
+                                      vec2<f32>(1.0, 1.0), vec2<f32>(0.0, 1.0));
+    // The square clipped by the half-plane (Sutherland–Hodgman): at most five vertices.
+    var poly: array<vec2<f32>, 8>;
+    var n = 0u;
+    for (var i = 0u; i < 4u; i++) {
+        let a = corners[i];
+        let b = corners[(i + 1u) % 4u];
+        let fa = l.c + dot(l.g, a);
+        let fb = l.c + dot(l.g, b);
+        if (fa > 0.0) {
+            poly[n] = a;
+            n++;
+        }
+        if ((fa > 0.0) != (fb > 0.0)) {
+            poly[n] = a + (b - a) * (fa / (fa - fb));
+            n++;
+        }
+    }
+    var twice_area = 0.0;
+    var moments = vec2<f32>(0.0);
+    for (var i = 0u; i < n; i++) {
+        let a = poly[i];
+        let b = poly[(i + 1u) % n];
+        let c = cross2(a, b);
+        twice_area += c;
+        moments += (a + b) * c;
+    }
+    return vec3<f32>(0.5 * twice_area, moments / 6.0);
+}
+
+// The candidate lines that cross a pixel's square: each one's positive part, in the order
+// found; `overflow` where more than MAX_LINE_REGIONS − 1 cross it (the pixel is then sampled).
+struct Crossings {
+    parts: array<vec3<f32>, MAX_LINE_REGIONS>,
+    count: u32,
+    overflow: bool,
+};
+
+fn add_candidate(c: ptr<function, Crossings>, f: Fan, q: vec2<f32>) {
+    let l = side_of(f, q);
+    if (!crosses_square(l)) {
+        return;
+    }
+    // A line already found (the same point reached twice) cuts nothing more.
+    let part = positive_part(l);
+    for (var i = 0u; i < (*c).count; i++) {
+        if (abs((*c).parts[i].x - part.x) < LINE_MIN_AREA) {
+            return;
+        }
+    }
+    if ((*c).count + 1u >= MAX_LINE_REGIONS) {
+        (*c).overflow = true;
+        return;
+    }
+    (*c).parts[(*c).count] = part;
+    (*c).count++;
+}
+
+// The lines that cut pixel `pixel`'s square into strips over segment s (profile p), sorted by
+// the area on their positive side (see the header).
+fn pixel_crossings(s: Segment, p: Profile, pixel: vec2<u32>) -> Crossings {
+    let f = pixel_fan(s, pixel);
+    var c: Crossings;
+    c.count = 0u;
+    c.overflow = false;
+    for (var i = 0u; i < p.n_points; i++) {
+        add_candidate(&c, f, profile_point(p, i));
+    }
+    if (frame.flags.y != 0u) {
+        let n_lights = min(frame.flags.x, MAX_LIGHTS);
+        for (var j = 0u; j < n_lights; j++) {
+            let light = frame.lights[j];
+            for (var i = 0u; i < p.n_points; i++) {
+                let v = profile_point(p, i);
+                // Along the light's ray through v, away from the light.
+                var away = -section_direction(s, light.vector.xyz);
+                if (light.kind.x == 1.0) {
+                    away = v - section_point_of(s, light.vector.xyz);
+                }
+                if (away.y != 0.0) {
+                    let t = -v.y / away.y;
+                    if (t > 0.0) {
+                        add_candidate(&c, f, v + away * t);
+                    }
+                }
+                for (var e = 0u; e + 1u < p.n_points; e++) {
+                    // The edges from and to v meet its line at v itself.
+                    if (e == i || e + 1u == i) {
+                        continue;
+                    }
+                    let a = profile_point(p, e);
+                    let ab = profile_point(p, e + 1u) - a;
+                    let den = cross2(away, ab);
+                    if (den != 0.0) {
+                        let w = a - v;
+                        let t = cross2(w, ab) / den;
+                        let u = cross2(w, away) / den;
+                        if (t > 0.0 && u >= 0.0 && u <= 1.0) {
+                            add_candidate(&c, f, v + away * t);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // Insertion sort by area: the positive parts are nested, so this is their order of inclusion.
+    for (var i = 1u; i < c.count; i++) {
+        let x = c.parts[i];
+        var j = i;
+        while (j > 0u && c.parts[j - 1u].x > x.x) {
+            c.parts[j] = c.parts[j - 1u];
+            j--;
+        }
+        c.parts[j] = x;
+    }
+    return c;
+}
+
+// Strip k of a pixel's square (0 ≤ k ≤ c.count): its area, and its centroid in the square.
+fn strip(c: Crossings, k: u32) -> vec3<f32> {
+    var lo = vec3<f32>(0.0);
+    var hi = vec3<f32>(1.0, 0.5, 0.5);
+    if (k > 0u) {
+        lo = c.parts[k - 1u];
+    }
+    if (k < c.count) {
+        hi = c.parts[k];
+    }
+    let area = hi.x - lo.x;
+    if (area < LINE_MIN_AREA) {
+        return vec3<f32>(0.0);
+    }
+    return vec3<f32>(area, clamp((hi.yz - lo.yz) / area, vec2<f32>(0.0), vec2<f32>(1.0)));
+}
+
+// The part of cell `cell` inside the box [lo, hi]: its low and high corners.
+struct Rect {
+    lo: vec2<f32>,
+    hi: vec2<f32>,
+};
+
+fn cell_part(h: Header, cell: vec2<u32>, lo: vec2<f32>, hi: vec2<f32>) -> Rect {
+    let c = vec2<f32>(cell);
+    return Rect(max(lo, c * h.cell), min(hi, (c + 1.0) * h.cell));
+}
+
+// Whether the rectangle lies wholly beside segment s's strip (profile p), by a margin of 16 ε:
+// there s is NONE (docs/semantics.md: outside R and the opening).
+fn beside_strip(h: Header, s: Segment, p: Profile, r: Rect) -> bool {
+    let m = 16.0 * h.epsilon;
+    let x = vec4<f32>(dot(r.lo - s.a, s.left), dot(vec2<f32>(r.hi.x, r.lo.y) - s.a, s.left),
+                      dot(vec2<f32>(r.lo.x, r.hi.y) - s.a, s.left), dot(r.hi - s.a, s.left));
+    return all(x > vec4<f32>(p.x_max + m)) || all(x < vec4<f32>(p.x_min - m));
+}
+
+// Whether the pixel's rays, and the shadow rays from wherever they hit, can meet nothing but one
+// segment's infinite prism (see the header): that segment's index + 1, or 0 where they can meet
+// more (the pixel is then sampled).
+fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
+    // The rays from where they enter the slab down to h_min, below which all is solid.
+    var lo = vec2<f32>(INF);
+    var hi = vec2<f32>(-INF);
+    for (var c = 0u; c < 4u; c++) {
+        let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
+        if (r.o.z <= frame.proxy.z || r.d.z >= 0.0) {
+            return 0u;
+        }
+        let top = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
+        let bottom = ray_at(r, (h.h_min - r.o.z) / r.d.z).xy;
+        lo = min(lo, min(top, bottom));
+        hi = max(hi, max(top, bottom));
+    }
+    // The shadow rays from there up to the highest geometry: the footprint swept along each
+    // light's direction (scaled about a point light's foot), as auto_classify.wgsl grows it.
+    var lit_lo = lo;
+    var lit_hi = hi;
+    if (frame.flags.y != 0u) {
+        let top = max(h.h_max, 0.0);
+        let n_lights = min(frame.flags.x, MAX_LIGHTS);
+        for (var i = 0u; i < n_lights; i++) {
+            let light = frame.lights[i];
+            if (light.kind.x == 1.0) {
+                let p = light.vector.xyz;
+                if (p.z <= top) {
+                    return 0u;
+                }
+                let k = (p.z - top) / (p.z - h.h_min);
+                lit_lo = min(lit_lo, p.xy + (lo - p.xy) * k);
+                lit_hi = max(lit_hi, p.xy + (hi - p.xy) * k);
+            } else {
+                let l = light.vector.xyz;
+                if (l.z <= 0.0) {
+                    return 0u;
+                }
+                let shift = l.xy * ((top - h.h_min) / l.z);
+                lit_lo = min(lit_lo, lo + shift);
+                lit_hi = max(lit_hi, hi + shift);
+            }
+        }
+    }
+    let grow = LINE_MARGIN * h.cell;
+    lit_lo -= grow;
+    lit_hi += grow;
+    // Inside the plane: past its outline there is no prism (docs/semantics.md: bare base).
+    if (any(lit_lo <= vec2<f32>(0.0)) || any(lit_hi >= frame.proxy.xy)) {
+        return 0u;
+    }
+    let last = vec2<f32>(f32(h.nx) - 1.0, f32(h.ny) - 1.0);
+    let c_lo = vec2<u32>(clamp(floor(lit_lo / h.cell), vec2<f32>(0.0), last));
+    let c_hi = vec2<u32>(clamp(floor(lit_hi / h.cell), vec2<f32>(0.0), last));
+    let span = c_hi - c_lo + vec2<u32>(1u);
+    if (span.x * span.y > LINE_MAX_CELLS) {
+        return 0u;
+    }
+    // Per cell, every listed segment but one, s, must have nothing in the footprint's part of
+    // the cell: the part lies wholly beside its strip, where it is NONE. Every entry must be
+    // plain: no end of its segment is near the cell (bake/end_cells.rs), so there it is an
+    // infinite prism, whose strip bounds it. (The cells' SPECIAL flag is coarser: it marks a
+    // whole end zone, which for a mitre reaches far along the segment.)
+    var seg = 0u;
+    for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
+        for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+            let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
+            let count = t.y & COUNT_MASK;
+            if (count > LINE_MAX_ENTRIES) {
+                return 0u;
+            }
+            let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
+            for (var j = 0u; j < count; j++) {
+                let e = list_entry(t.x, j);
+                if (e.ends) {
+                    return 0u;
+                }
+                let other = load_segment(h, e.seg);
+                if (!beside_strip(h, other, load_profile(other.profile), r)) {
+                    if (other.perturbed || (seg != 0u && seg != e.seg + 1u)) {
+                        return 0u;
+                    }
+                    seg = e.seg + 1u;
+                }
+            }
+        }
+    }
+    if (seg == 0u) {
+        return 0u;
+    }
+    let s = load_segment(h, seg - 1u);
+    let p = load_profile(s.profile);
+    if (p.n_points > LINE_MAX_POINTS) {
+        return 0u;
+    }
+    // A cell that does not list s holds none of it: the prism must be nothing there either, so
+    // the footprint's part of it lies wholly beside s's strip (not past one of s's ends, inside
+    // its width).
+    for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
+        for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+            let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
+            let count = t.y & COUNT_MASK;
+            var listed = false;
+            for (var j = 0u; j < count; j++) {
+                listed = listed || list_entry(t.x, j).seg + 1u == seg;
+            }
+            if (!listed && !beside_strip(h, s, p, cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi))) {
+                return 0u;
+            }
+        }
+    }
+    return seg;
+}
