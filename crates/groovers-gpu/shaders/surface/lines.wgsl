@@ -237,6 +237,47 @@ fn strip(c: Crossings, k: u32) -> vec3<f32> {
     return vec3<f32>(area, clamp((hi.yz - lo.yz) / area, vec2<f32>(0.0), vec2<f32>(1.0)));
 }
 
+// The region a pixel's rays and their shadow rays cross in the slab (see `line_segment`): the
+// corner rays' points where they enter the slab and at h_min, whose convex hull holds every
+// ray of the pixel down to its hit; with shadows, each light's image of those points bounds
+// the shadow rays from there up to the highest geometry, `top`.
+struct Footprint {
+    points: array<vec2<f32>, 8>,
+    top: f32,
+    bottom: f32,
+};
+
+// The range of segment s's lateral offset over the footprint's region. The offset is linear,
+// so over a directional light's shifted copy it shifts by the shift's offset, and over a point
+// light's copy (scaled by k about the light's foot) it scales about the foot's offset.
+fn lateral_range(f: Footprint, s: Segment) -> vec2<f32> {
+    var lo = INF;
+    var hi = -INF;
+    for (var i = 0u; i < 8u; i++) {
+        let x = dot(f.points[i] - s.a, s.left);
+        lo = min(lo, x);
+        hi = max(hi, x);
+    }
+    var range = vec2<f32>(lo, hi);
+    if (frame.flags.y != 0u) {
+        let n_lights = min(frame.flags.x, MAX_LIGHTS);
+        for (var i = 0u; i < n_lights; i++) {
+            let light = frame.lights[i];
+            let v = light.vector.xyz;
+            if (light.kind.x == 1.0) {
+                let k = (v.z - f.top) / (v.z - f.bottom);
+                let foot = dot(v.xy - s.a, s.left);
+                range = vec2<f32>(min(range.x, foot + (lo - foot) * k),
+                                  max(range.y, foot + (hi - foot) * k));
+            } else {
+                let shift = dot(v.xy, s.left) * ((f.top - f.bottom) / v.z);
+                range = vec2<f32>(min(range.x, lo + shift), max(range.y, hi + shift));
+            }
+        }
+    }
+    return range;
+}
+
 // The part of cell `cell` inside the box [lo, hi]: its low and high corners.
 struct Rect {
     lo: vec2<f32>,
@@ -248,19 +289,57 @@ fn cell_part(h: Header, cell: vec2<u32>, lo: vec2<f32>, hi: vec2<f32>) -> Rect {
     return Rect(max(lo, c * h.cell), min(hi, (c + 1.0) * h.cell));
 }
 
-// Whether the rectangle lies wholly beside segment s's strip (profile p), by a margin of 16 ε:
-// there s is NONE (docs/semantics.md: outside R and the opening).
-fn beside_strip(h: Header, s: Segment, p: Profile, r: Rect) -> bool {
+// Segment s's strip (profile p) as a range of lateral offsets, grown by a margin of 16 ε. With
+// `ends` (an end of s is near the cell) it is widened to [−w, w], w the profile's widest
+// offset: an end only clips the strip, and a round cap, the profile revolved about the
+// endpoint, reaches no farther from the axis's line than w. Outside it s is NONE
+// (docs/semantics.md: outside R and the opening).
+fn strip_range(h: Header, p: Profile, ends: bool) -> vec2<f32> {
     let m = 16.0 * h.epsilon;
-    let x = vec4<f32>(dot(r.lo - s.a, s.left), dot(vec2<f32>(r.hi.x, r.lo.y) - s.a, s.left),
-                      dot(vec2<f32>(r.lo.x, r.hi.y) - s.a, s.left), dot(r.hi - s.a, s.left));
-    return all(x > vec4<f32>(p.x_max + m)) || all(x < vec4<f32>(p.x_min - m));
+    let w = max(abs(p.x_min), abs(p.x_max));
+    return vec2<f32>(select(p.x_min, -w, ends) - m, select(p.x_max, w, ends) + m);
+}
+
+// Whether the lateral offsets `x` all lie on one side of the strip `range`.
+fn beside(x: vec4<f32>, range: vec2<f32>) -> bool {
+    return all(x > vec4<f32>(range.y)) || all(x < vec4<f32>(range.x));
+}
+
+// The lateral offsets from segment s of the rectangle's corners.
+fn rect_lateral(s: Segment, r: Rect) -> vec4<f32> {
+    return vec4<f32>(dot(r.lo - s.a, s.left), dot(vec2<f32>(r.hi.x, r.lo.y) - s.a, s.left),
+                     dot(vec2<f32>(r.lo.x, r.hi.y) - s.a, s.left), dot(r.hi - s.a, s.left));
+}
+
+// Whether segment s (profile p) has nothing in the footprint's part `r` of a cell that lists
+// it: that part, or the whole region, lies beside its strip.
+fn nothing_of(h: Header, f: Footprint, s: Segment, p: Profile, r: Rect, ends: bool) -> bool {
+    let range = strip_range(h, p, ends);
+    let whole = lateral_range(f, s);
+    return beside(rect_lateral(s, r), range) || whole.x > range.y || whole.y < range.x;
+}
+
+// Whether the rectangle lies between segment s's two end lines by 16 ε: there s is its
+// infinite prism even in a cell near one of its ends (docs/semantics.md: the end rules act
+// only past those lines).
+fn between_ends(h: Header, s: Segment, r: Rect) -> bool {
+    let m = 16.0 * h.epsilon;
+    var inside = true;
+    for (var c = 0u; c < 4u; c++) {
+        let x = vec2<f32>(select(r.lo.x, r.hi.x, (c & 1u) != 0u), select(r.lo.y, r.hi.y, c >= 2u));
+        inside = inside && dot(s.start.xy, x) >= s.start.z + m * length(s.start.xy)
+            && dot(s.end.xy, x) >= s.end.z + m * length(s.end.xy);
+    }
+    return inside;
 }
 
 // Whether the pixel's rays, and the shadow rays from wherever they hit, can meet nothing but one
 // segment's infinite prism (see the header): that segment's index + 1, or 0 where they can meet
 // more (the pixel is then sampled).
 fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
+    var f: Footprint;
+    f.top = max(h.h_max, 0.0);
+    f.bottom = h.h_min;
     // The rays from where they enter the slab down to h_min, below which all is solid.
     var lo = vec2<f32>(INF);
     var hi = vec2<f32>(-INF);
@@ -269,26 +348,25 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
         if (r.o.z <= frame.proxy.z || r.d.z >= 0.0) {
             return 0u;
         }
-        let top = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
-        let bottom = ray_at(r, (h.h_min - r.o.z) / r.d.z).xy;
-        lo = min(lo, min(top, bottom));
-        hi = max(hi, max(top, bottom));
+        f.points[2u * c] = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
+        f.points[2u * c + 1u] = ray_at(r, (h.h_min - r.o.z) / r.d.z).xy;
+        lo = min(lo, min(f.points[2u * c], f.points[2u * c + 1u]));
+        hi = max(hi, max(f.points[2u * c], f.points[2u * c + 1u]));
     }
     // The shadow rays from there up to the highest geometry: the footprint swept along each
     // light's direction (scaled about a point light's foot), as auto_classify.wgsl grows it.
     var lit_lo = lo;
     var lit_hi = hi;
     if (frame.flags.y != 0u) {
-        let top = max(h.h_max, 0.0);
         let n_lights = min(frame.flags.x, MAX_LIGHTS);
         for (var i = 0u; i < n_lights; i++) {
             let light = frame.lights[i];
             if (light.kind.x == 1.0) {
                 let p = light.vector.xyz;
-                if (p.z <= top) {
+                if (p.z <= f.top) {
                     return 0u;
                 }
-                let k = (p.z - top) / (p.z - h.h_min);
+                let k = (p.z - f.top) / (p.z - f.bottom);
                 lit_lo = min(lit_lo, p.xy + (lo - p.xy) * k);
                 lit_hi = max(lit_hi, p.xy + (hi - p.xy) * k);
             } else {
@@ -296,7 +374,7 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
                 if (l.z <= 0.0) {
                     return 0u;
                 }
-                let shift = l.xy * ((top - h.h_min) / l.z);
+                let shift = l.xy * ((f.top - f.bottom) / l.z);
                 lit_lo = min(lit_lo, lo + shift);
                 lit_hi = max(lit_hi, hi + shift);
             }
@@ -317,10 +395,11 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
         return 0u;
     }
     // Per cell, every listed segment but one, s, must have nothing in the footprint's part of
-    // the cell: the part lies wholly beside its strip, where it is NONE. Every entry must be
-    // plain: no end of its segment is near the cell (bake/end_cells.rs), so there it is an
-    // infinite prism, whose strip bounds it. (The cells' SPECIAL flag is coarser: it marks a
-    // whole end zone, which for a mitre reaches far along the segment.)
+    // the cell: that part, or the whole region, lies beside its strip (widened where an end is
+    // near), where it is NONE. Where an end of s is near the cell (bake/end_cells.rs) the part
+    // must lie between s's end lines; elsewhere s is an infinite prism there. (The cells'
+    // SPECIAL flag is coarser: it marks a whole end zone, which for a mitre reaches far along
+    // the segment.)
     var seg = 0u;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
@@ -332,16 +411,18 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
             let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
             for (var j = 0u; j < count; j++) {
                 let e = list_entry(t.x, j);
-                if (e.ends) {
+                let other = load_segment(h, e.seg);
+                // A perturbed segment's strip varies along it (paper §4.5).
+                if (other.perturbed) {
                     return 0u;
                 }
-                let other = load_segment(h, e.seg);
-                if (!beside_strip(h, other, load_profile(other.profile), r)) {
-                    if (other.perturbed || (seg != 0u && seg != e.seg + 1u)) {
-                        return 0u;
-                    }
-                    seg = e.seg + 1u;
+                if (nothing_of(h, f, other, load_profile(other.profile), r, e.ends)) {
+                    continue;
                 }
+                if ((seg != 0u && seg != e.seg + 1u) || (e.ends && !between_ends(h, other, r))) {
+                    return 0u;
+                }
+                seg = e.seg + 1u;
             }
         }
     }
@@ -356,6 +437,7 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
     // A cell that does not list s holds none of it: the prism must be nothing there either, so
     // the footprint's part of it lies wholly beside s's strip (not past one of s's ends, inside
     // its width).
+    let range = strip_range(h, p, false);
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
             let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
@@ -364,7 +446,8 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
             for (var j = 0u; j < count; j++) {
                 listed = listed || list_entry(t.x, j).seg + 1u == seg;
             }
-            if (!listed && !beside_strip(h, s, p, cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi))) {
+            let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
+            if (!listed && !beside(rect_lateral(s, r), range)) {
                 return 0u;
             }
         }
