@@ -55,10 +55,31 @@ EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 EXAMPLE_SCENES = {f"example:{p.stem}": p for p in sorted(EXAMPLES.glob("*.json"))}
 
 
+def thin_grooves() -> dict[str, Any]:
+    """Twenty grooves thinner than a pixel at 32 x 24, seen from straight above: nearly every
+    pixel over one is line-sampled, with four to six strips (its profile has five points), more
+    than the strip queue holds (one strip a pixel of the image), so the pixels that do not fit
+    are sampled instead."""
+    paths = [scenes._path([[0.05 + 0.045 * i, 0.1], [0.07 + 0.045 * i, 0.9]], "fine")
+             for i in range(20)]
+    scene = scenes._scene({"eye": [0.5, 0.5, 2.0], "target": [0.5, 0.5, 0.0], "up": [0, 1, 0],
+                           "projection": "orthographic", "ortho_height": 0.8}, paths)
+    scene["surface"]["profiles"]["fine"] = {
+        "points": [[-0.006, 0], [-0.003, -0.004], [0, -0.008], [0.003, -0.004], [0.006, 0]]}
+    return scene
+
+
+#: Scenes of this module's own, for "auto"'s line sampling.
+LINE_SCENES = {"thin_grooves": thin_grooves}
+
+
 def scene_named(name: str) -> dict[str, Any]:
-    """A test scene of `scenes.ALL`, or an example's scene file ("example:NAME")."""
+    """A test scene of `scenes.ALL` or `LINE_SCENES`, or an example's scene file
+    ("example:NAME")."""
     if name in EXAMPLE_SCENES:
         return json.loads(EXAMPLE_SCENES[name].read_text())
+    if name in LINE_SCENES:
+        return LINE_SCENES[name]()
     return scenes.ALL[name]()
 
 
@@ -99,7 +120,7 @@ def test_supersampling_agrees_with_the_reference(name: str) -> None:
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES) + sorted(LINE_SCENES))
 def test_auto_meets_the_quality_bars(name: str) -> None:
     ref = reference(name)
     frame = groovers.render(scene_named(name), WIDTH, HEIGHT, antialias="auto")
@@ -157,7 +178,7 @@ def test_auto_takes_the_mean_of_its_pattern_where_it_samples(
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES))
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES) + sorted(LINE_SCENES))
 def test_line_sampled_pixels_are_the_reference(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """Where "auto" line-samples a pixel (lines.wgsl: its rays see one feature's infinite
     prism), the colour is the box filter's mean up to the reference's own sampling: each strip

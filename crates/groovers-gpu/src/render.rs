@@ -33,13 +33,12 @@ struct SurfacePipeline {
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits, the
-    /// accumulator, and the line-sampled pixels' queue, its length and their segments.
+    /// accumulator, and the queue of the line-sampled pixels' strips and its length.
     classify_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" sample pass: the queue, its length, the accumulator and the
     /// occupancy bits.
     auto_layout: wgpu::BindGroupLayout,
-    /// Group 1 of the "auto" line pass: the line-sampled pixels' queue, its length, the
-    /// accumulator and their segments.
+    /// Group 1 of the "auto" line pass: the strips' queue, its length and the accumulator.
     lines_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]).
@@ -72,9 +71,8 @@ struct AutoPipelines {
     /// The sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
     prepare: wgpu::ComputePipeline,
     sample: wgpu::ComputePipeline,
-    /// The line pass's dispatch size (`cs_prepare_lines`).
-    prepare_lines: wgpu::ComputePipeline,
-    /// The line-sampled pixels' strips (`lines_pass.wgsl`).
+    /// The line-sampled pixels' strips (`lines_pass.wgsl`), sized by the trace pass's
+    /// `cs_prepare`.
     lines: wgpu::ComputePipeline,
     /// Its group 1 is the supersampling passes'.
     resolve: wgpu::ComputePipeline,
@@ -153,7 +151,6 @@ impl SurfacePipeline {
                 layout::storage_in(3, compute, false),
                 layout::storage_in(4, compute, false),
                 layout::storage_in(5, compute, false),
-                layout::storage_in(6, compute, false),
             ],
         );
         let auto_layout = group(
@@ -171,7 +168,6 @@ impl SurfacePipeline {
                 layout::storage_in(0, compute, true),
                 layout::storage_in(1, compute, true),
                 layout::storage_in(2, compute, false),
-                layout::storage_in(3, compute, true),
             ],
         );
         let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
@@ -289,13 +285,6 @@ impl SurfacePipeline {
                 &[&self.layout, &self.auto_layout],
                 "cs_auto",
             )?,
-            prepare_lines: compute_pass(
-                device,
-                "groovers prepare lines",
-                shaders::prepare(),
-                &[&self.prepare_layout],
-                "cs_prepare_lines",
-            )?,
             lines: compute_pass(
                 device,
                 "groovers auto lines",
@@ -357,10 +346,50 @@ impl TraceQueue {
 #[derive(Default)]
 struct SharedQueue(Mutex<Option<TraceQueue>>);
 
-/// The "auto" line-sampled pixels' queue of the last image size, and per slot the segment
-/// whose prism the pixel sees; shared as [`SharedQueue`] is.
+/// The "auto" line-sampled pixels' strips of one image size (lines_pass.wgsl): 16 bytes a
+/// strip, room for [`LINE_STRIPS_PER_PIXEL`] a pixel of the image (a pixel they do not fit is
+/// sampled instead).
+struct LineQueue {
+    pixels: u64,
+    strips: wgpu::Buffer,
+    /// [0]: strips queued (counted by the classifying pass); [1]: invocations per dispatch row.
+    queue_info: wgpu::Buffer,
+    dispatch: wgpu::Buffer,
+}
+
+/// Room in the line queue, in strips a pixel of the image: the line-sampled pixels are a part
+/// of the image, cut into a few strips each.
+const LINE_STRIPS_PER_PIXEL: u64 = 1;
+
+impl LineQueue {
+    fn new(device: &wgpu::Device, pixels: u64) -> Self {
+        Self {
+            pixels,
+            strips: frame::storage_buffer(
+                device,
+                "groovers line strips",
+                pixels * LINE_STRIPS_PER_PIXEL * 16,
+                wgpu::BufferUsages::empty(),
+            ),
+            queue_info: frame::storage_buffer(
+                device,
+                "groovers line queue info",
+                8,
+                wgpu::BufferUsages::COPY_DST,
+            ),
+            dispatch: frame::storage_buffer(
+                device,
+                "groovers line dispatch",
+                12,
+                wgpu::BufferUsages::INDIRECT,
+            ),
+        }
+    }
+}
+
+/// The line queue of the last image size, shared as [`SharedQueue`] is.
 #[derive(Default)]
-struct SharedLineQueue(Mutex<Option<(TraceQueue, wgpu::Buffer)>>);
+struct SharedLineQueue(Mutex<Option<LineQueue>>);
 
 /// What the two-pass frame, and the "auto" passes, bind beyond group 0 (the queue's groups).
 struct TwoPass {
@@ -380,7 +409,7 @@ struct AutoPass {
     sample: wgpu::BindGroup,
     /// The line pass's sizing group: the line queue's length and its dispatch arguments.
     prepare_lines: wgpu::BindGroup,
-    /// The line pass's group 1: the line queue, its length, the accumulator, the segments.
+    /// The line pass's group 1: the strips' queue, its length, the accumulator.
     lines: wgpu::BindGroup,
     line_queue_info: wgpu::Buffer,
     line_dispatch: wgpu::Buffer,
@@ -585,7 +614,7 @@ impl GpuContext {
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, &auto.sample, &[]);
                     pass.dispatch_workgroups_indirect(&two.dispatch, 0);
-                    pass.set_pipeline(&passes.prepare_lines);
+                    pass.set_pipeline(&p.prepare);
                     pass.set_bind_group(0, &auto.prepare_lines, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
                     pass.set_pipeline(&passes.lines);
@@ -719,16 +748,10 @@ impl GpuContext {
             .0
             .lock()
             .map_err(|_| GpuError::Wgpu("a previous frame failed mid-way".into()))?;
-        if slot.as_ref().is_none_or(|(q, _)| q.pixels != pixels) {
-            let segments = frame::storage_buffer(
-                self.device(),
-                "groovers line segments",
-                pixels * 4,
-                wgpu::BufferUsages::empty(),
-            );
-            *slot = Some((TraceQueue::new(self.device(), pixels), segments));
+        if slot.as_ref().is_none_or(|q| q.pixels != pixels) {
+            *slot = Some(LineQueue::new(self.device(), pixels));
         }
-        let (lines, segments) = slot.as_ref().expect("the line queue was just made");
+        let lines = slot.as_ref().expect("the line queue was just made");
         let group = |label, layout, entries: &[wgpu::BindGroupEntry]| {
             self.device().create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
@@ -748,9 +771,8 @@ impl GpuContext {
                     wgpu::BindingResource::TextureView(&surface.occupancy_view),
                 ),
                 entry(3, accumulator.as_entire_binding()),
-                entry(4, lines.queue.as_entire_binding()),
+                entry(4, lines.strips.as_entire_binding()),
                 entry(5, lines.queue_info.as_entire_binding()),
-                entry(6, segments.as_entire_binding()),
             ],
         );
         let sample = group(
@@ -778,10 +800,9 @@ impl GpuContext {
             "groovers auto lines",
             &p.lines_layout,
             &[
-                entry(0, lines.queue.as_entire_binding()),
+                entry(0, lines.strips.as_entire_binding()),
                 entry(1, lines.queue_info.as_entire_binding()),
                 entry(2, accumulator.as_entire_binding()),
-                entry(3, segments.as_entire_binding()),
             ],
         );
         Ok(AutoPass {

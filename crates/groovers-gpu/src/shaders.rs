@@ -26,7 +26,7 @@
 //! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued |
 //! | `lines.wgsl` | "auto" antialiasing: which pixels see one feature's prism, and their strips (§4.2, §4.6) |
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the sampled pixels, summed |
-//! | `lines_pass.wgsl` | "auto" antialiasing, 2: each strip's ray of the line-sampled pixels, summed |
+//! | `lines_pass.wgsl` | "auto" antialiasing, 2: the ray of each queued strip of the line-sampled pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
 
 use crate::auto_pattern::{self, AUTO_SAMPLES, REFERENCE_SIDE};
@@ -50,8 +50,8 @@ pub const AUTO_LINE: u32 = 1 << 30;
 /// line sampling off, so that every queued pixel is sampled (`GROOVERS_AUTO_LINES=off`, for the
 /// tests and benches).
 pub const AUTO_LINES_OFF: u32 = 1 << 16;
-/// Most strips a line-sampled pixel's square may be cut into (lines.wgsl): the z slices of the
-/// line pass's dispatch. A pixel cut into more is sampled instead.
+/// Most strips a line-sampled pixel's square may be cut into (lines.wgsl), bounding the loops
+/// that find them. A pixel cut into more is sampled instead.
 pub const MAX_LINE_REGIONS: u32 = 8;
 const _: () = assert!(
     (groovers_core::scene::MAX_SUPERSAMPLING as u32) < AUTO_LINES_OFF && MAX_SAMPLES < AUTO_LINE
@@ -188,11 +188,11 @@ pub fn auto_pass() -> String {
     assemble(&files)
 }
 
-/// "auto" antialiasing, 2: `cs_lines`, the ray through each strip of the line-sampled pixels,
-/// traced by the whole tracer.
+/// "auto" antialiasing, 2: `cs_lines`, the ray through each queued strip of the line-sampled
+/// pixels, traced by the whole tracer.
 pub fn lines_pass() -> String {
     let mut files = TRACER.to_vec();
-    files.extend([ACCUMULATE, QUEUED, LINES, LINES_PASS]);
+    files.extend([ACCUMULATE, LINES_PASS]);
     assemble(&files)
 }
 

@@ -29,11 +29,11 @@
 @group(1) @binding(2) var occupancy_tex: texture_2d<u32>;
 // auto_pass.wgsl's accumulator (cleared before this pass).
 @group(1) @binding(3) var<storage, read_write> accumulator: array<u32>;
-// The queue of line-sampled pixels for lines_pass.wgsl, [0] of its info its length (atomic),
-// and per slot the segment whose prism the pixel sees.
-@group(1) @binding(4) var<storage, read_write> line_queue: array<u32>;
+// The queue of the line-sampled pixels' strips for lines_pass.wgsl, one entry a strip: the
+// pixel's index, then the bits of the strip's area and of its centroid in the pixel's square
+// (lines.wgsl `strip`); [0] of its info is its length (atomic), which may run past its capacity.
+@group(1) @binding(4) var<storage, read_write> line_queue: array<vec4<u32>>;
 @group(1) @binding(5) var<storage, read_write> line_queue_info: array<atomic<u32>>;
-@group(1) @binding(6) var<storage, read_write> line_segments: array<u32>;
 
 // Most cells a footprint box may touch and still be tested (bounds the loop); a pixel whose box
 // is larger (a distant or grazing view) is queued instead.
@@ -169,18 +169,31 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let index = id.y * width + id.x;
-    // An isolated feature's pixel is line-sampled (lines.wgsl) where its strips are few enough.
+    // An isolated feature's pixel is line-sampled (lines.wgsl) where its strips are few enough
+    // and the queue has room for them; each strip is queued with its area and centroid.
     if ((frame.flags.w & AUTO_LINES_OFF) == 0u) {
         let h = load_header();
         let seg = line_segment(h, id.xy);
         if (seg != 0u) {
             let s = load_segment(h, seg - 1u);
-            if (!pixel_crossings(s, load_profile(s.profile), id.xy).overflow) {
-                let slot = atomicAdd(&line_queue_info[0], 1u);
-                line_queue[slot] = index;
-                line_segments[slot] = seg - 1u;
-                accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE;
-                return;
+            let crossings = pixel_crossings(s, load_profile(s.profile), id.xy);
+            if (!crossings.overflow) {
+                let strips = crossings.count + 1u;
+                let first = atomicAdd(&line_queue_info[0], strips);
+                let room = arrayLength(&line_queue);
+                if (first + strips <= room) {
+                    for (var k = 0u; k < strips; k++) {
+                        let part = strip(crossings, k);
+                        line_queue[first + k] = vec4<u32>(index, bitcast<vec3<u32>>(part));
+                    }
+                    accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE;
+                    return;
+                }
+                // No room: the slots taken within the queue are marked empty (a strip of no
+                // area), and the pixel is sampled.
+                for (var k = first; k < min(first + strips, room); k++) {
+                    line_queue[k] = vec4<u32>(0u);
+                }
             }
         }
     }

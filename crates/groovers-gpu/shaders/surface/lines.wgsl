@@ -1,5 +1,5 @@
 // lines.wgsl — "auto" antialiasing's line sampling of an isolated feature (paper §4.2, §4.6):
-// which queued pixels it takes (auto_classify.wgsl) and the regions of their square that
+// which queued pixels it takes and the strips of their square (auto_classify.wgsl), which
 // lines_pass.wgsl traces, one ray each.
 //
 // Where every ray of a pixel, and every shadow ray from where it hits, stays in cells that list

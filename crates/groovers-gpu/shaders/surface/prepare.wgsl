@@ -1,7 +1,7 @@
 // prepare.wgsl — between the two passes: the trace pass's dispatch size from the queue's length
 // (one invocation a queued pixel, in rows of at most MAX_GROUPS_X groups); and the same for the
-// "auto" sample pass, with one z slice a sample (auto_pass.wgsl), and for its line pass, with
-// one z slice a strip (lines_pass.wgsl).
+// "auto" sample pass, with one z slice a sample (auto_pass.wgsl). `cs_prepare` also sizes the
+// "auto" line pass, one invocation a queued strip (lines_pass.wgsl).
 
 @group(0) @binding(0) var<storage, read_write> queue_info: array<u32>;
 // The indirect dispatch arguments: groups in x, y, z.
@@ -27,9 +27,4 @@ fn cs_prepare() {
 @compute @workgroup_size(1)
 fn cs_prepare_auto() {
     size_dispatch(AUTO_SAMPLES);
-}
-
-@compute @workgroup_size(1)
-fn cs_prepare_lines() {
-    size_dispatch(MAX_LINE_REGIONS);
 }
