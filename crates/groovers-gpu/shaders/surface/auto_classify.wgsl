@@ -83,15 +83,21 @@ fn box_is_empty(h: Header, b: Box) -> bool {
     return true;
 }
 
-// Whether pixel `pixel` needs more than its point sample (see the header).
-fn needs_samples(pixel: vec2<u32>) -> bool {
+// What a pixel's footprint asks for (see the header): its point sample alone, only the share of
+// its square on the plane (its rays that meet the plane all see bare base that nothing shades),
+// or more.
+const FOOTPRINT_BARE: u32 = 0u;
+const FOOTPRINT_BARE_OUTLINE: u32 = 1u;
+const FOOTPRINT_MORE: u32 = 2u;
+
+fn footprint_kind(pixel: vec2<u32>) -> u32 {
     let h = load_header();
     var b = Box(vec2<f32>(INF), vec2<f32>(-INF));
     var down = 0u;
     for (var c = 0u; c < 4u; c++) {
         let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
         if (r.o.z <= frame.proxy.z) {
-            return true;
+            return FOOTPRINT_MORE;
         }
         if (r.d.z >= 0.0) {
             continue;
@@ -106,23 +112,23 @@ fn needs_samples(pixel: vec2<u32>) -> bool {
     }
     // No corner looks down: d.z is linear across the pixel (camera_ray), so no ray of it does.
     if (down == 0u) {
-        return false;
+        return FOOTPRINT_BARE;
     }
     // Across the horizon: some of the pixel's rays run off to infinity.
     if (down < 4u) {
-        return true;
+        return FOOTPRINT_MORE;
     }
     let grow = FOOTPRINT_MARGIN * h.cell;
     b.lo -= grow;
     b.hi += grow;
     // Wholly off the plane: every ray misses the proxy, the pixel is background.
     if (any(b.hi < vec2<f32>(0.0)) || any(b.lo > frame.proxy.xy)) {
-        return false;
+        return FOOTPRINT_BARE;
     }
-    // Across the plane's outline: coverage varies within the pixel.
-    if (any(b.lo <= vec2<f32>(0.0)) || any(b.hi >= frame.proxy.xy)) {
-        return true;
-    }
+    // Across the plane's outline: coverage varies within the pixel. What the rays that meet
+    // the plane see is asked below as for any pixel: past the plane's rectangle texture space is
+    // bare base (docs/semantics.md), and the box is clipped to the rectangle.
+    let outline = any(b.lo <= vec2<f32>(0.0)) || any(b.hi >= frame.proxy.xy);
     // Shadows (§4.6.1): where the base's shadow rays run before they leave the slab. On a
     // surface with nothing above the base (h_max ≤ 0) they leave at once (pixel.wgsl).
     var lit = b;
@@ -136,7 +142,7 @@ fn needs_samples(pixel: vec2<u32>) -> bool {
                 // below the slab's top is not bounded so.
                 let p = light.vector.xyz;
                 if (p.z <= h.h_max) {
-                    return true;
+                    return FOOTPRINT_MORE;
                 }
                 let k = (p.z - h.h_max) / p.z;
                 lit.lo = min(lit.lo, p.xy + (b.lo - p.xy) * k);
@@ -156,7 +162,12 @@ fn needs_samples(pixel: vec2<u32>) -> bool {
         lit.lo = max(lit.lo - grow, vec2<f32>(0.0));
         lit.hi = min(lit.hi + grow, h.extent);
     }
-    return !box_is_empty(h, lit);
+    lit.lo = max(lit.lo, vec2<f32>(0.0));
+    lit.hi = min(lit.hi, h.extent);
+    if (!box_is_empty(h, lit)) {
+        return FOOTPRINT_MORE;
+    }
+    return select(FOOTPRINT_BARE, FOOTPRINT_BARE_OUTLINE, outline);
 }
 
 @compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
@@ -165,13 +176,33 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
     if (id.x >= width || id.y >= u32(frame.view.y)) {
         return;
     }
-    if (!needs_samples(id.xy)) {
+    let kind = footprint_kind(id.xy);
+    if (kind == FOOTPRINT_BARE) {
         return;
     }
     let index = id.y * width + id.x;
+    let lines = (frame.flags.w & AUTO_LINES_OFF) == 0u;
+    // Bare base across the outline: one strip, the square's part on the plane (lines.wgsl
+    // `proxy_part`), whose share the resolve blends with the background.
+    if (kind == FOOTPRINT_BARE_OUTLINE && lines) {
+        let part = proxy_part(id.xy);
+        let covered = clamp(part.x, 0.0, 1.0);
+        let mark = AUTO_QUEUED | AUTO_LINE | u32(round(covered * f32(ACCUMULATOR_ONE)));
+        if (part.x < LINE_MIN_AREA) {
+            accumulator[4u * index + 3u] = mark;
+            return;
+        }
+        let slot = atomicAdd(&line_queue_info[0], 1u);
+        if (slot < arrayLength(&line_queue)) {
+            let centroid = clamp(part.yz / part.x, vec2<f32>(0.0), vec2<f32>(1.0));
+            line_queue[slot] = vec4<u32>(index, bitcast<u32>(covered), bitcast<vec2<u32>>(centroid));
+            accumulator[4u * index + 3u] = mark;
+            return;
+        }
+    }
     // An isolated feature's pixel is line-sampled (lines.wgsl) where its strips are few enough
     // and the queue has room for them; each strip is queued with its area and centroid.
-    if ((frame.flags.w & AUTO_LINES_OFF) == 0u) {
+    if (kind == FOOTPRINT_MORE && lines) {
         let h = load_header();
         let seg = line_segment(h, id.xy);
         if (seg != 0u) {
@@ -186,7 +217,7 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
                         let part = strip(crossings, k);
                         line_queue[first + k] = vec4<u32>(index, bitcast<vec3<u32>>(part));
                     }
-                    accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE;
+                    accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE | ACCUMULATOR_ONE;
                     return;
                 }
                 // No room: the slots taken within the queue are marked empty (a strip of no

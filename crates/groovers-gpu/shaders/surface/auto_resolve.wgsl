@@ -20,10 +20,12 @@ fn cs_auto_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     let sums = vec3<u32>(accumulator[4u * index], accumulator[4u * index + 1u],
                          accumulator[4u * index + 2u]);
     let hits = vec3<f32>(sums) / f32(ACCUMULATOR_ONE);
-    // A line-sampled pixel's sums are already its mean, and all of it is on the plane
-    // (lines.wgsl keeps such footprints inside the outline).
+    // A line-sampled pixel's sums are already its strips' weighted sum, over the share of its
+    // square on the plane that auto_classify.wgsl kept below the flags (all of it, but across
+    // the outline); the rest is background, as a sample's miss is.
     if ((counted & AUTO_LINE) != 0u) {
-        textureStore(color_out, id.xy, vec4<f32>(srgb_encode(hits), 1.0));
+        let covered = f32(counted & ~(AUTO_QUEUED | AUTO_LINE)) / f32(ACCUMULATOR_ONE);
+        textureStore(color_out, id.xy, resolve_samples(hits, covered, 1.0));
         return;
     }
     let hit_count = f32(counted & ~AUTO_QUEUED);

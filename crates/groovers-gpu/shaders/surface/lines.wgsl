@@ -99,37 +99,87 @@ fn crosses_square(l: Linear) -> bool {
     return min(min(f.x, f.y), min(f.z, f.w)) < 0.0 && max(max(f.x, f.y), max(f.z, f.w)) > 0.0;
 }
 
-// The part of the square where l > 0: its area and its first moments (area × centroid).
-fn positive_part(l: Linear) -> vec3<f32> {
-    var corners = array<vec2<f32>, 4>(vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0),
-                                      vec2<f32>(1.0, 1.0), vec2<f32>(0.0, 1.0));
-    // The square clipped by the half-plane (Sutherland–Hodgman): at most five vertices.
-    var poly: array<vec2<f32>, 8>;
-    var n = 0u;
-    for (var i = 0u; i < 4u; i++) {
-        let a = corners[i];
-        let b = corners[(i + 1u) % 4u];
+// A convex polygon in the pixel's square (at most 8 vertices: the square clipped by up to four
+// lines).
+struct Polygon {
+    v: array<vec2<f32>, 8>,
+    n: u32,
+};
+
+fn unit_square() -> Polygon {
+    var q: Polygon;
+    q.v[0] = vec2<f32>(0.0, 0.0);
+    q.v[1] = vec2<f32>(1.0, 0.0);
+    q.v[2] = vec2<f32>(1.0, 1.0);
+    q.v[3] = vec2<f32>(0.0, 1.0);
+    q.n = 4u;
+    return q;
+}
+
+// The part of polygon q where l > 0 (Sutherland–Hodgman).
+fn clip(q: Polygon, l: Linear) -> Polygon {
+    var out: Polygon;
+    out.n = 0u;
+    for (var i = 0u; i < q.n; i++) {
+        let a = q.v[i];
+        let b = q.v[(i + 1u) % q.n];
         let fa = l.c + dot(l.g, a);
         let fb = l.c + dot(l.g, b);
-        if (fa > 0.0) {
-            poly[n] = a;
-            n++;
+        if (fa > 0.0 && out.n < 8u) {
+            out.v[out.n] = a;
+            out.n++;
         }
-        if ((fa > 0.0) != (fb > 0.0)) {
-            poly[n] = a + (b - a) * (fa / (fa - fb));
-            n++;
+        if ((fa > 0.0) != (fb > 0.0) && out.n < 8u) {
+            out.v[out.n] = a + (b - a) * (fa / (fa - fb));
+            out.n++;
         }
     }
+    return out;
+}
+
+// A polygon's area and first moments (area × centroid).
+fn moments(q: Polygon) -> vec3<f32> {
     var twice_area = 0.0;
-    var moments = vec2<f32>(0.0);
-    for (var i = 0u; i < n; i++) {
-        let a = poly[i];
-        let b = poly[(i + 1u) % n];
+    var m = vec2<f32>(0.0);
+    for (var i = 0u; i < q.n; i++) {
+        let a = q.v[i];
+        let b = q.v[(i + 1u) % q.n];
         let c = cross2(a, b);
         twice_area += c;
-        moments += (a + b) * c;
+        m += (a + b) * c;
     }
-    return vec3<f32>(0.5 * twice_area, moments / 6.0);
+    return vec3<f32>(0.5 * twice_area, m / 6.0);
+}
+
+// The part of the square where l > 0: its area and its first moments (area × centroid).
+fn positive_part(l: Linear) -> vec3<f32> {
+    return moments(clip(unit_square(), l));
+}
+
+// The part of pixel `pixel`'s square whose rays meet the plane's proxy (the rectangle
+// [0, sx] × [0, sy] lifted to h_top, samples.wgsl `meets_proxy`), for an eye above it and rays
+// that all look down: its area and first moments. A ray meets the proxy's plane at a coordinate
+// X ≥ 0 where o·d.z + d·(h_top − o.z) ≤ 0 in that coordinate (d.z < 0), and at X ≤ S where
+// (o − S)·d.z + d·(h_top − o.z) ≥ 0: linear in the pixel position (`camera_ray_linear`), so
+// each side of the rectangle is a straight line across the square.
+fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
+    let p = vec2<f32>(pixel);
+    let r0 = camera_ray_linear(p);
+    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
+    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
+    let h = frame.proxy.z;
+    var q = unit_square();
+    for (var k = 0u; k < 4u; k++) {
+        let axis = k & 1u;
+        let upper = k >= 2u;
+        let bound = select(0.0, frame.proxy[axis], upper);
+        let sign = select(-1.0, 1.0, upper);
+        let f0 = sign * ((r0.o[axis] - bound) * r0.d.z + r0.d[axis] * (h - r0.o.z));
+        let f1 = sign * ((r1.o[axis] - bound) * r1.d.z + r1.d[axis] * (h - r1.o.z));
+        let f2 = sign * ((r2.o[axis] - bound) * r2.d.z + r2.d[axis] * (h - r2.o.z));
+        q = clip(q, Linear(f0, vec2<f32>(f1 - f0, f2 - f0)));
+    }
+    return moments(q);
 }
 
 // The candidate lines that cross a pixel's square: each one's positive part, in the order
