@@ -33,8 +33,11 @@ struct SurfacePipeline {
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits, the
-    /// accumulator, and the queue of the line-sampled pixels' strips and its length.
+    /// accumulator, and the candidate pixels for the isolated-feature pass and their count.
     classify_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" isolated-feature pass: the candidates and their count, the queue
+    /// and its length, the accumulator, the strips' queue and its length.
+    isolated_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" sample pass: the queue, its length, the accumulator and the
     /// occupancy bits.
     auto_layout: wgpu::BindGroupLayout,
@@ -68,6 +71,9 @@ struct SupersamplePipelines {
 /// The passes that follow the point-sampled frame of an "auto" frame.
 struct AutoPipelines {
     classify: wgpu::ComputePipeline,
+    /// The candidates of the classifying pass, line-sampled or queued for samples (its
+    /// dispatch sized by the trace pass's `cs_prepare`).
+    isolated: wgpu::ComputePipeline,
     /// The sample pass's dispatch size (`cs_prepare_auto`, beside `cs_prepare`).
     prepare: wgpu::ComputePipeline,
     sample: wgpu::ComputePipeline,
@@ -153,6 +159,18 @@ impl SurfacePipeline {
                 layout::storage_in(5, compute, false),
             ],
         );
+        let isolated_layout = group(
+            "groovers auto isolated",
+            &[
+                layout::storage_in(0, compute, true),
+                layout::storage_in(1, compute, true),
+                layout::storage_in(2, compute, false),
+                layout::storage_in(3, compute, false),
+                layout::storage_in(4, compute, false),
+                layout::storage_in(5, compute, false),
+                layout::storage_in(6, compute, false),
+            ],
+        );
         let auto_layout = group(
             "groovers auto pass",
             &[
@@ -220,6 +238,7 @@ impl SurfacePipeline {
             trace_layout,
             supersample_layout,
             classify_layout,
+            isolated_layout,
             auto_layout,
             lines_layout,
             uniform: frame::uniform_buffer(
@@ -270,6 +289,13 @@ impl SurfacePipeline {
                 shaders::auto_classify(),
                 &[&self.layout, &self.classify_layout],
                 "cs_auto_classify",
+            )?,
+            isolated: compute_pass(
+                device,
+                "groovers auto isolated",
+                shaders::auto_isolated(),
+                &[&self.layout, &self.isolated_layout],
+                "cs_auto_isolated",
             )?,
             prepare: compute_pass(
                 device,
@@ -351,6 +377,8 @@ struct SharedQueue(Mutex<Option<TraceQueue>>);
 /// sampled instead).
 struct LineQueue {
     pixels: u64,
+    /// The pixels the classifying pass leaves to the isolated-feature pass.
+    candidates: TraceQueue,
     strips: wgpu::Buffer,
     /// [0]: strips queued (counted by the classifying pass); [1]: invocations per dispatch row.
     queue_info: wgpu::Buffer,
@@ -365,6 +393,7 @@ impl LineQueue {
     fn new(device: &wgpu::Device, pixels: u64) -> Self {
         Self {
             pixels,
+            candidates: TraceQueue::new(device, pixels),
             strips: frame::storage_buffer(
                 device,
                 "groovers line strips",
@@ -405,6 +434,12 @@ struct TwoPass {
 struct AutoPass {
     /// The classifying pass's group 1: the queue, its length, the occupancy, the accumulator.
     classify: wgpu::BindGroup,
+    /// The isolated-feature pass's sizing group (the candidates' count and dispatch) and its
+    /// group 1.
+    prepare_isolated: wgpu::BindGroup,
+    isolated: wgpu::BindGroup,
+    candidates_info: wgpu::Buffer,
+    candidates_dispatch: wgpu::Buffer,
     /// The sample pass's group 1: the queue, its length, the accumulator.
     sample: wgpu::BindGroup,
     /// The line pass's sizing group: the line queue's length and its dispatch arguments.
@@ -595,6 +630,7 @@ impl GpuContext {
                     // now takes the pixels that need samples.
                     encoder.clear_buffer(&two.queue_info, 0, None);
                     encoder.clear_buffer(&auto.line_queue_info, 0, None);
+                    encoder.clear_buffer(&auto.candidates_info, 0, None);
                     encoder.clear_buffer(&auto.accumulator, 0, None);
                     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("groovers auto"),
@@ -607,6 +643,13 @@ impl GpuContext {
                     pass.set_pipeline(&passes.classify);
                     pass.set_bind_group(1, &auto.classify, &[]);
                     pass.dispatch_workgroups(gx, gy, 1);
+                    pass.set_pipeline(&p.prepare);
+                    pass.set_bind_group(0, &auto.prepare_isolated, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&passes.isolated);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, &auto.isolated, &[]);
+                    pass.dispatch_workgroups_indirect(&auto.candidates_dispatch, 0);
                     pass.set_pipeline(&passes.prepare);
                     pass.set_bind_group(0, &two.prepare, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
@@ -771,8 +814,29 @@ impl GpuContext {
                     wgpu::BindingResource::TextureView(&surface.occupancy_view),
                 ),
                 entry(3, accumulator.as_entire_binding()),
-                entry(4, lines.strips.as_entire_binding()),
-                entry(5, lines.queue_info.as_entire_binding()),
+                entry(4, lines.candidates.queue.as_entire_binding()),
+                entry(5, lines.candidates.queue_info.as_entire_binding()),
+            ],
+        );
+        let prepare_isolated = group(
+            "groovers prepare isolated",
+            &p.prepare_layout,
+            &[
+                entry(0, lines.candidates.queue_info.as_entire_binding()),
+                entry(1, lines.candidates.dispatch.as_entire_binding()),
+            ],
+        );
+        let isolated = group(
+            "groovers auto isolated",
+            &p.isolated_layout,
+            &[
+                entry(0, lines.candidates.queue.as_entire_binding()),
+                entry(1, lines.candidates.queue_info.as_entire_binding()),
+                entry(2, two.queue.as_entire_binding()),
+                entry(3, two.queue_info.as_entire_binding()),
+                entry(4, accumulator.as_entire_binding()),
+                entry(5, lines.strips.as_entire_binding()),
+                entry(6, lines.queue_info.as_entire_binding()),
             ],
         );
         let sample = group(
@@ -807,6 +871,10 @@ impl GpuContext {
         );
         Ok(AutoPass {
             classify,
+            prepare_isolated,
+            isolated,
+            candidates_info: lines.candidates.queue_info.clone(),
+            candidates_dispatch: lines.candidates.dispatch.clone(),
             sample,
             prepare_lines,
             lines: line_pass,

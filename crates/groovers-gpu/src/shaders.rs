@@ -24,6 +24,7 @@
 //! | `accumulate.wgsl` | what the sampling passes share: a sample added into its pixel's sums |
 //! | `queued.wgsl` | what the passes over a queue share: the queue, and an invocation's pixel |
 //! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued |
+//! | `auto_isolated.wgsl` | "auto" antialiasing, 1b: which of those pixels see one isolated feature or bare base across the outline, queued as strips or for samples |
 //! | `lines.wgsl` | "auto" antialiasing: which pixels see one feature's prism, and their strips (§4.2, §4.6) |
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the sampled pixels, summed |
 //! | `lines_pass.wgsl` | "auto" antialiasing, 2: the ray of each queued strip of the line-sampled pixels, summed |
@@ -85,6 +86,7 @@ const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const LINES: &str = include_str!("../shaders/surface/lines.wgsl");
+const AUTO_ISOLATED: &str = include_str!("../shaders/surface/auto_isolated.wgsl");
 const LINES_PASS: &str = include_str!("../shaders/surface/lines_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
 const MESH_PASS: &str = include_str!("../shaders/surface/mesh_pass.wgsl");
@@ -173,10 +175,10 @@ pub fn supersample_resolve() -> String {
     ])
 }
 
-/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs more queued,
-/// to be line-sampled or sampled.
+/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs more than their
+/// point sample queued for `cs_auto_isolated` (or, with line sampling off, for samples).
 pub fn auto_classify() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, LINES, AUTO_CLASSIFY])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
 }
 
 /// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels ([`auto_pattern`]) shaded,
@@ -186,6 +188,20 @@ pub fn auto_pass() -> String {
     let mut files = TRACER.to_vec();
     files.extend([SAMPLES, ACCUMULATE, OPEN_BASE, &pattern, QUEUED, AUTO_PASS]);
     assemble(&files)
+}
+
+/// "auto" antialiasing, 1b: `cs_auto_isolated`, the queued pixels that see one isolated feature's
+/// prism, or bare base across the outline, cut into strips (lines.wgsl), the others queued for
+/// samples.
+pub fn auto_isolated() -> String {
+    assemble(&[
+        wgsl::FRAME,
+        wgsl::LIGHTING,
+        COMMON,
+        LINES,
+        QUEUED,
+        AUTO_ISOLATED,
+    ])
 }
 
 /// "auto" antialiasing, 2: `cs_lines`, the ray through each queued strip of the line-sampled
@@ -219,6 +235,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("supersample_pass", supersample_pass()),
         ("supersample_resolve", supersample_resolve()),
         ("auto_classify", auto_classify()),
+        ("auto_isolated", auto_isolated()),
         ("auto_pass", auto_pass()),
         ("lines_pass", lines_pass()),
         ("auto_resolve", auto_resolve()),

@@ -1,9 +1,8 @@
 // auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), its first pass: which pixels
 // need more than their point sample, and how they get it. One compute invocation a pixel of the
-// whole image; a pixel that needs more is appended to one of two queues: that of line-sampled
-// pixels (lines.wgsl: the pixel sees one feature's infinite prism, traced by lines_pass.wgsl a
-// ray a strip), or that of the pixels auto_pass.wgsl samples. It is marked in the accumulator
-// (bits AUTO_QUEUED, and AUTO_LINE for the first queue, of the hit count) for auto_resolve.wgsl.
+// whole image. A pixel that needs more than its point sample goes to auto_isolated.wgsl, which
+// line-samples it (lines.wgsl, traced by lines_pass.wgsl a ray a strip) or queues it for
+// auto_pass.wgsl's samples; with line sampling off it is queued for those here.
 //
 // §4.6 starts from "the footprint of the pixel in texture space, just as in anisotropic texture
 // filtering". Here the footprint is taken exactly rather than from linearised ray differentials:
@@ -29,11 +28,10 @@
 @group(1) @binding(2) var occupancy_tex: texture_2d<u32>;
 // auto_pass.wgsl's accumulator (cleared before this pass).
 @group(1) @binding(3) var<storage, read_write> accumulator: array<u32>;
-// The queue of the line-sampled pixels' strips for lines_pass.wgsl, one entry a strip: the
-// pixel's index, then the bits of the strip's area and of its centroid in the pixel's square
-// (lines.wgsl `strip`); [0] of its info is its length (atomic), which may run past its capacity.
-@group(1) @binding(4) var<storage, read_write> line_queue: array<vec4<u32>>;
-@group(1) @binding(5) var<storage, read_write> line_queue_info: array<atomic<u32>>;
+// The pixels that need more than their point sample, for auto_isolated.wgsl, and [0] their
+// count.
+@group(1) @binding(4) var<storage, read_write> candidates: array<u32>;
+@group(1) @binding(5) var<storage, read_write> candidates_info: array<atomic<u32>>;
 
 // Most cells a footprint box may touch and still be tested (bounds the loop); a pixel whose box
 // is larger (a distant or grazing view) is queued instead.
@@ -181,52 +179,17 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let index = id.y * width + id.x;
-    let lines = (frame.flags.w & AUTO_LINES_OFF) == 0u;
-    // Bare base across the outline: one strip, the square's part on the plane (lines.wgsl
-    // `proxy_part`), whose share the resolve blends with the background.
-    if (kind == FOOTPRINT_BARE_OUTLINE && lines) {
-        let part = proxy_part(id.xy);
-        let covered = clamp(part.x, 0.0, 1.0);
-        let mark = AUTO_QUEUED | AUTO_LINE | u32(round(covered * f32(ACCUMULATOR_ONE)));
-        if (part.x < LINE_MIN_AREA) {
-            accumulator[4u * index + 3u] = mark;
-            return;
+    // The rest is asked by auto_isolated.wgsl, over these pixels only: its code is large, and
+    // on a CPU rasteriser (lavapipe) every invocation of a pass pays for its pass's code whether
+    // it runs it or not. A pixel across the outline whose footprint on the plane is bare base is
+    // marked for it (AUTO_LINE alone, which it replaces).
+    if ((frame.flags.w & AUTO_LINES_OFF) == 0u) {
+        if (kind == FOOTPRINT_BARE_OUTLINE) {
+            accumulator[4u * index + 3u] = AUTO_LINE;
         }
-        let slot = atomicAdd(&line_queue_info[0], 1u);
-        if (slot < arrayLength(&line_queue)) {
-            let centroid = clamp(part.yz / part.x, vec2<f32>(0.0), vec2<f32>(1.0));
-            line_queue[slot] = vec4<u32>(index, bitcast<u32>(covered), bitcast<vec2<u32>>(centroid));
-            accumulator[4u * index + 3u] = mark;
-            return;
-        }
-    }
-    // An isolated feature's pixel is line-sampled (lines.wgsl) where its strips are few enough
-    // and the queue has room for them; each strip is queued with its area and centroid.
-    if (kind == FOOTPRINT_MORE && lines) {
-        let h = load_header();
-        let seg = line_segment(h, id.xy);
-        if (seg != 0u) {
-            let s = load_segment(h, seg - 1u);
-            let crossings = pixel_crossings(s, load_profile(s.profile), id.xy);
-            if (!crossings.overflow) {
-                let strips = crossings.count + 1u;
-                let first = atomicAdd(&line_queue_info[0], strips);
-                let room = arrayLength(&line_queue);
-                if (first + strips <= room) {
-                    for (var k = 0u; k < strips; k++) {
-                        let part = strip(crossings, k);
-                        line_queue[first + k] = vec4<u32>(index, bitcast<vec3<u32>>(part));
-                    }
-                    accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE | ACCUMULATOR_ONE;
-                    return;
-                }
-                // No room: the slots taken within the queue are marked empty (a strip of no
-                // area), and the pixel is sampled.
-                for (var k = first; k < min(first + strips, room); k++) {
-                    line_queue[k] = vec4<u32>(0u);
-                }
-            }
-        }
+        let slot = atomicAdd(&candidates_info[0], 1u);
+        candidates[slot] = index;
+        return;
     }
     let slot = atomicAdd(&queue_info[0], 1u);
     queue[slot] = index;
