@@ -181,9 +181,9 @@ def test_auto_takes_the_mean_of_its_pattern_where_it_samples(
 @pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES) + sorted(LINE_SCENES))
 def test_line_sampled_pixels_are_the_reference(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """Where "auto" line-samples a pixel (lines.wgsl: its rays see one feature's infinite
-    prism), the colour is the box filter's mean up to the reference's own sampling: each strip
-    of the pixel's square sees one facet under one set of lights, so its area is the exact
-    coverage, and the reference's 16 x 16 grid splits a pixel at a straight edge within half a
+    prism, or bare base across the plane's outline), the colour is the box filter's mean up to
+    the reference's own sampling: each strip of the pixel's square sees one facet under one set
+    of lights (or the square's part on the plane), so its area is the exact coverage, and the reference's 16 x 16 grid splits a pixel at a straight edge within half a
     row of samples, 1/32 of the pixel, which is 8 levels at a black-to-white edge. So every
     line-sampled pixel (those that change when line sampling is turned off) is within
     OFF_LEVELS of the reference in every channel, and line sampling takes some pixels of every
