@@ -343,12 +343,17 @@ struct TraceQueue {
 
 impl TraceQueue {
     fn new(device: &wgpu::Device, pixels: u64) -> Self {
+        Self::sized(device, pixels, 4)
+    }
+
+    /// A queue of `bytes` a pixel of the image (an index is 4).
+    fn sized(device: &wgpu::Device, pixels: u64, bytes: u64) -> Self {
         Self {
             pixels,
             queue: frame::storage_buffer(
                 device,
                 "groovers queue",
-                pixels * 4,
+                pixels * bytes,
                 wgpu::BufferUsages::empty(),
             ),
             queue_info: frame::storage_buffer(
@@ -379,10 +384,8 @@ struct LineQueue {
     pixels: u64,
     /// The pixels the classifying pass leaves to the isolated-feature pass.
     candidates: TraceQueue,
-    strips: wgpu::Buffer,
-    /// [0]: strips queued (counted by the classifying pass); [1]: invocations per dispatch row.
-    queue_info: wgpu::Buffer,
-    dispatch: wgpu::Buffer,
+    /// The strips, counted by the isolated-feature pass.
+    strips: TraceQueue,
 }
 
 /// Room in the line queue, in strips a pixel of the image: the line-sampled pixels are a part
@@ -394,24 +397,7 @@ impl LineQueue {
         Self {
             pixels,
             candidates: TraceQueue::new(device, pixels),
-            strips: frame::storage_buffer(
-                device,
-                "groovers line strips",
-                pixels * LINE_STRIPS_PER_PIXEL * 16,
-                wgpu::BufferUsages::empty(),
-            ),
-            queue_info: frame::storage_buffer(
-                device,
-                "groovers line queue info",
-                8,
-                wgpu::BufferUsages::COPY_DST,
-            ),
-            dispatch: frame::storage_buffer(
-                device,
-                "groovers line dispatch",
-                12,
-                wgpu::BufferUsages::INDIRECT,
-            ),
+            strips: TraceQueue::sized(device, pixels, LINE_STRIPS_PER_PIXEL * 16),
         }
     }
 }
@@ -835,8 +821,8 @@ impl GpuContext {
                 entry(2, two.queue.as_entire_binding()),
                 entry(3, two.queue_info.as_entire_binding()),
                 entry(4, accumulator.as_entire_binding()),
-                entry(5, lines.strips.as_entire_binding()),
-                entry(6, lines.queue_info.as_entire_binding()),
+                entry(5, lines.strips.queue.as_entire_binding()),
+                entry(6, lines.strips.queue_info.as_entire_binding()),
             ],
         );
         let sample = group(
@@ -856,16 +842,16 @@ impl GpuContext {
             "groovers prepare lines",
             &p.prepare_layout,
             &[
-                entry(0, lines.queue_info.as_entire_binding()),
-                entry(1, lines.dispatch.as_entire_binding()),
+                entry(0, lines.strips.queue_info.as_entire_binding()),
+                entry(1, lines.strips.dispatch.as_entire_binding()),
             ],
         );
         let line_pass = group(
             "groovers auto lines",
             &p.lines_layout,
             &[
-                entry(0, lines.strips.as_entire_binding()),
-                entry(1, lines.queue_info.as_entire_binding()),
+                entry(0, lines.strips.queue.as_entire_binding()),
+                entry(1, lines.strips.queue_info.as_entire_binding()),
                 entry(2, accumulator.as_entire_binding()),
             ],
         );
@@ -878,8 +864,8 @@ impl GpuContext {
             sample,
             prepare_lines,
             lines: line_pass,
-            line_queue_info: lines.queue_info.clone(),
-            line_dispatch: lines.dispatch.clone(),
+            line_queue_info: lines.strips.queue_info.clone(),
+            line_dispatch: lines.strips.dispatch.clone(),
             resolve,
             accumulator,
         })
