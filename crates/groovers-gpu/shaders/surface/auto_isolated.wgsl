@@ -19,6 +19,27 @@
 @group(1) @binding(5) var<storage, read_write> line_queue: array<vec4<u32>>;
 @group(1) @binding(6) var<storage, read_write> line_queue_info: array<atomic<u32>>;
 
+// Queues pixel `index`'s first `n` strips (area, centroid) for lines_pass.wgsl and marks the
+// pixel line-sampled over the share `covered` of its square; false where the queue has no room
+// for them all (the slots taken within it are then marked empty: a strip of no area).
+fn queue_strips(index: u32, strips: array<vec3<f32>, MAX_LINE_REGIONS>, n: u32,
+                covered: f32) -> bool {
+    let first = atomicAdd(&line_queue_info[0], n);
+    let room = arrayLength(&line_queue);
+    if (n > 0u && first + n > room) {
+        for (var k = first; k < min(first + n, room); k++) {
+            line_queue[k] = vec4<u32>(0u);
+        }
+        return false;
+    }
+    for (var k = 0u; k < n; k++) {
+        line_queue[first + k] = vec4<u32>(index, bitcast<vec3<u32>>(strips[k]));
+    }
+    accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE
+        | u32(round(clamp(covered, 0.0, 1.0) * f32(ACCUMULATOR_ONE)));
+    return true;
+}
+
 @compute @workgroup_size(TRACE_GROUP_SIZE)
 fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
     let q = queued_pixel(id);
@@ -26,19 +47,14 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let index = q.index;
+    var strips: array<vec3<f32>, MAX_LINE_REGIONS>;
+    // Bare base across the outline: one strip, or none where the square is all but off the
+    // plane (the pixel is then the background).
     if (accumulator[4u * index + 3u] == AUTO_LINE) {
         let part = proxy_part(q.pixel);
-        let covered = clamp(part.x, 0.0, 1.0);
-        let mark = AUTO_QUEUED | AUTO_LINE | u32(round(covered * f32(ACCUMULATOR_ONE)));
-        if (part.x < LINE_MIN_AREA) {
-            accumulator[4u * index + 3u] = mark;
-            return;
-        }
-        let slot = atomicAdd(&line_queue_info[0], 1u);
-        if (slot < arrayLength(&line_queue)) {
-            let centroid = clamp(part.yz / part.x, vec2<f32>(0.0), vec2<f32>(1.0));
-            line_queue[slot] = vec4<u32>(index, bitcast<u32>(covered), bitcast<vec2<u32>>(centroid));
-            accumulator[4u * index + 3u] = mark;
+        let centroid = clamp(part.yz / max(part.x, LINE_MIN_AREA), vec2<f32>(0.0), vec2<f32>(1.0));
+        strips[0] = vec3<f32>(clamp(part.x, 0.0, 1.0), centroid);
+        if (queue_strips(index, strips, select(1u, 0u, part.x < LINE_MIN_AREA), part.x)) {
             return;
         }
     }
@@ -48,21 +64,11 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         let s = load_segment(h, seg - 1u);
         let crossings = pixel_crossings(s, load_profile(s.profile), q.pixel);
         if (!crossings.overflow) {
-            let strips = crossings.count + 1u;
-            let first = atomicAdd(&line_queue_info[0], strips);
-            let room = arrayLength(&line_queue);
-            if (first + strips <= room) {
-                for (var k = 0u; k < strips; k++) {
-                    let part = strip(crossings, k);
-                    line_queue[first + k] = vec4<u32>(index, bitcast<vec3<u32>>(part));
-                }
-                accumulator[4u * index + 3u] = AUTO_QUEUED | AUTO_LINE | ACCUMULATOR_ONE;
-                return;
+            for (var k = 0u; k <= crossings.count; k++) {
+                strips[k] = strip(crossings, k);
             }
-            // No room: the slots taken within the queue are marked empty (a strip of no area),
-            // and the pixel is sampled.
-            for (var k = first; k < min(first + strips, room); k++) {
-                line_queue[k] = vec4<u32>(0u);
+            if (queue_strips(index, strips, crossings.count + 1u, 1.0)) {
+                return;
             }
         }
     }
