@@ -1,5 +1,6 @@
-"""The comparison bench's own code (benches/frame.py, issue 4): every method renders and gets
-its error figures, at tiny sizes. No timing is asserted."""
+"""The benches' own code at tiny sizes: the comparison (benches/frame.py, issue 4), where every
+method renders and gets its error figures; the shimmer and specialisation benches. No timing
+is asserted."""
 
 from __future__ import annotations
 
@@ -13,17 +14,18 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _load_bench():  # type: ignore[no-untyped-def]
-    """benches/frame.py as a module (the bench is not part of the package)."""
-    spec = importlib.util.spec_from_file_location("frame_bench", ROOT / "benches" / "frame.py")
+def _load(name: str):  # type: ignore[no-untyped-def]
+    """benches/NAME.py as a module (the benches are not part of the package; those beside
+    frame.py put benches/ on the path for their `import frame`)."""
+    spec = importlib.util.spec_from_file_location(f"{name}_bench", ROOT / "benches" / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    sys.modules["frame_bench"] = module  # dataclasses look their module up
+    sys.modules[f"{name}_bench"] = module  # dataclasses look their module up
     spec.loader.exec_module(module)
     return module
 
 
-bench = _load_bench()
+bench = _load("frame")
 
 
 @pytest.mark.gpu
@@ -54,18 +56,9 @@ def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
     assert table.count("\n| ") == len(results) + 1
 
 
-def _load_shimmer():  # type: ignore[no-untyped-def]
-    """benches/shimmer.py as a module (it puts benches/ on the path for its `import frame`)."""
-    spec = importlib.util.spec_from_file_location("shimmer_bench", ROOT / "benches" / "shimmer.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.gpu
 def test_shimmer_bench_measures_every_mode_against_the_reference() -> None:
-    shimmer = _load_shimmer()
+    shimmer = _load("shimmer")
     rows = shimmer.run(size=8, frames=3, only=["sparse grooves"])
     assert len(rows) == 1
     row = rows[0]
@@ -76,3 +69,13 @@ def test_shimmer_bench_measures_every_mode_against_the_reference() -> None:
     # The pan moves the image: even the reference changes from frame to frame.
     assert row[f"{shimmer.MODES[-1]}"] > 0
     assert len(shimmer.markdown(rows).splitlines()) == 2 + len(rows)
+
+
+@pytest.mark.gpu
+def test_specialization_bench_times_both_pipelines_and_finds_them_identical() -> None:
+    specialization = _load("specialization")
+    rows = specialization.run(size=16, frames=1, warmup=0, check=16, only=["sparse grooves"])
+    assert [r["distance"] for r in rows] == ["far", "close"]
+    for row in rows:
+        assert row["identical"] is True
+        assert row["specialised / general"] == row["specialised ms"] / row["general ms"]

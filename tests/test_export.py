@@ -94,7 +94,7 @@ def test_the_folder_holds_the_four_files(crossing: pathlib.Path) -> None:
 
 def test_the_manifest_checksums_and_sizes_match_the_files(crossing: pathlib.Path) -> None:
     m = manifest(crossing)
-    assert m["groovers_export"] == 1
+    assert m["groovers_export"] == 2
     assert m["format_version"] == _native.FORMAT_VERSION
     entries = [m["textures"]["grid"], m["textures"]["data"], m["shader"]]
     assert [e["file"] for e in entries] == FILES[:3]
@@ -176,6 +176,24 @@ def test_the_manifest_says_how_to_draw_and_what_to_show(crossing: pathlib.Path) 
     header = (crossing / "groovers.wgsl").read_text(encoding="utf-8").split("\n\n")[0]
     for name in ("frame", "grid_tex", "data_tex", "out_material", "vs_proxy", "fs_full"):
         assert name in header
+
+
+@pytest.mark.parametrize(("name", "expected"), [
+    ("crossing-grooves", {"ROUND_ENDS": False, "PERTURBED": False}),
+    ("round_caps", {"ROUND_ENDS": True, "PERTURBED": False}),
+    ("taper_round_caps", {"ROUND_ENDS": True, "PERTURBED": True}),
+])
+def test_the_manifest_names_the_constants_the_bake_needs(
+        name: str, expected: dict[str, bool], tmp_path: pathlib.Path) -> None:
+    """The shader's overridable constants, as the bake needs them: an engine that sets them
+    gets the pipeline without the code no feature uses; the WGSL declares each, true by
+    default (right for any bake)."""
+    out = tmp_path / "export"
+    groovers.export(COMPARED[name](), out)
+    assert manifest(out)["shader"]["constants"] == expected
+    wgsl = (out / "groovers.wgsl").read_text(encoding="utf-8")
+    for constant in expected:
+        assert re.search(rf"^override {constant}: bool = true;", wgsl, re.M), constant
 
 
 def test_an_existing_folder_is_refused_unless_forced(tmp_path: pathlib.Path) -> None:

@@ -16,6 +16,7 @@ mod mesh;
 mod mesh_render;
 mod render;
 pub mod shaders;
+pub mod specialization;
 mod surface;
 pub mod uniforms;
 pub mod wgsl;

@@ -7,6 +7,7 @@ use crate::error::GpuError;
 use crate::frame::{self, FrameImages, FrameRequest, Targets, layout};
 use crate::mesh::{GpuMesh, VERTEX_FLOATS};
 use crate::shaders;
+use crate::specialization::{Specialization, Specialized};
 use crate::surface::{GpuSurface, surface_group, surface_layout};
 use crate::uniforms::FrameUniform;
 use std::sync::Mutex;
@@ -16,7 +17,7 @@ const EXIT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// What the exit target clears to: `NO_EXIT` of mesh_pass.wgsl.
 const NO_EXIT: f64 = 1e30;
 
-/// The mesh passes' pipelines (made once per context).
+/// The mesh passes' pipelines for surfaces of one [`Specialization`] (made once per context).
 struct MeshPipeline {
     surface_layout: wgpu::BindGroupLayout,
     /// Group 1 of the shading pass: the entries' depth and the exits' distances.
@@ -28,7 +29,8 @@ struct MeshPipeline {
 }
 
 impl MeshPipeline {
-    fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
+    fn new(device: &wgpu::Device, specialization: Specialization) -> Result<Self, GpuError> {
+        let constants = specialization.constants();
         let surface_layout = surface_layout(device);
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let shade_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -95,7 +97,10 @@ impl MeshPipeline {
                         vertex: wgpu::VertexState {
                             module,
                             entry_point: Some("vs_shell"),
-                            compilation_options: Default::default(),
+                            compilation_options: wgpu::PipelineCompilationOptions {
+                                constants: &constants,
+                                ..Default::default()
+                            },
                             buffers: &buffers,
                         },
                         primitive: wgpu::PrimitiveState {
@@ -107,7 +112,10 @@ impl MeshPipeline {
                         fragment: fragment.map(|(entry, targets)| wgpu::FragmentState {
                             module,
                             entry_point: Some(entry),
-                            compilation_options: Default::default(),
+                            compilation_options: wgpu::PipelineCompilationOptions {
+                                constants: &constants,
+                                ..Default::default()
+                            },
                             targets,
                         }),
                         multiview_mask: None,
@@ -209,7 +217,10 @@ impl GpuContext {
         count: usize,
         readback: bool,
     ) -> Result<Vec<FrameImages>, GpuError> {
-        let p = self.resource(|ctx| MeshPipeline::new(ctx.device()))?;
+        let pipelines = self.resource(|_| Ok(Specialized::<MeshPipeline>::default()))?;
+        let p = pipelines.get(surface.specialization, |s| {
+            MeshPipeline::new(self.device(), s)
+        })?;
         let shared = self.resource(|_| Ok(SharedMeshTargets::default()))?;
         let uniform = FrameUniform::enclosing(
             request.view,

@@ -5,13 +5,14 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::frame::{self, FrameImages, FrameRequest, Targets, layout};
 use crate::shaders;
+use crate::specialization::{Specialization, Specialized};
 use crate::surface::{GpuSurface, Passes, surface_group, surface_layout};
 use crate::uniforms::FrameUniform;
 use groovers_core::scene::Antialias;
 use std::sync::{Mutex, OnceLock};
 
 /// The compiled pipelines of the surface renderer (`shaders/surface/`, see [`crate::shaders`])
-/// and their uniform buffer.
+/// for surfaces of one [`Specialization`], and their uniform buffer.
 ///
 /// A frame is one pass or two ([`Passes`], chosen per surface). Two: the first rasterises the
 /// proxy and finishes every pixel whose ray certainly sees bare base, queueing the others; the
@@ -44,16 +45,20 @@ struct SurfacePipeline {
     /// Group 1 of the "auto" line pass: the strips' queue, its length and the accumulator.
     lines_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
-    /// The one-pass renderer (see [`Passes`]).
-    full: wgpu::RenderPipeline,
+    /// The one-pass renderer (see [`Passes`]), made when a frame first asks for it (as
+    /// `supersampling`).
+    full: OnceLock<wgpu::RenderPipeline>,
     prepare: wgpu::ComputePipeline,
-    trace: wgpu::ComputePipeline,
+    /// The two-pass renderer's second pass, made when a frame first asks for it.
+    trace: OnceLock<wgpu::ComputePipeline>,
     /// The supersampling passes, made when a frame first asks for them: each holds a copy of
-    /// the tracer, whose compilation a point-sampled renderer should not pay for.
+    /// the tracer, whose compilation a renderer should pay for only when it uses it.
     supersampling: OnceLock<SupersamplePipelines>,
     /// The "auto" passes, made when a frame first asks for them (as `supersampling`).
     auto: OnceLock<AutoPipelines>,
     uniform: wgpu::Buffer,
+    /// What the tracer's pipelines keep of its code.
+    specialization: Specialization,
 }
 
 /// Whether "auto" line-samples the pixels of isolated features (lines.wgsl): yes unless
@@ -84,22 +89,56 @@ struct AutoPipelines {
     resolve: wgpu::ComputePipeline,
 }
 
-/// A compute pipeline of `source`'s `entry`, over bind groups of `groups`.
+/// A compute pipeline of `source`'s `entry`, over bind groups of `groups`, specialised to `s`
+/// where `source` declares the specialisation's constants (every module holding
+/// `common.wgsl`).
 fn compute_pass(
     device: &wgpu::Device,
     label: &str,
-    source: String,
+    (source, s): (String, Option<Specialization>),
     groups: &[&wgpu::BindGroupLayout],
     entry: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
+    let constants = s.map(Specialization::constants);
     frame::build_pipeline(device, label, &source, |module| {
         let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
-        frame::compute_pipeline(device, label, &pipeline_layout, module, entry)
+        frame::compute_pipeline(
+            device,
+            label,
+            &pipeline_layout,
+            module,
+            entry,
+            constants.as_ref().map_or(&[], |c| &c[..]),
+        )
+    })
+}
+
+/// A pipeline of `source` drawing the proxy (`vs_proxy`) with fragment entry `entry`, over bind
+/// groups of `groups`, specialised to `s`.
+fn proxy_pass(
+    device: &wgpu::Device,
+    label: &str,
+    source: String,
+    s: Specialization,
+    groups: &[&wgpu::BindGroupLayout],
+    entry: &str,
+) -> Result<wgpu::RenderPipeline, GpuError> {
+    frame::build_pipeline(device, label, &source, |module| {
+        let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
+        frame::color_pipeline(
+            device,
+            label,
+            &pipeline_layout,
+            module,
+            ("vs_proxy", entry),
+            &[],
+            &s.constants(),
+        )
     })
 }
 
 impl SurfacePipeline {
-    fn new(device: &wgpu::Device) -> Result<Self, GpuError> {
+    fn new(device: &wgpu::Device, specialization: Specialization) -> Result<Self, GpuError> {
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let compute = wgpu::ShaderStages::COMPUTE;
         let group = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
@@ -188,48 +227,24 @@ impl SurfacePipeline {
                 layout::storage_in(2, compute, false),
             ],
         );
-        let proxy = |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
-            frame::build_pipeline(device, label, &source, |module| {
-                let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
-                frame::color_pipeline(
-                    device,
-                    label,
-                    &pipeline_layout,
-                    module,
-                    ("vs_proxy", entry),
-                    &[],
-                )
-            })
-        };
-        let compute_pass =
-            |label: &str, source: String, groups: &[&wgpu::BindGroupLayout], entry| {
-                compute_pass(device, label, source, groups, entry)
-            };
         Ok(Self {
-            first: proxy(
+            first: proxy_pass(
+                device,
                 "groovers first pass",
                 shaders::first_pass(),
+                specialization,
                 &[&group0, &first_layout],
                 "fs_first",
             )?,
-            full: proxy(
-                "groovers one pass",
-                shaders::full_pass(),
-                &[&group0],
-                "fs_full",
-            )?,
+            full: OnceLock::new(),
             prepare: compute_pass(
+                device,
                 "groovers prepare",
-                shaders::prepare(),
+                (shaders::prepare(), None),
                 &[&prepare_layout],
                 "cs_prepare",
             )?,
-            trace: compute_pass(
-                "groovers trace pass",
-                shaders::trace_pass(),
-                &[&group0, &trace_layout],
-                "cs_trace",
-            )?,
+            trace: OnceLock::new(),
             supersampling: OnceLock::new(),
             auto: OnceLock::new(),
             layout: group0,
@@ -246,11 +261,48 @@ impl SurfacePipeline {
                 "groovers frame",
                 std::mem::size_of::<FrameUniform>(),
             ),
+            specialization,
         })
     }
 }
 
 impl SurfacePipeline {
+    /// `source` and this pipeline's specialisation, for [`compute_pass`].
+    fn specialized(&self, source: String) -> (String, Option<Specialization>) {
+        (source, Some(self.specialization))
+    }
+
+    /// The one-pass renderer's pipeline, made on first use.
+    fn full(&self, device: &wgpu::Device) -> Result<&wgpu::RenderPipeline, GpuError> {
+        if let Some(made) = self.full.get() {
+            return Ok(made);
+        }
+        let made = proxy_pass(
+            device,
+            "groovers one pass",
+            shaders::full_pass(),
+            self.specialization,
+            &[&self.layout],
+            "fs_full",
+        )?;
+        Ok(self.full.get_or_init(|| made))
+    }
+
+    /// The two-pass renderer's trace pass, made on first use.
+    fn trace(&self, device: &wgpu::Device) -> Result<&wgpu::ComputePipeline, GpuError> {
+        if let Some(made) = self.trace.get() {
+            return Ok(made);
+        }
+        let made = compute_pass(
+            device,
+            "groovers trace pass",
+            self.specialized(shaders::trace_pass()),
+            &[&self.layout, &self.trace_layout],
+            "cs_trace",
+        )?;
+        Ok(self.trace.get_or_init(|| made))
+    }
+
     /// The supersampling passes, made on first use.
     fn supersampling(&self, device: &wgpu::Device) -> Result<&SupersamplePipelines, GpuError> {
         if let Some(made) = self.supersampling.get() {
@@ -261,14 +313,14 @@ impl SurfacePipeline {
             supersample: compute_pass(
                 device,
                 "groovers supersample pass",
-                shaders::supersample_pass(),
+                self.specialized(shaders::supersample_pass()),
                 &groups,
                 "cs_supersample",
             )?,
             resolve: compute_pass(
                 device,
                 "groovers supersample resolve",
-                shaders::supersample_resolve(),
+                self.specialized(shaders::supersample_resolve()),
                 &groups,
                 "cs_resolve",
             )?,
@@ -286,42 +338,42 @@ impl SurfacePipeline {
             classify: compute_pass(
                 device,
                 "groovers auto classify",
-                shaders::auto_classify(),
+                self.specialized(shaders::auto_classify()),
                 &[&self.layout, &self.classify_layout],
                 "cs_auto_classify",
             )?,
             isolated: compute_pass(
                 device,
                 "groovers auto isolated",
-                shaders::auto_isolated(),
+                self.specialized(shaders::auto_isolated()),
                 &[&self.layout, &self.isolated_layout],
                 "cs_auto_isolated",
             )?,
             prepare: compute_pass(
                 device,
                 "groovers prepare auto",
-                shaders::prepare(),
+                (shaders::prepare(), None),
                 &[&self.prepare_layout],
                 "cs_prepare_auto",
             )?,
             sample: compute_pass(
                 device,
                 "groovers auto pass",
-                shaders::auto_pass(),
+                self.specialized(shaders::auto_pass()),
                 &[&self.layout, &self.auto_layout],
                 "cs_auto",
             )?,
             lines: compute_pass(
                 device,
                 "groovers auto lines",
-                shaders::lines_pass(),
+                self.specialized(shaders::lines_pass()),
                 &[&self.layout, &self.lines_layout],
                 "cs_lines",
             )?,
             resolve: compute_pass(
                 device,
                 "groovers auto resolve",
-                shaders::auto_resolve(),
+                self.specialized(shaders::auto_resolve()),
                 &[&self.layout, &self.supersample_layout],
                 "cs_auto_resolve",
             )?,
@@ -491,7 +543,10 @@ impl GpuContext {
         if let Some(mesh) = &surface.mesh {
             return self.render_mesh_frames(surface, mesh, request, count, readback);
         }
-        let p = self.resource(|ctx| SurfacePipeline::new(ctx.device()))?;
+        let pipelines = self.resource(|_| Ok(Specialized::<SurfacePipeline>::default()))?;
+        let p = pipelines.get(surface.specialization, |s| {
+            SurfacePipeline::new(self.device(), s)
+        })?;
         let queues = self.resource(|_| Ok(SharedQueue::default()))?;
         let accumulators = self.resource(|_| Ok(SharedAccumulator::default()))?;
         let line_queues = self.resource(|_| Ok(SharedLineQueue::default()))?;
@@ -517,7 +572,7 @@ impl GpuContext {
                 // One sample a side is the pixel centre: point sampling, as "none".
                 let supersample = if request.view.render.antialias.samples_per_side() > 1 {
                     p.supersampling(self.device())?;
-                    Some(self.supersample_group(&p, &accumulators, targets)?)
+                    Some(self.supersample_group(p, &accumulators, targets)?)
                 } else {
                     None
                 };
@@ -526,14 +581,19 @@ impl GpuContext {
                     p.auto_passes(self.device())?;
                 }
                 let two_pass = surface.passes == Passes::Two && supersample.is_none();
+                if two_pass {
+                    p.trace(self.device())?;
+                } else if supersample.is_none() {
+                    p.full(self.device())?;
+                }
                 let two = if two_pass || is_auto {
-                    Some(self.two_pass_groups(&p, &queues, surface, targets)?)
+                    Some(self.two_pass_groups(p, &queues, surface, targets)?)
                 } else {
                     None
                 };
                 let auto = match &two {
                     Some(two) if is_auto => Some(self.auto_groups(
-                        &p,
+                        p,
                         &accumulators,
                         &line_queues,
                         two,
@@ -590,7 +650,7 @@ impl GpuContext {
                     pass.set_pipeline(if point_two.is_some() {
                         &p.first
                     } else {
-                        &p.full
+                        p.full.get().expect("made when the frame was bound")
                     });
                     pass.set_bind_group(0, &bound.surface, &[]);
                     if let Some(two) = point_two {
@@ -606,7 +666,7 @@ impl GpuContext {
                     pass.set_pipeline(&p.prepare);
                     pass.set_bind_group(0, &two.prepare, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
-                    pass.set_pipeline(&p.trace);
+                    pass.set_pipeline(p.trace.get().expect("made when the frame was bound"));
                     pass.set_bind_group(0, &bound.surface, &[]);
                     pass.set_bind_group(1, &two.trace, &[]);
                     pass.dispatch_workgroups_indirect(&two.dispatch, 0);

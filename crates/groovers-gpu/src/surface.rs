@@ -4,6 +4,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::frame::{Targets, layout, upload_texture};
 use crate::mesh::GpuMesh;
+use crate::specialization::Specialization;
 use groovers_core::BakedSurface;
 use groovers_core::bake::occupancy::occupancy;
 use groovers_core::mesh::TangentFrames;
@@ -51,6 +52,8 @@ pub struct GpuSurface {
     pub h_top: f64,
     /// One pass or two.
     pub passes: Passes,
+    /// What of the tracer's code its pipelines keep (round caps, perturbations).
+    pub specialization: Specialization,
     /// Bytes uploaded (all textures).
     pub bytes: usize,
     /// The texture-space rectangle the surface covers (the plane's size).
@@ -107,6 +110,7 @@ impl GpuSurface {
             let sub_cells = occupancy_bits.len() as f64 * 64.0;
             Ok(Self {
                 passes: Passes::choose(baked.slab.1, set as f64 / sub_cells.max(1.0)),
+                specialization: Specialization::of(baked),
                 grid_view: grid.create_view(&Default::default()),
                 occupancy_view: occupancy.create_view(&Default::default()),
                 data_view: data.create_view(&Default::default()),

@@ -7,6 +7,7 @@
 #[path = "support/naga.rs"]
 mod naga_support;
 
+use groovers_gpu::specialization::Specialization;
 use groovers_gpu::uniforms::{FrameUniform, LightUniform};
 use groovers_gpu::{export, shaders, wgsl};
 use naga_support::{struct_size, validate};
@@ -27,6 +28,64 @@ fn every_shader_validates() {
             panic!("{what} does not validate:\n{e}");
         }
     }
+}
+
+/// Every module that holds the specialisation's constants (`common.wgsl`) compiles to SPIR-V,
+/// as wgpu does for Vulkan, at every specialisation of every entry point: naga replaces the
+/// overrides by their values first, so a guard that only validates with the defaults fails here.
+#[test]
+fn every_specialization_compiles() {
+    use naga::back::{PipelineConstants, spv};
+    let variants: Vec<Specialization> = [false, true]
+        .into_iter()
+        .flat_map(|round_ends| {
+            [false, true].map(|perturbed| Specialization {
+                round_ends,
+                perturbed,
+            })
+        })
+        .collect();
+    assert_eq!(variants.len(), Specialization::COUNT);
+    let mut specialised = 0;
+    for (what, source) in shaders::all() {
+        let (module, info) = validate(&source).unwrap_or_else(|e| panic!("{what}: {e}"));
+        if module.overrides.is_empty() {
+            continue;
+        }
+        specialised += 1;
+        for s in &variants {
+            let constants: PipelineConstants = s
+                .constants()
+                .iter()
+                .map(|&(name, value)| (name.to_string(), value))
+                .collect();
+            for entry in &module.entry_points {
+                let options = spv::PipelineOptions {
+                    shader_stage: entry.stage,
+                    entry_point: entry.name.clone(),
+                };
+                let (processed, processed_info) =
+                    naga::back::pipeline_constants::process_overrides(
+                        &module,
+                        &info,
+                        Some((entry.stage, &entry.name)),
+                        &constants,
+                    )
+                    .unwrap_or_else(|e| panic!("{what} {} at {s:?}: {e}", entry.name));
+                spv::write_vec(
+                    &processed,
+                    &processed_info,
+                    &Default::default(),
+                    Some(&options),
+                )
+                .unwrap_or_else(|e| panic!("{what} {} at {s:?}: {e}", entry.name));
+            }
+        }
+    }
+    assert!(
+        specialised >= 8,
+        "only {specialised} modules hold the constants"
+    );
 }
 
 #[test]

@@ -129,13 +129,25 @@ pub fn render(export: &Export, uniform: &[u8], width: u32, height: u32) -> Resul
         ));
     }
     let format = wgpu::TextureFormat::Rgba8Unorm;
+    // The shader's pipeline-overridable constants, as the bake needs them: false drops code
+    // (round caps, perturbations) no feature of the surface uses.
+    let constants: Vec<(&str, f64)> = shader_info["constants"]
+        .as_object()
+        .ok_or("manifest.json: shader.constants is missing")?
+        .iter()
+        .map(|(name, on)| (name.as_str(), if on == true { 1.0 } else { 0.0 }))
+        .collect();
+    let compilation_options = || wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("groovers"),
         layout: Some(&pipeline_layout),
         vertex: wgpu::VertexState {
             module: &module,
             entry_point: vertex["entry_point"].as_str(),
-            compilation_options: Default::default(),
+            compilation_options: compilation_options(),
             // The proxy's corners come from @builtin(vertex_index).
             buffers: &[],
         },
@@ -146,7 +158,7 @@ pub fn render(export: &Export, uniform: &[u8], width: u32, height: u32) -> Resul
         fragment: Some(wgpu::FragmentState {
             module: &module,
             entry_point: fragment["entry_point"].as_str(),
-            compilation_options: Default::default(),
+            compilation_options: compilation_options(),
             targets: &[Some(wgpu::ColorTargetState {
                 format,
                 blend: None,

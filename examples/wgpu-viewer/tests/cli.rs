@@ -26,7 +26,7 @@ fn fake_export(dir: &Path, grid_sha: &str) {
     let entry =
         |file: &str, sha: &str| format!(r#"{{"file": "{file}", "bytes": 0, "sha256": "{sha}"}}"#);
     let manifest = format!(
-        r#"{{"groovers_export": 1, "textures": {{"grid": {}, "data": {}}}, "shader": {}}}"#,
+        r#"{{"groovers_export": 2, "textures": {{"grid": {}, "data": {}}}, "shader": {}}}"#,
         entry("grid.bin", grid_sha),
         entry("data.bin", empty_sha),
         entry("groovers.wgsl", empty_sha)

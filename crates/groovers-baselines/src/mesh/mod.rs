@@ -412,6 +412,7 @@ impl MeshPipeline {
                 module,
                 ("vs_mesh", "fs_mesh"),
                 &buffers,
+                &[],
             );
             let exact_attributes = [
                 wgpu::VertexAttribute {
@@ -440,6 +441,7 @@ impl MeshPipeline {
                 module,
                 ("vs_exact", "fs_exact"),
                 &exact_buffers,
+                &[],
             );
             let layer_buffers = (0..MAX_LIGHTS as u32)
                 .map(|k| {

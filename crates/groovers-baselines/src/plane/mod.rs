@@ -120,6 +120,7 @@ impl PlanePipeline {
                     module,
                     ("vs_plane", "fs_plane"),
                     &[],
+                    &[],
                 ),
                 sampler,
                 frame: frame::uniform_buffer(

@@ -208,6 +208,7 @@ impl ReliefPipeline {
                     module,
                     ("vs_proxy", "fs_relief"),
                     &[],
+                    &[],
                 ),
                 frame: frame::uniform_buffer(
                     device,

@@ -32,6 +32,19 @@ const SEGMENT_TEXELS: u32 = 4u;
 // End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
 const END_ROUND: f32 = 1.0;
 
+// Specialisation (crates/groovers-gpu/src/specialization.rs): a surface's pipelines are made
+// with these false where none of its segments has a round end, or is perturbed, so that the
+// code for them is compiled out. On a CPU rasteriser every invocation runs an inlined branch's
+// code with its lanes masked off, taken or not, so dead code costs as much as live code. The
+// defaults (true) are the general pipeline, right for every surface.
+override ROUND_ENDS: bool = true;
+override PERTURBED: bool = true;
+
+// Whether an end of kind `kind` (a clip texel's w) is a round cap.
+fn is_round(kind: f32) -> bool {
+    return ROUND_ENDS && kind == END_ROUND;
+}
+
 // Event kinds, in the order that wins ties between coincident surfaces (docs/semantics.md "Which
 // surface is seen": the wedge-cut wall first, then profile edges, the base, other walls).
 const KIND_WEDGE: u32 = 0u;
@@ -106,13 +119,13 @@ fn load_segment(h: Header, k: u32) -> Segment {
     let t1 = texel(base + 1u);
     var scale = vec4<f32>(1.0);
     var slopes = vec4<f32>(0.0);
-    if (h.scales_at != 0u) {
+    if (PERTURBED && h.scales_at != 0u) {
         scale = texel(h.scales_at + 2u * k);
         slopes = texel(h.scales_at + 2u * k + 1u);
     }
     return Segment(t0.xy, t0.zw, t1.x, vec2<f32>(-t0.w, t0.z), u32(t1.y), u32(t1.z),
                    texel(base + 2u), texel(base + 3u), scale, slopes,
-                   any(scale != vec4<f32>(1.0)));
+                   PERTURBED && any(scale != vec4<f32>(1.0)));
 }
 
 struct Profile {

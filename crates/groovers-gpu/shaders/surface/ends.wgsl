@@ -132,9 +132,9 @@ fn section_x_axis(s: Segment, xy: vec2<f32>) -> vec2<f32> {
     let past_start = dot(s.start.xy, xy) < s.start.z;
     let past_end = dot(s.end.xy, xy) < s.end.z;
     var centre = s.a;
-    if (past_start && s.start.w == END_ROUND) {
+    if (past_start && is_round(s.start.w)) {
         centre = s.a;
-    } else if (past_end && s.end.w == END_ROUND) {
+    } else if (past_end && is_round(s.end.w)) {
         centre = segment_end(s);
     } else {
         return s.left;

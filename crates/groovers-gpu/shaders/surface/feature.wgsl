@@ -55,10 +55,10 @@ fn section_point(s: Segment, x: vec3<f32>) -> vec3<f32> {
     if (!past_start && !past_end) {
         return vec3<f32>(lateral, x.z, 1.0);
     }
-    if (past_start && !past_end && s.start.w == END_ROUND) {
+    if (past_start && !past_end && is_round(s.start.w)) {
         return vec3<f32>(sign_of(lateral) * length(x.xy - s.a), x.z, 1.0);
     }
-    if (past_end && !past_start && s.end.w == END_ROUND) {
+    if (past_end && !past_start && is_round(s.end.w)) {
         return vec3<f32>(sign_of(lateral) * length(x.xy - segment_end(s)), x.z, 1.0);
     }
     return vec3<f32>(0.0, 0.0, 0.0);
@@ -164,7 +164,7 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     for (var side = 0u; side < 2u; side++) {
         let line = select(s.end, s.start, side == 0u);
         let other = select(s.start, s.end, side == 0u);
-        if (line.w == END_ROUND) {
+        if (is_round(line.w)) {
             continue;
         }
         // The strip there: the profile's, scaled by the end's width factor.
@@ -186,7 +186,7 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     // A perturbed end revolves the profile scaled at it; at a factor 0 there is no cap.
     for (var which = 0u; which < 2u; which++) {
         let scale = select(s.scale.yw, s.scale.xz, which == 0u);
-        if (select(s.end.w, s.start.w, which == 0u) == END_ROUND && all(scale > vec2<f32>(0.0))) {
+        if (is_round(select(s.end.w, s.start.w, which == 0u)) && all(scale > vec2<f32>(0.0))) {
             best = cap_events(h, s, k, p, which, scale, r, t_after, best);
         }
     }

@@ -1,7 +1,7 @@
 //! The export folder's layout: its files' names and the manifest's version.
 
 /// Version of the manifest's layout (its `groovers_export` key); bump on any change to it.
-pub const MANIFEST_VERSION: u32 = 1;
+pub const MANIFEST_VERSION: u32 = 2;
 /// The grid texture's file.
 pub const GRID_FILE: &str = "grid.bin";
 /// The data texture's file.

@@ -4,6 +4,7 @@ use super::interface::Reflected;
 use super::layout::{DATA_FILE, GRID_FILE, MANIFEST_VERSION, SHADER_FILE};
 use super::module::{FRAGMENT_ENTRY, PROXY_VERTICES, VERTEX_ENTRY};
 use crate::frame::COLOR_FORMAT;
+use crate::specialization::Specialization;
 use groovers_core::BakedSurface;
 use groovers_core::bake::pack::{DATA_TEXTURE_FORMAT, FORMAT_VERSION, GRID_TEXTURE_FORMAT};
 use groovers_core::scene::{View, view_to_json};
@@ -105,6 +106,13 @@ pub fn manifest(
             },
             "bindings": bindings,
             "structs": reflected.uniform_structs(),
+            "constants": Value::Object(
+                Specialization::needed_by(baked)
+                    .constants()
+                    .iter()
+                    .map(|&(name, value)| (name.to_string(), json!(value != 0.0)))
+                    .collect()
+            ),
         },
         "view": Value::Object(scene_view),
     })

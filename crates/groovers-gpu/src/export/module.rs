@@ -39,6 +39,10 @@ const HEADER: &str = "\
 // Draw: vs_proxy, 6 vertices, 1 instance, triangle list, no vertex buffers, no culling;
 // fs_full into an rgba8unorm target (not *-srgb: the shader encodes), no blending, no depth,
 // the target cleared to frame.background first (pixels off the plane keep it).
+//
+// Specialise (optional): the pipeline-overridable constants ROUND_ENDS and PERTURBED are true
+// by default, which is right for any bake; set them to manifest.json's shader.constants (false
+// where no feature has a round cap, or none is perturbed) and the compiler drops that code.
 
 ";
 

@@ -56,13 +56,17 @@ pub fn compute_pipeline(
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     entry_point: &str,
+    constants: &[(&str, f64)],
 ) -> wgpu::ComputePipeline {
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         module,
         entry_point: Some(entry_point),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants,
+            ..Default::default()
+        },
         cache: None,
     })
 }
@@ -77,14 +81,19 @@ pub fn color_pipeline(
     module: &wgpu::ShaderModule,
     (vertex, fragment): (&str, &str),
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
+    let compilation_options = || wgpu::PipelineCompilationOptions {
+        constants,
+        ..Default::default()
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vertex),
-            compilation_options: Default::default(),
+            compilation_options: compilation_options(),
             buffers,
         },
         primitive: wgpu::PrimitiveState {
@@ -96,7 +105,7 @@ pub fn color_pipeline(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(fragment),
-            compilation_options: Default::default(),
+            compilation_options: compilation_options(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: COLOR_FORMAT,
                 blend: None,

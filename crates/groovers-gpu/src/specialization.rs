@@ -1,0 +1,133 @@
+//! Specialised pipelines: the tracer compiled without the code a surface does not use.
+//!
+//! The surface shaders declare pipeline-overridable constants (`override ROUND_ENDS`,
+//! `override PERTURBED` in `shaders/surface/common.wgsl`) that guard the round caps' code
+//! (paper §4.4) and the perturbations' (§4.5). A surface none of whose segments has a round end,
+//! or is perturbed, gets pipelines made with that constant false, and the shader compiler drops
+//! the code it guards. What it buys: on a CPU rasteriser (lavapipe) every invocation runs an
+//! inlined branch's instructions with its lanes masked off whether any lane takes it or not, so
+//! code that no segment needs costs a frame as much as code that every segment needs
+//! (docs/performance.md, "Specialised pipelines"). The images are the same bit for bit: the code
+//! dropped is code whose condition is false for every segment of the surface.
+
+use groovers_core::BakedSurface;
+use groovers_core::geometry::segments::EndKind;
+use groovers_core::scene::Cap;
+use std::sync::OnceLock;
+
+/// Which of the tracer's optional parts a surface's pipelines keep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Specialization {
+    /// Some segment has a round cap (`cap: "round"`): the cap code (ends.wgsl).
+    pub round_ends: bool,
+    /// Some segment is perturbed (its profile scaled along it): the perturbation code.
+    pub perturbed: bool,
+}
+
+impl Specialization {
+    /// Every part kept: the pipeline that is right for every surface.
+    pub const GENERAL: Self = Self {
+        round_ends: true,
+        perturbed: true,
+    };
+
+    /// How many specialisations there are (the length of [`Specialized`]'s table).
+    pub const COUNT: usize = 4;
+
+    /// The parts `baked` needs; [`Self::GENERAL`] where `GROOVERS_SPECIALIZE=off` is set in the
+    /// environment (for the tests and benches, which compare the two).
+    pub fn of(baked: &BakedSurface) -> Self {
+        if std::env::var("GROOVERS_SPECIALIZE").as_deref() == Ok("off") {
+            return Self::GENERAL;
+        }
+        Self::needed_by(baked)
+    }
+
+    /// The parts some segment of `baked` needs.
+    pub fn needed_by(baked: &BakedSurface) -> Self {
+        let round = |kind: &EndKind| matches!(kind, EndKind::Free(Cap::Round));
+        Self {
+            round_ends: baked
+                .segments
+                .iter()
+                .any(|s| round(&s.start.kind) || round(&s.end.kind)),
+            perturbed: baked.segments.iter().any(|s| s.scale.is_some()),
+        }
+    }
+
+    /// The values of the shaders' overridable constants, for a pipeline's compilation options.
+    pub fn constants(self) -> [(&'static str, f64); 2] {
+        let flag = |on: bool| if on { 1.0 } else { 0.0 };
+        [
+            ("ROUND_ENDS", flag(self.round_ends)),
+            ("PERTURBED", flag(self.perturbed)),
+        ]
+    }
+
+    /// Its place in [`Specialized`]'s table.
+    fn index(self) -> usize {
+        usize::from(self.round_ends) | usize::from(self.perturbed) << 1
+    }
+}
+
+/// One `T` (a pipeline, or a set of them) per [`Specialization`], each made on first use: a
+/// renderer compiles only the variants its surfaces need.
+pub struct Specialized<T>([OnceLock<T>; Specialization::COUNT]);
+
+impl<T> Default for Specialized<T> {
+    fn default() -> Self {
+        Self(std::array::from_fn(|_| OnceLock::new()))
+    }
+}
+
+impl<T> Specialized<T> {
+    /// The variant of `s`, made by `make` if it is not there yet.
+    pub fn get<E>(
+        &self,
+        s: Specialization,
+        make: impl FnOnce(Specialization) -> Result<T, E>,
+    ) -> Result<&T, E> {
+        let slot = &self.0[s.index()];
+        if let Some(made) = slot.get() {
+            return Ok(made);
+        }
+        let made = make(s)?;
+        // A thread that made it at the same time may have won: either is the same.
+        Ok(slot.get_or_init(|| made))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_specialization_has_its_own_slot() {
+        let mut seen = [false; Specialization::COUNT];
+        for round_ends in [false, true] {
+            for perturbed in [false, true] {
+                let i = Specialization {
+                    round_ends,
+                    perturbed,
+                }
+                .index();
+                assert!(!seen[i], "slot {i} taken twice");
+                seen[i] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn a_variant_is_made_once() {
+        let table = Specialized::<u32>::default();
+        let mut calls = 0;
+        for _ in 0..3 {
+            let v = table.get(Specialization::GENERAL, |_| {
+                calls += 1;
+                Ok::<_, ()>(7)
+            });
+            assert_eq!(v, Ok(&7));
+        }
+        assert_eq!(calls, 1);
+    }
+}
