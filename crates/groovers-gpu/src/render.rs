@@ -5,7 +5,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::frame::{self, FrameImages, FrameRequest, Targets, layout};
 use crate::shaders;
-use crate::specialization::{Specialization, Specialized};
+use crate::specialization::{Specialization, Specialized, made_once};
 use crate::surface::{GpuSurface, Passes, surface_group, surface_layout};
 use crate::uniforms::FrameUniform;
 use groovers_core::scene::Antialias;
@@ -274,111 +274,102 @@ impl SurfacePipeline {
 
     /// The one-pass renderer's pipeline, made on first use.
     fn full(&self, device: &wgpu::Device) -> Result<&wgpu::RenderPipeline, GpuError> {
-        if let Some(made) = self.full.get() {
-            return Ok(made);
-        }
-        let made = proxy_pass(
-            device,
-            "groovers one pass",
-            shaders::full_pass(),
-            self.specialization,
-            &[&self.layout],
-            "fs_full",
-        )?;
-        Ok(self.full.get_or_init(|| made))
+        made_once(&self.full, || {
+            proxy_pass(
+                device,
+                "groovers one pass",
+                shaders::full_pass(),
+                self.specialization,
+                &[&self.layout],
+                "fs_full",
+            )
+        })
     }
 
     /// The two-pass renderer's trace pass, made on first use.
     fn trace(&self, device: &wgpu::Device) -> Result<&wgpu::ComputePipeline, GpuError> {
-        if let Some(made) = self.trace.get() {
-            return Ok(made);
-        }
-        let made = compute_pass(
-            device,
-            "groovers trace pass",
-            self.specialized(shaders::trace_pass()),
-            &[&self.layout, &self.trace_layout],
-            "cs_trace",
-        )?;
-        Ok(self.trace.get_or_init(|| made))
+        made_once(&self.trace, || {
+            compute_pass(
+                device,
+                "groovers trace pass",
+                self.specialized(shaders::trace_pass()),
+                &[&self.layout, &self.trace_layout],
+                "cs_trace",
+            )
+        })
     }
 
     /// The supersampling passes, made on first use.
     fn supersampling(&self, device: &wgpu::Device) -> Result<&SupersamplePipelines, GpuError> {
-        if let Some(made) = self.supersampling.get() {
-            return Ok(made);
-        }
-        let groups = [&self.layout, &self.supersample_layout];
-        let made = SupersamplePipelines {
-            supersample: compute_pass(
-                device,
-                "groovers supersample pass",
-                self.specialized(shaders::supersample_pass()),
-                &groups,
-                "cs_supersample",
-            )?,
-            resolve: compute_pass(
-                device,
-                "groovers supersample resolve",
-                self.specialized(shaders::supersample_resolve()),
-                &groups,
-                "cs_resolve",
-            )?,
-        };
-        // A thread that made them at the same time may have won: either is the same.
-        Ok(self.supersampling.get_or_init(|| made))
+        made_once(&self.supersampling, || {
+            let groups = [&self.layout, &self.supersample_layout];
+            Ok(SupersamplePipelines {
+                supersample: compute_pass(
+                    device,
+                    "groovers supersample pass",
+                    self.specialized(shaders::supersample_pass()),
+                    &groups,
+                    "cs_supersample",
+                )?,
+                resolve: compute_pass(
+                    device,
+                    "groovers supersample resolve",
+                    self.specialized(shaders::supersample_resolve()),
+                    &groups,
+                    "cs_resolve",
+                )?,
+            })
+        })
     }
 
     /// The "auto" passes, made on first use.
     fn auto_passes(&self, device: &wgpu::Device) -> Result<&AutoPipelines, GpuError> {
-        if let Some(made) = self.auto.get() {
-            return Ok(made);
-        }
-        let made = AutoPipelines {
-            classify: compute_pass(
-                device,
-                "groovers auto classify",
-                self.specialized(shaders::auto_classify()),
-                &[&self.layout, &self.classify_layout],
-                "cs_auto_classify",
-            )?,
-            isolated: compute_pass(
-                device,
-                "groovers auto isolated",
-                self.specialized(shaders::auto_isolated()),
-                &[&self.layout, &self.isolated_layout],
-                "cs_auto_isolated",
-            )?,
-            prepare: compute_pass(
-                device,
-                "groovers prepare auto",
-                (shaders::prepare(), None),
-                &[&self.prepare_layout],
-                "cs_prepare_auto",
-            )?,
-            sample: compute_pass(
-                device,
-                "groovers auto pass",
-                self.specialized(shaders::auto_pass()),
-                &[&self.layout, &self.auto_layout],
-                "cs_auto",
-            )?,
-            lines: compute_pass(
-                device,
-                "groovers auto lines",
-                self.specialized(shaders::lines_pass()),
-                &[&self.layout, &self.lines_layout],
-                "cs_lines",
-            )?,
-            resolve: compute_pass(
-                device,
-                "groovers auto resolve",
-                self.specialized(shaders::auto_resolve()),
-                &[&self.layout, &self.supersample_layout],
-                "cs_auto_resolve",
-            )?,
-        };
-        Ok(self.auto.get_or_init(|| made))
+        made_once(&self.auto, || {
+            Ok(AutoPipelines {
+                classify: compute_pass(
+                    device,
+                    "groovers auto classify",
+                    self.specialized(shaders::auto_classify()),
+                    &[&self.layout, &self.classify_layout],
+                    "cs_auto_classify",
+                )?,
+                isolated: compute_pass(
+                    device,
+                    "groovers auto isolated",
+                    self.specialized(shaders::auto_isolated()),
+                    &[&self.layout, &self.isolated_layout],
+                    "cs_auto_isolated",
+                )?,
+                prepare: compute_pass(
+                    device,
+                    "groovers prepare auto",
+                    (shaders::prepare(), None),
+                    &[&self.prepare_layout],
+                    "cs_prepare_auto",
+                )?,
+                sample: compute_pass(
+                    device,
+                    "groovers auto pass",
+                    self.specialized(shaders::auto_pass()),
+                    &[&self.layout, &self.auto_layout],
+                    "cs_auto",
+                )?,
+                lines: compute_pass(
+                    device,
+                    "groovers auto lines",
+                    self.specialized(shaders::lines_pass()),
+                    &[&self.layout, &self.lines_layout],
+                    "cs_lines",
+                )?,
+                resolve: compute_pass(
+                    device,
+                    "groovers auto resolve",
+                    self.specialized(shaders::auto_resolve()),
+                    &[&self.layout, &self.supersample_layout],
+                    "cs_auto_resolve",
+                )?,
+            })
+        })
     }
 }
 

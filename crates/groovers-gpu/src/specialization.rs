@@ -87,14 +87,22 @@ impl<T> Specialized<T> {
         s: Specialization,
         make: impl FnOnce(Specialization) -> Result<T, E>,
     ) -> Result<&T, E> {
-        let slot = &self.0[s.index()];
-        if let Some(made) = slot.get() {
-            return Ok(made);
-        }
-        let made = make(s)?;
-        // A thread that made it at the same time may have won: either is the same.
-        Ok(slot.get_or_init(|| made))
+        made_once(&self.0[s.index()], || make(s))
     }
+}
+
+/// What `slot` holds, made by `make` if it holds nothing yet (`OnceLock::get_or_try_init`,
+/// which is not stable Rust).
+pub(crate) fn made_once<T, E>(
+    slot: &OnceLock<T>,
+    make: impl FnOnce() -> Result<T, E>,
+) -> Result<&T, E> {
+    if let Some(made) = slot.get() {
+        return Ok(made);
+    }
+    let made = make()?;
+    // A thread that made it at the same time may have won: either is the same.
+    Ok(slot.get_or_init(|| made))
 }
 
 #[cfg(test)]
