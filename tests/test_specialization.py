@@ -2,7 +2,8 @@
 the general pipeline bit for bit.
 
 A surface none of whose features has a round cap, or is perturbed, is traced by pipelines
-compiled without that code (WGSL `override` constants). Every AOV of every frame must be the
+compiled without that code, and a colour-only frame by pipelines without the AOV writes (WGSL
+`override` constants). Every AOV of every frame must be the
 general pipeline's (``GROOVERS_SPECIALIZE=off``), exactly: what is dropped is code whose
 condition is false for every segment. The scenes cover each specialisation (neither part,
 round caps only, both), the one- and two-pass renderers, "auto" antialiasing (its line and
@@ -64,14 +65,14 @@ _RENDERERS: dict[str, dict[str, Any]] = {}
 
 
 def _render(scene: dict[str, Any], specialize: bool, monkeypatch: pytest.MonkeyPatch,
-            **kw: Any) -> groovers.Frame:
+            aovs: tuple[str, ...] = AOVS, **kw: Any) -> groovers.Frame:
     with monkeypatch.context() as m:
         if specialize:
             m.delenv("GROOVERS_SPECIALIZE", raising=False)
         else:
             m.setenv("GROOVERS_SPECIALIZE", "off")
         m.setattr(render_module, "_renderers", _RENDERERS.setdefault(str(specialize), {}))
-        return groovers.render(scene, 40, 30, aovs=AOVS, **kw)
+        return groovers.render(scene, 40, 30, aovs=aovs, **kw)
 
 
 def _assert_same(a: groovers.Frame, b: groovers.Frame) -> None:
@@ -98,6 +99,9 @@ def test_specialised_pipelines_render_the_general_image(
     specialised = _render(make(), True, monkeypatch)
     _assert_same(general, specialised)
     assert len(np.unique(general.color.reshape(-1, 4), axis=0)) > 10, "the scene shows no detail"
+    # Colour alone: the pipelines without the AOV writes.
+    colour_only = _render(make(), True, monkeypatch, aovs=("color",))
+    assert np.array_equal(colour_only.color, general.color)
 
 
 @pytest.mark.gpu
@@ -109,6 +113,8 @@ def test_specialised_antialiasing_renders_the_general_image(
     general = _render(make(), False, monkeypatch, antialias=antialias)
     specialised = _render(make(), True, monkeypatch, antialias=antialias)
     _assert_same(general, specialised)
+    colour_only = _render(make(), True, monkeypatch, aovs=("color",), antialias=antialias)
+    assert np.array_equal(colour_only.color, general.color)
 
 
 @pytest.mark.parametrize("name", sorted(SCENES))
@@ -122,4 +128,5 @@ def test_the_specialisation_is_what_the_features_need(name: str, tmp_path: pathl
         scene["mesh"] = {"type": "plane", "size": [1, 1]}
     groovers.export(scene, tmp_path / "export")
     manifest = json.loads((tmp_path / "export" / "manifest.json").read_text(encoding="utf-8"))
-    assert manifest["shader"]["constants"] == {"ROUND_ENDS": round_ends, "PERTURBED": perturbed}
+    assert manifest["shader"]["constants"] == {
+        "ROUND_ENDS": round_ends, "PERTURBED": perturbed, "AOVS": True}

@@ -1,15 +1,17 @@
 //! Specialised pipelines: the tracer compiled without the code a surface does not use.
 //!
 //! The surface shaders declare pipeline-overridable constants (`override ROUND_ENDS`,
-//! `override PERTURBED` in `shaders/surface/common.wgsl`) that guard the round caps' code
-//! (paper §4.4) and the perturbations' (§4.5). A surface none of whose segments has a round end,
-//! or is perturbed, gets pipelines made with that constant false, and the shader compiler drops
-//! the code it guards. What it buys: on a CPU rasteriser (lavapipe) every invocation runs an
+//! `override PERTURBED`, `override AOVS` in `shaders/surface/common.wgsl`) that guard the round
+//! caps' code (paper §4.4), the perturbations' (§4.5) and the AOV writes. A surface none of whose
+//! segments has a round end, or is perturbed, gets pipelines made with that constant false, and
+//! a frame that reads back colour only gets pipelines without the AOV writes; the shader
+//! compiler drops the code they guard. What it buys: on a CPU rasteriser (lavapipe) every invocation runs an
 //! inlined branch's instructions with its lanes masked off whether any lane takes it or not, so
 //! code that no segment needs costs a frame as much as code that every segment needs
 //! (docs/performance.md, "Specialised pipelines"). The images are the same bit for bit: the code
 //! dropped is code whose condition is false for every segment of the surface.
 
+use crate::frame::Aovs;
 use groovers_core::BakedSurface;
 use groovers_core::geometry::segments::EndKind;
 use groovers_core::scene::Cap;
@@ -22,6 +24,8 @@ pub struct Specialization {
     pub round_ends: bool,
     /// Some segment is perturbed (its profile scaled along it): the perturbation code.
     pub perturbed: bool,
+    /// The frame reads back some AOV besides colour: the AOV writes.
+    pub aovs: bool,
 }
 
 impl Specialization {
@@ -29,10 +33,11 @@ impl Specialization {
     pub const GENERAL: Self = Self {
         round_ends: true,
         perturbed: true,
+        aovs: true,
     };
 
     /// How many specialisations there are (the length of [`Specialized`]'s table).
-    pub const COUNT: usize = 4;
+    pub const COUNT: usize = 8;
 
     /// The parts `baked` needs; [`Self::GENERAL`] where `GROOVERS_SPECIALIZE=off` is set in the
     /// environment (for the tests and benches, which compare the two).
@@ -43,7 +48,7 @@ impl Specialization {
         Self::needed_by(baked)
     }
 
-    /// The parts some segment of `baked` needs.
+    /// The parts some segment of `baked` needs, the AOV writes kept.
     pub fn needed_by(baked: &BakedSurface) -> Self {
         let round = |kind: &EndKind| matches!(kind, EndKind::Free(Cap::Round));
         Self {
@@ -52,21 +57,36 @@ impl Specialization {
                 .iter()
                 .any(|s| round(&s.start.kind) || round(&s.end.kind)),
             perturbed: baked.segments.iter().any(|s| s.scale.is_some()),
+            aovs: true,
+        }
+    }
+
+    /// These parts for a frame that reads back `aovs`: without the AOV writes where it asks for
+    /// colour only (kept where `GROOVERS_SPECIALIZE=off` is set, as [`Self::of`]).
+    pub fn for_frame(self, aovs: Aovs) -> Self {
+        let wanted = aovs.position || aovs.normal || aovs.depth || aovs.material;
+        let off = std::env::var("GROOVERS_SPECIALIZE").as_deref() == Ok("off");
+        Self {
+            aovs: self.aovs && (wanted || off),
+            ..self
         }
     }
 
     /// The values of the shaders' overridable constants, for a pipeline's compilation options.
-    pub fn constants(self) -> [(&'static str, f64); 2] {
+    pub fn constants(self) -> [(&'static str, f64); 3] {
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
         [
             ("ROUND_ENDS", flag(self.round_ends)),
             ("PERTURBED", flag(self.perturbed)),
+            ("AOVS", flag(self.aovs)),
         ]
     }
 
     /// Its place in [`Specialized`]'s table.
     fn index(self) -> usize {
-        usize::from(self.round_ends) | usize::from(self.perturbed) << 1
+        usize::from(self.round_ends)
+            | usize::from(self.perturbed) << 1
+            | usize::from(self.aovs) << 2
     }
 }
 
@@ -114,13 +134,16 @@ mod tests {
         let mut seen = [false; Specialization::COUNT];
         for round_ends in [false, true] {
             for perturbed in [false, true] {
-                let i = Specialization {
-                    round_ends,
-                    perturbed,
+                for aovs in [false, true] {
+                    let i = Specialization {
+                        round_ends,
+                        perturbed,
+                        aovs,
+                    }
+                    .index();
+                    assert!(!seen[i], "slot {i} taken twice");
+                    seen[i] = true;
                 }
-                .index();
-                assert!(!seen[i], "slot {i} taken twice");
-                seen[i] = true;
             }
         }
     }

@@ -36,13 +36,11 @@ fn every_shader_validates() {
 #[test]
 fn every_specialization_compiles() {
     use naga::back::{PipelineConstants, spv};
-    let variants: Vec<Specialization> = [false, true]
-        .into_iter()
-        .flat_map(|round_ends| {
-            [false, true].map(|perturbed| Specialization {
-                round_ends,
-                perturbed,
-            })
+    let variants: Vec<Specialization> = (0..Specialization::COUNT)
+        .map(|i| Specialization {
+            round_ends: i & 1 != 0,
+            perturbed: i & 2 != 0,
+            aovs: i & 4 != 0,
         })
         .collect();
     assert_eq!(variants.len(), Specialization::COUNT);

@@ -39,6 +39,8 @@ const END_ROUND: f32 = 1.0;
 // defaults (true) are the general pipeline, right for every surface.
 override ROUND_ENDS: bool = true;
 override PERTURBED: bool = true;
+// False for frames that read back no AOV but colour: the AOV writes are compiled out.
+override AOVS: bool = true;
 
 // Whether an end of kind `kind` (a clip texel's w) is a round cap.
 fn is_round(kind: f32) -> bool {

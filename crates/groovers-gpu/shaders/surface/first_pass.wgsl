@@ -28,6 +28,8 @@ fn fs_first(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let x = open_base_point(r, t0);
     let color = open_base_color(h, r, x);
-    write_aovs(index, x, vec3<f32>(0.0, 0.0, 1.0), t0, h.base_material);
+    if (AOVS) {
+        write_aovs(index, x, vec3<f32>(0.0, 0.0, 1.0), t0, h.base_material);
+    }
     return vec4<f32>(srgb_encode(color), 1.0);
 }

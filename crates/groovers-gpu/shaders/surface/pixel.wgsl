@@ -230,7 +230,7 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
     let hit = surface;
 
     // Depth from the eye (or the image plane), as docs/semantics.md defines it.
-    if (aovs) {
+    if (AOVS && aovs) {
         write_aovs(index, x_tex, n_world, t0 + hit.t * world_per_texture, hit.material);
     }
     return Sample(true, color);

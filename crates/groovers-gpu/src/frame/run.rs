@@ -135,12 +135,13 @@ pub fn run_frames<S>(
         for _ in 0..count {
             let mut encoder = ctx.device().create_command_encoder(&Default::default());
             // Misses keep the cleared values: zeros, which the shaders' encoding reads as
-            // "no hit" (material index + 1 = 0).
+            // "no hit" (material index + 1 = 0). The material buffer is read back for the
+            // material and the depth AOVs (readback.rs), and only then needs clearing.
             for (wanted, buffer) in [
                 (aovs.position, &targets.position),
                 (aovs.normal, &targets.normal),
                 (aovs.depth, &targets.depth),
-                (true, &targets.material),
+                (aovs.material || aovs.depth, &targets.material),
             ] {
                 if wanted {
                     encoder.clear_buffer(buffer, 0, None);
