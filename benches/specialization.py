@@ -2,10 +2,10 @@
 time of the pipeline compiled for the surface's features against the general pipeline
 (``GROOVERS_SPECIALIZE=off``), on the bench scenes of benches/frame.py, in one process.
 
-For each scene and distance: the median frame time over ``frames`` frames after warm-up for both (submission to completion, no
-readback; their frames interleaved, so that a change in the machine's load falls on both
-alike), the ratio, and whether the two frames agree bit for bit in every AOV (they must: what is
-dropped is code no segment runs).
+For each scene and distance: the median frame time over ``frames`` frames after warm-up for both
+(submission to completion, no readback; their frames interleaved, so that a change in the
+machine's load falls on both alike), the ratio, and whether the two frames agree bit for bit in
+every AOV (they must: what is dropped is code no segment runs).
 
 Run from a checkout: ``python benches/specialization.py [--size 1024] [--frames 5]
 [--scene NAME] [--check-size 128]``. Prints a markdown table.
@@ -104,7 +104,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--warmup", type=int, default=1, help="untimed frames per pipeline (default 1)")
     p.add_argument("--check-size", type=int, default=128,
                    help="side of the frames compared bit for bit (default 128)")
-    p.add_argument("--scene", action="append", default=[], help="only this bench scene (repeatable)")
+    p.add_argument("--scene", action="append", default=[],
+                   help="only this bench scene (repeatable)")
     a = p.parse_args(argv)
     print(markdown(run(a.size, a.frames, a.warmup, a.check_size, a.scene)))
     return 0

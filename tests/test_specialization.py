@@ -105,7 +105,8 @@ def test_specialised_pipelines_render_the_general_image(
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("name", ["crossing-grooves", "butt_ends", "small_brick_wall", "closed_loop_step"])
+@pytest.mark.parametrize(
+    "name", ["crossing-grooves", "butt_ends", "small_brick_wall", "closed_loop_step"])
 @pytest.mark.parametrize("antialias", ["auto", 2])
 def test_specialised_antialiasing_renders_the_general_image(
         name: str, antialias: str | int, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -1,15 +1,17 @@
-//! Specialised pipelines: the tracer compiled without the code a surface does not use.
+//! Specialised pipelines: the tracer compiled without the code a surface, or a frame, does not
+//! use.
 //!
 //! The surface shaders declare pipeline-overridable constants (`override ROUND_ENDS`,
 //! `override PERTURBED`, `override AOVS` in `shaders/surface/common.wgsl`) that guard the round
 //! caps' code (paper §4.4), the perturbations' (§4.5) and the AOV writes. A surface none of whose
 //! segments has a round end, or is perturbed, gets pipelines made with that constant false, and
 //! a frame that reads back colour only gets pipelines without the AOV writes; the shader
-//! compiler drops the code they guard. What it buys: on a CPU rasteriser (lavapipe) every invocation runs an
-//! inlined branch's instructions with its lanes masked off whether any lane takes it or not, so
-//! code that no segment needs costs a frame as much as code that every segment needs
-//! (docs/performance.md, "Specialised pipelines"). The images are the same bit for bit: the code
-//! dropped is code whose condition is false for every segment of the surface.
+//! compiler drops the code they guard. What it buys: on a CPU rasteriser (lavapipe) every
+//! invocation runs an inlined branch's instructions with its lanes masked off whether any lane
+//! takes it or not, so code that no segment needs costs a frame as much as code that every
+//! segment needs (docs/performance.md, "Specialised pipelines"). The images are the same bit for
+//! bit: the code dropped is code whose condition is false for every segment of the surface, or
+//! whose output the frame does not read back.
 
 use crate::frame::Aovs;
 use groovers_core::BakedSurface;
@@ -17,7 +19,7 @@ use groovers_core::geometry::segments::EndKind;
 use groovers_core::scene::Cap;
 use std::sync::OnceLock;
 
-/// Which of the tracer's optional parts a surface's pipelines keep.
+/// Which of the tracer's optional parts the pipelines of a surface, and of a frame, keep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Specialization {
     /// Some segment has a round cap (`cap: "round"`): the cap code (ends.wgsl).

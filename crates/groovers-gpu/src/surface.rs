@@ -52,7 +52,8 @@ pub struct GpuSurface {
     pub h_top: f64,
     /// One pass or two.
     pub passes: Passes,
-    /// What of the tracer's code its pipelines keep (round caps, perturbations).
+    /// What of the tracer's code its pipelines keep (round caps, perturbations; the AOV writes
+    /// are kept or dropped per frame, `Specialization::for_frame`).
     pub specialization: Specialization,
     /// Bytes uploaded (all textures).
     pub bytes: usize,
