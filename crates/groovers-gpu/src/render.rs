@@ -89,27 +89,20 @@ struct AutoPipelines {
     resolve: wgpu::ComputePipeline,
 }
 
-/// A compute pipeline of `source`'s `entry`, over bind groups of `groups`, specialised to `s`
-/// where `source` declares the specialisation's constants (every module holding
-/// `common.wgsl`).
+/// A compute pipeline of `source`'s `entry`, over bind groups of `groups`, its overridable
+/// constants set to `constants` (a module holding `common.wgsl` declares the specialisation's;
+/// `prepare` declares none).
 fn compute_pass(
     device: &wgpu::Device,
     label: &str,
-    (source, s): (String, Option<Specialization>),
+    source: String,
+    constants: &[(&str, f64)],
     groups: &[&wgpu::BindGroupLayout],
     entry: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
-    let constants = s.map(Specialization::constants);
     frame::build_pipeline(device, label, &source, |module| {
         let pipeline_layout = frame::pipeline_layout_of(device, label, groups);
-        frame::compute_pipeline(
-            device,
-            label,
-            &pipeline_layout,
-            module,
-            entry,
-            constants.as_ref().map_or(&[], |c| &c[..]),
-        )
+        frame::compute_pipeline(device, label, &pipeline_layout, module, entry, constants)
     })
 }
 
@@ -240,7 +233,8 @@ impl SurfacePipeline {
             prepare: compute_pass(
                 device,
                 "groovers prepare",
-                (shaders::prepare(), None),
+                shaders::prepare(),
+                &[],
                 &[&prepare_layout],
                 "cs_prepare",
             )?,
@@ -267,11 +261,6 @@ impl SurfacePipeline {
 }
 
 impl SurfacePipeline {
-    /// `source` and this pipeline's specialisation, for [`compute_pass`].
-    fn specialized(&self, source: String) -> (String, Option<Specialization>) {
-        (source, Some(self.specialization))
-    }
-
     /// The one-pass renderer's pipeline, made on first use.
     fn full(&self, device: &wgpu::Device) -> Result<&wgpu::RenderPipeline, GpuError> {
         made_once(&self.full, || {
@@ -292,7 +281,8 @@ impl SurfacePipeline {
             compute_pass(
                 device,
                 "groovers trace pass",
-                self.specialized(shaders::trace_pass()),
+                shaders::trace_pass(),
+                &self.specialization.constants(),
                 &[&self.layout, &self.trace_layout],
                 "cs_trace",
             )
@@ -307,14 +297,16 @@ impl SurfacePipeline {
                 supersample: compute_pass(
                     device,
                     "groovers supersample pass",
-                    self.specialized(shaders::supersample_pass()),
+                    shaders::supersample_pass(),
+                    &self.specialization.constants(),
                     &groups,
                     "cs_supersample",
                 )?,
                 resolve: compute_pass(
                     device,
                     "groovers supersample resolve",
-                    self.specialized(shaders::supersample_resolve()),
+                    shaders::supersample_resolve(),
+                    &self.specialization.constants(),
                     &groups,
                     "cs_resolve",
                 )?,
@@ -329,42 +321,48 @@ impl SurfacePipeline {
                 classify: compute_pass(
                     device,
                     "groovers auto classify",
-                    self.specialized(shaders::auto_classify()),
+                    shaders::auto_classify(),
+                    &self.specialization.constants(),
                     &[&self.layout, &self.classify_layout],
                     "cs_auto_classify",
                 )?,
                 isolated: compute_pass(
                     device,
                     "groovers auto isolated",
-                    self.specialized(shaders::auto_isolated()),
+                    shaders::auto_isolated(),
+                    &self.specialization.constants(),
                     &[&self.layout, &self.isolated_layout],
                     "cs_auto_isolated",
                 )?,
                 prepare: compute_pass(
                     device,
                     "groovers prepare auto",
-                    (shaders::prepare(), None),
+                    shaders::prepare(),
+                    &[],
                     &[&self.prepare_layout],
                     "cs_prepare_auto",
                 )?,
                 sample: compute_pass(
                     device,
                     "groovers auto pass",
-                    self.specialized(shaders::auto_pass()),
+                    shaders::auto_pass(),
+                    &self.specialization.constants(),
                     &[&self.layout, &self.auto_layout],
                     "cs_auto",
                 )?,
                 lines: compute_pass(
                     device,
                     "groovers auto lines",
-                    self.specialized(shaders::lines_pass()),
+                    shaders::lines_pass(),
+                    &self.specialization.constants(),
                     &[&self.layout, &self.lines_layout],
                     "cs_lines",
                 )?,
                 resolve: compute_pass(
                     device,
                     "groovers auto resolve",
-                    self.specialized(shaders::auto_resolve()),
+                    shaders::auto_resolve(),
+                    &self.specialization.constants(),
                     &[&self.layout, &self.supersample_layout],
                     "cs_auto_resolve",
                 )?,
