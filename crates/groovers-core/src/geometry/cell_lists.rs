@@ -10,6 +10,7 @@
 use super::buckets::group_by_key;
 use super::grid::GridLayout;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Per-cell lists of item indices in compressed-row form: cell c lists
 /// `items[offsets[c]..offsets[c + 1]]`, ascending.
@@ -48,43 +49,39 @@ pub struct Built {
     pub tags: Vec<bool>,
 }
 
-/// What a chunk of items reported: while rasterising, every span in one vector each (one
-/// growing vector, where one a row would reallocate thousands of small ones); then grouped by
-/// row, in report order within each row, by `RowSpans::by_row`.
-pub struct RowSpans {
+/// What a chunk of items reported: while rasterising, every listing span in one vector (one
+/// growing vector, where one a row would reallocate thousands of small ones), then grouped by
+/// row, in report order within each row, by `RowSpans::by_row`. Marks go straight into the
+/// shared per-cell flags: marking is an idempotent "or", so it needs neither order nor grouping.
+pub struct RowSpans<'a> {
     /// (row, span) of the cells that list an item, in report order.
     list: Vec<(u32, Span)>,
-    /// (row, first column, last column) of the cells an item marks.
-    mark: Vec<(u32, u32, u32)>,
+    /// Per cell, whether any item marked it (shared by every chunk).
+    marks: &'a [AtomicBool],
+    /// Cells per row.
+    nx: usize,
 }
 
-/// A chunk's spans grouped by row, in compressed-row form.
+/// A chunk's listing spans grouped by row, in compressed-row form.
 struct ByRow {
     /// `rows + 1` offsets into `list`.
     list_offsets: Vec<u32>,
     /// The listing spans, grouped by row, in report order within each.
     list: Vec<Span>,
-    /// `rows + 1` offsets into `mark`.
-    mark_offsets: Vec<u32>,
-    /// The marked spans (first column, last column), grouped by row.
-    mark: Vec<(u32, u32)>,
 }
 
 impl ByRow {
     fn list(&self, row: usize) -> &[Span] {
         &self.list[self.list_offsets[row] as usize..self.list_offsets[row + 1] as usize]
     }
-
-    fn mark(&self, row: usize) -> &[(u32, u32)] {
-        &self.mark[self.mark_offsets[row] as usize..self.mark_offsets[row + 1] as usize]
-    }
 }
 
-impl RowSpans {
-    fn new() -> Self {
+impl<'a> RowSpans<'a> {
+    fn new(marks: &'a [AtomicBool], nx: usize) -> Self {
         Self {
             list: Vec::new(),
-            mark: Vec::new(),
+            marks,
+            nx,
         }
     }
 
@@ -109,21 +106,16 @@ impl RowSpans {
 
     /// Marks columns `lo..=hi` of `row` (overlaps allowed).
     pub fn mark(&mut self, row: u32, lo: u32, hi: u32) {
-        self.mark.push((row, lo, hi));
+        let first = row as usize * self.nx;
+        for flag in &self.marks[first + lo as usize..=first + hi as usize] {
+            flag.store(true, Ordering::Relaxed);
+        }
     }
 
-    /// The spans grouped by row.
+    /// The listing spans grouped by row.
     fn by_row(self, rows: u32) -> ByRow {
         let (list_offsets, list) = group_by_key(rows as usize, &self.list);
-        let marks: Vec<(u32, (u32, u32))> =
-            self.mark.iter().map(|&(j, lo, hi)| (j, (lo, hi))).collect();
-        let (mark_offsets, mark) = group_by_key(rows as usize, &marks);
-        ByRow {
-            list_offsets,
-            list,
-            mark_offsets,
-            mark,
-        }
+        ByRow { list_offsets, list }
     }
 }
 
@@ -138,10 +130,15 @@ pub fn build(
     count: usize,
     rasterise: impl Fn(usize, &mut RowSpans) + Sync,
 ) -> Built {
+    let nx = grid.nx as usize;
+    let shared_marks: Vec<AtomicBool> = (0..grid.cell_count())
+        .into_par_iter()
+        .map(|_| AtomicBool::new(false))
+        .collect();
     let chunks: Vec<ByRow> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            let mut spans = RowSpans::new();
+            let mut spans = RowSpans::new(&shared_marks, nx);
             for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
                 rasterise(k, &mut spans);
             }
@@ -149,7 +146,6 @@ pub fn build(
         })
         .collect();
 
-    let nx = grid.nx as usize;
     let row_totals: Vec<usize> = (0..grid.ny as usize)
         .into_par_iter()
         .map(|j| {
@@ -166,28 +162,22 @@ pub fn build(
     let mut items = vec![0u32; total];
     let mut tags = vec![false; total];
     let mut offsets = vec![0u32; grid.cell_count() + 1];
-    let mut marks = vec![false; grid.cell_count()];
     let mut rows = Vec::with_capacity(grid.ny as usize);
     {
-        let (mut items_rest, mut tags_rest, mut ends_rest, mut marks_rest) = (
-            &mut items[..],
-            &mut tags[..],
-            &mut offsets[1..],
-            &mut marks[..],
-        );
+        let (mut items_rest, mut tags_rest, mut ends_rest) =
+            (&mut items[..], &mut tags[..], &mut offsets[1..]);
         let mut base = 0usize;
         for (j, &n) in row_totals.iter().enumerate() {
             let (row_items, i_rest) = items_rest.split_at_mut(n);
             let (row_tags, t_rest) = tags_rest.split_at_mut(n);
             let (row_ends, e_rest) = ends_rest.split_at_mut(nx);
-            let (row_marks, m_rest) = marks_rest.split_at_mut(nx);
-            rows.push((j, base, row_items, row_tags, row_ends, row_marks));
-            (items_rest, tags_rest, ends_rest, marks_rest) = (i_rest, t_rest, e_rest, m_rest);
+            rows.push((j, base, row_items, row_tags, row_ends));
+            (items_rest, tags_rest, ends_rest) = (i_rest, t_rest, e_rest);
             base += n;
         }
     }
     rows.into_par_iter()
-        .for_each(|(j, base, row_items, row_tags, row_ends, row_marks)| {
+        .for_each(|(j, base, row_items, row_tags, row_ends)| {
             let mut cursor = vec![0u32; nx];
             for s in chunks.iter().flat_map(|c| c.list(j)) {
                 for i in s.lo..=s.hi {
@@ -209,10 +199,11 @@ pub fn build(
                     cursor[i as usize] += 1;
                 }
             }
-            for &(lo, hi) in chunks.iter().flat_map(|c| c.mark(j)) {
-                row_marks[lo as usize..=hi as usize].fill(true);
-            }
         });
+    let marks = shared_marks
+        .into_par_iter()
+        .map(AtomicBool::into_inner)
+        .collect();
     Built {
         lists: CellLists { offsets, items },
         marks,

@@ -137,59 +137,47 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
         ranges.push(total..total + count);
         total += count;
     }
-    // Made in place, path by path in parallel, each into its own slice (collecting a flat map
-    // would build the vector in pieces and copy them together).
-    let unset = Segment {
-        path: 0,
-        a: DVec2::ZERO,
-        b: DVec2::ZERO,
-        dir: DVec2::ZERO,
-        left: DVec2::ZERO,
-        length: 0.0,
-        start: End {
-            kind: EndKind::Mitre,
-            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
-        },
-        end: End {
-            kind: EndKind::Mitre,
-            clip: ClipLine::through(DVec2::ZERO, DVec2::ZERO),
-        },
-        profile: 0,
-        material: 0,
-        scale: None,
-    };
-    let mut segs = vec![unset; total];
-    per_path(&mut segs, &ranges)
-        .into_par_iter()
-        .for_each(|(path_index, mine)| {
+    // Each segment's path, so that the segments are made straight into the vector in
+    // parallel (an indexed collect writes each in its place, where filling a vector of
+    // placeholders first would write all of them twice).
+    let mut path_of = Vec::with_capacity(total);
+    for (p, range) in ranges.iter().enumerate() {
+        path_of.extend(std::iter::repeat_n(p as u32, range.len()));
+    }
+    let mut segs: Vec<Segment> = path_of
+        .par_iter()
+        .enumerate()
+        .map(|(i, &path_index)| {
+            let path_index = path_index as usize;
             let path = &surface.paths[path_index];
             let n = path.points.len();
-            for (k, seg) in mine.iter_mut().enumerate() {
-                let (a, b) = (path.points[k], path.points[(k + 1) % n]);
-                let length = a.distance(b);
-                let dir = (b - a) / length;
-                let free = EndKind::Free(path.cap);
-                *seg = Segment {
-                    path: path_index,
-                    a,
-                    b,
-                    dir,
-                    left: dir.perp(),
-                    length,
-                    start: End {
-                        kind: free,
-                        clip: ClipLine::through(a, dir),
-                    },
-                    end: End {
-                        kind: free,
-                        clip: ClipLine::through(b, -dir),
-                    },
-                    profile: path.profile,
-                    material: path.material,
-                    scale: None,
-                };
+            let k = i - ranges[path_index].start;
+            let (a, b) = (path.points[k], path.points[(k + 1) % n]);
+            let length = a.distance(b);
+            let dir = (b - a) / length;
+            let free = EndKind::Free(path.cap);
+            Segment {
+                path: path_index,
+                a,
+                b,
+                dir,
+                left: dir.perp(),
+                length,
+                start: End {
+                    kind: free,
+                    clip: ClipLine::through(a, dir),
+                },
+                end: End {
+                    kind: free,
+                    clip: ClipLine::through(b, -dir),
+                },
+                profile: path.profile,
+                material: path.material,
+                scale: None,
             }
-        });
+        })
+        .collect();
+    drop(path_of);
     // Ends that a too-sharp join turned free are "not tested for T-junctions": they never
     // reach `pending` below. `free_points` gathers every path's free points (T-junctions must
     // lie farther than ε from them), in any order: they are only ever searched.
@@ -260,29 +248,17 @@ pub fn build_segments(surface: &Surface, strips: &[(f64, f64)], epsilon: f64) ->
     );
 
     // Intersected ends (T-junctions): an endpoint within another path's strip.
-    // The new ends are worked out in parallel (each reads the segment it ends on, anywhere),
-    // then written in the order of the ends, which is the segments' order.
-    let mut found = t_junctions(&segs, &pending, strips, &free_points, epsilon);
-    found.par_sort_unstable();
-    let ends: Vec<(usize, usize, End)> = found
-        .par_iter()
-        .filter_map(|&(q, o)| {
-            let (k, e) = pending[q];
-            let across = segs[k].into_end(e).dot(segs[o].left);
-            // An ending segment parallel to that line gets a free end instead.
-            (across.abs() > 1e-6).then(|| {
-                let normal = -segs[o].left * across.signum();
-                let clip = ClipLine::through(segs[o].a, normal);
-                let end = End {
-                    kind: EndKind::Intersected { by: o },
-                    clip,
-                };
-                (k, e, end)
-            })
-        })
-        .collect();
-    for (k, e, end) in ends {
-        *segs[k].end_mut(e) = end;
+    // Each new end is worked out by the search, from the strip record it reads anyway (reading
+    // the segment it ends on would miss the cache nearly every time), and written where it
+    // belongs; no two write the same end, so the order of the writes does not matter.
+    for junction in t_junctions(&segs, &pending, strips, &free_points, epsilon) {
+        if let Some(clip) = junction.clip {
+            let (k, e) = pending[junction.end];
+            *segs[k].end_mut(e) = End {
+                kind: EndKind::Intersected { by: junction.by },
+                clip,
+            };
+        }
     }
     // Every other end stays free with the path's cap, as made above.
     segs
@@ -303,17 +279,30 @@ fn per_path<'a>(
     out
 }
 
+/// An end of `pending` that lies within another path's strip: a T-junction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Junction {
+    /// Index into `pending`.
+    end: usize,
+    /// The segment it ends against.
+    by: usize,
+    /// The centreline line of `by`, facing back along the ending segment; `None` when the
+    /// ending segment runs parallel to it (within 1e-6 of the cosine), and so keeps its free
+    /// end.
+    clip: Option<ClipLine>,
+}
+
 /// For each end in `pending` (segment, end) that lies within another path's strip, the segment
-/// it ends against: (index into `pending`, segment). Nearest by distance to the centreline;
-/// ties (within ε) keep the lower index. Ends within ε of one of the other path's free points
-/// are not T-junctions with it.
+/// it ends against, in no particular order. Nearest by distance to the centreline; ties
+/// (within ε) keep the lower index. Ends within ε of one of the other path's free points are
+/// not T-junctions with it.
 fn t_junctions(
     segs: &[Segment],
     pending: &[(usize, usize)],
     strips: &[(f64, f64)],
     free_points: &[(usize, DVec2)],
     epsilon: f64,
-) -> Vec<(usize, usize)> {
+) -> Vec<Junction> {
     if pending.is_empty() {
         return Vec::new();
     }
@@ -325,7 +314,6 @@ fn t_junctions(
             Strip {
                 a: s.a,
                 dir: s.dir,
-                left: s.left,
                 length: s.length,
                 x_min,
                 x_max,
@@ -336,30 +324,39 @@ fn t_junctions(
         .collect();
     let index = StripIndex::new(&records, epsilon);
     let free_points = FreePoints::new(&index, free_points);
-    // Each end with what the search reads of it, grouped by the cell it falls in, so that
-    // consecutive ends read the same strips.
+    // Each end with what the search reads of it (its place in `pending`, path, point and the
+    // direction into it), grouped by the cell it falls in, so that consecutive ends read the
+    // same strips.
     // A stable counting sort by cell (linear in the ends, where a comparison sort was n log n):
     // within a cell the ends stay in the order of `pending`.
-    let by_cell: Vec<(u32, (u32, u32, u32, DVec2))> = pending
+    let by_cell: Vec<(u32, Query)> = pending
         .par_iter()
         .enumerate()
         .filter_map(|(q, &(k, e))| {
-            let p = segs[k].endpoint(e);
+            let s = &segs[k];
+            let p = s.endpoint(e);
             let cell = index.cell_of(p)? as u32;
-            Some((cell, (cell, q as u32, segs[k].path as u32, p)))
+            let query = Query {
+                point: p,
+                into: s.into_end(e),
+                cell,
+                end: q as u32,
+                path: s.path as u32,
+            };
+            Some((cell, query))
         })
         .collect();
     let (_, queries) = group_by_key(index.cell_count(), &by_cell);
     queries
         .par_iter()
-        .filter_map(|&(cell, q, path, end_point)| {
+        .filter_map(|query| {
+            let (end_point, path) = (query.point, query.path);
             // The other paths with a free point within ε: usually none, so the exclusion
             // below rarely has anything to test.
             let excluded = free_points.paths_near(&index, end_point, path, epsilon);
-            let mut best: Option<(u32, f64)> = None;
+            let mut best: Option<(&Strip, f64)> = None;
             // Ascending, as the tie rule needs.
-            for other in index.candidates(cell as usize) {
-                let o = other.segment;
+            for other in index.candidates(query.cell as usize) {
                 let Some(x) = other.lateral_within(end_point, epsilon) else {
                     continue;
                 };
@@ -369,11 +366,37 @@ fn t_junctions(
                 if other.path == path || excluded.contains(&other.path) {
                     continue;
                 }
-                best = Some((o, x.abs()));
+                best = Some((other, x.abs()));
             }
-            best.map(|(o, _)| (q as usize, o as usize))
+            best.map(|(by, _)| {
+                let left = by.left();
+                let across = query.into.dot(left);
+                // An ending segment parallel to that line gets a free end instead.
+                let clip =
+                    (across.abs() > 1e-6).then(|| ClipLine::through(by.a, -left * across.signum()));
+                Junction {
+                    end: query.end as usize,
+                    by: by.segment as usize,
+                    clip,
+                }
+            })
         })
         .collect()
+}
+
+/// An end asking the T-junction search, with all the search reads of it.
+#[derive(Debug, Clone, Copy)]
+struct Query {
+    /// The endpoint.
+    point: DVec2,
+    /// The direction pointing into the endpoint.
+    into: DVec2,
+    /// The index cell holding `point`.
+    cell: u32,
+    /// Its place in `pending`.
+    end: u32,
+    /// Its segment's path.
+    path: u32,
 }
 
 /// The free points (T-junctions must lie farther than ε from those of the path they end
@@ -794,7 +817,10 @@ mod end_tests {
                 pairs.push((segs[o].path, p + jitter * EPS * rng.random_range(0.0..1.5)));
             }
         }
-        let mut got = t_junctions(&segs, &pending, &strips, &pairs, EPS);
+        let mut got: Vec<(usize, usize)> = t_junctions(&segs, &pending, &strips, &pairs, EPS)
+            .iter()
+            .map(|j| (j.end, j.by))
+            .collect();
         got.sort_unstable();
         let mut expected = Vec::new();
         // Strips that held an end but were excluded by a free point.

@@ -31,8 +31,8 @@ pub struct StripIndex {
     ordered: Vec<Strip>,
 }
 
-/// A segment's strip, all the search needs of it in one place (one cache line, where the
-/// segment itself takes three).
+/// A segment's strip, all the search needs of it in one place: 64 bytes, one cache line (the
+/// segment itself takes four), so its normal is not stored but derived.
 #[derive(Debug, Clone, Copy)]
 #[repr(align(64))]
 pub struct Strip {
@@ -40,8 +40,6 @@ pub struct Strip {
     pub a: DVec2,
     /// Unit direction.
     pub dir: DVec2,
-    /// Unit normal to the left of `dir`.
-    pub left: DVec2,
     /// Length.
     pub length: f64,
     /// The profile's lateral extent.
@@ -55,9 +53,15 @@ pub struct Strip {
 }
 
 impl Strip {
+    /// The unit normal to the left of `dir`: the segment's own `left`, which is `dir.perp()`
+    /// (an exact swap and negation, so the same bits).
+    pub fn left(&self) -> DVec2 {
+        self.dir.perp()
+    }
+
     /// The corners of the strip rectangle grown by `epsilon`.
     fn rectangle(&self, epsilon: f64) -> [DVec2; 4] {
-        let at = |t: f64, x: f64| self.a + self.dir * t + self.left * x;
+        let at = |t: f64, x: f64| self.a + self.dir * t + self.left() * x;
         let (lo, hi) = (-epsilon, self.length + epsilon);
         [
             at(lo, self.x_min - epsilon),
@@ -70,7 +74,7 @@ impl Strip {
     /// The lateral offset x of `p` when `p` lies in the strip rectangle grown by `epsilon`
     /// (s ∈ [−ε, L + ε], x ∈ [x_min − ε, x_max + ε]).
     pub fn lateral_within(&self, p: DVec2, epsilon: f64) -> Option<f64> {
-        let (s, x) = (self.dir.dot(p - self.a), self.left.dot(p - self.a));
+        let (s, x) = (self.dir.dot(p - self.a), self.left().dot(p - self.a));
         let within = s >= -epsilon
             && s <= self.length + epsilon
             && x >= self.x_min - epsilon
