@@ -110,9 +110,9 @@ pub fn rasterise(
         let s = &segments[k];
         let shape = &shapes[s.profile];
         let f = footprint(s, shape.x_min, shape.x_max);
-        let ends = end_cells::end_spans(s, shape, margin);
+        let ends = end_cells::NearEnds::new(s, shape, margin);
         let touched = list_footprint(grid, &f, eps, |j, lo, hi| {
-            end_cells::split_by_nearness(grid, s, shape, &ends, margin, j, lo, hi, |a, b, near| {
+            end_cells::split_by_nearness(grid, &ends, j, lo, hi, |a, b, near| {
                 spans.list_tagged(k, j, a, b, near)
             })
         });

@@ -29,26 +29,22 @@ use glam::DVec2;
 /// tracer's ε-sized tolerances and its rounding (a few ulps of the surface's size).
 pub const MARGIN_EPSILONS: f64 = 16.0;
 
-/// Splits the run of columns `lo..=hi` of row `j`, cells that list `s`, into maximal sub-runs
-/// of cells equally near an end of `s`: `emit(first, last, near)` in ascending order. `ends`
-/// is [`end_spans`]`(s, shape, margin)`.
-#[allow(clippy::too_many_arguments)]
+/// Splits the run of columns `lo..=hi` of row `j`, cells that list the segment `ends` was made
+/// for, into maximal sub-runs of cells equally near one of its ends: `emit(first, last, near)`
+/// in ascending order.
 pub fn split_by_nearness(
     grid: &GridLayout,
-    s: &Segment,
-    shape: &ProfileShape,
-    ends: &EndSpans,
-    margin: f64,
+    ends: &NearEnds,
     j: u32,
     lo: u32,
     hi: u32,
     mut emit: impl FnMut(u32, u32, bool),
 ) {
     let near = |i: u32| {
-        let (clo, chi) = grid.cell_bounds(i, j, margin);
+        let (clo, chi) = grid.cell_bounds(i, j, ends.margin);
         // The spans along the axis reject most cells at the cost of a dot product; the few
         // left are tested against the chords and squares themselves.
-        ends.meet(s, clo, chi) && touches_an_end(s, shape, margin, clo, chi)
+        ends.meet(clo, chi) && ends.touches(clo, chi)
     };
     let mut first = lo;
     let mut state = near(lo);
@@ -62,99 +58,150 @@ pub fn split_by_nearness(
     emit(first, hi, state);
 }
 
-/// Along a segment's axis (`dir · (p − a)`), the span near each of its ends: [lo, hi].
+/// What the per-cell tests of one segment read of its ends (see the module's text), worked out
+/// once per segment: every cell of its runs is tested against the same chords and squares.
 #[derive(Debug, Clone, Copy)]
-pub struct EndSpans([(f64, f64); 2]);
+pub struct NearEnds {
+    /// The segment's start point and direction (its axis).
+    a: DVec2,
+    dir: DVec2,
+    /// Along the axis (`dir · (p − a)`), the span near each end: [lo, hi].
+    spans: [(f64, f64); 2],
+    /// Per end, what [`NearEnds::touches`] tests.
+    ends: [EndTest; 2],
+    /// How far beyond an end a cell still counts as near it.
+    margin: f64,
+}
 
-impl EndSpans {
-    /// Whether the rectangle [lo, hi] overlaps, along `s`'s axis, the span of either end.
-    pub fn meet(&self, s: &Segment, lo: DVec2, hi: DVec2) -> bool {
-        let centre = s.dir.dot(0.5 * (lo + hi) - s.a);
+/// One end's shapes for [`NearEnds::touches`].
+#[derive(Debug, Clone, Copy)]
+struct EndTest {
+    /// A round cap: the centre and half side of the square around its disc, grown by the
+    /// margin.
+    cap: Option<(DVec2, f64)>,
+    /// The end line's chord across the strip; `None` when the line runs (nearly) along the
+    /// segment, which then bounds it everywhere.
+    chord: Option<Chord>,
+}
+
+/// The chord p–q of an end line across the strip grown by the margin, `margin` thick.
+#[derive(Debug, Clone, Copy)]
+struct Chord {
+    /// The end line's normal and offset (`normal · X = offset` on it).
+    normal: DVec2,
+    offset: f64,
+    /// The line's direction, `normal.perp()`, and the range of p and q along it.
+    tangent: DVec2,
+    t_min: f64,
+    t_max: f64,
+    /// p–q's bounding box grown by |normal| · margin.
+    box_lo: DVec2,
+    box_hi: DVec2,
+}
+
+impl NearEnds {
+    /// The ends of `s`, whose profile is `shape`, grown by `margin`.
+    pub fn new(s: &Segment, shape: &ProfileShape, margin: f64) -> Self {
+        let along = |p: DVec2| s.dir.dot(p - s.a);
+        let mut spans = [(f64::INFINITY, f64::NEG_INFINITY); 2];
+        let radius = shape.x_min.abs().max(shape.x_max.abs()) + margin;
+        let mut ends = [EndTest {
+            cap: None,
+            chord: None,
+        }; 2];
+        for (which, end) in [(0, &s.start), (1, &s.end)] {
+            let span = &mut spans[which];
+            let mut cover = |t: f64| *span = (span.0.min(t), span.1.max(t));
+            let n = end.clip.normal;
+            match chord(s, n, end.clip.offset, shape, margin) {
+                Some(quad) => quad.iter().for_each(|&p| cover(along(p))),
+                // A line (nearly) along the segment bounds it everywhere.
+                None => {
+                    cover(f64::NEG_INFINITY);
+                    cover(f64::INFINITY);
+                }
+            }
+            let round = end.kind == EndKind::Free(Cap::Round);
+            if round {
+                let c = along(s.endpoint(which));
+                let e = radius * (s.dir.x.abs() + s.dir.y.abs());
+                cover(c - e);
+                cover(c + e);
+            }
+            *span = (span.0 - margin, span.1 + margin);
+            let chord = chord_ends(s, n, end.clip.offset, shape, margin).map(|(p, q)| {
+                let t = n.perp();
+                let (tp, tq) = (t.dot(p), t.dot(q));
+                let grow = n.abs() * margin;
+                Chord {
+                    normal: n,
+                    offset: end.clip.offset,
+                    tangent: t,
+                    t_min: tp.min(tq),
+                    t_max: tp.max(tq),
+                    box_lo: p.min(q) - grow,
+                    box_hi: p.max(q) + grow,
+                }
+            });
+            ends[which] = EndTest {
+                cap: round.then(|| (s.endpoint(which), radius)),
+                chord,
+            };
+        }
+        Self {
+            a: s.a,
+            dir: s.dir,
+            spans,
+            ends,
+            margin,
+        }
+    }
+
+    /// Whether the rectangle [lo, hi] overlaps, along the segment's axis, the span of either
+    /// end.
+    pub fn meet(&self, lo: DVec2, hi: DVec2) -> bool {
+        let centre = self.dir.dot(0.5 * (lo + hi) - self.a);
         let half = 0.5 * (hi - lo);
-        let reach = s.dir.x.abs() * half.x + s.dir.y.abs() * half.y;
-        self.0
+        let reach = self.dir.x.abs() * half.x + self.dir.y.abs() * half.y;
+        self.spans
             .iter()
             .any(|&(a, b)| centre + reach >= a && centre - reach <= b)
     }
-}
 
-/// The spans of `s`'s ends (see the module's text), grown by `margin`.
-pub fn end_spans(s: &Segment, shape: &ProfileShape, margin: f64) -> EndSpans {
-    let along = |p: DVec2| s.dir.dot(p - s.a);
-    let mut spans = [(f64::INFINITY, f64::NEG_INFINITY); 2];
-    for (which, end) in [(0, &s.start), (1, &s.end)] {
-        let span = &mut spans[which];
-        let mut cover = |t: f64| *span = (span.0.min(t), span.1.max(t));
-        match chord(s, end.clip.normal, end.clip.offset, shape, margin) {
-            Some(quad) => quad.iter().for_each(|&p| cover(along(p))),
-            // A line (nearly) along the segment bounds it everywhere.
-            None => {
-                cover(f64::NEG_INFINITY);
-                cover(f64::INFINITY);
+    /// Whether the rectangle [lo, hi] touches one of the end chords (grown by the margin) or,
+    /// at a round end, the square around its cap's disc: the separating-axis test of two
+    /// convex shapes (the rectangle's axes, and the chord's normal and direction).
+    pub fn touches(&self, lo: DVec2, hi: DVec2) -> bool {
+        let centre = 0.5 * (lo + hi);
+        let half = 0.5 * (hi - lo);
+        let reach = |axis: DVec2| axis.x.abs() * half.x + axis.y.abs() * half.y;
+        for end in &self.ends {
+            if let Some((c, r)) = end.cap {
+                let d = (c - centre).abs();
+                if d.x <= half.x + r && d.y <= half.y + r {
+                    return true;
+                }
             }
-        }
-        if end.kind == EndKind::Free(Cap::Round) {
-            let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
-            let c = along(s.endpoint(which));
-            let e = r * (s.dir.x.abs() + s.dir.y.abs());
-            cover(c - e);
-            cover(c + e);
-        }
-        *span = (span.0 - margin, span.1 + margin);
-    }
-    EndSpans(spans)
-}
-
-/// Whether the rectangle [lo, hi] touches one of `s`'s end chords (grown by `margin`) or, at a
-/// round end, the square around its cap's disc: the separating-axis test of two convex shapes
-/// (the rectangle's axes, and the chord's normal and direction).
-pub fn touches_an_end(
-    s: &Segment,
-    shape: &ProfileShape,
-    margin: f64,
-    lo: DVec2,
-    hi: DVec2,
-) -> bool {
-    let centre = 0.5 * (lo + hi);
-    let half = 0.5 * (hi - lo);
-    for (which, end) in [(0, &s.start), (1, &s.end)] {
-        if end.kind == EndKind::Free(Cap::Round) {
-            let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
-            let d = (s.endpoint(which) - centre).abs();
-            if d.x <= half.x + r && d.y <= half.y + r {
+            // On its normal the chord spans offset ± margin, along the line p to q, and its
+            // box is p–q's grown by |n| · margin.
+            let Some(chord) = &end.chord else {
                 return true;
+            };
+            let n = chord.normal;
+            if (n.dot(centre) - chord.offset).abs() > reach(n) + self.margin {
+                continue;
             }
-        }
-        // The chord is the segment p–q of the end line, `margin` thick on either side: on its
-        // normal it spans offset ± margin, along the line p to q, and its box is p–q's grown
-        // by |n|·margin.
-        let n = end.clip.normal;
-        let along = n.dot(s.dir);
-        if along.abs() < 1e-9 {
-            // A line (nearly) along the segment bounds it everywhere.
+            let (t, tc) = (chord.tangent, chord.tangent.dot(centre));
+            if chord.t_max < tc - reach(t) || chord.t_min > tc + reach(t) {
+                continue;
+            }
+            if chord.box_hi.cmplt(lo).any() || chord.box_lo.cmpgt(hi).any() {
+                continue;
+            }
             return true;
         }
-        let reach = |axis: DVec2| axis.x.abs() * half.x + axis.y.abs() * half.y;
-        if (n.dot(centre) - end.clip.offset).abs() > reach(n) + margin {
-            continue;
-        }
-        let on_line = |x: f64| {
-            let p = s.a + s.left * x;
-            p + s.dir * ((end.clip.offset - n.dot(p)) / along)
-        };
-        let (p, q) = (on_line(shape.x_min - margin), on_line(shape.x_max + margin));
-        let t = n.perp();
-        let (tp, tq) = (t.dot(p), t.dot(q));
-        if tp.max(tq) < t.dot(centre) - reach(t) || tp.min(tq) > t.dot(centre) + reach(t) {
-            continue;
-        }
-        let grow = n.abs() * margin;
-        if (p.max(q) + grow).cmplt(lo).any() || (p.min(q) - grow).cmpgt(hi).any() {
-            continue;
-        }
-        return true;
+        false
     }
-    false
 }
 
 /// The chord of the end line `normal · p = offset` across s's lateral strip grown by `margin`,
@@ -167,6 +214,20 @@ fn chord(
     shape: &ProfileShape,
     margin: f64,
 ) -> Option<[DVec2; 4]> {
+    let (p, q) = chord_ends(s, normal, offset, shape, margin)?;
+    let n = normal * margin;
+    Some([p - n, q - n, q + n, p + n])
+}
+
+/// The ends p (at x_min − margin) and q (at x_max + margin) of the end line's chord across s's
+/// strip; `None` when the line runs (nearly) along the segment.
+fn chord_ends(
+    s: &Segment,
+    normal: DVec2,
+    offset: f64,
+    shape: &ProfileShape,
+    margin: f64,
+) -> Option<(DVec2, DVec2)> {
     let along = normal.dot(s.dir);
     if along.abs() < 1e-9 {
         return None;
@@ -175,9 +236,7 @@ fn chord(
         let p = s.a + s.left * x;
         p + s.dir * ((offset - normal.dot(p)) / along)
     };
-    let (p, q) = (on_line(shape.x_min - margin), on_line(shape.x_max + margin));
-    let n = normal * margin;
-    Some([p - n, q - n, q + n, p + n])
+    Some((on_line(shape.x_min - margin), on_line(shape.x_max + margin)))
 }
 
 #[cfg(test)]
@@ -189,6 +248,84 @@ mod tests {
     use crate::geometry::segments::End;
     use crate::scene::GridSpec;
 
+    /// The per-cell test as it was first written, kept as the reference [`NearEnds`] is
+    /// checked against: the end spans and chords worked out again for every cell.
+    fn end_spans_meet(
+        s: &Segment,
+        shape: &ProfileShape,
+        margin: f64,
+        lo: DVec2,
+        hi: DVec2,
+    ) -> bool {
+        let along = |p: DVec2| s.dir.dot(p - s.a);
+        let mut spans = [(f64::INFINITY, f64::NEG_INFINITY); 2];
+        for (which, end) in [(0, &s.start), (1, &s.end)] {
+            let span = &mut spans[which];
+            let mut cover = |t: f64| *span = (span.0.min(t), span.1.max(t));
+            match chord(s, end.clip.normal, end.clip.offset, shape, margin) {
+                Some(quad) => quad.iter().for_each(|&p| cover(along(p))),
+                None => {
+                    cover(f64::NEG_INFINITY);
+                    cover(f64::INFINITY);
+                }
+            }
+            if end.kind == EndKind::Free(Cap::Round) {
+                let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
+                let c = along(s.endpoint(which));
+                let e = r * (s.dir.x.abs() + s.dir.y.abs());
+                cover(c - e);
+                cover(c + e);
+            }
+            *span = (span.0 - margin, span.1 + margin);
+        }
+        let centre = s.dir.dot(0.5 * (lo + hi) - s.a);
+        let half = 0.5 * (hi - lo);
+        let reach = s.dir.x.abs() * half.x + s.dir.y.abs() * half.y;
+        spans
+            .iter()
+            .any(|&(a, b)| centre + reach >= a && centre - reach <= b)
+    }
+
+    /// See [`end_spans_meet`].
+    fn touches_an_end(
+        s: &Segment,
+        shape: &ProfileShape,
+        margin: f64,
+        lo: DVec2,
+        hi: DVec2,
+    ) -> bool {
+        let centre = 0.5 * (lo + hi);
+        let half = 0.5 * (hi - lo);
+        for (which, end) in [(0, &s.start), (1, &s.end)] {
+            if end.kind == EndKind::Free(Cap::Round) {
+                let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
+                let d = (s.endpoint(which) - centre).abs();
+                if d.x <= half.x + r && d.y <= half.y + r {
+                    return true;
+                }
+            }
+            let n = end.clip.normal;
+            let Some((p, q)) = chord_ends(s, n, end.clip.offset, shape, margin) else {
+                return true;
+            };
+            let reach = |axis: DVec2| axis.x.abs() * half.x + axis.y.abs() * half.y;
+            if (n.dot(centre) - end.clip.offset).abs() > reach(n) + margin {
+                continue;
+            }
+            let t = n.perp();
+            let (tp, tq) = (t.dot(p), t.dot(q));
+            if tp.max(tq) < t.dot(centre) - reach(t) || tp.min(tq) > t.dot(centre) + reach(t) {
+                continue;
+            }
+            let grow = n.abs() * margin;
+            if (p.max(q) + grow).cmplt(lo).any() || (p.min(q) - grow).cmpgt(hi).any() {
+                continue;
+            }
+            return true;
+        }
+        false
+    }
+
     /// Per cell, whether it lists `s` (its footprint or caps come within ε) and is marked near
     /// an end of `s`.
     fn flags(grid: &GridLayout, s: &Segment, shape: &ProfileShape, eps: f64) -> Vec<bool> {
@@ -198,13 +335,12 @@ mod tests {
         for cap in &f.caps {
             grid.cells_touching_cap(cap, eps, &mut listing);
         }
-        let spans = end_spans(s, shape, MARGIN_EPSILONS * eps);
+        let ends = NearEnds::new(s, shape, MARGIN_EPSILONS * eps);
         let mut near = vec![false; grid.cell_count()];
         for c in listing {
             let (i, j) = (c % grid.nx, c / grid.nx);
             let (lo, hi) = grid.cell_bounds(i, j, MARGIN_EPSILONS * eps);
-            near[c as usize] =
-                spans.meet(s, lo, hi) && touches_an_end(s, shape, MARGIN_EPSILONS * eps, lo, hi);
+            near[c as usize] = ends.meet(lo, hi) && ends.touches(lo, hi);
         }
         near
     }
@@ -400,7 +536,7 @@ mod tests {
                 let s = &segments[k as usize];
                 let shape = &shapes[s.profile];
                 near.push(
-                    end_spans(s, shape, margin).meet(s, lo, hi)
+                    end_spans_meet(s, shape, margin, lo, hi)
                         && touches_an_end(s, shape, margin, lo, hi),
                 );
             }
