@@ -16,7 +16,9 @@ Six scenes × two camera distances (far, close) at 1024×1024:
   grooves*, plus 30 more grooves (ten copies of the three, at v offsets 0 to 9) in the part of
   the plane behind both cameras, outside both view frusta (a bare strip, v from 10 to 11,
   keeps them off the bottom rows of the far camera). What it measures is what features that
-  are not seen cost the frame (a larger grid and data texture). The baselines bake their maps
+  are not seen cost the frame (a larger grid and data texture): groovers is timed on it twice,
+  with the copies and without them ("groovers, seen grooves only": the same image), the two
+  interleaved with the other methods like any pair. The baselines bake their maps
   and meshes over the whole plane here, so their resolution on the part seen is 1/12 of the
   other scenes'.
 
@@ -138,6 +140,12 @@ def _long_sparse_grooves(copies: int) -> dict[str, Any]:
     return d
 
 
+#: The scene whose groovers frame is also timed without the off-screen copies.
+OFF_SCREEN = "sparse grooves + 10× off-screen"
+#: That second groovers row's method name.
+SEEN_ONLY = "groovers, seen grooves only"
+
+
 def scenes() -> dict[str, tuple[dict[str, Any], float]]:
     """The bench surfaces, as scene dicts with the v shift of both cameras (the cameras are
     set per distance)."""
@@ -147,7 +155,7 @@ def scenes() -> dict[str, tuple[dict[str, Any], float]]:
         "1000 scratches": (_scratches(), 0.0),
         "dovetail (undercut)": (json.loads((EXAMPLES / "dovetail-grazing.json").read_text()), 0.0),
         "bare base": (_long_sparse_grooves(0), 0.0),
-        "sparse grooves + 10× off-screen": (_long_sparse_grooves(10), SHIFT_V),
+        OFF_SCREEN: (_long_sparse_grooves(10), SHIFT_V),
     }
 
 
@@ -264,6 +272,19 @@ def _methods(quick: bool) -> list[Method]:
             + [mesh(n) for n in mesh_sizes] + [exact(), plane()])
 
 
+def _seen_only(groovers: Method) -> Method:
+    """groovers on the off-screen scene's surface with the copies left out (its three grooves
+    at v ≥ SHIFT_V only): the same image, so that, its frames interleaved with the full
+    surface's, the ratio between the two rows is what the unseen features cost."""
+    def prep(s: Scene) -> Any:
+        d = s.to_dict()
+        d["surface"]["paths"] = [p for p in d["surface"]["paths"]
+                                 if all(y >= SHIFT_V for _, y in p["points"])]
+        return groovers.prepare(Scene.from_dict(d))
+
+    return Method(SEEN_ONLY, prep, groovers.time, groovers.render, groovers.bytes)
+
+
 def _load_groundtruth() -> Any:
     path = ROOT / "tests" / "groundtruth.py"
     if not path.exists():
@@ -320,17 +341,18 @@ def run(*, quick: bool = False, frames: int = 20, warmup: int = 2, size: int = 1
                 small = json.loads(json.dumps(d))
                 truth = groundtruth.trace(small, error_size, error_size)
                 mask = groundtruth.discontinuity_mask(truth, radius=1)
-            prepared_all = [m.prepare(scene) for m in methods]
-            for m, prepared in zip(methods, prepared_all):
+            scene_methods = methods + ([_seen_only(methods[0])] if scene_name == OFF_SCREEN else [])
+            prepared_all = [m.prepare(scene) for m in scene_methods]
+            for m, prepared in zip(scene_methods, prepared_all):
                 m.time(prepared, view, size, size, warmup)
             # The methods' frames interleaved, one frame of each in turn, so that a change of
             # the machine's load during the run falls on all of them alike and the ratios
             # hold.
-            frame_times: list[list[float]] = [[] for _ in methods]
+            frame_times: list[list[float]] = [[] for _ in scene_methods]
             for _ in range(frames):
-                for times, m, prepared in zip(frame_times, methods, prepared_all):
+                for times, m, prepared in zip(frame_times, scene_methods, prepared_all):
                     times.extend(m.time(prepared, view, size, size, 1))
-            for m, prepared, times in zip(methods, prepared_all, frame_times):
+            for m, prepared, times in zip(scene_methods, prepared_all, frame_times):
                 agreement = feature = mean_error = psnr = None
                 if truth is not None and mask is not None:
                     frame = m.render(prepared, view, error_size, error_size)

@@ -46,6 +46,14 @@ def test_quick_bench_runs_every_method(tmp_path: Path) -> None:
         if r.method != "textured plane":
             assert r.position_agreement is not None and 0 <= r.position_agreement <= 1
         assert r.ratios["frame_ms"] > 0
+    # The off-screen scene's groovers frame is timed without the copies too: the same image.
+    seen_only = {r.distance: r for r in results if r.method == bench.SEEN_ONLY}
+    assert set(seen_only) == {"far", "close"}
+    for r in results:
+        if r.scene == bench.OFF_SCREEN and r.method == "groovers":
+            assert seen_only[r.distance].scene == bench.OFF_SCREEN
+            assert seen_only[r.distance].color_psnr_db == r.color_psnr_db
+            assert seen_only[r.distance].bytes <= r.bytes
     groovers_rows = [r for r in results if r.method == "groovers"]
     assert all(r.ratios["frame_ms"] == 1 for r in groovers_rows)
     # groovers is what the tracer defines, so it agrees best on position.
