@@ -179,9 +179,9 @@ def test_the_manifest_says_how_to_draw_and_what_to_show(crossing: pathlib.Path) 
 
 
 @pytest.mark.parametrize(("name", "expected"), [
-    ("crossing-grooves", {"ROUND_ENDS": False, "PERTURBED": False, "AOVS": True}),
-    ("round_caps", {"ROUND_ENDS": True, "PERTURBED": False, "AOVS": True}),
-    ("taper_round_caps", {"ROUND_ENDS": True, "PERTURBED": True, "AOVS": True}),
+    ("crossing-grooves", {"ROUND_ENDS": False, "PERTURBED": False, "AOVS": True, "ANY_LIGHTS": True}),
+    ("round_caps", {"ROUND_ENDS": True, "PERTURBED": False, "AOVS": True, "ANY_LIGHTS": True}),
+    ("taper_round_caps", {"ROUND_ENDS": True, "PERTURBED": True, "AOVS": True, "ANY_LIGHTS": True}),
 ])
 def test_the_manifest_names_the_constants_the_bake_needs(
         name: str, expected: dict[str, bool], tmp_path: pathlib.Path) -> None:

@@ -2,7 +2,8 @@
 the general pipeline bit for bit.
 
 A surface none of whose features has a round cap, or is perturbed, is traced by pipelines
-compiled without that code, and a colour-only frame by pipelines without the AOV writes (WGSL
+compiled without that code, a colour-only frame by pipelines without the AOV writes, and a frame
+lit by one directional light alone by pipelines that shade with that light only (WGSL
 `override` constants). Every AOV of every frame must be the
 general pipeline's (``GROOVERS_SPECIALIZE=off``), exactly: what is dropped is code whose
 condition is false for every segment. The scenes cover each specialisation (neither part,
@@ -104,6 +105,38 @@ def test_specialised_pipelines_render_the_general_image(
     assert np.array_equal(colour_only.color, general.color)
 
 
+#: Scenes lit again by one directional light alone (the test scenes have a point light too),
+#: whose frames are shaded by the pipelines for one directional light (`ANY_LIGHTS` false).
+ONE_SUN = ["oblique_crossing", "small_brick_wall", "closed_loop_step", "taper_round_caps",
+           "fluted-column"]
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize(("name", "passes"), [
+    (name, passes) for name in ONE_SUN for passes in ("one", "two")
+    if passes == "one" or name not in MESHES])
+def test_one_directional_light_renders_the_general_image(
+        name: str, passes: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    make, _ = SCENES[name]
+    monkeypatch.setenv("GROOVERS_PASSES", passes)
+
+    def one_sun() -> dict[str, Any]:
+        scene = make()
+        scene["lights"] = [{"type": "directional", "to_light": [0.3, -0.5, 0.8],
+                            "color": [1, 0.9, 0.8], "intensity": 0.9}]
+        return scene
+
+    general = _render(one_sun(), False, monkeypatch)
+    specialised = _render(one_sun(), True, monkeypatch)
+    _assert_same(general, specialised)
+    colour_only = _render(one_sun(), True, monkeypatch, aovs=("color",))
+    assert np.array_equal(colour_only.color, general.color)
+    if name not in MESHES:  # ("auto" is written for the plane)
+        auto = _render(one_sun(), True, monkeypatch, aovs=("color",), antialias="auto")
+        assert np.array_equal(auto.color, _render(one_sun(), False, monkeypatch, aovs=("color",),
+                                                  antialias="auto").color)
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize(
     "name", ["crossing-grooves", "butt_ends", "small_brick_wall", "closed_loop_step"])
@@ -130,4 +163,4 @@ def test_the_specialisation_is_what_the_features_need(name: str, tmp_path: pathl
     groovers.export(scene, tmp_path / "export")
     manifest = json.loads((tmp_path / "export" / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["shader"]["constants"] == {
-        "ROUND_ENDS": round_ends, "PERTURBED": perturbed, "AOVS": True}
+        "ROUND_ENDS": round_ends, "PERTURBED": perturbed, "AOVS": True, "ANY_LIGHTS": True}

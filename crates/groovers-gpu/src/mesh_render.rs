@@ -218,9 +218,12 @@ impl GpuContext {
         readback: bool,
     ) -> Result<Vec<FrameImages>, GpuError> {
         let pipelines = self.resource(|_| Ok(Specialized::<MeshPipeline>::default()))?;
-        let p = pipelines.get(surface.specialization.for_frame(request.aovs), |s| {
-            MeshPipeline::new(self.device(), s)
-        })?;
+        let p = pipelines.get(
+            surface
+                .specialization
+                .for_frame(request.aovs, &request.view.lights),
+            |s| MeshPipeline::new(self.device(), s),
+        )?;
         let shared = self.resource(|_| Ok(SharedMeshTargets::default()))?;
         let uniform = FrameUniform::enclosing(
             request.view,

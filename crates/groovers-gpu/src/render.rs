@@ -533,9 +533,12 @@ impl GpuContext {
             return self.render_mesh_frames(surface, mesh, request, count, readback);
         }
         let pipelines = self.resource(|_| Ok(Specialized::<SurfacePipeline>::default()))?;
-        let p = pipelines.get(surface.specialization.for_frame(request.aovs), |s| {
-            SurfacePipeline::new(self.device(), s)
-        })?;
+        let p = pipelines.get(
+            surface
+                .specialization
+                .for_frame(request.aovs, &request.view.lights),
+            |s| SurfacePipeline::new(self.device(), s),
+        )?;
         let queues = self.resource(|_| Ok(SharedQueue::default()))?;
         let accumulators = self.resource(|_| Ok(SharedAccumulator::default()))?;
         let line_queues = self.resource(|_| Ok(SharedLineQueue::default()))?;

@@ -3,7 +3,7 @@
 //! Each module is a prelude of the constants the shaders share with Rust (written from the Rust
 //! values by [`wgsl::limits`], so the two cannot drift) followed by the stage files it needs, in
 //! order. Every module holding `common.wgsl` declares the specialisation's pipeline-overridable
-//! constants (`ROUND_ENDS`, `PERTURBED`, `AOVS`; [`crate::specialization`]), which its
+//! constants (`ROUND_ENDS`, `PERTURBED`, `AOVS`, `ANY_LIGHTS`; [`crate::specialization`]), which its
 //! pipelines set:
 //!
 //! | file | what it holds |

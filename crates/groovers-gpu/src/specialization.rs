@@ -2,11 +2,12 @@
 //! use.
 //!
 //! The surface shaders declare pipeline-overridable constants (`override ROUND_ENDS`,
-//! `override PERTURBED`, `override AOVS` in `shaders/surface/common.wgsl`) that guard the round
-//! caps' code (paper §4.4), the perturbations' (§4.5) and the AOV writes. A surface none of whose
-//! segments has a round end, or is perturbed, gets pipelines made with that constant false, and
-//! a frame that reads back colour only gets pipelines without the AOV writes; the shader
-//! compiler drops the code they guard. What it buys: on a CPU rasteriser (lavapipe) every
+//! `override PERTURBED`, `override AOVS`, `override ANY_LIGHTS` in `shaders/surface/common.wgsl`)
+//! that guard the round caps' code (paper §4.4), the perturbations' (§4.5), the AOV writes and
+//! the loop over lights of either kind. A surface none of whose segments has a round end, or is
+//! perturbed, gets pipelines made with that constant false; a frame that reads back colour only
+//! gets pipelines without the AOV writes, and a frame lit by one directional light alone
+//! pipelines that shade with that light only; the shader compiler drops the code they guard. What it buys: on a CPU rasteriser (lavapipe) every
 //! invocation runs an inlined branch's instructions with its lanes masked off whether any lane
 //! takes it or not, so code that no segment needs costs a frame as much as code that every
 //! segment needs (docs/performance.md, "Specialised pipelines"). The images are the same bit for
@@ -16,7 +17,7 @@
 use crate::frame::Aovs;
 use groovers_core::BakedSurface;
 use groovers_core::geometry::segments::EndKind;
-use groovers_core::scene::Cap;
+use groovers_core::scene::{Cap, Light};
 use std::sync::OnceLock;
 
 /// Which of the tracer's optional parts the pipelines of a surface, and of a frame, keep.
@@ -28,6 +29,9 @@ pub struct Specialization {
     pub perturbed: bool,
     /// The frame reads back some AOV besides colour: the AOV writes.
     pub aovs: bool,
+    /// The frame has lights other than exactly one directional light: the loop over the
+    /// frame's lights, of either kind.
+    pub any_lights: bool,
 }
 
 impl Specialization {
@@ -36,10 +40,11 @@ impl Specialization {
         round_ends: true,
         perturbed: true,
         aovs: true,
+        any_lights: true,
     };
 
     /// How many specialisations there are (the length of [`Specialized`]'s table).
-    pub const COUNT: usize = 8;
+    pub const COUNT: usize = 16;
 
     /// The parts `baked` needs; [`Self::GENERAL`] where `GROOVERS_SPECIALIZE=off` is set in the
     /// environment (for the tests and benches, which compare the two).
@@ -50,7 +55,7 @@ impl Specialization {
         Self::needed_by(baked)
     }
 
-    /// The parts some segment of `baked` needs, the AOV writes kept.
+    /// The parts some segment of `baked` needs, the AOV writes and the general lights kept.
     pub fn needed_by(baked: &BakedSurface) -> Self {
         let round = |kind: &EndKind| matches!(kind, EndKind::Free(Cap::Round));
         Self {
@@ -60,27 +65,33 @@ impl Specialization {
                 .any(|s| round(&s.start.kind) || round(&s.end.kind)),
             perturbed: baked.segments.iter().any(|s| s.scale.is_some()),
             aovs: true,
+            any_lights: true,
         }
     }
 
-    /// These parts for a frame that reads back `aovs`: without the AOV writes where it asks for
-    /// colour only (kept where `GROOVERS_SPECIALIZE=off` is set, as [`Self::of`]).
-    pub fn for_frame(self, aovs: Aovs) -> Self {
+    /// These parts for a frame that reads back `aovs` and is lit by `lights`: without the AOV
+    /// writes where it asks for colour only, and with one directional light's shading only
+    /// where that is its one light (both kept where `GROOVERS_SPECIALIZE=off` is set, as
+    /// [`Self::of`]).
+    pub fn for_frame(self, aovs: Aovs, lights: &[Light]) -> Self {
         let wanted = aovs.position || aovs.normal || aovs.depth || aovs.material;
+        let one_sun = matches!(lights, [Light::Directional { .. }]);
         let off = std::env::var("GROOVERS_SPECIALIZE").as_deref() == Ok("off");
         Self {
             aovs: self.aovs && (wanted || off),
+            any_lights: self.any_lights && (!one_sun || off),
             ..self
         }
     }
 
     /// The values of the shaders' overridable constants, for a pipeline's compilation options.
-    pub fn constants(self) -> [(&'static str, f64); 3] {
+    pub fn constants(self) -> [(&'static str, f64); 4] {
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
         [
             ("ROUND_ENDS", flag(self.round_ends)),
             ("PERTURBED", flag(self.perturbed)),
             ("AOVS", flag(self.aovs)),
+            ("ANY_LIGHTS", flag(self.any_lights)),
         ]
     }
 
@@ -89,6 +100,7 @@ impl Specialization {
         usize::from(self.round_ends)
             | usize::from(self.perturbed) << 1
             | usize::from(self.aovs) << 2
+            | usize::from(self.any_lights) << 3
     }
 }
 
@@ -137,16 +149,49 @@ mod tests {
         for round_ends in [false, true] {
             for perturbed in [false, true] {
                 for aovs in [false, true] {
-                    let i = Specialization {
-                        round_ends,
-                        perturbed,
-                        aovs,
+                    for any_lights in [false, true] {
+                        let i = Specialization {
+                            round_ends,
+                            perturbed,
+                            aovs,
+                            any_lights,
+                        }
+                        .index();
+                        assert!(!seen[i], "slot {i} taken twice");
+                        seen[i] = true;
                     }
-                    .index();
-                    assert!(!seen[i], "slot {i} taken twice");
-                    seen[i] = true;
                 }
             }
+        }
+    }
+
+    #[test]
+    fn a_frame_lit_by_one_directional_light_alone_drops_the_general_lights() {
+        use glam::DVec3;
+        let sun = Light::Directional {
+            to_light: DVec3::Z,
+            color: DVec3::ONE,
+            intensity: 1.0,
+        };
+        let lamp = Light::Point {
+            position: DVec3::Z,
+            color: DVec3::ONE,
+            intensity: 1.0,
+        };
+        let colour = Aovs {
+            color: true,
+            ..Default::default()
+        };
+        // (GROOVERS_SPECIALIZE=off is not set by the tests, which run in parallel.)
+        let lit = |lights: &[Light]| Specialization::GENERAL.for_frame(colour, lights).any_lights;
+        assert!(!lit(std::slice::from_ref(&sun)));
+        for lights in [
+            vec![],
+            vec![lamp.clone()],
+            vec![sun.clone(), sun.clone()],
+            vec![sun, lamp],
+        ] {
+            assert!(lit(&lights), "{lights:?}");
         }
     }
 

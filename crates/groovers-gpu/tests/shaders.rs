@@ -41,6 +41,7 @@ fn every_specialization_compiles() {
             round_ends: i & 1 != 0,
             perturbed: i & 2 != 0,
             aovs: i & 4 != 0,
+            any_lights: i & 8 != 0,
         })
         .collect();
     assert_eq!(variants.len(), Specialization::COUNT);

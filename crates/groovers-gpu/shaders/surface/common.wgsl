@@ -41,6 +41,26 @@ override ROUND_ENDS: bool = true;
 override PERTURBED: bool = true;
 // False for frames that read back no AOV but colour: the AOV writes are compiled out.
 override AOVS: bool = true;
+// False for frames lit by exactly one light, a directional one (a sun): the light loop runs
+// once over frame.lights[0], with no test of the light's kind, instead of over the frame's
+// count of lights of either kind.
+override ANY_LIGHTS: bool = true;
+
+// How many of frame.lights a frame shades with.
+fn frame_light_count() -> u32 {
+    if (!ANY_LIGHTS) {
+        return 1u;
+    }
+    return min(frame.flags.x, MAX_LIGHTS);
+}
+
+// Light i (below frame_light_count()) as seen from x: light_sample's result.
+fn frame_light(i: u32, x: vec3<f32>) -> LightSample {
+    if (!ANY_LIGHTS) {
+        return LightSample(frame.lights[0].vector.xyz, 1.0, INF);
+    }
+    return light_sample(i, x);
+}
 
 // Whether an end of kind `kind` (a clip texel's w) is a round cap.
 fn is_round(kind: f32) -> bool {

@@ -51,9 +51,9 @@ fn open_base_color(h: Header, r: Ray, x: vec3<f32>) -> vec3<f32> {
     let n = vec3<f32>(0.0, 0.0, 1.0);
     let m = load_material(h, h.base_material);
     var color = frame.ambient.xyz * m.diffuse;
-    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    let n_lights = frame_light_count();
     for (var i = 0u; i < n_lights; i++) {
-        let ls = light_sample(i, x);
+        let ls = frame_light(i, x);
         if (dot(n, ls.l) > 0.0) {
             color += light_term(m, n, -r.d, ls, frame.lights[i].radiance.xyz);
         }

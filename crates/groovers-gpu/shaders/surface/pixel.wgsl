@@ -171,12 +171,12 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
     var ray = r;
     var t_start = 0.0;
     var t_stop = t_end;
-    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    let n_lights = frame_light_count();
     for (var ray_index = 0u; ray_index <= n_lights; ray_index++) {
         var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
         var traced = true;
         if (ray_index > 0u) {
-            ls = light_sample(ray_index - 1u, world_point(local, x));
+            ls = frame_light(ray_index - 1u, world_point(local, x));
             // The light's direction and distance in texture space.
             var l = ls.l;
             var dist = ls.dist;

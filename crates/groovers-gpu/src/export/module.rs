@@ -40,10 +40,12 @@ const HEADER: &str = "\
 // fs_full into an rgba8unorm target (not *-srgb: the shader encodes), no blending, no depth,
 // the target cleared to frame.background first (pixels off the plane keep it).
 //
-// Specialise (optional): the pipeline-overridable constants ROUND_ENDS, PERTURBED and AOVS are
-// true by default, which is right for any bake; set them to manifest.json's shader.constants
-// (false where no feature has a round cap, or none is perturbed) and the compiler drops that
-// code. AOVS false drops the AOV writes, for an engine that never reads the AOV buffers.
+// Specialise (optional): the pipeline-overridable constants ROUND_ENDS, PERTURBED, AOVS and
+// ANY_LIGHTS are true by default, which is right for any bake; set them to manifest.json's
+// shader.constants (false where no feature has a round cap, or none is perturbed) and the
+// compiler drops that code. AOVS false drops the AOV writes, for an engine that never reads the
+// AOV buffers; ANY_LIGHTS false shades with frame.lights[0] alone, taken as directional, for
+// an engine that lights the surface with one directional light (a sun) and nothing else.
 
 ";
 
