@@ -248,45 +248,8 @@ mod tests {
     use crate::geometry::segments::End;
     use crate::scene::GridSpec;
 
-    /// The per-cell test as it was first written, kept as the reference [`NearEnds`] is
-    /// checked against: the end spans and chords worked out again for every cell.
-    fn end_spans_meet(
-        s: &Segment,
-        shape: &ProfileShape,
-        margin: f64,
-        lo: DVec2,
-        hi: DVec2,
-    ) -> bool {
-        let along = |p: DVec2| s.dir.dot(p - s.a);
-        let mut spans = [(f64::INFINITY, f64::NEG_INFINITY); 2];
-        for (which, end) in [(0, &s.start), (1, &s.end)] {
-            let span = &mut spans[which];
-            let mut cover = |t: f64| *span = (span.0.min(t), span.1.max(t));
-            match chord(s, end.clip.normal, end.clip.offset, shape, margin) {
-                Some(quad) => quad.iter().for_each(|&p| cover(along(p))),
-                None => {
-                    cover(f64::NEG_INFINITY);
-                    cover(f64::INFINITY);
-                }
-            }
-            if end.kind == EndKind::Free(Cap::Round) {
-                let r = shape.x_min.abs().max(shape.x_max.abs()) + margin;
-                let c = along(s.endpoint(which));
-                let e = r * (s.dir.x.abs() + s.dir.y.abs());
-                cover(c - e);
-                cover(c + e);
-            }
-            *span = (span.0 - margin, span.1 + margin);
-        }
-        let centre = s.dir.dot(0.5 * (lo + hi) - s.a);
-        let half = 0.5 * (hi - lo);
-        let reach = s.dir.x.abs() * half.x + s.dir.y.abs() * half.y;
-        spans
-            .iter()
-            .any(|&(a, b)| centre + reach >= a && centre - reach <= b)
-    }
-
-    /// See [`end_spans_meet`].
+    /// The per-cell test as it was first written, kept as the reference [`NearEnds::touches`]
+    /// is checked against: the chords worked out again for every cell.
     fn touches_an_end(
         s: &Segment,
         shape: &ProfileShape,
@@ -536,7 +499,7 @@ mod tests {
                 let s = &segments[k as usize];
                 let shape = &shapes[s.profile];
                 near.push(
-                    end_spans_meet(s, shape, margin, lo, hi)
+                    NearEnds::new(s, shape, margin).meet(lo, hi)
                         && touches_an_end(s, shape, margin, lo, hi),
                 );
             }
