@@ -62,8 +62,10 @@ fn earlier(best: Event, e: Event, tol: f32) -> Event {
     return best;
 }
 
-// The earliest event of the cell's segments and the base plane strictly after t_after.
-fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32) -> Event {
+// The earliest event of the cell's segments and the base plane strictly after t_after. The march
+// stops at t_until (the cell's far side): a round cap the ray cannot reach before it is left out
+// (segment_event), which changes nothing the march does.
+fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32, t_until: f32) -> Event {
     var best = no_event();
     if (r.d.z != 0.0) {
         let tz = -r.o.z / r.d.z;
@@ -73,7 +75,8 @@ fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32) -> Even
     }
     for (var j = 0u; j < count; j++) {
         let entry = list_entry(list_at, j);
-        best = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after, best);
+        best = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after,
+                             t_until, best);
     }
     return best;
 }
@@ -161,8 +164,24 @@ fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
     return Hit(true, t, facing(n, r.d), material);
 }
 
-// March one cell's interval [ta, tb] event by event; the first solid interval is the hit.
-fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> Hit {
+// The first solid interval a cell march found: where it starts, the event that opened it (the
+// surface there) and the state just past it; `found` false if the cell holds none.
+struct CellHit {
+    found: bool,
+    t: f32,
+    e: Event,
+    inside: Solidity,
+};
+
+fn no_cell_hit() -> CellHit {
+    return CellHit(false, INF, no_event(), Solidity(false, NO_MATERIAL));
+}
+
+// March one cell's interval [ta, tb] event by event; the first solid interval is the hit. The
+// surface it names is worked out by the caller, once per ray (surface_hit): inside the loops it
+// would cost every step on a CPU rasteriser, which runs a branch's code whether a lane takes it
+// or not.
+fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> CellHit {
     let tol = h.epsilon;
     var t_cur = ta;
     var e_cur = no_event();
@@ -170,8 +189,9 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
     // (rounding may put it on either side). One call site, so it is inlined once.
     var after = ta - tol;
     var started = false;
+    var found = no_cell_hit();
     for (var step = 0u; step < MAX_MARCH_STEPS; step++) {
-        let e = next_event(h, list_at, count, r, after);
+        let e = next_event(h, list_at, count, r, after, tb);
         if (!started) {
             started = true;
             if (e.t <= ta + tol) {
@@ -184,7 +204,8 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
         let t_next = min(e.t, tb);
         let inside = solid_at(h, list_at, count, ray_at(r, 0.5 * (t_cur + t_next)));
         if (inside.solid) {
-            return surface_hit(h, r, e_cur, t_cur, inside);
+            found = CellHit(true, t_cur, e_cur, inside);
+            break;
         }
         if (e.t >= tb) {
             break;
@@ -193,5 +214,5 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
         e_cur = e;
         after = e.t;
     }
-    return no_hit();
+    return found;
 }

@@ -111,7 +111,8 @@ fn classify(s: Segment, x: vec3<f32>, ends: bool) -> u32 {
 // its ends near the cell: a plain list entry) the segment is an infinite prism there: its events
 // are the profile edges' and the wedge walls', and every point of them in the cell lies
 // between the end lines (crates/groovers-core/src/bake/end_cells.rs).
-fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32, best_in: Event) -> Event {
+fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32, t_until: f32,
+                 best_in: Event) -> Event {
     var best = best_in;
     let p = load_profile(s.profile);
     let tol = h.epsilon;
@@ -159,6 +160,30 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     if (!ends) {
         return best;
     }
+    // The round caps the ray can meet before the march stops looking (t_until, the cell's far
+    // side). A cap's events lie past its end line (past_cap, with ε of slack), and the ray's
+    // points from t_after to 2ε past t_until lie on a line segment, within 2ε of the one from p0
+    // to p1: if both of these are more than 4ε inside the line (2ε for that run, ε of slack, ε
+    // for rounding), the cap has no event there. An event past that, or none, is the same to the
+    // march (it stops at the cell's side either way), but for ties within ε: only a chain of
+    // coincident surfaces of several segments, each within ε of the next, reaching from the
+    // cell's side over 2ε further, could be told apart, and such chains are one surface
+    // (docs/semantics.md "Ties between coincident surfaces"). The loop below runs over these
+    // caps only: on a CPU rasteriser a loop costs its body once per turn however many lanes
+    // take it, so turns over both ends with the unneeded one skipped inside paid for both.
+    let reach = 4.0 * tol;
+    let p0 = ray_at(r, t_after).xy;
+    let p1 = ray_at(r, t_until).xy;
+    var caps = 0u;
+    for (var side = 0u; side < 2u; side++) {
+        let line = select(s.end, s.start, side == 0u);
+        let scale = select(s.scale.yw, s.scale.xz, side == 0u);
+        // A perturbed end revolves the profile scaled at it; at a factor 0 there is no cap.
+        if (is_round(line.w) && min(dot(line.xy, p0), dot(line.xy, p1)) - line.z <= reach
+            && all(scale > vec2<f32>(0.0))) {
+            caps |= 1u << side;
+        }
+    }
     // The end lines, where they bound the strip. Not a round end's line: there the straight
     // part and the revolved cap meet without a step, so nothing changes on crossing it.
     for (var side = 0u; side < 2u; side++) {
@@ -182,13 +207,14 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     }
 
     // Round caps: the profile revolved about the endpoint (docs/semantics.md "Free end"). One call
-    // site, so that the shader compiler inlines the cap code once.
-    // A perturbed end revolves the profile scaled at it; at a factor 0 there is no cap.
-    for (var which = 0u; which < 2u; which++) {
+    // site, so that the shader compiler inlines the cap code once. ROUND_ENDS in the condition
+    // too: without it the compiler kept the loop (a turn of the cap code on every entry) in
+    // pipelines with no round end, though `caps` is then always 0.
+    while (ROUND_ENDS && caps != 0u) {
+        let which = countTrailingZeros(caps);
+        caps &= caps - 1u;
         let scale = select(s.scale.yw, s.scale.xz, which == 0u);
-        if (is_round(select(s.end.w, s.start.w, which == 0u)) && all(scale > vec2<f32>(0.0))) {
-            best = cap_events(h, s, k, p, which, scale, r, t_after, best);
-        }
+        best = cap_events(h, s, k, p, which, scale, r, t_after, best);
     }
     return best;
 }

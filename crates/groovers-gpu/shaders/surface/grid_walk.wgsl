@@ -72,6 +72,7 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32, seam_u: bool) -> Hit {
                                vec2<i32>(i32(h.nx) - 1, i32(h.ny) - 1)));
     let step_dir = vec2<i32>(select(-1, 1, r.d.x >= 0.0), select(-1, 1, r.d.y >= 0.0));
     var t_in = t_gin;
+    var cell_hit = no_cell_hit();
     for (var n = 0u; n < MAX_CELL_STEPS; n++) {
         // Where the ray leaves this cell.
         var t_out = t_gout;
@@ -106,9 +107,9 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32, seam_u: bool) -> Hit {
             tb = t_in;
         }
         if (ta <= tb) {
-            let hit = march_cell(h, g.x, count, r, ta, tb);
-            if (hit.found) {
-                return hit;
+            cell_hit = march_cell(h, g.x, count, r, ta, tb);
+            if (cell_hit.found) {
+                break;
             }
         }
         if (t_out >= t_gout) {
@@ -132,6 +133,10 @@ fn trace(h: Header, r: Ray, t_start: f32, t_end: f32, seam_u: bool) -> Hit {
             break;
         }
         t_in = t_out;
+    }
+    // The surface the march found, named once here, outside the loops (march_cell).
+    if (cell_hit.found) {
+        return surface_hit(h, r, cell_hit.e, cell_hit.t, cell_hit.inside);
     }
     if (t_gout < t_end) {
         return outside_hit(h, r, t_gout, t_end);

@@ -171,11 +171,37 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
     var ray = r;
     var t_start = 0.0;
     var t_stop = t_end;
+    var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
     let n_lights = frame_light_count();
-    for (var ray_index = 0u; ray_index <= n_lights; ray_index++) {
-        var ls = LightSample(vec3<f32>(0.0, 0.0, 1.0), 1.0, INF);
-        var traced = true;
-        if (ray_index > 0u) {
+    var ray_index = 0u;
+    // One turn a traced ray: after each, the lights up to the next one whose shadow ray must be
+    // traced are shaded at once, and the loop ends when none is left. So a pixel none of whose
+    // shadow rays needs tracing (bare base lit from above the slab) runs the tracer once:
+    // on a CPU rasteriser a loop's turn costs its code whichever lanes take it.
+    for (var turn = 0u; turn <= n_lights; turn++) {
+        let hit = trace_wrapping(h, ray, t_start, t_stop, local.wrap);
+        if (ray_index == 0u) {
+            if (!hit.found) {
+                return miss;
+            }
+            surface = hit;
+            x = ray_at(r, hit.t);
+            // In the wrapping band the hit may lie a period off (beyond the seam): its texture
+            // point is brought back; the world point stays where the ray went.
+            x_tex = x;
+            if (in_wrap_band(r.o, local.wrap)) {
+                x_tex = wrapped(x, local.wrap);
+            }
+            n_world = world_normal(local, hit.normal);
+            m = load_material(h, hit.material);
+            color = frame.ambient.xyz * m.diffuse;
+        } else if (!hit.found) {
+            color += light_term(m, n_world, -view, ls, frame.lights[ray_index - 1u].radiance.xyz);
+        }
+        // The next light whose shadow ray is traced; those before it that face the surface
+        // and whose ray has nothing to cross are lit here.
+        var trace_next = false;
+        for (ray_index++; ray_index <= n_lights; ray_index++) {
             ls = frame_light(ray_index - 1u, world_point(local, x));
             // The light's direction and distance in texture space.
             var l = ls.l;
@@ -202,29 +228,14 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
             // A shadow ray that starts at or above the slab's top has nothing to cross (a hit
             // on the base of a surface with nothing above it, the commonest hit of all): it is
             // not traced, which is what tracing it would find.
-            traced = frame.flags.y != 0u && t_stop > t_start;
-        }
-        var hit = no_hit();
-        if (traced) {
-            hit = trace_wrapping(h, ray, t_start, t_stop, local.wrap);
-        }
-        if (ray_index == 0u) {
-            if (!hit.found) {
-                return miss;
+            if (frame.flags.y != 0u && t_stop > t_start) {
+                trace_next = true;
+                break;
             }
-            surface = hit;
-            x = ray_at(r, hit.t);
-            // In the wrapping band the hit may lie a period off (beyond the seam): its texture
-            // point is brought back; the world point stays where the ray went.
-            x_tex = x;
-            if (in_wrap_band(r.o, local.wrap)) {
-                x_tex = wrapped(x, local.wrap);
-            }
-            n_world = world_normal(local, hit.normal);
-            m = load_material(h, hit.material);
-            color = frame.ambient.xyz * m.diffuse;
-        } else if (!hit.found) {
             color += light_term(m, n_world, -view, ls, frame.lights[ray_index - 1u].radiance.xyz);
+        }
+        if (!trace_next) {
+            break;
         }
     }
     let hit = surface;
