@@ -188,11 +188,15 @@ struct Entry {
     ends: bool,
 };
 
-// Entry j of the cell list starting at texel `at`.
-fn list_entry(at: u32, j: u32) -> Entry {
-    let v = packed(at, j);
+// The entry a cell list stores as `v`: k, or −(k + 1) with an end near the cell.
+fn entry_of(v: f32) -> Entry {
     let ends = v < 0.0;
     return Entry(u32(abs(v)) - select(0u, 1u, ends), ends);
+}
+
+// Entry j of the cell list starting at texel `at`.
+fn list_entry(at: u32, j: u32) -> Entry {
+    return entry_of(packed(at, j));
 }
 
 // A material of the data texture (docs/baked-format.md): (diffuse, shininess), (specular, 0).

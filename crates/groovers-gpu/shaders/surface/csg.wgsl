@@ -21,7 +21,7 @@ const NO_MATERIAL: u32 = 0xffffffffu;
 fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> Solidity {
     var add_material = NO_MATERIAL;
     for (var j = 0u; j < count; j++) {
-        let entry = list_entry(list_at, j);
+        let entry = march_entry(list_at, j);
         let s = load_segment(h, entry.seg);
         let c = classify(s, x, entry.ends);
         if (c == CLASS_SUB) {
@@ -32,6 +32,54 @@ fn solid_at(h: Header, list_at: u32, count: u32, x: vec3<f32>) -> Solidity {
         }
     }
     return Solidity(add_material != NO_MATERIAL || x.z < 0.0, add_material);
+}
+
+// The entries of the cell being marched that its ray can meet (march_cell), in list order and
+// as the list stores them (docs/baked-format.md: −(k + 1) for an entry with an end near the cell).
+const MAX_KEPT: u32 = 16u;
+var<private> kept: array<f32, MAX_KEPT>;
+// The `list_at` of a march over the kept entries; any other value is a cell list's start (the
+// cell's entries the ray can meet did not fit in `kept`, and the march reads them all).
+const KEPT: u32 = 0xffffffffu;
+
+// Entry j of the march's entries: of `kept`, or of the cell list at `list_at`.
+fn march_entry(list_at: u32, j: u32) -> Entry {
+    var v = kept[min(j, MAX_KEPT - 1u)];
+    if (list_at != KEPT) {
+        v = packed(list_at, j);
+    }
+    return entry_of(v);
+}
+
+// Keeps the entries of the cell list (list_at, count) whose segment the ray's part [t0, t1] comes
+// near: every event of a segment, and every point it classifies other than NONE, lies within
+// its profile's reach max(x_max, −x_min) of its axis laterally (its caps too: a revolved point's
+// lateral offset is at most its radius; a perturbed profile's factors are at most 1), so a
+// segment whose lateral offset along the ray's part stays farther than that has nothing there.
+// Returns the entries to march: (count, KEPT) over `kept`, or (count, list_at) over the list.
+fn keep_entries(h: Header, list_at: u32, count: u32, r: Ray, t0: f32, t1: f32) -> vec2<u32> {
+    let margin = 4.0 * h.epsilon;
+    let p0 = ray_at(r, t0).xy;
+    let p1 = ray_at(r, t1).xy;
+    var n = 0u;
+    for (var j = 0u; j < count; j++) {
+        let v = packed(list_at, j);
+        let s = load_segment(h, entry_of(v).seg);
+        let p = load_profile(s.profile);
+        let reach = max(p.x_max, -p.x_min) + margin;
+        let l0 = dot(p0 - s.a, s.left);
+        let l1 = dot(p1 - s.a, s.left);
+        if (max(l0, l1) >= -reach && min(l0, l1) <= reach) {
+            if (n < MAX_KEPT) {
+                kept[n] = v;
+            }
+            n++;
+        }
+    }
+    if (n > MAX_KEPT) {
+        return vec2<u32>(count, list_at);
+    }
+    return vec2<u32>(n, KEPT);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -74,7 +122,7 @@ fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32, t_until
         }
     }
     for (var j = 0u; j < count; j++) {
-        let entry = list_entry(list_at, j);
+        let entry = march_entry(list_at, j);
         best = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after,
                              t_until, best);
     }
@@ -190,8 +238,16 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
     var after = ta - tol;
     var started = false;
     var found = no_cell_hit();
+    // The entries the ray can meet in the cell, from the first search's start to 4ε past the
+    // cell's side (an event beyond that is the same to the march as none: segment_event): the
+    // others classify NONE all along and have no event there. On a CPU rasteriser every turn of
+    // the loops below costs the whole entry's code, whichever lanes need it; the dense scenes
+    // list many segments a cell whose band the ray's short run through the slab misses.
+    let keep = keep_entries(h, list_at, count, r, ta - tol, tb + 4.0 * tol);
+    let n_kept = keep.x;
+    let kept_at = keep.y;
     for (var step = 0u; step < MAX_MARCH_STEPS; step++) {
-        let e = next_event(h, list_at, count, r, after, tb);
+        let e = next_event(h, kept_at, n_kept, r, after, tb);
         if (!started) {
             started = true;
             if (e.t <= ta + tol) {
@@ -202,7 +258,7 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
             }
         }
         let t_next = min(e.t, tb);
-        let inside = solid_at(h, list_at, count, ray_at(r, 0.5 * (t_cur + t_next)));
+        let inside = solid_at(h, kept_at, n_kept, ray_at(r, 0.5 * (t_cur + t_next)));
         if (inside.solid) {
             found = CellHit(true, t_cur, e_cur, inside);
             break;
