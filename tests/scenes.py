@@ -8,6 +8,7 @@ Free ends are "butt" and placed where they are seen, since round caps are not re
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 MATERIALS = {
@@ -242,7 +243,25 @@ def ends_in_a_ridge(view: str) -> dict[str, Any]:
     ], [0.6, 0.45, 0.0], view)
 
 
+def crowded_cell(view: str) -> dict[str, Any]:
+    """Twenty grooves in a narrow fan, overlapping along their length, with round caps: a ray
+    through the fan comes near more of a cell's segments than the tracer keeps apart for its
+    march (its private array of 16, csg.wgsl), so it marches the whole list; at the fan's edges
+    it keeps only those it can meet, and caps' events are looked for only where it can reach
+    them."""
+    paths: list[dict[str, Any]] = []
+    for k in range(20):
+        a = 0.015 * (k - 9.5)
+        d = (math.cos(a), math.sin(a))
+        mid = (0.5, 0.5 + 0.004 * (k - 9.5))
+        paths.append({"points": [[mid[0] - 0.3 * d[0], mid[1] - 0.3 * d[1]],
+                                 [mid[0] + 0.3 * d[0], mid[1] + 0.3 * d[1]]],
+                      "profile": "v" if k % 2 else "v_shallow", "cap": "round"})
+    return _case(paths, [0.5, 0.5, 0.0], view)
+
+
 ISSUE3_CASES = {
+    "crowded_cell": crowded_cell,
     "ends_in_a_ridge": ends_in_a_ridge,
     "round_caps": round_caps,
     "butt_ends": butt_ends,
