@@ -42,6 +42,12 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, scale: vec2
               t_after: f32, best_in: Event) -> Event {
     var best = best_in;
     let tol = h.epsilon;
+    // The loops over two roots and two walls below run to `two`, 2 (every profile has at least
+    // 3 points) as a value the shader compiler cannot see: it unrolls a loop of constant count
+    // into a copy of its body a turn, and on a CPU rasteriser every copy of this code costs
+    // every ray that reaches a cap, run or not (docs/performance.md). Small loops elsewhere are
+    // cheaper unrolled.
+    let two = min(2u, p.n_points);
     let centre = select(segment_end(s), s.a, which == 0u);
     // Horizontal offset from the axis: w(t) = w0 + t·dxy; ρ(t)² = |w(t)|².
     let w0 = r.o.xy - centre;
@@ -70,7 +76,7 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, scale: vec2
             let alpha = a.x + (r.o.z - a.y) * slope;
             let beta = r.d.z * slope;
             let roots = quadratic_roots(aa - beta * beta, bw - alpha * beta, cw - alpha * alpha);
-            for (var m = 0u; m < 2u; m++) {
+            for (var m = 0u; m < two; m++) {
                 let t = roots[m];
                 if (t > t_after && t < best.t + tol) {
                     let y = r.o.z + r.d.z * t;
@@ -90,13 +96,13 @@ fn cap_events(h: Header, s: Segment, k: u32, p: Profile, which: u32, scale: vec2
     // Revolved wedge walls: |w(t)| = |x_o| for y ≥ 0, on the side of x_o's sign.
     for (var i = 0u; i < p.n_opening; i++) {
         let iv = opening_interval(p, i) * scale.x;
-        for (var bound = 0u; bound < 2u; bound++) {
+        for (var bound = 0u; bound < two; bound++) {
             let xo = iv[bound];
             if (xo == 0.0) {
                 continue;
             }
             let roots = quadratic_roots(aa, bw, cw - xo * xo);
-            for (var m = 0u; m < 2u; m++) {
+            for (var m = 0u; m < two; m++) {
                 let t = roots[m];
                 if (t > t_after && t < best.t + tol) {
                     let xy = r.o.xy + r.d.xy * t;
