@@ -170,7 +170,9 @@ fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32
     // cell's side over 2ε further, could be told apart, and such chains are one surface
     // (docs/semantics.md "Ties between coincident surfaces"). The loop below runs over these
     // caps only: on a CPU rasteriser a loop costs its body once per turn however many lanes
-    // take it, so turns over both ends with the unneeded one skipped inside paid for both.
+    // take it, so turns over both ends with the unneeded one skipped inside paid for both (and
+    // with its constant count of two the compiler could unroll it into two copies of the cap
+    // code, which cost whether they run or not: docs/performance.md).
     let reach = 4.0 * tol;
     let p0 = ray_at(r, t_after).xy;
     let p1 = ray_at(r, t_until).xy;
