@@ -69,8 +69,29 @@ def thin_grooves() -> dict[str, Any]:
     return scene
 
 
+def meeting_grooves(shadows: bool = True) -> dict[str, Any]:
+    """A close view of a square groove crossed by a bent V groove whose mitred join lies in the
+    crossing, in two materials, under a low sun and a point light: most pixels that "auto"
+    line-samples see two or three of the segments' prisms (meeting.wgsl), cut along the lines
+    where their facets meet and along those lines' shadows. With those cuts left out, or the
+    shadows of the meeting lines that the pixel does not see, line-sampled pixels here end up
+    18-56 levels off the reference (each was tried)."""
+    scene = scenes._scene(scenes._persp([0.62, 0.2, 0.32], [0.5, 0.5, -0.03], fov=30.0), [
+        scenes._path([[0.05, 0.5], [0.95, 0.5]], "square", "groove"),
+        scenes._path([[0.3, 0.05], [0.5, 0.5], [0.7, 0.95]], "v", "ridge"),
+    ])
+    scene["lights"] = [{"type": "directional", "to_light": [-0.5, 0.3, 0.45], "intensity": 1.0},
+                       {"type": "point", "position": [0.8, 0.2, 0.3], "intensity": 0.3}]
+    scene["render"]["shadows"] = shadows
+    return scene
+
+
 #: Scenes of this module's own, for "auto"'s line sampling.
-LINE_SCENES = {"thin_grooves": thin_grooves}
+LINE_SCENES = {
+    "thin_grooves": thin_grooves,
+    "meeting_grooves": meeting_grooves,
+    "meeting_grooves_unshadowed": lambda: meeting_grooves(shadows=False),
+}
 
 
 def scene_named(name: str) -> dict[str, Any]:

@@ -28,6 +28,7 @@
 //! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued |
 //! | `auto_isolated.wgsl` | "auto" antialiasing, 1b: which of those pixels see one isolated feature or bare base across the outline, queued as strips or for samples |
 //! | `lines.wgsl` | "auto" antialiasing: which pixels see one feature's prism, and their strips (§4.2, §4.6) |
+//! | `meeting.wgsl` | "auto" antialiasing: which pixels where grooves meet are cut by one groove's lines alone (§4.3, §4.6) |
 //! | `auto_pass.wgsl` | "auto" antialiasing, 2: each sample ray of the sampled pixels, summed |
 //! | `lines_pass.wgsl` | "auto" antialiasing, 2: the ray of each queued strip of the line-sampled pixels, summed |
 //! | `auto_resolve.wgsl` | "auto" antialiasing, 3: each queued pixel's mean, encoded |
@@ -88,6 +89,7 @@ const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const LINES: &str = include_str!("../shaders/surface/lines.wgsl");
+const MEETING: &str = include_str!("../shaders/surface/meeting.wgsl");
 const AUTO_ISOLATED: &str = include_str!("../shaders/surface/auto_isolated.wgsl");
 const LINES_PASS: &str = include_str!("../shaders/surface/lines_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
@@ -201,6 +203,7 @@ pub fn auto_isolated() -> String {
         wgsl::LIGHTING,
         COMMON,
         LINES,
+        MEETING,
         QUEUED,
         AUTO_ISOLATED,
     ])

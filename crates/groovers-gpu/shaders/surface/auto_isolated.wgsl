@@ -3,11 +3,13 @@
 // outline whose footprint on the plane is bare base (marked AUTO_LINE alone by
 // auto_classify.wgsl) is one strip, the square's part on the plane (lines.wgsl `proxy_part`),
 // whose share the resolve blends with the background. A pixel whose rays see one isolated
-// feature's infinite prism (lines.wgsl `line_segment`) is cut into strips. Each strip is queued
+// feature's infinite prism (lines.wgsl `line_members`), or those of grooves that meet where
+// only one of them cuts the square (meeting.wgsl), is cut into strips. Each strip is queued
 // with its area and centroid for lines_pass.wgsl where the queue has room for them, and the
-// pixel marked AUTO_QUEUED | AUTO_LINE with the share of its square they cover; any other pixel
-// is queued for auto_pass.wgsl's samples and marked AUTO_QUEUED. One invocation a candidate
-// pixel (the queue's dispatch, sized by prepare.wgsl `cs_prepare`).
+// pixel marked AUTO_QUEUED | AUTO_LINE with the share of its square they cover; a pixel that no
+// line cuts keeps its point sample; any other pixel is queued for auto_pass.wgsl's samples and
+// marked AUTO_QUEUED. One invocation a candidate pixel (the queue's dispatch, sized by
+// prepare.wgsl `cs_prepare`).
 
 // Bindings 0 and 1, the candidate pixels, are queued.wgsl's.
 // The queue of pixel indices for auto_pass.wgsl, and [0] its length (atomic).
@@ -59,15 +61,27 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let h = load_header();
-    let seg = line_segment(h, q.pixel);
-    if (seg != 0u) {
-        let s = load_segment(h, seg - 1u);
-        let crossings = pixel_crossings(s, load_profile(s.profile), q.pixel);
-        if (!crossings.overflow) {
-            for (var k = 0u; k <= crossings.count; k++) {
-                strips[k] = strip(crossings, k);
+    let m = line_members(h, q.pixel);
+    if (m.ok) {
+        // The square cut along each member's own lines (lines.wgsl) and, where features meet,
+        // along the lines between them (meeting.wgsl).
+        var cuts = no_cuts();
+        for (var k = 0u; k < m.n; k++) {
+            let s = load_segment(h, m.seg[k]);
+            cut_by_segment(&cuts, s, load_profile(s.profile), q.pixel);
+        }
+        let usable = m.n < 2u || cut_where_meeting(&cuts, h, m, q.pixel);
+        // Uncut, every ray of the pixel sees one facet under one set of lights: the point
+        // sample, through the square's centroid, is its one region.
+        if (usable && !cuts.overflow && cuts.n == 0u) {
+            return;
+        }
+        var regions = regions_of(&cuts);
+        if (usable && !regions.overflow) {
+            for (var k = 0u; k < regions.n; k++) {
+                strips[k] = region_strip(&regions, k);
             }
-            if (queue_strips(index, strips, crossings.count + 1u, 1.0)) {
+            if (queue_strips(index, strips, regions.n, 1.0)) {
                 return;
             }
         }

@@ -28,6 +28,13 @@
 // profile, and every point where a vertex's shadow line (from the vertex, away from the light)
 // meets a profile edge or the base line. A point that bounds nothing only splits a strip in
 // two, which costs a ray, not accuracy.
+//
+// Where the rays see the prisms of several grooves (up to LINE_MAX_MEMBERS: where features
+// meet, beyond the paper, which samples such pixels), each one's lines are found as above and
+// meeting.wgsl adds the lines between them; these may cross inside the square, so the square is
+// cut along all of them into convex regions (`regions_of`), each traced through its centroid
+// and weighted by its area, as the strips are. A mitred join is no end here: its plane is
+// never a wall, and the two segments' facets meet on it in lines meeting.wgsl finds.
 
 // Most profile points a line-sampled feature may have: its candidates number n + lights · n².
 const LINE_MAX_POINTS: u32 = 8u;
@@ -35,6 +42,8 @@ const LINE_MAX_POINTS: u32 = 8u;
 // most entries each of them may list (bounding the loops).
 const LINE_MAX_CELLS: u32 = 16u;
 const LINE_MAX_ENTRIES: u32 = 4u;
+// Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one).
+const LINE_MAX_MEMBERS: u32 = 5u;
 // A strip with less than this share of the pixel is skipped: its two lines lie within rounding
 // of each other (the same point twice, or a shadow line through a vertex), so its centroid is
 // noise, and its weight at most this.
@@ -99,10 +108,13 @@ fn crosses_square(l: Linear) -> bool {
     return min(min(f.x, f.y), min(f.z, f.w)) < 0.0 && max(max(f.x, f.y), max(f.z, f.w)) > 0.0;
 }
 
-// A convex polygon in the pixel's square (at most 8 vertices: the square clipped by up to four
-// lines).
+// Most vertices of a polygon of the square's cut: the square's four sides and one a line that
+// cut it (at most MAX_LINE_REGIONS − 1 lines cut it, and `proxy_part` clips it by four).
+const POLYGON_MAX: u32 = 4u + MAX_LINE_REGIONS - 1u;
+
+// A convex polygon in the pixel's square.
 struct Polygon {
-    v: array<vec2<f32>, 8>,
+    v: array<vec2<f32>, POLYGON_MAX>,
     n: u32,
 };
 
@@ -125,11 +137,11 @@ fn clip(q: Polygon, l: Linear) -> Polygon {
         let b = q.v[(i + 1u) % q.n];
         let fa = l.c + dot(l.g, a);
         let fb = l.c + dot(l.g, b);
-        if (fa > 0.0 && out.n < 8u) {
+        if (fa > 0.0 && out.n < POLYGON_MAX) {
             out.v[out.n] = a;
             out.n++;
         }
-        if ((fa > 0.0) != (fb > 0.0) && out.n < 8u) {
+        if ((fa > 0.0) != (fb > 0.0) && out.n < POLYGON_MAX) {
             out.v[out.n] = a + (b - a) * (fa / (fa - fb));
             out.n++;
         }
@@ -149,11 +161,6 @@ fn moments(q: Polygon) -> vec3<f32> {
         m += (a + b) * c;
     }
     return vec3<f32>(0.5 * twice_area, m / 6.0);
-}
-
-// The part of the square where l > 0: its area and its first moments (area × centroid).
-fn positive_part(l: Linear) -> vec3<f32> {
-    return moments(clip(unit_square(), l));
 }
 
 // The part of pixel `pixel`'s square whose rays meet the plane's proxy (the rectangle
@@ -182,43 +189,108 @@ fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
     return moments(q);
 }
 
-// The candidate lines that cross a pixel's square: each one's positive part, in the order
-// found; `overflow` where more than MAX_LINE_REGIONS − 1 cross it (the pixel is then sampled).
-struct Crossings {
-    parts: array<vec3<f32>, MAX_LINE_REGIONS>,
-    count: u32,
+// The lines found to cross a pixel's square (each as its Linear's c, g), in the order found;
+// `overflow` where more than MAX_LINE_REGIONS − 1 do (the pixel is then sampled). Collected
+// first and cut along once (`regions_of`): the cutting is the costly code, and on a CPU
+// rasteriser (lavapipe) each place it were inlined would cost every invocation.
+struct Cuts {
+    line: array<vec3<f32>, MAX_LINE_REGIONS>,
+    n: u32,
     overflow: bool,
 };
 
-fn add_candidate(c: ptr<function, Crossings>, f: Fan, q: vec2<f32>) {
-    let l = side_of(f, q);
-    if (!crosses_square(l)) {
+fn no_cuts() -> Cuts {
+    var c: Cuts;
+    c.n = 0u;
+    c.overflow = false;
+    return c;
+}
+
+// Adds line l (its zero line) if it crosses the inside of the square and is not already there
+// (the same line found twice, to rounding).
+fn add_cut(c: ptr<function, Cuts>, l: Linear) {
+    if ((*c).overflow || !crosses_square(l)) {
         return;
     }
-    // A line already found (the same point reached twice) cuts nothing more.
-    let part = positive_part(l);
-    for (var i = 0u; i < (*c).count; i++) {
-        if (abs((*c).parts[i].x - part.x) < LINE_MIN_AREA) {
+    let k = vec3<f32>(l.c, l.g) / max(abs(l.g.x), abs(l.g.y));
+    for (var i = 0u; i < (*c).n; i++) {
+        let o = (*c).line[i];
+        let d = o / max(abs(o.y), abs(o.z));
+        if (all(abs(d - k) < vec3<f32>(1e-5)) || all(abs(d + k) < vec3<f32>(1e-5))) {
             return;
         }
     }
-    if ((*c).count + 1u >= MAX_LINE_REGIONS) {
+    if ((*c).n + 1u == MAX_LINE_REGIONS) {
         (*c).overflow = true;
         return;
     }
-    (*c).parts[(*c).count] = part;
-    (*c).count++;
+    (*c).line[(*c).n] = vec3<f32>(l.c, l.g);
+    (*c).n++;
 }
 
-// The lines that cut pixel `pixel`'s square into strips over segment s (profile p), sorted by
-// the area on their positive side (see the header).
-fn pixel_crossings(s: Segment, p: Profile, pixel: vec2<u32>) -> Crossings {
+// The pixel's square cut along lines into convex regions, in each of which (the lines being
+// complete) every ray sees one facet under one set of lights; `overflow` where that takes more
+// than MAX_LINE_REGIONS (the pixel is then sampled).
+struct Regions {
+    part: array<Polygon, MAX_LINE_REGIONS>,
+    n: u32,
+    overflow: bool,
+};
+
+// Cuts every region that each line passes through in two. A cut that would leave a part of less
+// than LINE_MIN_AREA is not made: the line passes within rounding of the region's side (a
+// shadow line through a vertex), and the part's rays go with the rest, at most that share of
+// the pixel.
+fn regions_of(cuts: ptr<function, Cuts>) -> Regions {
+    var c: Regions;
+    c.part[0] = unit_square();
+    c.n = 1u;
+    c.overflow = (*cuts).overflow;
+    for (var k = 0u; k < (*cuts).n && !c.overflow; k++) {
+        let line = (*cuts).line[k];
+        let l = Linear(line.x, line.yz);
+        let n = c.n;
+        for (var r = 0u; r < n; r++) {
+            // Only a region with vertices on both sides of the line is cut.
+            var lo = INF;
+            var hi = -INF;
+            for (var i = 0u; i < c.part[r].n; i++) {
+                let f = l.c + dot(l.g, c.part[r].v[i]);
+                lo = min(lo, f);
+                hi = max(hi, f);
+            }
+            if (!(lo < 0.0 && hi > 0.0)) {
+                continue;
+            }
+            let above = clip(c.part[r], l);
+            let below = clip(c.part[r], Linear(-l.c, -l.g));
+            if (moments(above).x < LINE_MIN_AREA || moments(below).x < LINE_MIN_AREA) {
+                continue;
+            }
+            if (c.n == MAX_LINE_REGIONS) {
+                c.overflow = true;
+                break;
+            }
+            c.part[r] = above;
+            c.part[c.n] = below;
+            c.n++;
+        }
+    }
+    return c;
+}
+
+// Adds the line of cross-section point q of the fan's segment.
+fn cut_at_point(c: ptr<function, Cuts>, f: Fan, q: vec2<f32>) {
+    add_cut(c, side_of(f, q));
+}
+
+// Adds the lines of segment s's prism (profile p) alone that cross pixel `pixel`'s square: its
+// vertex lines and their shadows on its own facets and the base (see the header). Over an
+// isolated feature they do not cross inside the square and the regions are nested strips.
+fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, pixel: vec2<u32>) {
     let f = pixel_fan(s, pixel);
-    var c: Crossings;
-    c.count = 0u;
-    c.overflow = false;
     for (var i = 0u; i < p.n_points; i++) {
-        add_candidate(&c, f, profile_point(p, i));
+        cut_at_point(c, f, profile_point(p, i));
     }
     if (frame.flags.y != 0u) {
         let n_lights = min(frame.flags.x, MAX_LIGHTS);
@@ -234,7 +306,7 @@ fn pixel_crossings(s: Segment, p: Profile, pixel: vec2<u32>) -> Crossings {
                 if (away.y != 0.0) {
                     let t = -v.y / away.y;
                     if (t > 0.0) {
-                        add_candidate(&c, f, v + away * t);
+                        cut_at_point(c, f, v + away * t);
                     }
                 }
                 for (var e = 0u; e + 1u < p.n_points; e++) {
@@ -250,44 +322,26 @@ fn pixel_crossings(s: Segment, p: Profile, pixel: vec2<u32>) -> Crossings {
                         let t = cross2(w, ab) / den;
                         let u = cross2(w, away) / den;
                         if (t > 0.0 && u >= 0.0 && u <= 1.0) {
-                            add_candidate(&c, f, v + away * t);
+                            cut_at_point(c, f, v + away * t);
                         }
                     }
                 }
             }
         }
     }
-    // Insertion sort by area: the positive parts are nested, so this is their order of inclusion.
-    for (var i = 1u; i < c.count; i++) {
-        let x = c.parts[i];
-        var j = i;
-        while (j > 0u && c.parts[j - 1u].x > x.x) {
-            c.parts[j] = c.parts[j - 1u];
-            j--;
-        }
-        c.parts[j] = x;
-    }
-    return c;
 }
 
-// Strip k of a pixel's square (0 ≤ k ≤ c.count): its area, and its centroid in the square.
-fn strip(c: Crossings, k: u32) -> vec3<f32> {
-    var lo = vec3<f32>(0.0);
-    var hi = vec3<f32>(1.0, 0.5, 0.5);
-    if (k > 0u) {
-        lo = c.parts[k - 1u];
-    }
-    if (k < c.count) {
-        hi = c.parts[k];
-    }
-    let area = hi.x - lo.x;
-    if (area < LINE_MIN_AREA) {
+// Region k of a pixel's square: its area, and its centroid in the square (0 where its area is
+// below LINE_MIN_AREA).
+fn region_strip(c: ptr<function, Regions>, k: u32) -> vec3<f32> {
+    let m = moments((*c).part[k]);
+    if (m.x < LINE_MIN_AREA) {
         return vec3<f32>(0.0);
     }
-    return vec3<f32>(area, clamp((hi.yz - lo.yz) / area, vec2<f32>(0.0), vec2<f32>(1.0)));
+    return vec3<f32>(m.x, clamp(m.yz / m.x, vec2<f32>(0.0), vec2<f32>(1.0)));
 }
 
-// The region a pixel's rays and their shadow rays cross in the slab (see `line_segment`): the
+// The region a pixel's rays and their shadow rays cross in the slab (see `line_members`): the
 // corner rays' points where they enter the slab and at h_min, whose convex hull holds every
 // ray of the pixel down to its hit; with shadows, each light's image of those points bounds
 // the shadow rays from there up to the highest geometry, `top`.
@@ -369,24 +423,63 @@ fn nothing_of(h: Header, f: Footprint, s: Segment, p: Profile, r: Rect, ends: bo
     return beside(rect_lateral(s, r), range) || whole.x > range.y || whole.y < range.x;
 }
 
-// Whether the rectangle lies between segment s's two end lines by 16 ε: there s is its
-// infinite prism even in a cell near one of its ends (docs/semantics.md: the end rules act
-// only past those lines).
-fn between_ends(h: Header, s: Segment, r: Rect) -> bool {
-    let m = 16.0 * h.epsilon;
+// Whether the rectangle lies on the kept side of clip line `clip` (dot(xy, X) ≥ z) by m.
+fn inside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
     var inside = true;
     for (var c = 0u; c < 4u; c++) {
         let x = vec2<f32>(select(r.lo.x, r.hi.x, (c & 1u) != 0u), select(r.lo.y, r.hi.y, c >= 2u));
-        inside = inside && dot(s.start.xy, x) >= s.start.z + m * length(s.start.xy)
-            && dot(s.end.xy, x) >= s.end.z + m * length(s.end.xy);
+        inside = inside && dot(clip.xy, x) >= clip.z + m * length(clip.xy);
     }
     return inside;
 }
 
-// Whether the pixel's rays, and the shadow rays from wherever they hit, can meet nothing but one
-// segment's infinite prism (see the header): that segment's index + 1, or 0 where they can meet
-// more (the pixel is then sampled).
-fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
+// Whether the rectangle lies on the removed side of clip line `clip` by m.
+fn outside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
+    var outside = true;
+    for (var c = 0u; c < 4u; c++) {
+        let x = vec2<f32>(select(r.lo.x, r.hi.x, (c & 1u) != 0u), select(r.lo.y, r.hi.y, c >= 2u));
+        outside = outside && dot(clip.xy, x) < clip.z - m * length(clip.xy);
+    }
+    return outside;
+}
+
+// Whether segment s is its infinite prism over the rectangle, but for mitred joins: the
+// rectangle lies between s's two end lines by 16 ε (docs/semantics.md: the end rules act only
+// past those lines), or past one of them only where that end is a mitred join. A mitre's plane
+// is never a wall (bake/pack.rs `end_kind`): the two segments' facets meet on it, in the lines
+// meeting.wgsl tests, since on the bisector a point's cross-section point is the same in both.
+fn prism_but_mitres(h: Header, s: Segment, r: Rect) -> bool {
+    let m = 16.0 * h.epsilon;
+    return (inside_clip(s.start, r, m) || s.start.w == END_MITRE)
+        && (inside_clip(s.end, r, m) || s.end.w == END_MITRE);
+}
+
+// Whether the rectangle lies wholly past one of segment s's ends that is a mitred join (by
+// 16 ε), where s is nothing: the boundary there is the mitre's plane, on which s's facets meet
+// the next segment's (`prism_but_mitres`).
+fn past_mitre(h: Header, s: Segment, r: Rect) -> bool {
+    let m = 16.0 * h.epsilon;
+    return (s.start.w == END_MITRE && outside_clip(s.start, r, m))
+        || (s.end.w == END_MITRE && outside_clip(s.end, r, m));
+}
+
+// The segments a pixel's rays and shadow rays can meet (see `line_members`), by index, `n` of
+// them; `ok` false where the pixel must be sampled. With none, every ray of the pixel sees bare
+// base that nothing shades.
+struct Members {
+    seg: array<u32, LINE_MAX_MEMBERS>,
+    n: u32,
+    ok: bool,
+};
+
+// Whether the pixel's rays, and the shadow rays from wherever they hit, can meet nothing but the
+// infinite prisms of at most LINE_MAX_MEMBERS segments (see the header): those segments, or none
+// where they can meet more, or an end (the pixel is then sampled). One member is an isolated
+// feature; several are features that meet, which meeting.wgsl tests further.
+fn line_members(h: Header, pixel: vec2<u32>) -> Members {
+    var m: Members;
+    m.n = 0u;
+    m.ok = false;
     var f: Footprint;
     f.top = max(h.h_max, 0.0);
     f.bottom = h.h_min;
@@ -396,7 +489,7 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
     for (var c = 0u; c < 4u; c++) {
         let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
         if (r.o.z <= frame.proxy.z || r.d.z >= 0.0) {
-            return 0u;
+            return m;
         }
         f.points[2u * c] = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
         f.points[2u * c + 1u] = ray_at(r, (h.h_min - r.o.z) / r.d.z).xy;
@@ -414,7 +507,7 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
             if (light.kind.x == 1.0) {
                 let p = light.vector.xyz;
                 if (p.z <= f.top) {
-                    return 0u;
+                    return m;
                 }
                 let k = (p.z - f.top) / (p.z - f.bottom);
                 lit_lo = min(lit_lo, p.xy + (lo - p.xy) * k);
@@ -422,7 +515,7 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
             } else {
                 let l = light.vector.xyz;
                 if (l.z <= 0.0) {
-                    return 0u;
+                    return m;
                 }
                 let shift = l.xy * ((f.top - f.bottom) / l.z);
                 lit_lo = min(lit_lo, lo + shift);
@@ -435,28 +528,28 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
     lit_hi += grow;
     // Inside the plane: past its outline there is no prism (docs/semantics.md: bare base).
     if (any(lit_lo <= vec2<f32>(0.0)) || any(lit_hi >= frame.proxy.xy)) {
-        return 0u;
+        return m;
     }
     let last = vec2<f32>(f32(h.nx) - 1.0, f32(h.ny) - 1.0);
     let c_lo = vec2<u32>(clamp(floor(lit_lo / h.cell), vec2<f32>(0.0), last));
     let c_hi = vec2<u32>(clamp(floor(lit_hi / h.cell), vec2<f32>(0.0), last));
     let span = c_hi - c_lo + vec2<u32>(1u);
     if (span.x * span.y > LINE_MAX_CELLS) {
-        return 0u;
+        return m;
     }
-    // Per cell, every listed segment but one, s, must have nothing in the footprint's part of
-    // the cell: that part, or the whole region, lies beside its strip (widened where an end is
-    // near), where it is NONE. Where an end of s is near the cell (bake/end_cells.rs) the part
-    // must lie between s's end lines; elsewhere s is an infinite prism there. (The cells'
-    // SPECIAL flag is coarser: it marks a whole end zone, which for a mitre reaches far along
-    // the segment.)
-    var seg = 0u;
+    // Per cell, every listed segment but the members must have nothing in the footprint's part
+    // of the cell: that part, or the whole region, lies beside its strip (widened where an end
+    // is near), where it is NONE. Where an end of a member is near the cell
+    // (bake/end_cells.rs) the part must lie between its end lines; elsewhere it is an infinite
+    // prism there. (The cells' SPECIAL flag is coarser: it marks a whole end zone, which for a
+    // mitre reaches far along the segment.)
+    var n = 0u;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
             let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
             let count = t.y & COUNT_MASK;
             if (count > LINE_MAX_ENTRIES) {
-                return 0u;
+                return m;
             }
             let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
             for (var j = 0u; j < count; j++) {
@@ -464,43 +557,54 @@ fn line_segment(h: Header, pixel: vec2<u32>) -> u32 {
                 let other = load_segment(h, e.seg);
                 // A perturbed segment's strip varies along it (paper §4.5).
                 if (other.perturbed) {
-                    return 0u;
+                    return m;
                 }
                 if (nothing_of(h, f, other, load_profile(other.profile), r, e.ends)) {
                     continue;
                 }
-                if ((seg != 0u && seg != e.seg + 1u) || (e.ends && !between_ends(h, other, r))) {
-                    return 0u;
+                if (e.ends && !prism_but_mitres(h, other, r)) {
+                    return m;
                 }
-                seg = e.seg + 1u;
+                var known = false;
+                for (var k = 0u; k < n; k++) {
+                    known = known || m.seg[k] == e.seg;
+                }
+                if (!known) {
+                    if (n == LINE_MAX_MEMBERS) {
+                        return m;
+                    }
+                    m.seg[n] = e.seg;
+                    n++;
+                }
             }
         }
     }
-    if (seg == 0u) {
-        return 0u;
-    }
-    let s = load_segment(h, seg - 1u);
-    let p = load_profile(s.profile);
-    if (p.n_points > LINE_MAX_POINTS) {
-        return 0u;
-    }
-    // A cell that does not list s holds none of it: the prism must be nothing there either, so
-    // the footprint's part of it lies wholly beside s's strip (not past one of s's ends, inside
-    // its width).
-    let range = strip_range(h, p, false);
-    for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
-        for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
-            let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
-            let count = t.y & COUNT_MASK;
-            var listed = false;
-            for (var j = 0u; j < count; j++) {
-                listed = listed || list_entry(t.x, j).seg + 1u == seg;
-            }
-            let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
-            if (!listed && !beside(rect_lateral(s, r), range)) {
-                return 0u;
+    // A cell that does not list a member holds none of it: the prism must be nothing there
+    // either, so the footprint's part of it lies wholly beside the member's strip (not past one
+    // of its ends, inside its width).
+    for (var k = 0u; k < n; k++) {
+        let s = load_segment(h, m.seg[k]);
+        let p = load_profile(s.profile);
+        if (p.n_points > LINE_MAX_POINTS) {
+            return m;
+        }
+        let range = strip_range(h, p, false);
+        for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
+            for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+                let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
+                let count = t.y & COUNT_MASK;
+                var listed = false;
+                for (var j = 0u; j < count; j++) {
+                    listed = listed || list_entry(t.x, j).seg == m.seg[k];
+                }
+                let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
+                if (!listed && !beside(rect_lateral(s, r), range) && !past_mitre(h, s, r)) {
+                    return m;
+                }
             }
         }
     }
-    return seg;
+    m.n = n;
+    m.ok = true;
+    return m;
 }

@@ -1,0 +1,233 @@
+// meeting.wgsl — "auto" antialiasing's line sampling where features meet (paper §4.3, §4.6; the
+// paper supersamples these pixels): whether a pixel whose rays and shadow rays see the infinite
+// prisms of several grooves (lines.wgsl `line_members`) is cut only by lines of one of them, so
+// that its strips are that one's (lines.wgsl `pixel_crossings`) and each strip still sees one
+// facet under one set of lights.
+//
+// The visible surface of a solid cut by polyhedral prisms changes across the pixel's square only
+// where a ray passes an edge of the solid, and the lights only where the shadow of an edge falls
+// on a facet. Every edge of the base minus several grooves' prisms lies on a vertex line of one
+// prism (a profile point swept along its axis: lines.wgsl's candidates) or on the line where a
+// facet of one prism meets a facet of another. Every shadow boundary on a facet lies on the
+// line where that facet's plane meets the plane through an edge and the light (along a
+// directional light's direction, or through a point light). Each such line, like lines.wgsl's,
+// is a straight line across the pixel's square: the side of a 3D line (q, u) the ray through p
+// passes, dot(cross(d(p), q − o(p)), u), is linear in p (`camera_ray_linear`: a perspective
+// camera's origin and an orthographic one's direction are constant). So if the only lines that
+// cross the square are one member's own (its vertex lines and their shadows on its own facets,
+// which `pixel_crossings` finds), its strips are the pixel's, and the whole tracer's ray through
+// each strip's centroid sees what every ray of the strip sees.
+//
+// The lines are taken whole (infinite), a superset of the edges' and shadows' real extent: a
+// line that bounds nothing only sends the pixel to the samples, which costs rays, not accuracy.
+// Only grooves are taken (no profile point above the base): above the base everything is then
+// air, nothing shades the base, and a groove's wedge (docs/semantics.md) cuts nothing. Planes
+// that coincide within rounding (two grooves' floors at one depth) meet in no new edge: where
+// their claims change (the lowest index wins) is where one of them ends, on a vertex line.
+
+// How far past a facet's ends, as a share of its edge, the pixel's rays may meet its plane and
+// still count as meeting the facet (rounding of the corner rays' points).
+const FACET_MARGIN: f32 = 1e-3;
+
+// Most facets the members of a pixel where features meet may have together.
+const MEETING_MAX_FACETS: u32 = 16u;
+
+// A line in texture space (u, v, h): a point on it and its direction.
+struct Line3 {
+    q: vec3<f32>,
+    u: vec3<f32>,
+};
+
+// A plane: the points x with dot(n, x) = d.
+struct Plane {
+    n: vec3<f32>,
+    d: f32,
+};
+
+// The pixel's rays at the corners of its square, (0, 0), (1, 0), (0, 1) and (1, 1) in pixel
+// units (lines.wgsl `pixel_fan`, in texture space).
+struct Corners {
+    o0: vec3<f32>,
+    o1: vec3<f32>,
+    o2: vec3<f32>,
+    o3: vec3<f32>,
+    d0: vec3<f32>,
+    d1: vec3<f32>,
+    d2: vec3<f32>,
+    d3: vec3<f32>,
+};
+
+fn pixel_corners(pixel: vec2<u32>) -> Corners {
+    let p = vec2<f32>(pixel);
+    let r0 = camera_ray_linear(p);
+    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
+    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
+    let r3 = camera_ray_linear(p + vec2<f32>(1.0, 1.0));
+    return Corners(r0.o, r1.o, r2.o, r3.o, r0.d, r1.d, r2.d, r3.d);
+}
+
+// The side of line l each ray of the pixel's square passes, linear over the square (three
+// corners give it): its image is the zero line.
+fn side_of_line(c: Corners, l: Line3) -> Linear {
+    let f0 = dot(cross(c.d0, l.q - c.o0), l.u);
+    let f1 = dot(cross(c.d1, l.q - c.o1), l.u);
+    let f2 = dot(cross(c.d2, l.q - c.o2), l.u);
+    return Linear(f0, vec2<f32>(f1 - f0, f2 - f0));
+}
+
+// The plane of segment s's facet e (profile p's edge from point e to point e + 1) swept along
+// its axis. A degenerate edge gives n = 0, which meets nothing.
+fn facet_plane(s: Segment, p: Profile, e: u32) -> Plane {
+    let a = profile_point(p, e);
+    let b = profile_point(p, e + 1u);
+    // The edge's normal in the cross-section plane, (lateral offset, height).
+    let m = vec2<f32>(a.y - b.y, b.x - a.x);
+    return Plane(vec3<f32>(m.x * s.left, m.y), m.x * (a.x + dot(s.a, s.left)) + m.y * a.y);
+}
+
+// Where along profile p's edge e (0 at point e, 1 at point e + 1) the ray (o, d) meets the
+// plane `plane` of segment s's facet e, as the ray's point's cross-section point projects onto
+// the edge; `far` (past either end) where it meets it nowhere ahead.
+fn along_facet(s: Segment, p: Profile, e: u32, plane: Plane, o: vec3<f32>, d: vec3<f32>,
+               far: f32) -> f32 {
+    let dn = dot(plane.n, d);
+    let t = (plane.d - dot(plane.n, o)) / dn;
+    if (dn == 0.0 || !(t > 0.0)) {
+        return far;
+    }
+    let a = profile_point(p, e);
+    let ab = profile_point(p, e + 1u) - a;
+    return dot(section_point_of(s, o + d * t) - a, ab) / dot(ab, ab);
+}
+
+// Whether the pixel's rays can meet segment s's facet e (profile p) where they meet its plane:
+// the points where the corner rays meet the plane bound those of every ray of the square (a
+// projective image of it, convex while the plane lies ahead of them all), and the place along
+// the edge is linear over the plane, so a square whose four corners meet the plane past one end
+// of the facet (by a margin for rounding) meets it nowhere on the facet. A ray that meets the
+// plane nowhere ahead counts as meeting it on the facet.
+fn sees_facet(c: Corners, s: Segment, p: Profile, e: u32, plane: Plane) -> bool {
+    let t = vec4<f32>(along_facet(s, p, e, plane, c.o0, c.d0, 0.5),
+                      along_facet(s, p, e, plane, c.o1, c.d1, 0.5),
+                      along_facet(s, p, e, plane, c.o2, c.d2, 0.5),
+                      along_facet(s, p, e, plane, c.o3, c.d3, 0.5));
+    let m = FACET_MARGIN;
+    return !(all(t < vec4<f32>(-m)) || all(t > vec4<f32>(1.0 + m)));
+}
+
+// Profile point v of segment s swept along its axis.
+fn vertex_line(s: Segment, v: vec2<f32>) -> Line3 {
+    return Line3(vec3<f32>(s.a + v.x * s.left, v.y), vec3<f32>(s.dir, 0.0));
+}
+
+// Where two planes meet: `found` false where they are parallel (coinciding, or meeting only
+// more than a million times their distance away, past the surface).
+struct Meet {
+    line: Line3,
+    found: bool,
+};
+
+fn planes_meet(a: Plane, b: Plane) -> Meet {
+    let u = cross(a.n, b.n);
+    let uu = dot(u, u);
+    if (uu <= 1e-12 * dot(a.n, a.n) * dot(b.n, b.n)) {
+        return Meet(Line3(vec3<f32>(0.0), vec3<f32>(0.0)), false);
+    }
+    return Meet(Line3((a.d * cross(b.n, u) + b.d * cross(u, a.n)) / uu, u), true);
+}
+
+// Adds the shadow boundary that edge line e casts on plane `receiver` under
+// each light (shadows on).
+fn cut_by_shadows(r: ptr<function, Cuts>, c: Corners, e: Line3, receiver: Plane) {
+    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    for (var j = 0u; j < n_lights; j++) {
+        let light = frame.lights[j];
+        // The plane through e and the light: along its direction, or through its position.
+        var toward = light.vector.xyz;
+        if (light.kind.x == 1.0) {
+            toward = light.vector.xyz - e.q;
+        }
+        let n = cross(e.u, toward);
+        // A light along the edge's own direction casts no boundary from it.
+        if (dot(n, n) == 0.0) {
+            continue;
+        }
+        let meet = planes_meet(receiver, Plane(n, dot(n, e.q)));
+        if (meet.found) {
+            add_cut(r, side_of_line(c, meet.line));
+        }
+    }
+}
+
+// A member's facet: its plane, which member, and whether the pixel's rays may see it
+// (`sees_facet`).
+struct MemberFacet {
+    plane: Plane,
+    member: u32,
+    seen: bool,
+};
+
+// Adds every line across pixel `pixel`'s square that may bound what the members' facets show, or
+// their lights, beyond each member's own (`cut_by_segment`): where a facet of one member meets
+// a facet of another, if the pixel's rays may see both (a line on a facet no ray meets bounds
+// nothing in the pixel); the shadows of every such line, seen or not, and of every member's
+// vertex lines on the other members' facets that the rays may see. False, with nothing added,
+// where a member has a profile point above the base (see the header) or the members have more
+// than MEETING_MAX_FACETS facets.
+fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<u32>) -> bool {
+    let c = pixel_corners(pixel);
+    var facets: array<MemberFacet, MEETING_MAX_FACETS>;
+    var n_facets = 0u;
+    for (var i = 0u; i < m.n; i++) {
+        let s = load_segment(h, m.seg[i]);
+        let p = load_profile(s.profile);
+        for (var k = 0u; k < p.n_points; k++) {
+            if (profile_point(p, k).y > 0.0) {
+                return false;
+            }
+        }
+        for (var f = 0u; f + 1u < p.n_points; f++) {
+            if (n_facets == MEETING_MAX_FACETS) {
+                return false;
+            }
+            let plane = facet_plane(s, p, f);
+            facets[n_facets] = MemberFacet(plane, i, sees_facet(c, s, p, f, plane));
+            n_facets++;
+        }
+    }
+    let shadows = frame.flags.y != 0u;
+    for (var a = 0u; a < n_facets; a++) {
+        for (var b = a + 1u; b < n_facets; b++) {
+            if (facets[a].member == facets[b].member) {
+                continue;
+            }
+            let meet = planes_meet(facets[a].plane, facets[b].plane);
+            if (!meet.found) {
+                continue;
+            }
+            if (facets[a].seen && facets[b].seen) {
+                add_cut(r, side_of_line(c, meet.line));
+            }
+            for (var k = 0u; shadows && k < n_facets; k++) {
+                if (facets[k].seen) {
+                    cut_by_shadows(r, c, meet.line, facets[k].plane);
+                }
+            }
+        }
+    }
+    if (shadows) {
+        for (var i = 0u; i < m.n; i++) {
+            let s = load_segment(h, m.seg[i]);
+            let p = load_profile(s.profile);
+            for (var v = 0u; v < p.n_points; v++) {
+                let e = vertex_line(s, profile_point(p, v));
+                for (var k = 0u; k < n_facets; k++) {
+                    if (facets[k].seen && facets[k].member != i) {
+                        cut_by_shadows(r, c, e, facets[k].plane);
+                    }
+                }
+            }
+        }
+    }
+    return true;
+}
