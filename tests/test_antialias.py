@@ -86,11 +86,32 @@ def meeting_grooves(shadows: bool = True) -> dict[str, Any]:
     return scene
 
 
+def deep_t_junction(shadows: bool = True) -> dict[str, Any]:
+    """A deep square groove, its facets of the base's material, ending at a shallow V groove
+    that runs through (a T-junction), seen from in front: below the V's floor the ending groove's
+    clip plane is a wall of the path's darker material, which "auto" line-samples along the lines
+    where that plane meets the facets (meeting.wgsl). With the plane left out, line-sampled
+    pixels along the wall's foot end up 37 levels off the reference (tried)."""
+    scene = scenes._scene(scenes._persp([0.5, 0.12, 0.3], [0.5, 0.5, -0.03], fov=28.0), [
+        scenes._path([[0.05, 0.55], [0.95, 0.55]], "v_shallow", "ridge"),
+        scenes._path([[0.5, 0.1], [0.5, 0.55]], "deep", "groove"),
+    ])
+    scene["surface"]["profiles"]["deep"] = {
+        "points": [[-0.04, 0], [-0.04, -0.05], [0.04, -0.05], [0.04, 0]],
+        "facet_materials": ["stone", "stone", "stone"]}
+    scene["lights"] = [{"type": "directional", "to_light": [-0.4, -0.5, 0.5], "intensity": 1.0},
+                       {"type": "point", "position": [0.7, 0.3, 0.25], "intensity": 0.3}]
+    scene["render"]["shadows"] = shadows
+    return scene
+
+
 #: Scenes of this module's own, for "auto"'s line sampling.
 LINE_SCENES = {
     "thin_grooves": thin_grooves,
     "meeting_grooves": meeting_grooves,
     "meeting_grooves_unshadowed": lambda: meeting_grooves(shadows=False),
+    "deep_t_junction": deep_t_junction,
+    "deep_t_junction_unshadowed": lambda: deep_t_junction(shadows=False),
 }
 
 

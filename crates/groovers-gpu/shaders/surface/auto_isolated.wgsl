@@ -70,7 +70,7 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
             let s = load_segment(h, m.seg[k]);
             cut_by_segment(&cuts, s, load_profile(s.profile), q.pixel);
         }
-        let usable = m.n < 2u || cut_where_meeting(&cuts, h, m, q.pixel);
+        let usable = (m.n < 2u && m.n_clips == 0u) || cut_where_meeting(&cuts, h, m, q.pixel);
         // Uncut, every ray of the pixel sees one facet under one set of lights: the point
         // sample, through the square's centroid, is its one region.
         if (usable && !cuts.overflow && cuts.n == 0u) {

@@ -32,6 +32,7 @@ const SEGMENT_TEXELS: u32 = 4u;
 // End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
 const END_ROUND: f32 = 1.0;
 const END_MITRE: f32 = 2.0;
+const END_INTERSECTED: f32 = 3.0;
 
 // Specialisation (crates/groovers-gpu/src/specialization.rs): a surface's pipelines are made
 // with these false where none of its segments has a round end, or is perturbed, so that the

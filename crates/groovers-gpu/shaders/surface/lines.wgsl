@@ -44,6 +44,8 @@ const LINE_MAX_CELLS: u32 = 16u;
 const LINE_MAX_ENTRIES: u32 = 4u;
 // Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one).
 const LINE_MAX_MEMBERS: u32 = 5u;
+// Most intersected ends' planes that may cut the members of such a pixel.
+const LINE_MAX_CLIPS: u32 = 2u;
 // A strip with less than this share of the pixel is skipped: its two lines lie within rounding
 // of each other (the same point twice, or a shadow line through a vertex), so its centroid is
 // noise, and its weight at most this.
@@ -443,32 +445,68 @@ fn outside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
     return outside;
 }
 
-// Whether segment s is its infinite prism over the rectangle, but for mitred joins: the
-// rectangle lies between s's two end lines by 16 ε (docs/semantics.md: the end rules act only
-// past those lines), or past one of them only where that end is a mitred join. A mitre's plane
-// is never a wall (bake/pack.rs `end_kind`): the two segments' facets meet on it, in the lines
-// meeting.wgsl tests, since on the bisector a point's cross-section point is the same in both.
-fn prism_but_mitres(h: Header, s: Segment, r: Rect) -> bool {
-    let m = 16.0 * h.epsilon;
-    return (inside_clip(s.start, r, m) || s.start.w == END_MITRE)
-        && (inside_clip(s.end, r, m) || s.end.w == END_MITRE);
+// Whether an end of this kind only cuts a segment off along its clip line's plane: a mitred
+// join, whose plane is never a wall (bake/pack.rs `end_kind`: the two segments' facets meet on
+// it, in lines meeting.wgsl finds, since on the bisector a point's cross-section point is the
+// same in both), or an intersected end (T-junction), whose plane through the other segment's
+// centreline may be a wall (meeting.wgsl adds its lines). Not a free end: a butt end's wall
+// is not added, and a round cap is curved.
+fn plane_end(kind: f32) -> bool {
+    return kind == END_MITRE || kind == END_INTERSECTED;
 }
 
-// Whether the rectangle lies wholly past one of segment s's ends that is a mitred join (by
-// 16 ε), where s is nothing: the boundary there is the mitre's plane, on which s's facets meet
-// the next segment's (`prism_but_mitres`).
-fn past_mitre(h: Header, s: Segment, r: Rect) -> bool {
-    let m = 16.0 * h.epsilon;
-    return (s.start.w == END_MITRE && outside_clip(s.start, r, m))
-        || (s.end.w == END_MITRE && outside_clip(s.end, r, m));
+// Adds the plane of clip line `clip` (an intersected end's) to the members' unless it is there.
+fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
+    if (clip.w != END_INTERSECTED) {
+        return true;
+    }
+    for (var k = 0u; k < (*m).n_clips; k++) {
+        if (all((*m).clips[k] == clip)) {
+            return true;
+        }
+    }
+    if ((*m).n_clips == LINE_MAX_CLIPS) {
+        return false;
+    }
+    (*m).clips[(*m).n_clips] = clip;
+    (*m).n_clips++;
+    return true;
+}
+
+// Whether segment s is its infinite prism over the rectangle, but for ends that cut it along a
+// plane (`plane_end`): the rectangle lies between s's two end lines by 16 ε (docs/semantics.md:
+// the end rules act only past those lines), or past one of them only where that end is such
+// an end, whose plane (an intersected end's) is added to the members'; false also where the
+// members have no room for it.
+fn prism_but_plane_ends(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> bool {
+    let margin = 16.0 * h.epsilon;
+    let start = inside_clip(s.start, r, margin) || (plane_end(s.start.w) && add_clip(m, s.start));
+    return start && (inside_clip(s.end, r, margin) || (plane_end(s.end.w) && add_clip(m, s.end)));
+}
+
+// Whether the rectangle lies wholly past one of segment s's ends that cuts it along a plane
+// (by 16 ε), where s is nothing: the boundary there is that plane (`prism_but_plane_ends`),
+// added to the members' where it is an intersected end's (false where there is no room).
+fn past_plane_end(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> bool {
+    let margin = 16.0 * h.epsilon;
+    return (plane_end(s.start.w) && outside_clip(s.start, r, margin) && add_clip(m, s.start))
+        || (plane_end(s.end.w) && outside_clip(s.end, r, margin) && add_clip(m, s.end));
 }
 
 // The segments a pixel's rays and shadow rays can meet (see `line_members`), by index, `n` of
-// them; `ok` false where the pixel must be sampled. With none, every ray of the pixel sees bare
-// base that nothing shades.
+// them, and the clip lines of their intersected ends near the footprint (`n_clips`), whose
+// planes cut them off; `ok` false where the pixel must be sampled. With no member, every ray
+// of the pixel sees bare base that nothing shades.
 struct Members {
     seg: array<u32, LINE_MAX_MEMBERS>,
     n: u32,
+    clips: array<vec4<f32>, LINE_MAX_CLIPS>,
+    n_clips: u32,
+    // The texture-space box the pixel's rays and shadow rays cross, and the heights they
+    // cross it between (the footprint's bottom and top).
+    lit_lo: vec2<f32>,
+    lit_hi: vec2<f32>,
+    heights: vec2<f32>,
     ok: bool,
 };
 
@@ -479,6 +517,7 @@ struct Members {
 fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     var m: Members;
     m.n = 0u;
+    m.n_clips = 0u;
     m.ok = false;
     var f: Footprint;
     f.top = max(h.h_max, 0.0);
@@ -562,7 +601,7 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
                 if (nothing_of(h, f, other, load_profile(other.profile), r, e.ends)) {
                     continue;
                 }
-                if (e.ends && !prism_but_mitres(h, other, r)) {
+                if (e.ends && !prism_but_plane_ends(&m, h, other, r)) {
                     return m;
                 }
                 var known = false;
@@ -598,13 +637,16 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
                     listed = listed || list_entry(t.x, j).seg == m.seg[k];
                 }
                 let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
-                if (!listed && !beside(rect_lateral(s, r), range) && !past_mitre(h, s, r)) {
+                if (!listed && !beside(rect_lateral(s, r), range) && !past_plane_end(&m, h, s, r)) {
                     return m;
                 }
             }
         }
     }
     m.n = n;
+    m.lit_lo = lit_lo;
+    m.lit_hi = lit_hi;
+    m.heights = vec2<f32>(f.bottom, f.top);
     m.ok = true;
     return m;
 }

@@ -32,6 +32,10 @@ const FACET_MARGIN: f32 = 1e-3;
 // Most facets the members of a pixel where features meet may have together.
 const MEETING_MAX_FACETS: u32 = 16u;
 
+// How far past the footprint's heights, as a share of their range, a level line still counts
+// as within them (`near_footprint`).
+const FOOTPRINT_HEIGHT_MARGIN: f32 = 1e-3;
+
 // A line in texture space (u, v, h): a point on it and its direction.
 struct Line3 {
     q: vec3<f32>,
@@ -159,6 +163,29 @@ fn cut_by_shadows(r: ptr<function, Cuts>, c: Corners, e: Line3, receiver: Plane)
     }
 }
 
+// Whether line l passes through the region the pixel's rays and shadow rays cross (the members'
+// box, between their heights): no ray of the pixel meets it, and it shades none of their hits,
+// elsewhere. Its part between the two heights is tested against the box by its own bounding box
+// (a superset); a level line at a height between them, by the box's corners' sides of it.
+fn near_footprint(m: Members, l: Line3) -> bool {
+    // The heights grown by a margin for rounding: a line on the deepest floor lies at h_min.
+    let margin = FOOTPRINT_HEIGHT_MARGIN * (m.heights.y - m.heights.x);
+    let bottom = m.heights.x - margin;
+    let top = m.heights.y + margin;
+    if (l.u.z != 0.0) {
+        let a = l.q.xy + l.u.xy * ((bottom - l.q.z) / l.u.z);
+        let b = l.q.xy + l.u.xy * ((top - l.q.z) / l.u.z);
+        return all(max(a, b) >= m.lit_lo) && all(min(a, b) <= m.lit_hi);
+    }
+    if (l.q.z < bottom || l.q.z > top) {
+        return false;
+    }
+    let n = vec2<f32>(-l.u.y, l.u.x);
+    let f = vec4<f32>(dot(m.lit_lo - l.q.xy, n), dot(vec2<f32>(m.lit_hi.x, m.lit_lo.y) - l.q.xy, n),
+                      dot(vec2<f32>(m.lit_lo.x, m.lit_hi.y) - l.q.xy, n), dot(m.lit_hi - l.q.xy, n));
+    return !(all(f > vec4<f32>(0.0)) || all(f < vec4<f32>(0.0)));
+}
+
 // A member's facet: its plane, which member, and whether the pixel's rays may see it
 // (`sees_facet`).
 struct MemberFacet {
@@ -171,7 +198,8 @@ struct MemberFacet {
 // their lights, beyond each member's own (`cut_by_segment`): where a facet of one member meets
 // a facet of another, if the pixel's rays may see both (a line on a facet no ray meets bounds
 // nothing in the pixel); the shadows of every such line, seen or not, and of every member's
-// vertex lines on the other members' facets that the rays may see. False, with nothing added,
+// vertex lines on the other members' facets that the rays may see. The planes of intersected
+// ends count as facets (a wall where the ending groove is the deeper). False, with nothing added,
 // where a member has a profile point above the base (see the header) or the members have more
 // than MEETING_MAX_FACETS facets.
 fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<u32>) -> bool {
@@ -195,6 +223,26 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
             n_facets++;
         }
     }
+    // An intersected end's plane (through the other segment's centreline) may be a wall of the
+    // ending segment: it is taken as a facet of its own, of no member, which the rays may see.
+    for (var k = 0u; k < m.n_clips; k++) {
+        if (n_facets == MEETING_MAX_FACETS) {
+            return false;
+        }
+        let clip = m.clips[k];
+        facets[n_facets] = MemberFacet(Plane(vec3<f32>(clip.xy, 0.0), clip.z),
+                                       LINE_MAX_MEMBERS + k, true);
+        n_facets++;
+    }
+    // The facets the rays may see, to receive shadows.
+    var receivers: array<Plane, MEETING_MAX_FACETS>;
+    var n_receivers = 0u;
+    for (var k = 0u; k < n_facets; k++) {
+        if (facets[k].seen) {
+            receivers[n_receivers] = facets[k].plane;
+            n_receivers++;
+        }
+    }
     let shadows = frame.flags.y != 0u;
     for (var a = 0u; a < n_facets; a++) {
         for (var b = a + 1u; b < n_facets; b++) {
@@ -202,16 +250,14 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
                 continue;
             }
             let meet = planes_meet(facets[a].plane, facets[b].plane);
-            if (!meet.found) {
+            if (!meet.found || !near_footprint(m, meet.line)) {
                 continue;
             }
             if (facets[a].seen && facets[b].seen) {
                 add_cut(r, side_of_line(c, meet.line));
             }
-            for (var k = 0u; shadows && k < n_facets; k++) {
-                if (facets[k].seen) {
-                    cut_by_shadows(r, c, meet.line, facets[k].plane);
-                }
+            for (var k = 0u; shadows && k < n_receivers; k++) {
+                cut_by_shadows(r, c, meet.line, receivers[k]);
             }
         }
     }
