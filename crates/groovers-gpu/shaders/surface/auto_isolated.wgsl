@@ -3,8 +3,8 @@
 // outline whose footprint on the plane is bare base (marked AUTO_LINE alone by
 // auto_classify.wgsl) is one strip, the square's part on the plane (lines.wgsl `proxy_part`),
 // whose share the resolve blends with the background. A pixel whose rays see one isolated
-// feature's infinite prism (lines.wgsl `line_members`), or those of grooves that meet where
-// only one of them cuts the square (meeting.wgsl), is cut into strips. Each strip is queued
+// feature's infinite prism (lines.wgsl `line_members`), or those of grooves that meet
+// (meeting.wgsl), is cut into strips or convex regions. Each is queued
 // with its area and centroid for lines_pass.wgsl where the queue has room for them, and the
 // pixel marked AUTO_QUEUED | AUTO_LINE with the share of its square they cover; a pixel that no
 // line cuts keeps its point sample; any other pixel is queued for auto_pass.wgsl's samples and
@@ -71,18 +71,20 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
             cut_by_segment(&cuts, s, load_profile(s.profile), q.pixel);
         }
         let usable = (m.n < 2u && m.n_clips == 0u) || cut_where_meeting(&cuts, h, m, q.pixel);
-        // Uncut, every ray of the pixel sees one facet under one set of lights: the point
-        // sample, through the square's centroid, is its one region.
-        if (usable && !cuts.overflow && cuts.n == 0u) {
-            return;
-        }
-        var regions = regions_of(&cuts);
-        if (usable && !regions.overflow) {
-            for (var k = 0u; k < regions.n; k++) {
-                strips[k] = region_strip(&regions, k);
-            }
-            if (queue_strips(index, strips, regions.n, 1.0)) {
+        if (usable && !cuts.overflow) {
+            // Uncut, every ray of the pixel sees one facet under one set of lights: the point
+            // sample, through the square's centroid, is its one region.
+            if (cuts.n == 0u) {
                 return;
+            }
+            var regions = regions_of(&cuts);
+            if (!regions.overflow) {
+                for (var k = 0u; k < regions.n; k++) {
+                    strips[k] = region_strip(&regions, k);
+                }
+                if (queue_strips(index, strips, regions.n, 1.0)) {
+                    return;
+                }
             }
         }
     }

@@ -1,29 +1,32 @@
 // meeting.wgsl — "auto" antialiasing's line sampling where features meet (paper §4.3, §4.6; the
-// paper supersamples these pixels): whether a pixel whose rays and shadow rays see the infinite
-// prisms of several grooves (lines.wgsl `line_members`) is cut only by lines of one of them, so
-// that its strips are that one's (lines.wgsl `pixel_crossings`) and each strip still sees one
-// facet under one set of lights.
+// paper supersamples these pixels): the lines that cut the square of a pixel whose rays and
+// shadow rays see the infinite prisms of several grooves (lines.wgsl `line_members`) beyond
+// each one's own (lines.wgsl `cut_by_segment`), so that in each region of the cut square
+// (lines.wgsl `regions_of`) every ray sees one facet under one set of lights.
 //
 // The visible surface of a solid cut by polyhedral prisms changes across the pixel's square only
 // where a ray passes an edge of the solid, and the lights only where the shadow of an edge falls
 // on a facet. Every edge of the base minus several grooves' prisms lies on a vertex line of one
 // prism (a profile point swept along its axis: lines.wgsl's candidates) or on the line where a
-// facet of one prism meets a facet of another. Every shadow boundary on a facet lies on the
-// line where that facet's plane meets the plane through an edge and the light (along a
-// directional light's direction, or through a point light). Each such line, like lines.wgsl's,
-// is a straight line across the pixel's square: the side of a 3D line (q, u) the ray through p
-// passes, dot(cross(d(p), q − o(p)), u), is linear in p (`camera_ray_linear`: a perspective
-// camera's origin and an orthographic one's direction are constant). So if the only lines that
-// cross the square are one member's own (its vertex lines and their shadows on its own facets,
-// which `pixel_crossings` finds), its strips are the pixel's, and the whole tracer's ray through
-// each strip's centroid sees what every ray of the strip sees.
+// facet of one prism meets a facet of another (or the plane along which an intersected end cuts
+// its prism off: a wall where the ending groove is the deeper). Every shadow boundary on a facet
+// lies on the line where that facet's plane meets the plane through an edge and the light
+// (along a directional light's direction, or through a point light). Each such line, like
+// lines.wgsl's, is a straight line across the pixel's square: the side of a 3D line (q, u) the
+// ray through p passes, dot(cross(d(p), q − o(p)), u), is linear in p (`camera_ray_linear`: a
+// perspective camera's origin and an orthographic one's direction are constant). Such lines may
+// cross inside the square, so it is cut into convex regions rather than nested strips, and the
+// whole tracer's ray through each region's centroid sees what every ray of the region sees.
 //
-// The lines are taken whole (infinite), a superset of the edges' and shadows' real extent: a
-// line that bounds nothing only sends the pixel to the samples, which costs rays, not accuracy.
-// Only grooves are taken (no profile point above the base): above the base everything is then
-// air, nothing shades the base, and a groove's wedge (docs/semantics.md) cuts nothing. Planes
-// that coincide within rounding (two grooves' floors at one depth) meet in no new edge: where
-// their claims change (the lowest index wins) is where one of them ends, on a vertex line.
+// The lines are taken whole (infinite), a superset of the edges' and shadows' real extent,
+// pruned only where they cannot bound anything in the pixel: a line where two facets meet only
+// if the pixel's rays can meet both (`sees_facet`) and it passes through the region the rays
+// and shadow rays cross (`near_footprint`), shadows only on facets the rays can meet. A line
+// that bounds nothing only splits a region, which costs a ray, not accuracy. Only grooves are
+// taken (no profile point above the base): above the base everything is then air, nothing
+// shades the base, and a groove's wedge (docs/semantics.md) cuts nothing. Planes that coincide
+// within rounding (two grooves' floors at one depth) meet in no new edge: where their claims
+// change (the lowest index wins) is where one of them ends, on a vertex line.
 
 // How far past a facet's ends, as a share of its edge, the pixel's rays may meet its plane and
 // still count as meeting the facet (rounding of the corner rays' points).
