@@ -36,7 +36,7 @@
 use crate::auto_pattern::{self, AUTO_SAMPLES, REFERENCE_SIDE};
 use crate::wgsl;
 use groovers_core::bake::occupancy::SUB_CELLS;
-use groovers_core::bake::pack::{DATA_TEXTURE_WIDTH, cell_flags};
+use groovers_core::bake::pack::{DATA_TEXTURE_WIDTH, cell_flags, end_kind};
 
 /// Invocations per workgroup of the trace pass.
 pub const TRACE_GROUP_SIZE: u32 = 64;
@@ -95,6 +95,12 @@ const LINES_PASS: &str = include_str!("../shaders/surface/lines_pass.wgsl");
 const AUTO_RESOLVE: &str = include_str!("../shaders/surface/auto_resolve.wgsl");
 const MESH_PASS: &str = include_str!("../shaders/surface/mesh_pass.wgsl");
 
+/// An end kind (bake/pack.rs `end_kind`, a small whole number stored as f32) as the integer the
+/// prelude injects.
+const fn end_kind_index(kind: f32) -> u32 {
+    kind as u32
+}
+
 /// The constants every module starts with: the shared limits ([`wgsl::limits`]) and the
 /// surface renderer's own.
 fn prelude() -> String {
@@ -113,6 +119,12 @@ fn prelude() -> String {
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
         ("COUNT_MASK", cell_flags::COUNT_MASK),
+        ("END_KIND_ROUND", end_kind_index(end_kind::ROUND)),
+        ("END_KIND_MITRE", end_kind_index(end_kind::MITRE)),
+        (
+            "END_KIND_INTERSECTED",
+            end_kind_index(end_kind::INTERSECTED),
+        ),
     ]) + "\n"
 }
 

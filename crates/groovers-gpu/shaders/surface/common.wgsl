@@ -29,10 +29,11 @@
 
 // Texels per segment record, and where the header keeps things (docs/baked-format.md).
 const SEGMENT_TEXELS: u32 = 4u;
-// End kinds (w of a segment's clip texels): 0 butt, 1 round, 2 mitre, 3 intersected.
-const END_ROUND: f32 = 1.0;
-const END_MITRE: f32 = 2.0;
-const END_INTERSECTED: f32 = 3.0;
+// End kinds (w of a segment's clip texels; bake/pack.rs `end_kind`, injected as the
+// END_KIND_* integers).
+const END_ROUND: f32 = f32(END_KIND_ROUND);
+const END_MITRE: f32 = f32(END_KIND_MITRE);
+const END_INTERSECTED: f32 = f32(END_KIND_INTERSECTED);
 
 // Specialisation (crates/groovers-gpu/src/specialization.rs): a surface's pipelines are made
 // with these false where none of its segments has a round end, or is perturbed, so that the
