@@ -579,9 +579,10 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     // Per cell, every listed segment but the members must have nothing in the footprint's part
     // of the cell: that part, or the whole region, lies beside its strip (widened where an end
     // is near), where it is NONE. Where an end of a member is near the cell
-    // (bake/end_cells.rs) the part must lie between its end lines; elsewhere it is an infinite
-    // prism there. (The cells' SPECIAL flag is coarser: it marks a whole end zone, which for a
-    // mitre reaches far along the segment.)
+    // (bake/end_cells.rs) the part must lie between its end lines, or past them only at an end
+    // that cuts it along a plane (`prism_but_plane_ends`); elsewhere it is an infinite prism
+    // there. (The cells' SPECIAL flag is coarser: it marks a whole end zone, which for a mitre
+    // reaches far along the segment.)
     var n = 0u;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
@@ -619,8 +620,8 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
         }
     }
     // A cell that does not list a member holds none of it: the prism must be nothing there
-    // either, so the footprint's part of it lies wholly beside the member's strip (not past one
-    // of its ends, inside its width).
+    // either, so the footprint's part of it lies wholly beside the member's strip, or wholly
+    // past one of its ends that cuts it along a plane (`past_plane_end`).
     for (var k = 0u; k < n; k++) {
         let s = load_segment(h, m.seg[k]);
         let p = load_profile(s.profile);
