@@ -25,8 +25,11 @@
 // approximation.
 //
 // The candidate points are a superset of those that bound anything: every vertex of the
-// profile, and every point where a vertex's shadow line (from the vertex, away from the light)
-// meets a profile edge or the base line. A point that bounds nothing only splits a strip in
+// profile, and every point where a silhouette vertex's shadow line (from the vertex, away from
+// the light) meets a profile edge that faces the light, or the base line. Only a silhouette
+// casts a shadow boundary (a vertex where the solid is convex and one of its two faces faces
+// the light: `casts_shadow`), and a facet facing away from a light is dark under it on both
+// sides of any boundary (`edges_facing`). A point that bounds nothing only splits a strip in
 // two, which costs a ray, not accuracy.
 //
 // Where the rays see the prisms of several grooves (up to LINE_MAX_MEMBERS: where features
@@ -286,20 +289,88 @@ fn cut_at_point(c: ptr<function, Cuts>, f: Fan, q: vec2<f32>) {
     add_cut(c, side_of(f, q));
 }
 
+// A profile's points, read from the data texture once (at most LINE_MAX_POINTS: `line_members`
+// takes no member with more).
+struct Section {
+    pts: array<vec2<f32>, LINE_MAX_POINTS>,
+    n: u32,
+};
+
+fn load_section(p: Profile) -> Section {
+    var q: Section;
+    q.n = min(p.n_points, LINE_MAX_POINTS);
+    for (var i = 0u; i < q.n; i++) {
+        q.pts[i] = profile_point(p, i);
+    }
+    return q;
+}
+
+// Whether the edge from cross-section point a to b of segment s faces `light`: its normal into
+// the air points towards it. A profile runs from x_first to x_last (docs/semantics.md), over a
+// groove's floor or a ridge's top, so the air lies to the left of each edge: the normal is
+// (a.y − b.y, b.x − a.x). A facet facing away from a light gets nothing from it (lighting.wgsl:
+// only n·l > 0 counts), so none of that light's shadow boundaries on it bounds anything.
+fn edge_faces(s: Segment, a: vec2<f32>, b: vec2<f32>, light: Light) -> bool {
+    var toward = section_direction(s, light.vector.xyz);
+    if (light.kind.x == 1.0) {
+        toward = section_point_of(s, light.vector.xyz) - a;
+    }
+    return dot(vec2<f32>(a.y - b.y, b.x - a.x), toward) > 0.0;
+}
+
+// The edges of segment s's cross-section `q` that face `light` (`edge_faces`): bit e for the
+// edge from point e to point e + 1.
+fn edges_facing(s: Segment, q: ptr<function, Section>, light: Light) -> u32 {
+    var bits = 0u;
+    for (var e = 0u; e + 1u < (*q).n; e++) {
+        bits |= select(0u, 1u << e, edge_faces(s, (*q).pts[e], (*q).pts[e + 1u], light));
+    }
+    return bits;
+}
+
+// Whether the vertex line of point i of cross-section `q` can cast a shadow boundary under a
+// light that the edges `faced` face (`edges_facing`): only a silhouette edge does, one whose
+// solid is convex there and of whose two faces one faces the light and the other does not. The
+// air lying to the left of the profile's run, the solid is convex where the run turns right.
+// Beside the strip the base (along +x, facing up) is the neighbouring face: it faces every
+// light `line_members` lets through (all above the base).
+fn casts_shadow(q: ptr<function, Section>, i: u32, faced: u32) -> bool {
+    let v = (*q).pts[i];
+    var before = vec2<f32>(1.0, 0.0);
+    var after = vec2<f32>(1.0, 0.0);
+    var lit_before = true;
+    var lit_after = true;
+    if (i > 0u) {
+        before = v - (*q).pts[i - 1u];
+        lit_before = ((faced >> (i - 1u)) & 1u) != 0u;
+    }
+    if (i + 1u < (*q).n) {
+        after = (*q).pts[i + 1u] - v;
+        lit_after = ((faced >> i) & 1u) != 0u;
+    }
+    return cross2(before, after) < 0.0 && lit_before != lit_after;
+}
+
 // Adds the lines of segment s's prism (profile p) alone that cross pixel `pixel`'s square: its
-// vertex lines and their shadows on its own facets and the base (see the header). Over an
-// isolated feature they do not cross inside the square and the regions are nested strips.
+// vertex lines and the shadows its silhouette vertex lines cast on the facets that face the
+// light and on the base (see the header). Over an isolated feature they do not cross inside the
+// square and the regions are nested strips.
 fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, pixel: vec2<u32>) {
     let f = pixel_fan(s, pixel);
-    for (var i = 0u; i < p.n_points; i++) {
-        cut_at_point(c, f, profile_point(p, i));
+    var q = load_section(p);
+    for (var i = 0u; i < q.n; i++) {
+        cut_at_point(c, f, q.pts[i]);
     }
     if (frame.flags.y != 0u) {
         let n_lights = min(frame.flags.x, MAX_LIGHTS);
         for (var j = 0u; j < n_lights; j++) {
             let light = frame.lights[j];
-            for (var i = 0u; i < p.n_points; i++) {
-                let v = profile_point(p, i);
+            let faced = edges_facing(s, &q, light);
+            for (var i = 0u; i < q.n; i++) {
+                if (!casts_shadow(&q, i, faced)) {
+                    continue;
+                }
+                let v = q.pts[i];
                 // Along the light's ray through v, away from the light.
                 var away = -section_direction(s, light.vector.xyz);
                 if (light.kind.x == 1.0) {
@@ -311,13 +382,14 @@ fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, pixel: vec2<u3
                         cut_at_point(c, f, v + away * t);
                     }
                 }
-                for (var e = 0u; e + 1u < p.n_points; e++) {
-                    // The edges from and to v meet its line at v itself.
-                    if (e == i || e + 1u == i) {
+                for (var e = 0u; e + 1u < q.n; e++) {
+                    // The edges from and to v meet its line at v itself; an edge facing away
+                    // from the light is dark on both sides of the shadow.
+                    if (e == i || e + 1u == i || ((faced >> e) & 1u) == 0u) {
                         continue;
                     }
-                    let a = profile_point(p, e);
-                    let ab = profile_point(p, e + 1u) - a;
+                    let a = q.pts[e];
+                    let ab = q.pts[e + 1u] - a;
                     let den = cross2(away, ab);
                     if (den != 0.0) {
                         let w = a - v;

@@ -143,11 +143,14 @@ fn planes_meet(a: Plane, b: Plane) -> Meet {
     return Meet(Line3((a.d * cross(b.n, u) + b.d * cross(u, a.n)) / uu, u), true);
 }
 
-// Adds the shadow boundary that edge line e casts on plane `receiver` under
-// each light (shadows on).
-fn cut_by_shadows(r: ptr<function, Cuts>, c: Corners, e: Line3, receiver: Plane) {
+// Adds the shadow boundary that edge line e casts on plane `receiver` under each light of
+// `lights` (bit j for light j; shadows on).
+fn cut_by_shadows(r: ptr<function, Cuts>, c: Corners, e: Line3, receiver: Plane, lights: u32) {
     let n_lights = min(frame.flags.x, MAX_LIGHTS);
     for (var j = 0u; j < n_lights; j++) {
+        if (((lights >> j) & 1u) == 0u) {
+            continue;
+        }
         let light = frame.lights[j];
         // The plane through e and the light: along its direction, or through its position.
         var toward = light.vector.xyz;
@@ -189,40 +192,53 @@ fn near_footprint(m: Members, l: Line3) -> bool {
     return !(all(f > vec4<f32>(0.0)) || all(f < vec4<f32>(0.0)));
 }
 
-// A member's facet: its plane, which member, and whether the pixel's rays may see it
-// (`sees_facet`).
+// A member's facet: its plane, which member, whether the pixel's rays may see it
+// (`sees_facet`), and the lights it faces (bit j for light j: lines.wgsl `edge_faces`).
 struct MemberFacet {
     plane: Plane,
     member: u32,
     seen: bool,
+    lit: u32,
 };
 
 // Adds every line across pixel `pixel`'s square that may bound what the members' facets show, or
 // their lights, beyond each member's own (`cut_by_segment`): where a facet of one member meets
 // a facet of another, if the pixel's rays may see both (a line on a facet no ray meets bounds
-// nothing in the pixel); the shadows of every such line, seen or not, and of every member's
-// vertex lines on the other members' facets that the rays may see. The planes of intersected
-// ends count as facets (a wall where the ending groove is the deeper). False, with nothing added,
-// where a member has a profile point above the base (see the header) or the members have more
-// than MEETING_MAX_FACETS facets.
+// nothing in the pixel); the shadows that such lines, seen or not, and the members' vertex
+// lines cast on the other facets that the rays may see. Only a silhouette casts a shadow
+// boundary, and only on a facet that faces the light (lines.wgsl `casts_shadow`,
+// `edge_faces`): a line where two grooves' facets meet is convex (the solid lies outside both
+// prisms: two half-spaces), so it is one where one of the two faces the light and the other
+// does not. The planes of intersected ends count as facets (a wall where the ending groove is
+// the deeper), facing every light and casting under every one (which side of them is solid is
+// not known here). False, with nothing added, where a member has a profile point above the base
+// (see the header) or the members have more than MEETING_MAX_FACETS facets.
 fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<u32>) -> bool {
     let c = pixel_corners(pixel);
+    let n_lights = min(frame.flags.x, MAX_LIGHTS);
+    let every_light = (1u << n_lights) - 1u;
     var facets: array<MemberFacet, MEETING_MAX_FACETS>;
     var n_facets = 0u;
     for (var i = 0u; i < m.n; i++) {
         let s = load_segment(h, m.seg[i]);
         let p = load_profile(s.profile);
-        for (var k = 0u; k < p.n_points; k++) {
-            if (profile_point(p, k).y > 0.0) {
+        // `line_members` takes no member with more than LINE_MAX_POINTS points.
+        var q = load_section(p);
+        for (var k = 0u; k < q.n; k++) {
+            if (q.pts[k].y > 0.0) {
                 return false;
             }
         }
-        for (var f = 0u; f + 1u < p.n_points; f++) {
+        for (var f = 0u; f + 1u < q.n; f++) {
             if (n_facets == MEETING_MAX_FACETS) {
                 return false;
             }
+            var lit = 0u;
+            for (var j = 0u; j < n_lights; j++) {
+                lit |= select(0u, 1u << j, edge_faces(s, q.pts[f], q.pts[f + 1u], frame.lights[j]));
+            }
             let plane = facet_plane(s, p, f);
-            facets[n_facets] = MemberFacet(plane, i, sees_facet(c, s, p, f, plane));
+            facets[n_facets] = MemberFacet(plane, i, sees_facet(c, s, p, f, plane), lit);
             n_facets++;
         }
     }
@@ -234,24 +250,27 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
         }
         let clip = m.clips[k];
         facets[n_facets] = MemberFacet(Plane(vec3<f32>(clip.xy, 0.0), clip.z),
-                                       LINE_MAX_MEMBERS + k, true);
+                                       LINE_MAX_MEMBERS + k, true, every_light);
         n_facets++;
     }
     // The facets the rays may see, to receive shadows.
-    var receivers: array<Plane, MEETING_MAX_FACETS>;
+    var receivers: array<u32, MEETING_MAX_FACETS>;
     var n_receivers = 0u;
     for (var k = 0u; k < n_facets; k++) {
         if (facets[k].seen) {
-            receivers[n_receivers] = facets[k].plane;
+            receivers[n_receivers] = k;
             n_receivers++;
         }
     }
     let shadows = frame.flags.y != 0u;
     for (var a = 0u; a < n_facets; a++) {
-        for (var b = a + 1u; b < n_facets; b++) {
-            if (facets[a].member == facets[b].member) {
-                continue;
-            }
+        // Only facets of later members (the facets are in order of member): a member's own
+        // facets meet on its vertex lines.
+        var b = a + 1u;
+        while (b < n_facets && facets[b].member == facets[a].member) {
+            b++;
+        }
+        for (; b < n_facets; b++) {
             let meet = planes_meet(facets[a].plane, facets[b].plane);
             if (!meet.found || !near_footprint(m, meet.line)) {
                 continue;
@@ -259,20 +278,35 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
             if (facets[a].seen && facets[b].seen) {
                 add_cut(r, side_of_line(c, meet.line));
             }
-            for (var k = 0u; shadows && k < n_receivers; k++) {
-                cut_by_shadows(r, c, meet.line, receivers[k]);
+            let clipped = facets[b].member >= LINE_MAX_MEMBERS;
+            let casts = select(facets[a].lit ^ facets[b].lit, every_light, clipped);
+            for (var k = 0u; shadows && casts != 0u && k < n_receivers; k++) {
+                // On facets a and b themselves the line's shadow is the line.
+                let to = receivers[k];
+                if (to != a && to != b) {
+                    cut_by_shadows(r, c, meet.line, facets[to].plane, casts & facets[to].lit);
+                }
             }
         }
     }
     if (shadows) {
         for (var i = 0u; i < m.n; i++) {
             let s = load_segment(h, m.seg[i]);
-            let p = load_profile(s.profile);
-            for (var v = 0u; v < p.n_points; v++) {
-                let e = vertex_line(s, profile_point(p, v));
-                for (var k = 0u; k < n_facets; k++) {
-                    if (facets[k].seen && facets[k].member != i) {
-                        cut_by_shadows(r, c, e, facets[k].plane);
+            var q = load_section(load_profile(s.profile));
+            var faced: array<u32, MAX_LIGHTS>;
+            for (var j = 0u; j < n_lights; j++) {
+                faced[j] = edges_facing(s, &q, frame.lights[j]);
+            }
+            for (var v = 0u; v < q.n; v++) {
+                var casts = 0u;
+                for (var j = 0u; j < n_lights; j++) {
+                    casts |= select(0u, 1u << j, casts_shadow(&q, v, faced[j]));
+                }
+                let e = vertex_line(s, q.pts[v]);
+                for (var k = 0u; casts != 0u && k < n_receivers; k++) {
+                    let to = receivers[k];
+                    if (facets[to].member != i) {
+                        cut_by_shadows(r, c, e, facets[to].plane, casts & facets[to].lit);
                     }
                 }
             }
