@@ -105,6 +105,25 @@ def deep_t_junction(shadows: bool = True) -> dict[str, Any]:
     return scene
 
 
+def grooves_off_the_edge(shadows: bool = True) -> dict[str, Any]:
+    """A deep square groove and a V groove running off the plane's sides near its corner, seen
+    from inside the plane towards the corner, under a low sun from beyond the side the square
+    groove runs off: the rectangle's side is a wall at the groove's end (docs/semantics.md,
+    "Beyond the plane's rectangle"), whose top edge casts a shadow into the groove, and past the
+    outline the rays miss. "auto" line-samples the pixels there, cut along the proxy's sides,
+    the wall's lines and that edge's shadow (lines.wgsl `line_members`, meeting.wgsl)."""
+    scene = scenes._scene(scenes._persp([0.78, 0.4, 0.14], [1.0, 0.52, -0.04], fov=40.0), [
+        scenes._path([[0.45, 0.5], [1.2, 0.5]], "deep", "groove"),
+        scenes._path([[0.85, 0.66], [1.1, 0.72]], "v", "ridge"),
+    ])
+    scene["surface"]["profiles"]["deep"] = {
+        "points": [[-0.04, 0], [-0.04, -0.05], [0.04, -0.05], [0.04, 0]]}
+    scene["lights"] = [{"type": "directional", "to_light": [0.6, 0.25, 0.35], "intensity": 0.7},
+                       {"type": "point", "position": [0.85, 0.35, 0.2], "intensity": 0.2}]
+    scene["render"]["shadows"] = shadows
+    return scene
+
+
 #: Scenes of this module's own, for "auto"'s line sampling.
 LINE_SCENES = {
     "thin_grooves": thin_grooves,
@@ -112,6 +131,8 @@ LINE_SCENES = {
     "meeting_grooves_unshadowed": lambda: meeting_grooves(shadows=False),
     "deep_t_junction": deep_t_junction,
     "deep_t_junction_unshadowed": lambda: deep_t_junction(shadows=False),
+    "grooves_off_the_edge": grooves_off_the_edge,
+    "grooves_off_the_edge_unshadowed": lambda: grooves_off_the_edge(shadows=False),
 }
 
 

@@ -119,6 +119,7 @@ fn prelude() -> String {
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
         ("COUNT_MASK", cell_flags::COUNT_MASK),
+        ("END_KIND_BUTT", end_kind_index(end_kind::BUTT)),
         ("END_KIND_ROUND", end_kind_index(end_kind::ROUND)),
         ("END_KIND_MITRE", end_kind_index(end_kind::MITRE)),
         (

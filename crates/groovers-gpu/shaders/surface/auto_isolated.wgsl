@@ -66,6 +66,11 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         // The square cut along each member's own lines (lines.wgsl) and, where features meet,
         // along the lines between them (meeting.wgsl).
         var cuts = no_cuts();
+        // Across the plane's outline the rays past the proxy's sides miss: the regions there
+        // are dropped, and the resolve blends the rest of the square with the background.
+        if (m.outline) {
+            cut_by_outline(&cuts, q.pixel);
+        }
         for (var k = 0u; k < m.n; k++) {
             let s = load_segment(h, m.seg[k]);
             cut_by_segment(&cuts, s, load_profile(s.profile), q.pixel);
@@ -73,16 +78,27 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         let usable = (m.n < 2u && m.n_clips == 0u) || cut_where_meeting(&cuts, h, m, q.pixel);
         if (usable && !cuts.overflow) {
             // Uncut, every ray of the pixel sees one facet under one set of lights: the point
-            // sample, through the square's centroid, is its one region.
+            // sample, through the square's centroid, is its one region (and the square lies on
+            // the plane: no side of the proxy crosses it).
             if (cuts.n == 0u) {
                 return;
             }
             var regions = regions_of(&cuts);
             if (!regions.overflow) {
+                var covered = 0.0;
+                let sides = proxy_sides(q.pixel);
                 for (var k = 0u; k < regions.n; k++) {
                     strips[k] = region_strip(&regions, k);
+                    if (m.outline && !on_proxy(sides, strips[k].yz)) {
+                        strips[k] = vec3<f32>(0.0);
+                    }
+                    covered += strips[k].x;
                 }
-                if (queue_strips(index, strips, regions.n, 1.0)) {
+                // The regions of a square on the plane cover it (to rounding).
+                if (!m.outline) {
+                    covered = 1.0;
+                }
+                if (queue_strips(index, strips, regions.n, covered)) {
                     return;
                 }
             }

@@ -31,6 +31,7 @@
 const SEGMENT_TEXELS: u32 = 4u;
 // End kinds (w of a segment's clip texels; bake/pack.rs `end_kind`, injected as the
 // END_KIND_* integers).
+const END_BUTT: f32 = f32(END_KIND_BUTT);
 const END_ROUND: f32 = f32(END_KIND_ROUND);
 const END_MITRE: f32 = f32(END_KIND_MITRE);
 const END_INTERSECTED: f32 = f32(END_KIND_INTERSECTED);

@@ -47,8 +47,12 @@ const LINE_MAX_CELLS: u32 = 16u;
 const LINE_MAX_ENTRIES: u32 = 4u;
 // Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one).
 const LINE_MAX_MEMBERS: u32 = 5u;
-// Most intersected ends' planes that may cut the members of such a pixel.
-const LINE_MAX_CLIPS: u32 = 2u;
+// Most planes that may cut the members of such a pixel off: intersected and butt ends'
+// and the plane's sides where its footprint crosses the outline.
+const LINE_MAX_CLIPS: u32 = 4u;
+// The kind of clip line a side of the plane is (`Members`): not an end kind (bake/pack.rs
+// `end_kind`: those are whole numbers from 0).
+const CLIP_OUTLINE: f32 = -1.0;
 // A strip with less than this share of the pixel is skipped: its two lines lie within rounding
 // of each other (the same point twice, or a shadow line through a vertex), so its centroid is
 // noise, and its weight at most this.
@@ -168,19 +172,19 @@ fn moments(q: Polygon) -> vec3<f32> {
     return vec3<f32>(0.5 * twice_area, m / 6.0);
 }
 
-// The part of pixel `pixel`'s square whose rays meet the plane's proxy (the rectangle
-// [0, sx] × [0, sy] lifted to h_top, samples.wgsl `meets_proxy`), for an eye above it and rays
-// that all look down: its area and first moments. A ray meets the proxy's plane at a coordinate
-// X ≥ 0 where o·d.z + d·(h_top − o.z) ≤ 0 in that coordinate (d.z < 0), and at X ≤ S where
-// (o − S)·d.z + d·(h_top − o.z) ≥ 0: linear in the pixel position (`camera_ray_linear`), so
-// each side of the rectangle is a straight line across the square.
-fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
+// The sides of the plane's proxy (the rectangle [0, sx] × [0, sy] lifted to h_top, samples.wgsl
+// `meets_proxy`) across pixel `pixel`'s square, for an eye above it and rays that all look
+// down: each positive where the rays meet the proxy's plane on the rectangle's side of it. A
+// ray meets the proxy's plane at a coordinate X ≥ 0 where o·d.z + d·(h_top − o.z) ≤ 0 in that
+// coordinate (d.z < 0), and at X ≤ S where (o − S)·d.z + d·(h_top − o.z) ≥ 0: linear in the
+// pixel position (`camera_ray_linear`), so each side is a straight line across the square.
+fn proxy_sides(pixel: vec2<u32>) -> array<Linear, 4> {
     let p = vec2<f32>(pixel);
     let r0 = camera_ray_linear(p);
     let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
     let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
     let h = frame.proxy.z;
-    var q = unit_square();
+    var sides: array<Linear, 4>;
     for (var k = 0u; k < 4u; k++) {
         let axis = k & 1u;
         let upper = k >= 2u;
@@ -189,7 +193,27 @@ fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
         let f0 = sign * ((r0.o[axis] - bound) * r0.d.z + r0.d[axis] * (h - r0.o.z));
         let f1 = sign * ((r1.o[axis] - bound) * r1.d.z + r1.d[axis] * (h - r1.o.z));
         let f2 = sign * ((r2.o[axis] - bound) * r2.d.z + r2.d[axis] * (h - r2.o.z));
-        q = clip(q, Linear(f0, vec2<f32>(f1 - f0, f2 - f0)));
+        sides[k] = Linear(f0, vec2<f32>(f1 - f0, f2 - f0));
+    }
+    return sides;
+}
+
+// Whether the ray through point p of the square meets the proxy (`proxy_sides`, its sides).
+fn on_proxy(sides: array<Linear, 4>, p: vec2<f32>) -> bool {
+    var inside = true;
+    for (var k = 0u; k < 4u; k++) {
+        inside = inside && sides[k].c + dot(sides[k].g, p) > 0.0;
+    }
+    return inside;
+}
+
+// The part of pixel `pixel`'s square whose rays meet the plane's proxy (`proxy_sides`): its
+// area and first moments.
+fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
+    let sides = proxy_sides(pixel);
+    var q = unit_square();
+    for (var k = 0u; k < 4u; k++) {
+        q = clip(q, sides[k]);
     }
     return moments(q);
 }
@@ -287,6 +311,15 @@ fn regions_of(cuts: ptr<function, Cuts>) -> Regions {
 // Adds the line of cross-section point q of the fan's segment.
 fn cut_at_point(c: ptr<function, Cuts>, f: Fan, q: vec2<f32>) {
     add_cut(c, side_of(f, q));
+}
+
+// Adds the sides of the plane's proxy that cross pixel `pixel`'s square (`proxy_sides`): past
+// them its rays miss the plane.
+fn cut_by_outline(c: ptr<function, Cuts>, pixel: vec2<u32>) {
+    let sides = proxy_sides(pixel);
+    for (var k = 0u; k < 4u; k++) {
+        add_cut(c, sides[k]);
+    }
 }
 
 // A profile's points, read from the data texture once (at most LINE_MAX_POINTS: `line_members`
@@ -520,16 +553,17 @@ fn outside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
 // Whether an end of this kind only cuts a segment off along its clip line's plane: a mitred
 // join, whose plane is never a wall (bake/pack.rs `end_kind`: the two segments' facets meet on
 // it, in lines meeting.wgsl finds, since on the bisector a point's cross-section point is the
-// same in both), or an intersected end (T-junction), whose plane through the other segment's
-// centreline may be a wall (meeting.wgsl adds its lines). Not a free end: a butt end's wall
-// is not added, and a round cap is curved.
+// same in both), an intersected end (T-junction), whose plane through the other segment's
+// centreline may be a wall, or a butt end, whose plane is a wall of the base up to h = 0
+// (meeting.wgsl adds the lines of both). Not a round cap, which is curved.
 fn plane_end(kind: f32) -> bool {
-    return kind == END_MITRE || kind == END_INTERSECTED;
+    return kind == END_MITRE || kind == END_INTERSECTED || kind == END_BUTT;
 }
 
-// Adds the plane of clip line `clip` (an intersected end's) to the members' unless it is there.
+// Adds the plane of clip line `clip` (an intersected or butt end's: a mitre's is never a wall)
+// to the members' unless it is there.
 fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
-    if (clip.w != END_INTERSECTED) {
+    if (clip.w == END_MITRE) {
         return true;
     }
     for (var k = 0u; k < (*m).n_clips; k++) {
@@ -548,8 +582,8 @@ fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
 // Whether segment s is its infinite prism over the rectangle, but for ends that cut it along a
 // plane (`plane_end`): the rectangle lies between s's two end lines by 16 ε (docs/semantics.md:
 // the end rules act only past those lines), or past one of them only where that end is such
-// an end, whose plane (an intersected end's) is added to the members'; false also where the
-// members have no room for it.
+// an end, whose plane (an intersected or butt end's) is added to the members'; false also
+// where the members have no room for it.
 fn prism_but_plane_ends(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> bool {
     let margin = 16.0 * h.epsilon;
     let start = inside_clip(s.start, r, margin) || (plane_end(s.start.w) && add_clip(m, s.start));
@@ -558,7 +592,8 @@ fn prism_but_plane_ends(m: ptr<function, Members>, h: Header, s: Segment, r: Rec
 
 // Whether the rectangle lies wholly past one of segment s's ends that cuts it along a plane
 // (by 16 ε), where s is nothing: the boundary there is that plane (`prism_but_plane_ends`),
-// added to the members' where it is an intersected end's (false where there is no room).
+// added to the members' where it is an intersected or butt end's (false where there is no
+// room).
 fn past_plane_end(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> bool {
     let margin = 16.0 * h.epsilon;
     return (plane_end(s.start.w) && outside_clip(s.start, r, margin) && add_clip(m, s.start))
@@ -566,14 +601,18 @@ fn past_plane_end(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> 
 }
 
 // The segments a pixel's rays and shadow rays can meet (see `line_members`), by index, `n` of
-// them, and the clip lines of their intersected ends near the footprint (`n_clips`), whose
-// planes cut them off; `ok` false where the pixel must be sampled. With no member, every ray
+// them, and the clip lines of their intersected and butt ends near the footprint and of the
+// plane's sides the footprint crosses (`n_clips`), whose planes cut them off; `ok` false where
+// the pixel must be sampled. With no member, every ray
 // of the pixel sees bare base that nothing shades.
 struct Members {
     seg: array<u32, LINE_MAX_MEMBERS>,
     n: u32,
     clips: array<vec4<f32>, LINE_MAX_CLIPS>,
     n_clips: u32,
+    // Whether the footprint crosses the plane's outline: the sides it crosses are among the
+    // clips (kind CLIP_OUTLINE).
+    outline: bool,
     // The texture-space box the pixel's rays and shadow rays cross, and the heights they
     // cross it between (the footprint's bottom and top).
     lit_lo: vec2<f32>,
@@ -590,6 +629,7 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     var m: Members;
     m.n = 0u;
     m.n_clips = 0u;
+    m.outline = false;
     m.ok = false;
     var f: Footprint;
     f.top = max(h.h_max, 0.0);
@@ -637,10 +677,32 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     let grow = LINE_MARGIN * h.cell;
     lit_lo -= grow;
     lit_hi += grow;
-    // Inside the plane: past its outline there is no prism (docs/semantics.md: bare base).
-    if (any(lit_lo <= vec2<f32>(0.0)) || any(lit_hi >= frame.proxy.xy)) {
-        return m;
+    // Past the plane's outline texture space is bare base (docs/semantics.md): a groove that
+    // runs off the plane ends there in a wall, the rectangle's side, which is taken as a plane
+    // that cuts every member off (meeting.wgsl), and the rays past the proxy's sides miss.
+    for (var axis = 0u; axis < 2u; axis++) {
+        let x = select(vec2<f32>(0.0, 1.0), vec2<f32>(1.0, 0.0), axis == 0u);
+        for (var upper = 0u; upper < 2u; upper++) {
+            let crossed = select(lit_lo[axis] <= 0.0, lit_hi[axis] >= frame.proxy[axis],
+                                 upper == 1u);
+            if (!crossed) {
+                continue;
+            }
+            if (m.n_clips == LINE_MAX_CLIPS) {
+                return m;
+            }
+            // The kept side, dot(xy, X) ≥ z: u ≥ 0, or −u ≥ −sx.
+            let sign = select(1.0, -1.0, upper == 1u);
+            m.clips[m.n_clips] = vec4<f32>(sign * x, sign * select(0.0, frame.proxy[axis],
+                                                                    upper == 1u), CLIP_OUTLINE);
+            m.n_clips++;
+            m.outline = true;
+        }
     }
+    // The box's part on the plane, which the cells' tests below are asked of: nothing past the
+    // outline is seen (a path's end beyond it, say).
+    let on_lo = max(lit_lo, vec2<f32>(0.0));
+    let on_hi = min(lit_hi, frame.proxy.xy);
     let last = vec2<f32>(f32(h.nx) - 1.0, f32(h.ny) - 1.0);
     let c_lo = vec2<u32>(clamp(floor(lit_lo / h.cell), vec2<f32>(0.0), last));
     let c_hi = vec2<u32>(clamp(floor(lit_hi / h.cell), vec2<f32>(0.0), last));
@@ -663,7 +725,7 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
             if (count > LINE_MAX_ENTRIES) {
                 return m;
             }
-            let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
+            let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
             for (var j = 0u; j < count; j++) {
                 let e = list_entry(t.x, j);
                 let other = load_segment(h, e.seg);
@@ -709,7 +771,7 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
                 for (var j = 0u; j < count; j++) {
                     listed = listed || list_entry(t.x, j).seg == m.seg[k];
                 }
-                let r = cell_part(h, vec2<u32>(cx, cy), lit_lo, lit_hi);
+                let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
                 if (!listed && !beside(rect_lateral(s, r), range) && !past_plane_end(&m, h, s, r)) {
                     return m;
                 }

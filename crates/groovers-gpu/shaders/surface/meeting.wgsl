@@ -243,7 +243,9 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
         }
     }
     // An intersected end's plane (through the other segment's centreline) may be a wall of the
-    // ending segment: it is taken as a facet of its own, of no member, which the rays may see.
+    // ending segment, a butt end's is one, and a side of the plane is one of every groove that
+    // runs off it (docs/semantics.md: past it is bare base): each is taken as a facet of its
+    // own, of no member, which the rays may see.
     for (var k = 0u; k < m.n_clips; k++) {
         if (n_facets == MEETING_MAX_FACETS) {
             return false;
@@ -286,6 +288,23 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
                 if (to != a && to != b) {
                     cut_by_shadows(r, c, meet.line, facets[to].plane, casts & facets[to].lit);
                 }
+            }
+        }
+    }
+    // A butt end's plane, and a side of the plane, is a wall of the base beyond it, which it
+    // meets at h = 0 in an edge: where the rays stop seeing the base, and a silhouette.
+    for (var k = 0u; k < m.n_clips; k++) {
+        let clip = m.clips[k];
+        if (clip.w != CLIP_OUTLINE && clip.w != END_BUTT) {
+            continue;
+        }
+        let top = Line3(vec3<f32>(clip.xy * (clip.z / dot(clip.xy, clip.xy)), 0.0),
+                        vec3<f32>(-clip.y, clip.x, 0.0));
+        add_cut(r, side_of_line(c, top));
+        for (var j = 0u; shadows && j < n_receivers; j++) {
+            let to = receivers[j];
+            if (facets[to].member != LINE_MAX_MEMBERS + k) {
+                cut_by_shadows(r, c, top, facets[to].plane, facets[to].lit);
             }
         }
     }
