@@ -262,6 +262,8 @@ fn add_cut(c: ptr<function, Cuts>, l: Linear) {
 // than MAX_LINE_REGIONS (the pixel is then sampled).
 struct Regions {
     part: array<Polygon, MAX_LINE_REGIONS>,
+    // Each part's area and first moments (`moments`), worked out as it is cut.
+    moments: array<vec3<f32>, MAX_LINE_REGIONS>,
     n: u32,
     overflow: bool,
 };
@@ -269,41 +271,67 @@ struct Regions {
 // Cuts every region that each line passes through in two. A cut that would leave a part of less
 // than LINE_MIN_AREA is not made: the line passes within rounding of the region's side (a
 // shadow line through a vertex), and the part's rays go with the rest, at most that share of
-// the pixel.
+// the pixel. The lines are taken in order, and for each the regions there were when it was
+// reached. An invocation's next region to cut is searched for in a loop of its own, and the
+// cutting, the costly code, follows it once a cut: on a CPU rasteriser (lavapipe) a group runs
+// a loop's body as long as any of its invocations needs it, so with the cutting inside the loop
+// over the regions, inside the loop over the lines, it ran once for every (line, region) pair
+// that any invocation cut.
 fn regions_of(cuts: ptr<function, Cuts>) -> Regions {
     var c: Regions;
     c.part[0] = unit_square();
+    c.moments[0] = moments(c.part[0]);
     c.n = 1u;
     c.overflow = (*cuts).overflow;
-    for (var k = 0u; k < (*cuts).n && !c.overflow; k++) {
-        let line = (*cuts).line[k];
-        let l = Linear(line.x, line.yz);
-        let n = c.n;
-        for (var r = 0u; r < n; r++) {
-            // Only a region with vertices on both sides of the line is cut.
+    // The line, the region to try next, and the regions there were when the line was reached.
+    var k = 0u;
+    var r = 0u;
+    var n = c.n;
+    loop {
+        // Only a region with vertices on both sides of the line is cut.
+        var found = false;
+        while (!found && !c.overflow && k < (*cuts).n) {
+            if (r == n) {
+                k++;
+                r = 0u;
+                n = c.n;
+                continue;
+            }
+            let line = (*cuts).line[k];
             var lo = INF;
             var hi = -INF;
             for (var i = 0u; i < c.part[r].n; i++) {
-                let f = l.c + dot(l.g, c.part[r].v[i]);
+                let f = line.x + dot(line.yz, c.part[r].v[i]);
                 lo = min(lo, f);
                 hi = max(hi, f);
             }
-            if (!(lo < 0.0 && hi > 0.0)) {
-                continue;
+            found = lo < 0.0 && hi > 0.0;
+            if (!found) {
+                r++;
             }
-            let above = clip(c.part[r], l);
-            let below = clip(c.part[r], Linear(-l.c, -l.g));
-            if (moments(above).x < LINE_MIN_AREA || moments(below).x < LINE_MIN_AREA) {
-                continue;
-            }
-            if (c.n == MAX_LINE_REGIONS) {
-                c.overflow = true;
-                break;
-            }
-            c.part[r] = above;
-            c.part[c.n] = below;
-            c.n++;
         }
+        if (!found) {
+            break;
+        }
+        let line = (*cuts).line[k];
+        let l = Linear(line.x, line.yz);
+        let above = clip(c.part[r], l);
+        let below = clip(c.part[r], Linear(-l.c, -l.g));
+        r++;
+        let m_above = moments(above);
+        let m_below = moments(below);
+        if (m_above.x < LINE_MIN_AREA || m_below.x < LINE_MIN_AREA) {
+            continue;
+        }
+        if (c.n == MAX_LINE_REGIONS) {
+            c.overflow = true;
+            break;
+        }
+        c.part[r - 1u] = above;
+        c.moments[r - 1u] = m_above;
+        c.part[c.n] = below;
+        c.moments[c.n] = m_below;
+        c.n++;
     }
     return c;
 }
@@ -441,7 +469,7 @@ fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, pixel: vec2<u3
 // Region k of a pixel's square: its area, and its centroid in the square (0 where its area is
 // below LINE_MIN_AREA).
 fn region_strip(c: ptr<function, Regions>, k: u32) -> vec3<f32> {
-    let m = moments((*c).part[k]);
+    let m = (*c).moments[k];
     if (m.x < LINE_MIN_AREA) {
         return vec3<f32>(0.0);
     }

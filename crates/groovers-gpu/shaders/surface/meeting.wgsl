@@ -82,42 +82,40 @@ fn side_of_line(c: Corners, l: Line3) -> Linear {
     return Linear(f0, vec2<f32>(f1 - f0, f2 - f0));
 }
 
-// The plane of segment s's facet e (profile p's edge from point e to point e + 1) swept along
-// its axis. A degenerate edge gives n = 0, which meets nothing.
-fn facet_plane(s: Segment, p: Profile, e: u32) -> Plane {
-    let a = profile_point(p, e);
-    let b = profile_point(p, e + 1u);
+// The plane of segment s's facet from cross-section point a to b (profile points, in order)
+// swept along its axis, its normal into the air (lines.wgsl `edge_faces`). A degenerate edge
+// gives n = 0, which meets nothing.
+fn facet_plane(s: Segment, a: vec2<f32>, b: vec2<f32>) -> Plane {
     // The edge's normal in the cross-section plane, (lateral offset, height).
     let m = vec2<f32>(a.y - b.y, b.x - a.x);
     return Plane(vec3<f32>(m.x * s.left, m.y), m.x * (a.x + dot(s.a, s.left)) + m.y * a.y);
 }
 
-// Where along profile p's edge e (0 at point e, 1 at point e + 1) the ray (o, d) meets the
-// plane `plane` of segment s's facet e, as the ray's point's cross-section point projects onto
-// the edge; `far` (past either end) where it meets it nowhere ahead.
-fn along_facet(s: Segment, p: Profile, e: u32, plane: Plane, o: vec3<f32>, d: vec3<f32>,
-               far: f32) -> f32 {
+// Where along segment s's facet from a to b (0 at a, 1 at b) the ray (o, d) meets the facet's
+// plane `plane`, as the ray's point's cross-section point projects onto the edge; `far` (past
+// either end) where it meets it nowhere ahead.
+fn along_facet(s: Segment, a: vec2<f32>, b: vec2<f32>, plane: Plane, o: vec3<f32>,
+               d: vec3<f32>, far: f32) -> f32 {
     let dn = dot(plane.n, d);
     let t = (plane.d - dot(plane.n, o)) / dn;
     if (dn == 0.0 || !(t > 0.0)) {
         return far;
     }
-    let a = profile_point(p, e);
-    let ab = profile_point(p, e + 1u) - a;
+    let ab = b - a;
     return dot(section_point_of(s, o + d * t) - a, ab) / dot(ab, ab);
 }
 
-// Whether the pixel's rays can meet segment s's facet e (profile p) where they meet its plane:
+// Whether the pixel's rays can meet segment s's facet from a to b where they meet its plane:
 // the points where the corner rays meet the plane bound those of every ray of the square (a
 // projective image of it, convex while the plane lies ahead of them all), and the place along
 // the edge is linear over the plane, so a square whose four corners meet the plane past one end
 // of the facet (by a margin for rounding) meets it nowhere on the facet. A ray that meets the
 // plane nowhere ahead counts as meeting it on the facet.
-fn sees_facet(c: Corners, s: Segment, p: Profile, e: u32, plane: Plane) -> bool {
-    let t = vec4<f32>(along_facet(s, p, e, plane, c.o0, c.d0, 0.5),
-                      along_facet(s, p, e, plane, c.o1, c.d1, 0.5),
-                      along_facet(s, p, e, plane, c.o2, c.d2, 0.5),
-                      along_facet(s, p, e, plane, c.o3, c.d3, 0.5));
+fn sees_facet(c: Corners, s: Segment, a: vec2<f32>, b: vec2<f32>, plane: Plane) -> bool {
+    let t = vec4<f32>(along_facet(s, a, b, plane, c.o0, c.d0, 0.5),
+                      along_facet(s, a, b, plane, c.o1, c.d1, 0.5),
+                      along_facet(s, a, b, plane, c.o2, c.d2, 0.5),
+                      along_facet(s, a, b, plane, c.o3, c.d3, 0.5));
     let m = FACET_MARGIN;
     return !(all(t < vec4<f32>(-m)) || all(t > vec4<f32>(1.0 + m)));
 }
@@ -233,12 +231,14 @@ fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<
             if (n_facets == MEETING_MAX_FACETS) {
                 return false;
             }
+            let a = q.pts[f];
+            let b = q.pts[f + 1u];
             var lit = 0u;
             for (var j = 0u; j < n_lights; j++) {
-                lit |= select(0u, 1u << j, edge_faces(s, q.pts[f], q.pts[f + 1u], frame.lights[j]));
+                lit |= select(0u, 1u << j, edge_faces(s, a, b, frame.lights[j]));
             }
-            let plane = facet_plane(s, p, f);
-            facets[n_facets] = MemberFacet(plane, i, sees_facet(c, s, p, f, plane), lit);
+            let plane = facet_plane(s, a, b);
+            facets[n_facets] = MemberFacet(plane, i, sees_facet(c, s, a, b, plane), lit);
             n_facets++;
         }
     }
