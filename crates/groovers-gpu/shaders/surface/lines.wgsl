@@ -558,24 +558,26 @@ fn nothing_of(h: Header, f: Footprint, s: Segment, p: Profile, r: Rect, ends: bo
     return beside(rect_lateral(s, r), range) || whole.x > range.y || whole.y < range.x;
 }
 
-// Whether the rectangle lies on the kept side of clip line `clip` (dot(xy, X) ≥ z) by m.
-fn inside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
-    var inside = true;
+// The least and greatest of dot(xy, X) over the rectangle's corners, for clip line `clip`
+// (X, z): the rectangle's extent across the line.
+fn across_clip(clip: vec4<f32>, r: Rect) -> vec2<f32> {
+    var range = vec2<f32>(INF, -INF);
     for (var c = 0u; c < 4u; c++) {
         let x = vec2<f32>(select(r.lo.x, r.hi.x, (c & 1u) != 0u), select(r.lo.y, r.hi.y, c >= 2u));
-        inside = inside && dot(clip.xy, x) >= clip.z + m * length(clip.xy);
+        let f = dot(clip.xy, x);
+        range = vec2<f32>(min(range.x, f), max(range.y, f));
     }
-    return inside;
+    return range;
+}
+
+// Whether the rectangle lies on the kept side of clip line `clip` (dot(xy, X) ≥ z) by m.
+fn inside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
+    return across_clip(clip, r).x >= clip.z + m * length(clip.xy);
 }
 
 // Whether the rectangle lies on the removed side of clip line `clip` by m.
 fn outside_clip(clip: vec4<f32>, r: Rect, m: f32) -> bool {
-    var outside = true;
-    for (var c = 0u; c < 4u; c++) {
-        let x = vec2<f32>(select(r.lo.x, r.hi.x, (c & 1u) != 0u), select(r.lo.y, r.hi.y, c >= 2u));
-        outside = outside && dot(clip.xy, x) < clip.z - m * length(clip.xy);
-    }
-    return outside;
+    return across_clip(clip, r).y < clip.z - m * length(clip.xy);
 }
 
 // Whether an end of this kind only cuts a segment off along its clip line's plane: a mitred
