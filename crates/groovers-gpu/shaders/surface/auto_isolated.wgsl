@@ -3,8 +3,9 @@
 // outline whose footprint on the plane is bare base (marked AUTO_LINE alone by
 // auto_classify.wgsl) is one strip, the square's part on the plane (lines.wgsl `proxy_part`),
 // whose share the resolve blends with the background. A pixel whose rays see one isolated
-// feature's infinite prism (lines.wgsl `line_members`), or those of grooves that meet
-// (meeting.wgsl), is cut into strips or convex regions. Each is queued
+// feature's infinite prism (lines.wgsl `line_members`), or those of grooves that meet, end at a
+// butt end or run off the plane (meeting.wgsl), is cut into strips or convex regions (those
+// past the proxy's sides dropped, their share the background's). Each is queued
 // with its area and centroid for lines_pass.wgsl where the queue has room for them, and the
 // pixel marked AUTO_QUEUED | AUTO_LINE with the share of its square they cover; a pixel that no
 // line cuts keeps its point sample; any other pixel is queued for auto_pass.wgsl's samples and
