@@ -87,7 +87,11 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
             var regions = regions_of(&cuts);
             if (!regions.overflow) {
                 var covered = 0.0;
-                let sides = proxy_sides(q.pixel);
+                // The proxy's sides, only where the square may cross them.
+                var sides: array<Linear, 4>;
+                if (m.outline) {
+                    sides = proxy_sides(q.pixel);
+                }
                 for (var k = 0u; k < regions.n; k++) {
                     strips[k] = region_strip(&regions, k);
                     if (m.outline && !on_proxy(sides, strips[k].yz)) {
