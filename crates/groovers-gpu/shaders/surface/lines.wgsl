@@ -41,10 +41,10 @@
 
 // Most profile points a line-sampled feature may have: its candidates number n + lights · n².
 const LINE_MAX_POINTS: u32 = 8u;
-// Most cells a line-sampled pixel's footprint, grown along its shadow rays, may touch, and
-// most entries each of them may list (bounding the loops).
+// Most cells a line-sampled pixel's footprint, grown along its shadow rays, may touch (bounding
+// the loops; each cell's list is read whole, however long: its entries beside the footprint are
+// not members, and a dense cell, the 1000 scratches' up to 12, mostly lists such entries).
 const LINE_MAX_CELLS: u32 = 16u;
-const LINE_MAX_ENTRIES: u32 = 4u;
 // Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one).
 const LINE_MAX_MEMBERS: u32 = 5u;
 // Most planes that may cut the members of such a pixel off: intersected and butt ends'
@@ -748,13 +748,14 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     // there. (The cells' SPECIAL flag is coarser: it marks a whole end zone, which for a mitre
     // reaches far along the segment.)
     var n = 0u;
+    // Per member, bit i where the i-th cell of the box (row by row) lists it with something in
+    // the footprint: the check below need not read that cell's list again.
+    var listed_in: array<u32, LINE_MAX_MEMBERS>;
+    var cell_bit = 1u;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
             let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
             let count = t.y & COUNT_MASK;
-            if (count > LINE_MAX_ENTRIES) {
-                return m;
-            }
             let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
             for (var j = 0u; j < count; j++) {
                 let e = list_entry(t.x, j);
@@ -769,18 +770,21 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
                 if (e.ends && !prism_but_plane_ends(&m, h, other, r)) {
                     return m;
                 }
-                var known = false;
+                var member = n;
                 for (var k = 0u; k < n; k++) {
-                    known = known || m.seg[k] == e.seg;
+                    member = select(member, k, m.seg[k] == e.seg);
                 }
-                if (!known) {
+                if (member == n) {
                     if (n == LINE_MAX_MEMBERS) {
                         return m;
                     }
                     m.seg[n] = e.seg;
+                    listed_in[n] = 0u;
                     n++;
                 }
+                listed_in[member] |= cell_bit;
             }
+            cell_bit <<= 1u;
         }
     }
     // A cell that does not list a member holds none of it: the prism must be nothing there
@@ -793,16 +797,26 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
             return m;
         }
         let range = strip_range(h, p, false);
+        cell_bit = 1u;
         for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
             for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+                let bit = cell_bit;
+                cell_bit <<= 1u;
+                if ((listed_in[k] & bit) != 0u) {
+                    continue;
+                }
+                let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
+                if (beside(rect_lateral(s, r), range)) {
+                    continue;
+                }
+                // Listed there with nothing in the footprint (skipped above).
                 let t = textureLoad(grid_tex, vec2<u32>(cx, cy), 0);
                 let count = t.y & COUNT_MASK;
                 var listed = false;
                 for (var j = 0u; j < count; j++) {
                     listed = listed || list_entry(t.x, j).seg == m.seg[k];
                 }
-                let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
-                if (!listed && !beside(rect_lateral(s, r), range) && !past_plane_end(&m, h, s, r)) {
+                if (!listed && !past_plane_end(&m, h, s, r)) {
                     return m;
                 }
             }
