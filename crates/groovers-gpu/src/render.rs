@@ -34,8 +34,12 @@ struct SurfacePipeline {
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits, the
-    /// accumulator, and the candidate pixels for the isolated-feature pass and their count.
+    /// accumulator, the candidate pixels for the isolated-feature pass and their count, and the
+    /// tiles for the tile pass and their count.
     classify_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" tile pass: the tiles and their count, the candidate pixels and
+    /// their count.
+    tiles_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" isolated-feature pass: the candidates and their count, the queue
     /// and its length, the accumulator, the strips' queue and its length.
     isolated_layout: wgpu::BindGroupLayout,
@@ -76,6 +80,9 @@ struct SupersamplePipelines {
 /// The passes that follow the point-sampled frame of an "auto" frame.
 struct AutoPipelines {
     classify: wgpu::ComputePipeline,
+    /// The tiles of the classifying pass, whose pixels some line cuts queued as candidates (its
+    /// dispatch sized by the trace pass's `cs_prepare`).
+    tiles: wgpu::ComputePipeline,
     /// The candidates of the classifying pass, line-sampled or queued for samples (its
     /// dispatch sized by the trace pass's `cs_prepare`).
     isolated: wgpu::ComputePipeline,
@@ -189,6 +196,17 @@ impl SurfacePipeline {
                 layout::storage_in(3, compute, false),
                 layout::storage_in(4, compute, false),
                 layout::storage_in(5, compute, false),
+                layout::storage_in(6, compute, false),
+                layout::storage_in(7, compute, false),
+            ],
+        );
+        let tiles_layout = group(
+            "groovers auto tiles",
+            &[
+                layout::storage_in(0, compute, true),
+                layout::storage_in(1, compute, true),
+                layout::storage_in(2, compute, false),
+                layout::storage_in(3, compute, false),
             ],
         );
         let isolated_layout = group(
@@ -247,6 +265,7 @@ impl SurfacePipeline {
             trace_layout,
             supersample_layout,
             classify_layout,
+            tiles_layout,
             isolated_layout,
             auto_layout,
             lines_layout,
@@ -325,6 +344,14 @@ impl SurfacePipeline {
                     &self.specialization.constants(),
                     &[&self.layout, &self.classify_layout],
                     "cs_auto_classify",
+                )?,
+                tiles: compute_pass(
+                    device,
+                    "groovers auto tiles",
+                    shaders::auto_tiles(),
+                    &self.specialization.constants(),
+                    &[&self.layout, &self.tiles_layout],
+                    "cs_auto_tiles",
                 )?,
                 isolated: compute_pass(
                     device,
@@ -423,7 +450,9 @@ struct SharedQueue(Mutex<Option<TraceQueue>>);
 /// sampled instead).
 struct LineQueue {
     pixels: u64,
-    /// The pixels the classifying pass leaves to the isolated-feature pass.
+    /// The tiles the classifying pass leaves to the tile pass (8 bytes each).
+    tiles: TraceQueue,
+    /// The pixels the classifying and tile passes leave to the isolated-feature pass.
     candidates: TraceQueue,
     /// The strips, counted by the isolated-feature pass.
     strips: TraceQueue,
@@ -435,8 +464,12 @@ const LINE_STRIPS_PER_PIXEL: u64 = 1;
 
 impl LineQueue {
     fn new(device: &wgpu::Device, pixels: u64) -> Self {
+        // An image of w × h pixels has ⌈w / t⌉ · ⌈h / t⌉ tiles of side t, never more than
+        // w · h / t + 1 (a thin image's partial tiles hold few pixels each).
+        let tile_pixels = u64::from(shaders::AUTO_TILE);
         Self {
             pixels,
+            tiles: TraceQueue::sized(device, pixels.div_ceil(tile_pixels) + 1, 8),
             candidates: TraceQueue::new(device, pixels),
             strips: TraceQueue::sized(device, pixels, LINE_STRIPS_PER_PIXEL * 16),
         }
@@ -461,6 +494,11 @@ struct TwoPass {
 struct AutoPass {
     /// The classifying pass's group 1: the queue, its length, the occupancy, the accumulator.
     classify: wgpu::BindGroup,
+    /// The tile pass's sizing group (the tiles' count and dispatch) and its group 1.
+    prepare_tiles: wgpu::BindGroup,
+    tiles: wgpu::BindGroup,
+    tiles_info: wgpu::Buffer,
+    tiles_dispatch: wgpu::Buffer,
     /// The isolated-feature pass's sizing group (the candidates' count and dispatch) and its
     /// group 1.
     prepare_isolated: wgpu::BindGroup,
@@ -669,6 +707,7 @@ impl GpuContext {
                     encoder.clear_buffer(&two.queue_info, 0, None);
                     encoder.clear_buffer(&auto.line_queue_info, 0, None);
                     encoder.clear_buffer(&auto.candidates_info, 0, None);
+                    encoder.clear_buffer(&auto.tiles_info, 0, None);
                     encoder.clear_buffer(&auto.accumulator, 0, None);
                     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("groovers auto"),
@@ -681,6 +720,13 @@ impl GpuContext {
                     pass.set_pipeline(&passes.classify);
                     pass.set_bind_group(1, &auto.classify, &[]);
                     pass.dispatch_workgroups(gx, gy, 1);
+                    pass.set_pipeline(&p.prepare);
+                    pass.set_bind_group(0, &auto.prepare_tiles, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&passes.tiles);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, &auto.tiles, &[]);
+                    pass.dispatch_workgroups_indirect(&auto.tiles_dispatch, 0);
                     pass.set_pipeline(&p.prepare);
                     pass.set_bind_group(0, &auto.prepare_isolated, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
@@ -854,6 +900,26 @@ impl GpuContext {
                 entry(3, accumulator.as_entire_binding()),
                 entry(4, lines.candidates.queue.as_entire_binding()),
                 entry(5, lines.candidates.queue_info.as_entire_binding()),
+                entry(6, lines.tiles.queue.as_entire_binding()),
+                entry(7, lines.tiles.queue_info.as_entire_binding()),
+            ],
+        );
+        let prepare_tiles = group(
+            "groovers prepare tiles",
+            &p.prepare_layout,
+            &[
+                entry(0, lines.tiles.queue_info.as_entire_binding()),
+                entry(1, lines.tiles.dispatch.as_entire_binding()),
+            ],
+        );
+        let tiles = group(
+            "groovers auto tiles",
+            &p.tiles_layout,
+            &[
+                entry(0, lines.tiles.queue.as_entire_binding()),
+                entry(1, lines.tiles.queue_info.as_entire_binding()),
+                entry(2, lines.candidates.queue.as_entire_binding()),
+                entry(3, lines.candidates.queue_info.as_entire_binding()),
             ],
         );
         let prepare_isolated = group(
@@ -909,6 +975,10 @@ impl GpuContext {
         );
         Ok(AutoPass {
             classify,
+            prepare_tiles,
+            tiles,
+            tiles_info: lines.tiles.queue_info.clone(),
+            tiles_dispatch: lines.tiles.dispatch.clone(),
             prepare_isolated,
             isolated,
             candidates_info: lines.candidates.queue_info.clone(),

@@ -25,7 +25,8 @@
 //! | `samples.wgsl` | what the antialiasing passes share: sample rays on the plane, the mean |
 //! | `accumulate.wgsl` | what the sampling passes share: a sample added into its pixel's sums |
 //! | `queued.wgsl` | what the passes over a queue share: the queue, and an invocation's pixel |
-//! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued |
+//! | `auto_classify.wgsl` | "auto" antialiasing, 1: the pixels whose footprint needs more, queued, those that meet a feature by tiles |
+//! | `auto_tiles.wgsl` | "auto" antialiasing, 1a: the pixels of the tiles that some line cuts, queued |
 //! | `auto_isolated.wgsl` | "auto" antialiasing, 1b: which of those pixels see one isolated feature or bare base across the outline, queued as strips or for samples |
 //! | `lines.wgsl` | "auto" antialiasing: which pixels see one feature's prism, and their strips (§4.2, §4.6) |
 //! | `meeting.wgsl` | "auto" antialiasing: which pixels where grooves meet are cut by one groove's lines alone (§4.3, §4.6) |
@@ -54,6 +55,14 @@ pub const AUTO_LINE: u32 = 1 << 30;
 /// line sampling off, so that every queued pixel is sampled (`GROOVERS_AUTO_LINES=off`, for the
 /// tests and benches).
 pub const AUTO_LINES_OFF: u32 = 1 << 16;
+/// Pixels a side of the square tiles of "auto"'s tile pass: one invocation a tile whose pixels'
+/// footprints meet a feature, which asks whether any line cuts the tile's square
+/// (auto_tiles.wgsl), so that the pixels of a tile none cuts skip the line-sampling passes.
+pub const AUTO_TILE: u32 = 4;
+const _: () = assert!(
+    SUPERSAMPLE_GROUP_SIDE.is_multiple_of(AUTO_TILE) && AUTO_TILE * AUTO_TILE <= 32,
+    "a classifying workgroup holds whole tiles, each pixel of a tile a bit of a u32"
+);
 /// Most strips a line-sampled pixel's square may be cut into (lines.wgsl), bounding the loops
 /// that find them. A pixel cut into more is sampled instead.
 pub const MAX_LINE_REGIONS: u32 = 8;
@@ -87,6 +96,7 @@ const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
 const ACCUMULATE: &str = include_str!("../shaders/surface/accumulate.wgsl");
 const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
+const AUTO_TILES: &str = include_str!("../shaders/surface/auto_tiles.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const LINES: &str = include_str!("../shaders/surface/lines.wgsl");
 const MEETING: &str = include_str!("../shaders/surface/meeting.wgsl");
@@ -110,6 +120,7 @@ fn prelude() -> String {
         ("TRACE_GROUP_SIZE", TRACE_GROUP_SIZE),
         ("MAX_GROUPS_X", MAX_GROUPS_X),
         ("SUPERSAMPLE_GROUP_SIDE", SUPERSAMPLE_GROUP_SIDE),
+        ("AUTO_TILE", AUTO_TILE),
         ("AUTO_SAMPLES", AUTO_SAMPLES),
         ("REFERENCE_SIDE", REFERENCE_SIDE),
         ("AUTO_QUEUED", AUTO_QUEUED),
@@ -193,9 +204,23 @@ pub fn supersample_resolve() -> String {
 }
 
 /// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs more than their
-/// point sample queued for `cs_auto_isolated` (or, with line sampling off, for samples).
+/// point sample queued for `cs_auto_isolated` (or, with line sampling off, for samples), those
+/// whose footprint meets a feature by their tiles, for `cs_auto_tiles`.
 pub fn auto_classify() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
+}
+
+/// "auto" antialiasing, 1a: `cs_auto_tiles`, the pixels of each queued tile that some line cuts
+/// (lines.wgsl, meeting.wgsl) queued for `cs_auto_isolated`.
+pub fn auto_tiles() -> String {
+    assemble(&[
+        wgsl::FRAME,
+        wgsl::LIGHTING,
+        COMMON,
+        LINES,
+        MEETING,
+        AUTO_TILES,
+    ])
 }
 
 /// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels ([`auto_pattern`]) shaded,
@@ -253,6 +278,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("supersample_pass", supersample_pass()),
         ("supersample_resolve", supersample_resolve()),
         ("auto_classify", auto_classify()),
+        ("auto_tiles", auto_tiles()),
         ("auto_isolated", auto_isolated()),
         ("auto_pass", auto_pass()),
         ("lines_pass", lines_pass()),

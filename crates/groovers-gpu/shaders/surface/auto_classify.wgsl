@@ -2,7 +2,10 @@
 // need more than their point sample, and how they get it. One compute invocation a pixel of the
 // whole image. A pixel that needs more than its point sample goes to auto_isolated.wgsl, which
 // line-samples it (lines.wgsl, traced by lines_pass.wgsl a ray a strip) or queues it for
-// auto_pass.wgsl's samples; with line sampling off it is queued for those here.
+// auto_pass.wgsl's samples; with line sampling off it is queued for those here. A pixel whose
+// footprint meets a feature goes there only through auto_tiles.wgsl: its tile of AUTO_TILE ×
+// AUTO_TILE pixels is queued, and where no line cuts the tile's whole square, none of its
+// pixels goes further.
 //
 // §4.6 starts from "the footprint of the pixel in texture space, just as in anisotropic texture
 // filtering". Here the footprint is taken exactly rather than from linearised ray differentials:
@@ -32,6 +35,17 @@
 // count.
 @group(1) @binding(4) var<storage, read_write> candidates: array<u32>;
 @group(1) @binding(5) var<storage, read_write> candidates_info: array<atomic<u32>>;
+
+// The tiles whose pixels' footprints meet a feature, for auto_tiles.wgsl: per tile the image
+// index of its first pixel and the mask of those pixels (bit AUTO_TILE · j + i for the pixel
+// i, j from it), and [0] their count (atomic).
+@group(1) @binding(6) var<storage, read_write> tiles: array<u32>;
+@group(1) @binding(7) var<storage, read_write> tiles_info: array<atomic<u32>>;
+
+// Per tile of this workgroup's pixels (row by row), the mask of its pixels that need more than
+// their point sample and whose footprint meets a feature.
+const GROUP_TILES: u32 = SUPERSAMPLE_GROUP_SIDE / AUTO_TILE;
+var<workgroup> tile_more: array<atomic<u32>, GROUP_TILES * GROUP_TILES>;
 
 // Most cells a footprint box may touch and still be tested (bounds the loop); a pixel whose box
 // is larger (a distant or grazing view) is queued instead.
@@ -169,29 +183,40 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
 }
 
 @compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
-fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>) {
+fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>,
+                    @builtin(local_invocation_id) local: vec3<u32>) {
     let width = u32(frame.view.x);
-    if (id.x >= width || id.y >= u32(frame.view.y)) {
-        return;
-    }
-    let kind = footprint_kind(id.xy);
-    if (kind == FOOTPRINT_BARE) {
-        return;
+    var kind = FOOTPRINT_BARE;
+    if (id.x < width && id.y < u32(frame.view.y)) {
+        kind = footprint_kind(id.xy);
     }
     let index = id.y * width + id.x;
-    // The rest is asked by auto_isolated.wgsl, over these pixels only: its code is large, and
-    // on a CPU rasteriser (lavapipe) every invocation of a pass pays for its pass's code whether
-    // it runs it or not. A pixel across the outline whose footprint on the plane is bare base is
-    // marked for it (AUTO_LINE alone, which it replaces).
-    if ((frame.flags.w & AUTO_LINES_OFF) == 0u) {
-        if (kind == FOOTPRINT_BARE_OUTLINE) {
-            accumulator[4u * index + 3u] = AUTO_LINE;
-        }
+    let lines = (frame.flags.w & AUTO_LINES_OFF) == 0u;
+    let tile = (local.y / AUTO_TILE) * GROUP_TILES + local.x / AUTO_TILE;
+    if (!lines && kind != FOOTPRINT_BARE) {
+        let slot = atomicAdd(&queue_info[0], 1u);
+        queue[slot] = index;
+        accumulator[4u * index + 3u] = AUTO_QUEUED;
+    } else if (kind == FOOTPRINT_MORE) {
+        atomicOr(&tile_more[tile], 1u << ((local.y % AUTO_TILE) * AUTO_TILE + local.x % AUTO_TILE));
+    } else if (kind == FOOTPRINT_BARE_OUTLINE) {
+        // A pixel across the outline whose footprint on the plane is bare base is marked for
+        // auto_isolated.wgsl (AUTO_LINE alone, which it replaces).
+        accumulator[4u * index + 3u] = AUTO_LINE;
         let slot = atomicAdd(&candidates_info[0], 1u);
         candidates[slot] = index;
-        return;
     }
-    let slot = atomicAdd(&queue_info[0], 1u);
-    queue[slot] = index;
-    accumulator[4u * index + 3u] = AUTO_QUEUED;
+    // The rest is asked by auto_tiles.wgsl and auto_isolated.wgsl, over these tiles and pixels
+    // only: their code is large, and on a CPU rasteriser (lavapipe) every invocation of a pass
+    // pays for its pass's code whether it runs it or not. Each tile is queued by its first
+    // pixel's invocation.
+    workgroupBarrier();
+    if (local.x % AUTO_TILE == 0u && local.y % AUTO_TILE == 0u) {
+        let more = atomicLoad(&tile_more[tile]);
+        if (more != 0u) {
+            let slot = atomicAdd(&tiles_info[0], 1u);
+            tiles[2u * slot] = index;
+            tiles[2u * slot + 1u] = more;
+        }
+    }
 }

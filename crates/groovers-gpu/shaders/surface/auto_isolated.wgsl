@@ -1,4 +1,4 @@
-// auto_isolated.wgsl — `render.antialias` = "auto" (paper §4.6), after auto_classify.wgsl: how
+// auto_isolated.wgsl — `render.antialias` = "auto" (paper §4.6), after auto_tiles.wgsl: how
 // each pixel it found to need more than its point sample gets it. A pixel across the plane's
 // outline whose footprint on the plane is bare base (marked AUTO_LINE alone by
 // auto_classify.wgsl) is one strip, the square's part on the plane (lines.wgsl `proxy_part`),
@@ -54,7 +54,7 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
     // Bare base across the outline: one strip, or none where the square is all but off the
     // plane (the pixel is then the background).
     if (accumulator[4u * index + 3u] == AUTO_LINE) {
-        let part = proxy_part(q.pixel);
+        let part = proxy_part(pixel_square(q.pixel));
         let centroid = clamp(part.yz / max(part.x, LINE_MIN_AREA), vec2<f32>(0.0), vec2<f32>(1.0));
         strips[0] = vec3<f32>(clamp(part.x, 0.0, 1.0), centroid);
         if (queue_strips(index, strips, select(1u, 0u, part.x < LINE_MIN_AREA), part.x)) {
@@ -62,21 +62,16 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let h = load_header();
-    let m = line_members(h, q.pixel);
+    let square = pixel_square(q.pixel);
+    let m = line_members(h, square);
     if (m.ok) {
         // The square cut along each member's own lines (lines.wgsl) and, where features meet,
         // along the lines between them (meeting.wgsl).
-        var cuts = no_cuts();
         // Across the plane's outline the rays past the proxy's sides miss: the regions there
         // are dropped, and the resolve blends the rest of the square with the background.
-        if (m.outline) {
-            cut_by_outline(&cuts, q.pixel);
-        }
-        for (var k = 0u; k < m.n; k++) {
-            let s = load_segment(h, m.seg[k]);
-            cut_by_segment(&cuts, s, load_profile(s.profile), q.pixel);
-        }
-        let usable = (m.n < 2u && m.n_clips == 0u) || cut_where_meeting(&cuts, h, m, q.pixel);
+        var cuts = no_cuts();
+        cut_by_members(&cuts, h, m, square);
+        let usable = (m.n < 2u && m.n_clips == 0u) || cut_where_meeting(&cuts, h, m, square);
         if (usable && !cuts.overflow) {
             // Uncut, every ray of the pixel sees one facet under one set of lights: the point
             // sample, through the square's centroid, is its one region (and the square lies on
@@ -90,7 +85,7 @@ fn cs_auto_isolated(@builtin(global_invocation_id) id: vec3<u32>) {
                 // The proxy's sides, only where the square may cross them.
                 var sides: array<Linear, 4>;
                 if (m.outline) {
-                    sides = proxy_sides(q.pixel);
+                    sides = proxy_sides(square);
                 }
                 for (var k = 0u; k < regions.n; k++) {
                     strips[k] = region_strip(&regions, k);

@@ -45,8 +45,11 @@ const LINE_MAX_POINTS: u32 = 8u;
 // the loops; each cell's list is read whole, however long: its entries beside the footprint are
 // not members, and a dense cell, the 1000 scratches' up to 12, mostly lists such entries).
 const LINE_MAX_CELLS: u32 = 16u;
-// Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one).
+// Most segments whose prisms a line-sampled pixel may see (meeting.wgsl tests more than one),
+// and most segments with something in the region down to h_min, before those the rays cannot
+// reach are left out (`reachable`).
 const LINE_MAX_MEMBERS: u32 = 5u;
+const LINE_MAX_CANDIDATES: u32 = 8u;
 // Most planes that may cut the members of such a pixel off: intersected and butt ends'
 // and the plane's sides where its footprint crosses the outline.
 const LINE_MAX_CLIPS: u32 = 4u;
@@ -74,9 +77,27 @@ fn section_direction(s: Segment, d: vec3<f32>) -> vec2<f32> {
     return vec2<f32>(dot(d.xy, s.left), d.z);
 }
 
-// The pixel's rays in s's cross-section plane at three corners of its square: (0, 0), (1, 0)
-// and (0, 1) in pixel units from the pixel's top-left corner. Origins and directions are linear
-// in the pixel position (`camera_ray_linear`), so these three give the fan across the square.
+// A square of the image, in pixel units from the image's top-left corner: a pixel's (side 1),
+// or a tile's of several pixels, whose lines are asked of all its pixels at once
+// (auto_classify.wgsl). Every linear function over a square (`Linear`) is taken over the unit
+// square, (0, 0) at `origin` and (1, 1) at the opposite corner.
+struct Square {
+    origin: vec2<f32>,
+    side: f32,
+};
+
+fn pixel_square(pixel: vec2<u32>) -> Square {
+    return Square(vec2<f32>(pixel), 1.0);
+}
+
+// Corner c of square q: bit 0 for the far side in x, bit 1 in y.
+fn square_corner(q: Square, c: u32) -> vec2<f32> {
+    return q.origin + q.side * vec2<f32>(f32(c & 1u), f32(c >> 1u));
+}
+
+// The rays of square q in s's cross-section plane at three of its corners: (0, 0), (1, 0) and
+// (0, 1). Origins and directions are linear in the pixel position (`camera_ray_linear`), so
+// these three give the fan across the square.
 struct Fan {
     o0: vec2<f32>,
     o1: vec2<f32>,
@@ -86,11 +107,10 @@ struct Fan {
     d2: vec2<f32>,
 };
 
-fn pixel_fan(s: Segment, pixel: vec2<u32>) -> Fan {
-    let p = vec2<f32>(pixel);
-    let r0 = camera_ray_linear(p);
-    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
-    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
+fn square_fan(s: Segment, q: Square) -> Fan {
+    let r0 = camera_ray_linear(square_corner(q, 0u));
+    let r1 = camera_ray_linear(square_corner(q, 1u));
+    let r2 = camera_ray_linear(square_corner(q, 2u));
     return Fan(section_point_of(s, r0.o), section_point_of(s, r1.o), section_point_of(s, r2.o),
                section_direction(s, r0.d), section_direction(s, r1.d),
                section_direction(s, r2.d));
@@ -173,16 +193,15 @@ fn moments(q: Polygon) -> vec3<f32> {
 }
 
 // The sides of the plane's proxy (the rectangle [0, sx] × [0, sy] lifted to h_top, samples.wgsl
-// `meets_proxy`) across pixel `pixel`'s square, for an eye above it and rays that all look
+// `meets_proxy`) across square `q`, for an eye above it and rays that all look
 // down: each positive where the rays meet the proxy's plane on the rectangle's side of it. A
 // ray meets the proxy's plane at a coordinate X ≥ 0 where o·d.z + d·(h_top − o.z) ≤ 0 in that
 // coordinate (d.z < 0), and at X ≤ S where (o − S)·d.z + d·(h_top − o.z) ≥ 0: linear in the
 // pixel position (`camera_ray_linear`), so each side is a straight line across the square.
-fn proxy_sides(pixel: vec2<u32>) -> array<Linear, 4> {
-    let p = vec2<f32>(pixel);
-    let r0 = camera_ray_linear(p);
-    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
-    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
+fn proxy_sides(q: Square) -> array<Linear, 4> {
+    let r0 = camera_ray_linear(square_corner(q, 0u));
+    let r1 = camera_ray_linear(square_corner(q, 1u));
+    let r2 = camera_ray_linear(square_corner(q, 2u));
     let h = frame.proxy.z;
     var sides: array<Linear, 4>;
     for (var k = 0u; k < 4u; k++) {
@@ -207,10 +226,10 @@ fn on_proxy(sides: array<Linear, 4>, p: vec2<f32>) -> bool {
     return inside;
 }
 
-// The part of pixel `pixel`'s square whose rays meet the plane's proxy (`proxy_sides`): its
-// area and first moments.
-fn proxy_part(pixel: vec2<u32>) -> vec3<f32> {
-    let sides = proxy_sides(pixel);
+// The part of square `square` whose rays meet the plane's proxy (`proxy_sides`): its area and
+// first moments, over the unit square.
+fn proxy_part(square: Square) -> vec3<f32> {
+    let sides = proxy_sides(square);
     var q = unit_square();
     for (var k = 0u; k < 4u; k++) {
         q = clip(q, sides[k]);
@@ -341,10 +360,10 @@ fn cut_at_point(c: ptr<function, Cuts>, f: Fan, q: vec2<f32>) {
     add_cut(c, side_of(f, q));
 }
 
-// Adds the sides of the plane's proxy that cross pixel `pixel`'s square (`proxy_sides`): past
-// them its rays miss the plane.
-fn cut_by_outline(c: ptr<function, Cuts>, pixel: vec2<u32>) {
-    let sides = proxy_sides(pixel);
+// Adds the sides of the plane's proxy that cross square `q` (`proxy_sides`): past them its
+// rays miss the plane.
+fn cut_by_outline(c: ptr<function, Cuts>, q: Square) {
+    let sides = proxy_sides(q);
     for (var k = 0u; k < 4u; k++) {
         add_cut(c, sides[k]);
     }
@@ -412,12 +431,12 @@ fn casts_shadow(q: ptr<function, Section>, i: u32, faced: u32) -> bool {
     return cross2(before, after) < 0.0 && lit_before != lit_after;
 }
 
-// Adds the lines of segment s's prism (profile p) alone that cross pixel `pixel`'s square: its
+// Adds the lines of segment s's prism (profile p) alone that cross square `square`: its
 // vertex lines and the shadows its silhouette vertex lines cast on the facets that face the
 // light and on the base (see the header). Over an isolated feature they do not cross inside the
 // square and the regions are nested strips.
-fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, pixel: vec2<u32>) {
-    let f = pixel_fan(s, pixel);
+fn cut_by_segment(c: ptr<function, Cuts>, s: Segment, p: Profile, square: Square) {
+    let f = square_fan(s, square);
     var q = load_section(p);
     for (var i = 0u; i < q.n; i++) {
         cut_at_point(c, f, q.pts[i]);
@@ -522,6 +541,50 @@ struct Rect {
     lo: vec2<f32>,
     hi: vec2<f32>,
 };
+
+// The region of square q's rays from where they enter the slab (h = top) down to `bottom`,
+// and of their shadow rays from there back up (every corner ray looks down into the slab, and
+// every light is above it: `line_members` asks).
+fn footprint_to(q: Square, top: f32, bottom: f32) -> Footprint {
+    var f: Footprint;
+    f.top = top;
+    f.bottom = bottom;
+    for (var c = 0u; c < 4u; c++) {
+        let r = camera_ray(square_corner(q, c));
+        f.points[2u * c] = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
+        f.points[2u * c + 1u] = ray_at(r, (bottom - r.o.z) / r.d.z).xy;
+    }
+    return f;
+}
+
+// The texture-space box of footprint f's region: the box of its points swept along each
+// light's direction (scaled about a point light's foot), as auto_classify.wgsl grows it.
+fn lit_box(f: Footprint) -> Rect {
+    var lo = vec2<f32>(INF);
+    var hi = vec2<f32>(-INF);
+    for (var i = 0u; i < 8u; i++) {
+        lo = min(lo, f.points[i]);
+        hi = max(hi, f.points[i]);
+    }
+    var lit = Rect(lo, hi);
+    if (frame.flags.y != 0u) {
+        let n_lights = min(frame.flags.x, MAX_LIGHTS);
+        for (var i = 0u; i < n_lights; i++) {
+            let light = frame.lights[i];
+            let v = light.vector.xyz;
+            if (light.kind.x == 1.0) {
+                let k = (v.z - f.top) / (v.z - f.bottom);
+                lit.lo = min(lit.lo, v.xy + (lo - v.xy) * k);
+                lit.hi = max(lit.hi, v.xy + (hi - v.xy) * k);
+            } else {
+                let shift = v.xy * ((f.top - f.bottom) / v.z);
+                lit.lo = min(lit.lo, lo + shift);
+                lit.hi = max(lit.hi, hi + shift);
+            }
+        }
+    }
+    return lit;
+}
 
 fn cell_part(h: Header, cell: vec2<u32>, lo: vec2<f32>, hi: vec2<f32>) -> Rect {
     let c = vec2<f32>(cell);
@@ -630,6 +693,41 @@ fn past_plane_end(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> 
         || (plane_end(s.end.w) && outside_clip(s.end, r, margin) && add_clip(m, s.end));
 }
 
+// Which of the `n` candidates (bit k for candidates[k]) square q's rays and shadow rays can
+// meet, and their footprint `f` brought up to the deepest point they can reach. Below the base
+// a ray runs only through air, which lies inside the prisms of the segments whose profiles
+// reach that deep (docs/semantics.md: below h = 0 only SUB is air), so it cannot go below the
+// deepest profile of the segments its region down to that depth meets. From the region down
+// to h = 0, each turn takes the candidates the region meets and goes down to their deepest
+// profile, until that adds none: a ray that went deeper would pass that depth inside the
+// region, where only those candidates are. Most candidates of a pixel lie only beside the
+// region down to h_min, a depth the rays that meet the shallower grooves never reach.
+fn reachable(h: Header, q: Square, f: ptr<function, Footprint>,
+             candidates: array<u32, LINE_MAX_CANDIDATES>, n: u32) -> u32 {
+    var bottom = 0.0;
+    for (var turn = 0u; turn <= n; turn++) {
+        let g = footprint_to(q, (*f).top, bottom);
+        var kept = 0u;
+        var deepest = bottom;
+        for (var k = 0u; k < n; k++) {
+            let s = load_segment(h, candidates[k]);
+            let range = strip_range(h, load_profile(s.profile), true);
+            let x = lateral_range(g, s);
+            if (x.x <= range.y && x.y >= range.x) {
+                kept |= 1u << k;
+                // The profile's y_min (docs/baked-format.md).
+                deepest = min(deepest, texel(s.profile + 1u).x);
+            }
+        }
+        if (deepest >= bottom) {
+            *f = g;
+            return kept;
+        }
+        bottom = deepest;
+    }
+    return (1u << n) - 1u;
+}
+
 // The segments a pixel's rays and shadow rays can meet (see `line_members`), by index, `n` of
 // them, and the clip lines of their intersected and butt ends near the footprint and of the
 // plane's sides the footprint crosses (`n_clips`), whose planes cut them off; `ok` false where
@@ -655,58 +753,37 @@ struct Members {
 // infinite prisms of at most LINE_MAX_MEMBERS segments (see the header): those segments, or none
 // where they can meet more, or an end (the pixel is then sampled). One member is an isolated
 // feature; several are features that meet, which meeting.wgsl tests further.
-fn line_members(h: Header, pixel: vec2<u32>) -> Members {
+fn line_members(h: Header, q: Square) -> Members {
     var m: Members;
     m.n = 0u;
     m.n_clips = 0u;
     m.outline = false;
     m.ok = false;
-    var f: Footprint;
-    f.top = max(h.h_max, 0.0);
-    f.bottom = h.h_min;
-    // The rays from where they enter the slab down to h_min, below which all is solid.
-    var lo = vec2<f32>(INF);
-    var hi = vec2<f32>(-INF);
+    let top = max(h.h_max, 0.0);
+    // Every corner ray must look down into the slab, and every light lie above it.
     for (var c = 0u; c < 4u; c++) {
-        let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
+        let r = camera_ray(square_corner(q, c));
         if (r.o.z <= frame.proxy.z || r.d.z >= 0.0) {
             return m;
         }
-        f.points[2u * c] = ray_at(r, (frame.proxy.z - r.o.z) / r.d.z).xy;
-        f.points[2u * c + 1u] = ray_at(r, (h.h_min - r.o.z) / r.d.z).xy;
-        lo = min(lo, min(f.points[2u * c], f.points[2u * c + 1u]));
-        hi = max(hi, max(f.points[2u * c], f.points[2u * c + 1u]));
     }
-    // The shadow rays from there up to the highest geometry: the footprint swept along each
-    // light's direction (scaled about a point light's foot), as auto_classify.wgsl grows it.
-    var lit_lo = lo;
-    var lit_hi = hi;
     if (frame.flags.y != 0u) {
         let n_lights = min(frame.flags.x, MAX_LIGHTS);
         for (var i = 0u; i < n_lights; i++) {
             let light = frame.lights[i];
-            if (light.kind.x == 1.0) {
-                let p = light.vector.xyz;
-                if (p.z <= f.top) {
-                    return m;
-                }
-                let k = (p.z - f.top) / (p.z - f.bottom);
-                lit_lo = min(lit_lo, p.xy + (lo - p.xy) * k);
-                lit_hi = max(lit_hi, p.xy + (hi - p.xy) * k);
-            } else {
-                let l = light.vector.xyz;
-                if (l.z <= 0.0) {
-                    return m;
-                }
-                let shift = l.xy * ((f.top - f.bottom) / l.z);
-                lit_lo = min(lit_lo, lo + shift);
-                lit_hi = max(lit_hi, hi + shift);
+            let v = light.vector.xyz;
+            if ((light.kind.x == 1.0 && v.z <= top) || (light.kind.x != 1.0 && v.z <= 0.0)) {
+                return m;
             }
         }
     }
+    // The rays from where they enter the slab down to h_min, below which all is solid, and the
+    // shadow rays from there up to the highest geometry.
+    var f = footprint_to(q, top, h.h_min);
     let grow = LINE_MARGIN * h.cell;
-    lit_lo -= grow;
-    lit_hi += grow;
+    let lit = lit_box(f);
+    let lit_lo = lit.lo - grow;
+    let lit_hi = lit.hi + grow;
     // Past the plane's outline texture space is bare base (docs/semantics.md): a groove that
     // runs off the plane ends there in a wall, the rectangle's side, which is taken as a plane
     // that cuts every member off (meeting.wgsl), and the rays past the proxy's sides miss.
@@ -747,10 +824,13 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
     // that cuts it along a plane (`prism_but_plane_ends`); elsewhere it is an infinite prism
     // there. (The cells' SPECIAL flag is coarser: it marks a whole end zone, which for a mitre
     // reaches far along the segment.)
-    var n = 0u;
-    // Per member, bit i where the i-th cell of the box (row by row) lists it with something in
-    // the footprint: the check below need not read that cell's list again.
-    var listed_in: array<u32, LINE_MAX_MEMBERS>;
+    // The candidates: the listed segments with something in the footprint. Per candidate, bit
+    // i where the i-th cell of the box (row by row) lists it so, and where it lists it near an
+    // end, so that the checks below need not read the lists again.
+    var candidates: array<u32, LINE_MAX_CANDIDATES>;
+    var listed_in: array<u32, LINE_MAX_CANDIDATES>;
+    var ends_in: array<u32, LINE_MAX_CANDIDATES>;
+    var n_candidates = 0u;
     var cell_bit = 1u;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
         for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
@@ -767,25 +847,54 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
                 if (nothing_of(h, f, other, load_profile(other.profile), r, e.ends)) {
                     continue;
                 }
-                if (e.ends && !prism_but_plane_ends(&m, h, other, r)) {
-                    return m;
+                var k = n_candidates;
+                for (var i = 0u; i < n_candidates; i++) {
+                    k = select(k, i, candidates[i] == e.seg);
                 }
-                var member = n;
-                for (var k = 0u; k < n; k++) {
-                    member = select(member, k, m.seg[k] == e.seg);
-                }
-                if (member == n) {
-                    if (n == LINE_MAX_MEMBERS) {
+                if (k == n_candidates) {
+                    if (n_candidates == LINE_MAX_CANDIDATES) {
                         return m;
                     }
-                    m.seg[n] = e.seg;
-                    listed_in[n] = 0u;
-                    n++;
+                    candidates[k] = e.seg;
+                    listed_in[k] = 0u;
+                    ends_in[k] = 0u;
+                    n_candidates++;
                 }
-                listed_in[member] |= cell_bit;
+                listed_in[k] |= cell_bit;
+                ends_in[k] |= select(0u, cell_bit, e.ends);
             }
             cell_bit <<= 1u;
         }
+    }
+    let kept = reachable(h, q, &f, candidates, n_candidates);
+    // The members: the candidates the rays can reach. Where an end of one is near a cell, the
+    // footprint's part of that cell must lie between its end lines, or past them only at an
+    // end that cuts it along a plane (`prism_but_plane_ends`).
+    var n = 0u;
+    var member_listed_in: array<u32, LINE_MAX_MEMBERS>;
+    for (var k = 0u; k < n_candidates; k++) {
+        if ((kept & (1u << k)) == 0u) {
+            continue;
+        }
+        if (n == LINE_MAX_MEMBERS) {
+            return m;
+        }
+        let s = load_segment(h, candidates[k]);
+        if (ends_in[k] != 0u) {
+            cell_bit = 1u;
+            for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
+                for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
+                    let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
+                    if ((ends_in[k] & cell_bit) != 0u && !prism_but_plane_ends(&m, h, s, r)) {
+                        return m;
+                    }
+                    cell_bit <<= 1u;
+                }
+            }
+        }
+        m.seg[n] = candidates[k];
+        member_listed_in[n] = listed_in[k];
+        n++;
     }
     // A cell that does not list a member holds none of it: the prism must be nothing there
     // either, so the footprint's part of it lies wholly beside the member's strip, or wholly
@@ -802,7 +911,7 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
             for (var cx = c_lo.x; cx <= c_hi.x; cx++) {
                 let bit = cell_bit;
                 cell_bit <<= 1u;
-                if ((listed_in[k] & bit) != 0u) {
+                if ((member_listed_in[k] & bit) != 0u) {
                     continue;
                 }
                 let r = cell_part(h, vec2<u32>(cx, cy), on_lo, on_hi);
@@ -822,10 +931,25 @@ fn line_members(h: Header, pixel: vec2<u32>) -> Members {
             }
         }
     }
+    // The region the rays can reach (`reachable`), which meeting.wgsl prunes its lines by.
     m.n = n;
-    m.lit_lo = lit_lo;
-    m.lit_hi = lit_hi;
+    let reached = lit_box(f);
+    m.lit_lo = reached.lo - grow;
+    m.lit_hi = reached.hi + grow;
     m.heights = vec2<f32>(f.bottom, f.top);
     m.ok = true;
     return m;
+}
+
+// Cuts square q along the lines of the members' own prisms (`cut_by_segment`) and, where their
+// region crosses the plane's outline, along the proxy's sides (`cut_by_outline`): past those
+// the rays miss.
+fn cut_by_members(c: ptr<function, Cuts>, h: Header, m: Members, q: Square) {
+    if (m.outline) {
+        cut_by_outline(c, q);
+    }
+    for (var k = 0u; k < m.n; k++) {
+        let s = load_segment(h, m.seg[k]);
+        cut_by_segment(c, s, load_profile(s.profile), q);
+    }
 }

@@ -52,7 +52,7 @@ struct Plane {
 };
 
 // The pixel's rays at the corners of its square, (0, 0), (1, 0), (0, 1) and (1, 1) in pixel
-// units (lines.wgsl `pixel_fan`, in texture space).
+// units (lines.wgsl `square_fan`, in texture space).
 struct Corners {
     o0: vec3<f32>,
     o1: vec3<f32>,
@@ -64,12 +64,11 @@ struct Corners {
     d3: vec3<f32>,
 };
 
-fn pixel_corners(pixel: vec2<u32>) -> Corners {
-    let p = vec2<f32>(pixel);
-    let r0 = camera_ray_linear(p);
-    let r1 = camera_ray_linear(p + vec2<f32>(1.0, 0.0));
-    let r2 = camera_ray_linear(p + vec2<f32>(0.0, 1.0));
-    let r3 = camera_ray_linear(p + vec2<f32>(1.0, 1.0));
+fn square_corners(q: Square) -> Corners {
+    let r0 = camera_ray_linear(square_corner(q, 0u));
+    let r1 = camera_ray_linear(square_corner(q, 1u));
+    let r2 = camera_ray_linear(square_corner(q, 2u));
+    let r3 = camera_ray_linear(square_corner(q, 3u));
     return Corners(r0.o, r1.o, r2.o, r3.o, r0.d, r1.d, r2.d, r3.d);
 }
 
@@ -199,7 +198,7 @@ struct MemberFacet {
     lit: u32,
 };
 
-// Adds every line across pixel `pixel`'s square that may bound what the members' facets show, or
+// Adds every line across square `square` that may bound what the members' facets show, or
 // their lights, beyond each member's own (`cut_by_segment`): where a facet of one member meets
 // a facet of another, if the pixel's rays may see both (a line on a facet no ray meets bounds
 // nothing in the pixel); the shadows that such lines, seen or not, and the members' vertex
@@ -211,8 +210,8 @@ struct MemberFacet {
 // the deeper), facing every light and casting under every one (which side of them is solid is
 // not known here). False, with nothing added, where a member has a profile point above the base
 // (see the header) or the members have more than MEETING_MAX_FACETS facets.
-fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, pixel: vec2<u32>) -> bool {
-    let c = pixel_corners(pixel);
+fn cut_where_meeting(r: ptr<function, Cuts>, h: Header, m: Members, square: Square) -> bool {
+    let c = square_corners(square);
     let n_lights = min(frame.flags.x, MAX_LIGHTS);
     let every_light = (1u << n_lights) - 1u;
     var facets: array<MemberFacet, MEETING_MAX_FACETS>;
