@@ -60,8 +60,13 @@ struct Box {
     hi: vec2<f32>,
 };
 
-// Whether no sub-cell of the grid that box b (inside the grid) touches is occupied.
-fn box_is_empty(h: Header, b: Box) -> bool {
+// Whether no sub-cell of the grid that box b (inside the grid) touches is occupied: BOX_EMPTY,
+// BOX_OCCUPIED, or BOX_LARGE where it touches more than MAX_FOOTPRINT_CELLS cells.
+const BOX_EMPTY: u32 = 0u;
+const BOX_OCCUPIED: u32 = 1u;
+const BOX_LARGE: u32 = 2u;
+
+fn box_occupancy(h: Header, b: Box) -> u32 {
     let last = vec2<f32>(f32(h.nx) - 1.0, f32(h.ny) - 1.0);
     let g_lo = b.lo / h.cell;
     let g_hi = b.hi / h.cell;
@@ -69,7 +74,7 @@ fn box_is_empty(h: Header, b: Box) -> bool {
     let c_hi = vec2<u32>(clamp(floor(g_hi), vec2<f32>(0.0), last));
     let span = c_hi - c_lo + vec2<u32>(1u);
     if (span.x * span.y > MAX_FOOTPRINT_CELLS) {
-        return false;
+        return BOX_LARGE;
     }
     let top = f32(SUB_CELLS) - 1.0;
     for (var cy = c_lo.y; cy <= c_hi.y; cy++) {
@@ -87,20 +92,23 @@ fn box_is_empty(h: Header, b: Box) -> bool {
             for (var j = s_lo.y; j <= s_hi.y; j++) {
                 let word = select(words.x, words.y, j >= 4u);
                 if (((word >> (8u * (j % 4u))) & row) != 0u) {
-                    return false;
+                    return BOX_OCCUPIED;
                 }
             }
         }
     }
-    return true;
+    return BOX_EMPTY;
 }
 
 // What a pixel's footprint asks for (see the header): its point sample alone, only the share of
 // its square on the plane (its rays that meet the plane all see bare base that nothing shades),
-// or more.
+// more where it meets a feature, or samples: where its eye is inside the slab, its rays cross
+// the horizon, a point light lies below the slab's top or the footprint spans too many cells,
+// none of which line sampling takes (lines.wgsl `line_members`: its region holds this one).
 const FOOTPRINT_BARE: u32 = 0u;
 const FOOTPRINT_BARE_OUTLINE: u32 = 1u;
 const FOOTPRINT_MORE: u32 = 2u;
+const FOOTPRINT_SAMPLED: u32 = 3u;
 
 fn footprint_kind(pixel: vec2<u32>) -> u32 {
     let h = load_header();
@@ -109,7 +117,7 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
     for (var c = 0u; c < 4u; c++) {
         let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
         if (r.o.z <= frame.proxy.z) {
-            return FOOTPRINT_MORE;
+            return FOOTPRINT_SAMPLED;
         }
         if (r.d.z >= 0.0) {
             continue;
@@ -128,7 +136,7 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
     }
     // Across the horizon: some of the pixel's rays run off to infinity.
     if (down < 4u) {
-        return FOOTPRINT_MORE;
+        return FOOTPRINT_SAMPLED;
     }
     let grow = FOOTPRINT_MARGIN * h.cell;
     b.lo -= grow;
@@ -154,7 +162,7 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
                 // below the slab's top is not bounded so.
                 let p = light.vector.xyz;
                 if (p.z <= h.h_max) {
-                    return FOOTPRINT_MORE;
+                    return FOOTPRINT_SAMPLED;
                 }
                 let k = (p.z - h.h_max) / p.z;
                 lit.lo = min(lit.lo, p.xy + (b.lo - p.xy) * k);
@@ -176,7 +184,11 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
     }
     lit.lo = max(lit.lo, vec2<f32>(0.0));
     lit.hi = min(lit.hi, h.extent);
-    if (!box_is_empty(h, lit)) {
+    let occupancy = box_occupancy(h, lit);
+    if (occupancy == BOX_LARGE) {
+        return FOOTPRINT_SAMPLED;
+    }
+    if (occupancy == BOX_OCCUPIED) {
         return FOOTPRINT_MORE;
     }
     return select(FOOTPRINT_BARE, FOOTPRINT_BARE_OUTLINE, outline);
@@ -193,7 +205,7 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>,
     let index = id.y * width + id.x;
     let lines = (frame.flags.w & AUTO_LINES_OFF) == 0u;
     let tile = (local.y / AUTO_TILE) * GROUP_TILES + local.x / AUTO_TILE;
-    if (!lines && kind != FOOTPRINT_BARE) {
+    if ((!lines && kind != FOOTPRINT_BARE) || kind == FOOTPRINT_SAMPLED) {
         let slot = atomicAdd(&queue_info[0], 1u);
         queue[slot] = index;
         accumulator[4u * index + 3u] = AUTO_QUEUED;

@@ -53,11 +53,15 @@ fn cs_auto_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     if (tile_uncut(Square(vec2<f32>(origin), f32(AUTO_TILE)))) {
         return;
     }
+    // The tile's pixels side by side in the queue, so that the next pass's neighbouring
+    // invocations take neighbouring pixels (one slot each taken in turn interleaves the
+    // pixels of many tiles, and costs the 1000 scratches a fifth of their frame on lavapipe).
+    var at = atomicAdd(&candidates_info[0], countOneBits(more));
     for (var k = 0u; k < AUTO_TILE * AUTO_TILE; k++) {
         if (((more >> k) & 1u) != 0u) {
             let pixel = origin + vec2<u32>(k % AUTO_TILE, k / AUTO_TILE);
-            let at = atomicAdd(&candidates_info[0], 1u);
             candidates[at] = pixel.y * width + pixel.x;
+            at++;
         }
     }
 }
