@@ -262,6 +262,26 @@ def test_line_sampled_pixels_are_the_reference(name: str, monkeypatch: pytest.Mo
     assert diff[taken].max(initial=0) <= OFF_LEVELS, f"{name}: {diff[taken].max()} levels off"
 
 
+#: The size at which the tiles' test is checked: a few times the quality tests' size, so that
+#: a facet spans whole tiles of 4 x 4 pixels no line cuts.
+TILE_TEST_SIZE = (4 * WIDTH, 4 * HEIGHT)
+
+
+@pytest.mark.gpu
+# Not thin_grooves: its strips overflow the strip queue, and which pixels find room (the others
+# are sampled) depends on the order the pixels are queued in, tiles or not.
+@pytest.mark.parametrize("name", sorted(EXAMPLE_SCENES) + sorted(set(LINE_SCENES) - {"thin_grooves"}))
+def test_the_tiles_change_no_pixel(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """"auto" asks whether any line cuts a 4 x 4 tile's square before asking each of its pixels
+    (auto_tiles.wgsl); every step of that test is monotone in the square, so a tile no line cuts
+    has no pixel a line cuts, and the image is the one the pixels' own tests give, bit for bit."""
+    tiled = groovers.render(scene_named(name), *TILE_TEST_SIZE, antialias="auto").color
+    monkeypatch.setenv("GROOVERS_AUTO_TILES", "off")
+    alone = groovers.render(scene_named(name), *TILE_TEST_SIZE, antialias="auto").color
+    differ = np.any(tiled != alone, axis=-1)
+    assert not differ.any(), f"{name}: {int(differ.sum())} pixels differ"
+
+
 @pytest.mark.gpu
 def test_auto_keeps_the_other_aovs_point_sampled() -> None:
     scene = scenes.ALL["ridge_cut_by_groove"]()

@@ -71,6 +71,12 @@ fn auto_lines() -> bool {
     std::env::var("GROOVERS_AUTO_LINES").as_deref() != Ok("off")
 }
 
+/// Whether "auto" asks the line-sampling test of tiles first (auto_tiles.wgsl): yes unless
+/// `GROOVERS_AUTO_TILES=off` (for the test that the tiles change no pixel).
+fn auto_tiles() -> bool {
+    std::env::var("GROOVERS_AUTO_TILES").as_deref() != Ok("off")
+}
+
 /// The passes of a supersampled frame (`render.antialias` = n).
 struct SupersamplePipelines {
     supersample: wgpu::ComputePipeline,
@@ -590,6 +596,9 @@ impl GpuContext {
         );
         if request.view.render.antialias == Antialias::Auto && !auto_lines() {
             uniform.flags[3] |= shaders::AUTO_LINES_OFF;
+        }
+        if request.view.render.antialias == Antialias::Auto && !auto_tiles() {
+            uniform.flags[3] |= shaders::AUTO_TILES_OFF;
         }
         frame::run_frames(
             self,

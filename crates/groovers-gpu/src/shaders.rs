@@ -55,6 +55,10 @@ pub const AUTO_LINE: u32 = 1 << 30;
 /// line sampling off, so that every queued pixel is sampled (`GROOVERS_AUTO_LINES=off`, for the
 /// tests and benches).
 pub const AUTO_LINES_OFF: u32 = 1 << 16;
+/// A bit of the frame's `flags.w` that turns "auto"'s tiles off (auto_tiles.wgsl), so that every
+/// pixel whose footprint meets a feature is asked on its own (`GROOVERS_AUTO_TILES=off`, for the
+/// test that the tiles change no pixel).
+pub const AUTO_TILES_OFF: u32 = 1 << 17;
 /// Pixels a side of the square tiles of "auto"'s tile pass: one invocation a tile whose pixels'
 /// footprints meet a feature, which asks whether any line cuts the tile's square
 /// (auto_tiles.wgsl), so that the pixels of a tile none cuts skip the line-sampling passes.
@@ -126,6 +130,7 @@ fn prelude() -> String {
         ("AUTO_QUEUED", AUTO_QUEUED),
         ("AUTO_LINE", AUTO_LINE),
         ("AUTO_LINES_OFF", AUTO_LINES_OFF),
+        ("AUTO_TILES_OFF", AUTO_TILES_OFF),
         ("MAX_LINE_REGIONS", MAX_LINE_REGIONS),
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),

@@ -209,12 +209,15 @@ fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>,
         let slot = atomicAdd(&queue_info[0], 1u);
         queue[slot] = index;
         accumulator[4u * index + 3u] = AUTO_QUEUED;
-    } else if (kind == FOOTPRINT_MORE) {
+    } else if (kind == FOOTPRINT_MORE && (frame.flags.w & AUTO_TILES_OFF) == 0u) {
         atomicOr(&tile_more[tile], 1u << ((local.y % AUTO_TILE) * AUTO_TILE + local.x % AUTO_TILE));
-    } else if (kind == FOOTPRINT_BARE_OUTLINE) {
+    } else if (kind != FOOTPRINT_BARE) {
         // A pixel across the outline whose footprint on the plane is bare base is marked for
-        // auto_isolated.wgsl (AUTO_LINE alone, which it replaces).
-        accumulator[4u * index + 3u] = AUTO_LINE;
+        // auto_isolated.wgsl (AUTO_LINE alone, which it replaces); with the tiles off, one
+        // whose footprint meets a feature goes there on its own.
+        if (kind == FOOTPRINT_BARE_OUTLINE) {
+            accumulator[4u * index + 3u] = AUTO_LINE;
+        }
         let slot = atomicAdd(&candidates_info[0], 1u);
         candidates[slot] = index;
     }
