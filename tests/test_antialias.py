@@ -271,12 +271,16 @@ TILE_TEST_SIZE = (4 * WIDTH, 4 * HEIGHT)
 # Not thin_grooves: its strips overflow the strip queue, and which pixels find room (the others
 # are sampled) depends on the order the pixels are queued in, tiles or not.
 @pytest.mark.parametrize("name", sorted(EXAMPLE_SCENES) + sorted(set(LINE_SCENES) - {"thin_grooves"}))
-def test_the_tiles_change_no_pixel(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize("switch", ["GROOVERS_AUTO_TILES", "GROOVERS_AUTO_BLOCKS"])
+def test_the_tiles_and_blocks_change_no_pixel(name: str, switch: str,
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
     """"auto" asks whether any line cuts a 4 x 4 tile's square before asking each of its pixels
-    (auto_tiles.wgsl); every step of that test is monotone in the square, so a tile no line cuts
-    has no pixel a line cuts, and the image is the one the pixels' own tests give, bit for bit."""
+    (auto_tiles.wgsl), and classifies the pixels of an 8 x 8 block only where the block's
+    footprint is not bare (auto_classify.wgsl `cs_auto_blocks`). Every step of both tests is
+    monotone in the square, so a tile no line cuts has no pixel a line cuts, a bare block has
+    only bare pixels, and the image is the one the pixels' own tests give, bit for bit."""
     tiled = groovers.render(scene_named(name), *TILE_TEST_SIZE, antialias="auto").color
-    monkeypatch.setenv("GROOVERS_AUTO_TILES", "off")
+    monkeypatch.setenv(switch, "off")
     alone = groovers.render(scene_named(name), *TILE_TEST_SIZE, antialias="auto").color
     differ = np.any(tiled != alone, axis=-1)
     assert not differ.any(), f"{name}: {int(differ.sum())} pixels differ"

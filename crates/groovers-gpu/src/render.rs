@@ -19,9 +19,10 @@ use std::sync::{Mutex, OnceLock};
 /// second traces the queued pixels, one compute invocation each, after a one-invocation pass
 /// that sizes its dispatch from the queue. A supersampled frame (`render.antialias` = n) is one
 /// compute pass over every pixel instead, n × n rays each. An "auto" frame is the point-sampled
-/// frame, then compute passes that queue the pixels whose footprint needs samples, supersample
-/// the queued pixels and resolve them (`auto_classify.wgsl`, `auto_pass.wgsl`,
-/// `auto_resolve.wgsl`; paper §4.6).
+/// frame, then compute passes that list the blocks of pixels whose footprint is not bare, queue
+/// their pixels whose footprint needs more, line-sample or supersample the queued pixels and
+/// resolve them (`auto_classify.wgsl`, `auto_tiles.wgsl`, `auto_isolated.wgsl`,
+/// `auto_pass.wgsl`, `lines_pass.wgsl`, `auto_resolve.wgsl`; paper §4.6).
 struct SurfacePipeline {
     /// Group 0 of both passes: frame uniform, grid and data textures, AOV buffers.
     layout: wgpu::BindGroupLayout,
@@ -33,9 +34,10 @@ struct SurfacePipeline {
     trace_layout: wgpu::BindGroupLayout,
     /// Group 1 of both supersampling passes: the accumulator and the colour target.
     supersample_layout: wgpu::BindGroupLayout,
-    /// Group 1 of the "auto" classifying pass: the queue, its length, the occupancy bits, the
-    /// accumulator, the candidate pixels for the isolated-feature pass and their count, and the
-    /// tiles for the tile pass and their count.
+    /// Group 1 of the "auto" classifying passes (blocks, then pixels): the queue, its length,
+    /// the occupancy bits, the accumulator, the candidate pixels for the isolated-feature pass
+    /// and their count, the tiles for the tile pass and their count, and the listed blocks and
+    /// their count.
     classify_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" tile pass: the tiles and their count, the candidate pixels and
     /// their count.
@@ -48,6 +50,9 @@ struct SurfacePipeline {
     auto_layout: wgpu::BindGroupLayout,
     /// Group 1 of the "auto" line pass: the strips' queue, its length and the accumulator.
     lines_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the "auto" resolve: the accumulator, the colour target, the listed blocks
+    /// and their count.
+    resolve_layout: wgpu::BindGroupLayout,
     first: wgpu::RenderPipeline,
     /// The one-pass renderer (see [`Passes`]), made when a frame first asks for it (as
     /// `supersampling`).
@@ -77,6 +82,13 @@ fn auto_tiles() -> bool {
     std::env::var("GROOVERS_AUTO_TILES").as_deref() != Ok("off")
 }
 
+/// Whether "auto" classifies only the pixels of blocks whose footprint is not bare
+/// (auto_classify.wgsl `cs_auto_blocks`): yes unless `GROOVERS_AUTO_BLOCKS=off` (for the test
+/// that the blocks change no pixel).
+fn auto_blocks() -> bool {
+    std::env::var("GROOVERS_AUTO_BLOCKS").as_deref() != Ok("off")
+}
+
 /// The passes of a supersampled frame (`render.antialias` = n).
 struct SupersamplePipelines {
     supersample: wgpu::ComputePipeline,
@@ -85,6 +97,11 @@ struct SupersamplePipelines {
 
 /// The passes that follow the point-sampled frame of an "auto" frame.
 struct AutoPipelines {
+    /// The blocks of pixels whose footprint is not bare, listed for `classify` and `resolve`.
+    blocks: wgpu::ComputePipeline,
+    /// `classify`'s and `resolve`'s dispatch size, one workgroup a listed block
+    /// (`cs_prepare_blocks`).
+    prepare_blocks: wgpu::ComputePipeline,
     classify: wgpu::ComputePipeline,
     /// The tiles of the classifying pass, whose pixels some line cuts queued as candidates (its
     /// dispatch sized by the trace pass's `cs_prepare`).
@@ -98,7 +115,6 @@ struct AutoPipelines {
     /// The line-sampled pixels' strips (`lines_pass.wgsl`), sized by the trace pass's
     /// `cs_prepare`.
     lines: wgpu::ComputePipeline,
-    /// Its group 1 is the supersampling passes'.
     resolve: wgpu::ComputePipeline,
 }
 
@@ -204,6 +220,8 @@ impl SurfacePipeline {
                 layout::storage_in(5, compute, false),
                 layout::storage_in(6, compute, false),
                 layout::storage_in(7, compute, false),
+                layout::storage_in(8, compute, false),
+                layout::storage_in(9, compute, false),
             ],
         );
         let tiles_layout = group(
@@ -244,6 +262,15 @@ impl SurfacePipeline {
                 layout::storage_in(2, compute, false),
             ],
         );
+        let resolve_layout = group(
+            "groovers auto resolve",
+            &[
+                layout::storage_in(0, compute, false),
+                layout::storage_texture(1, compute, frame::COLOR_FORMAT),
+                layout::storage_in(2, compute, true),
+                layout::storage_in(3, compute, true),
+            ],
+        );
         Ok(Self {
             first: proxy_pass(
                 device,
@@ -275,6 +302,7 @@ impl SurfacePipeline {
             isolated_layout,
             auto_layout,
             lines_layout,
+            resolve_layout,
             uniform: frame::uniform_buffer(
                 device,
                 "groovers frame",
@@ -343,6 +371,22 @@ impl SurfacePipeline {
     fn auto_passes(&self, device: &wgpu::Device) -> Result<&AutoPipelines, GpuError> {
         made_once(&self.auto, || {
             Ok(AutoPipelines {
+                blocks: compute_pass(
+                    device,
+                    "groovers auto blocks",
+                    shaders::auto_classify(),
+                    &self.specialization.constants(),
+                    &[&self.layout, &self.classify_layout],
+                    "cs_auto_blocks",
+                )?,
+                prepare_blocks: compute_pass(
+                    device,
+                    "groovers prepare blocks",
+                    shaders::prepare(),
+                    &[],
+                    &[&self.prepare_layout],
+                    "cs_prepare_blocks",
+                )?,
                 classify: compute_pass(
                     device,
                     "groovers auto classify",
@@ -396,7 +440,7 @@ impl SurfacePipeline {
                     "groovers auto resolve",
                     shaders::auto_resolve(),
                     &self.specialization.constants(),
-                    &[&self.layout, &self.supersample_layout],
+                    &[&self.layout, &self.resolve_layout],
                     "cs_auto_resolve",
                 )?,
             })
@@ -456,6 +500,8 @@ struct SharedQueue(Mutex<Option<TraceQueue>>);
 /// sampled instead).
 struct LineQueue {
     pixels: u64,
+    /// The blocks of pixels the block pass lists (one index each).
+    blocks: TraceQueue,
     /// The tiles the classifying pass leaves to the tile pass (8 bytes each).
     tiles: TraceQueue,
     /// The pixels the classifying and tile passes leave to the isolated-feature pass.
@@ -472,9 +518,12 @@ impl LineQueue {
     fn new(device: &wgpu::Device, pixels: u64) -> Self {
         // An image of w × h pixels has ⌈w / t⌉ · ⌈h / t⌉ tiles of side t, never more than
         // w · h / t + 1 (a thin image's partial tiles hold few pixels each).
+        // Blocks (of side SUPERSAMPLE_GROUP_SIDE, a multiple of the tiles' side) are never
+        // more than tiles.
         let tile_pixels = u64::from(shaders::AUTO_TILE);
         Self {
             pixels,
+            blocks: TraceQueue::sized(device, pixels.div_ceil(tile_pixels) + 1, 4),
             tiles: TraceQueue::sized(device, pixels.div_ceil(tile_pixels) + 1, 8),
             candidates: TraceQueue::new(device, pixels),
             strips: TraceQueue::sized(device, pixels, LINE_STRIPS_PER_PIXEL * 16),
@@ -498,8 +547,14 @@ struct TwoPass {
 
 /// What the "auto" passes bind beyond group 0 (and the queue's groups).
 struct AutoPass {
-    /// The classifying pass's group 1: the queue, its length, the occupancy, the accumulator.
+    /// The classifying passes' group 1: the queue, its length, the occupancy, the accumulator,
+    /// the candidates, the tiles and the blocks.
     classify: wgpu::BindGroup,
+    /// The per-pixel classifying pass's and the resolve's sizing group (the blocks' count and
+    /// dispatch).
+    prepare_blocks: wgpu::BindGroup,
+    blocks_info: wgpu::Buffer,
+    blocks_dispatch: wgpu::Buffer,
     /// The tile pass's sizing group (the tiles' count and dispatch) and its group 1.
     prepare_tiles: wgpu::BindGroup,
     tiles: wgpu::BindGroup,
@@ -519,9 +574,8 @@ struct AutoPass {
     lines: wgpu::BindGroup,
     line_queue_info: wgpu::Buffer,
     line_dispatch: wgpu::Buffer,
-    /// The resolve's group 1 (the supersampling passes' layout): accumulator and colour.
+    /// The resolve's group 1: the accumulator, the colour target and the blocks.
     resolve: wgpu::BindGroup,
-    accumulator: wgpu::Buffer,
 }
 
 /// What every frame of a [`frame::run_frames`] call binds.
@@ -599,6 +653,9 @@ impl GpuContext {
         }
         if request.view.render.antialias == Antialias::Auto && !auto_tiles() {
             uniform.flags[3] |= shaders::AUTO_TILES_OFF;
+        }
+        if request.view.render.antialias == Antialias::Auto && !auto_blocks() {
+            uniform.flags[3] |= shaders::AUTO_BLOCKS_OFF;
         }
         frame::run_frames(
             self,
@@ -717,7 +774,7 @@ impl GpuContext {
                     encoder.clear_buffer(&auto.line_queue_info, 0, None);
                     encoder.clear_buffer(&auto.candidates_info, 0, None);
                     encoder.clear_buffer(&auto.tiles_info, 0, None);
-                    encoder.clear_buffer(&auto.accumulator, 0, None);
+                    encoder.clear_buffer(&auto.blocks_info, 0, None);
                     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("groovers auto"),
                         timestamp_writes: None,
@@ -726,9 +783,16 @@ impl GpuContext {
                     pass.set_bind_group(0, &bound.surface, &[]);
                     let (gx, gy) = (targets.width.div_ceil(side), targets.height.div_ceil(side));
                     let passes = p.auto.get().expect("made when the frame was bound");
-                    pass.set_pipeline(&passes.classify);
+                    pass.set_pipeline(&passes.blocks);
                     pass.set_bind_group(1, &auto.classify, &[]);
-                    pass.dispatch_workgroups(gx, gy, 1);
+                    pass.dispatch_workgroups(gx.div_ceil(8), gy.div_ceil(8), 1);
+                    pass.set_pipeline(&passes.prepare_blocks);
+                    pass.set_bind_group(0, &auto.prepare_blocks, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&passes.classify);
+                    pass.set_bind_group(0, &bound.surface, &[]);
+                    pass.set_bind_group(1, &auto.classify, &[]);
+                    pass.dispatch_workgroups_indirect(&auto.blocks_dispatch, 0);
                     pass.set_pipeline(&p.prepare);
                     pass.set_bind_group(0, &auto.prepare_tiles, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
@@ -759,7 +823,7 @@ impl GpuContext {
                     pass.dispatch_workgroups_indirect(&auto.line_dispatch, 0);
                     pass.set_pipeline(&passes.resolve);
                     pass.set_bind_group(1, &auto.resolve, &[]);
-                    pass.dispatch_workgroups(gx, gy, 1);
+                    pass.dispatch_workgroups_indirect(&auto.blocks_dispatch, 0);
                 }
             },
         )
@@ -773,6 +837,31 @@ impl GpuContext {
         accumulators: &SharedAccumulator,
         targets: &Targets,
     ) -> Result<(wgpu::BindGroup, wgpu::Buffer), GpuError> {
+        let accumulator = self.accumulator(accumulators, targets)?;
+        let group = self.device().create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("groovers supersample passes"),
+            layout: &p.supersample_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: accumulator.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&targets.color_view),
+                },
+            ],
+        });
+        Ok((group, accumulator))
+    }
+
+    /// The accumulator of `targets`' size (made or remade here), shared by supersampling and
+    /// "auto".
+    fn accumulator(
+        &self,
+        accumulators: &SharedAccumulator,
+        targets: &Targets,
+    ) -> Result<wgpu::Buffer, GpuError> {
         let pixels = u64::from(targets.width) * u64::from(targets.height);
         let mut slot = accumulators
             .0
@@ -788,21 +877,7 @@ impl GpuContext {
             *slot = Some((pixels, buffer));
         }
         let (_, accumulator) = slot.as_ref().expect("the accumulator was just made");
-        let group = self.device().create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("groovers supersample passes"),
-            layout: &p.supersample_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: accumulator.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&targets.color_view),
-                },
-            ],
-        });
-        Ok((group, accumulator.clone()))
+        Ok(accumulator.clone())
     }
 
     /// The two-pass frame's groups over the queue of `targets`' size (made or remade here).
@@ -878,7 +953,7 @@ impl GpuContext {
         surface: &GpuSurface,
         targets: &Targets,
     ) -> Result<AutoPass, GpuError> {
-        let (resolve, accumulator) = self.supersample_group(p, accumulators, targets)?;
+        let accumulator = self.accumulator(accumulators, targets)?;
         let pixels = u64::from(targets.width) * u64::from(targets.height);
         let mut slot = line_queues
             .0
@@ -911,6 +986,26 @@ impl GpuContext {
                 entry(5, lines.candidates.queue_info.as_entire_binding()),
                 entry(6, lines.tiles.queue.as_entire_binding()),
                 entry(7, lines.tiles.queue_info.as_entire_binding()),
+                entry(8, lines.blocks.queue.as_entire_binding()),
+                entry(9, lines.blocks.queue_info.as_entire_binding()),
+            ],
+        );
+        let prepare_blocks = group(
+            "groovers prepare blocks",
+            &p.prepare_layout,
+            &[
+                entry(0, lines.blocks.queue_info.as_entire_binding()),
+                entry(1, lines.blocks.dispatch.as_entire_binding()),
+            ],
+        );
+        let resolve = group(
+            "groovers auto resolve",
+            &p.resolve_layout,
+            &[
+                entry(0, accumulator.as_entire_binding()),
+                entry(1, wgpu::BindingResource::TextureView(&targets.color_view)),
+                entry(2, lines.blocks.queue.as_entire_binding()),
+                entry(3, lines.blocks.queue_info.as_entire_binding()),
             ],
         );
         let prepare_tiles = group(
@@ -984,6 +1079,9 @@ impl GpuContext {
         );
         Ok(AutoPass {
             classify,
+            prepare_blocks,
+            blocks_info: lines.blocks.queue_info.clone(),
+            blocks_dispatch: lines.blocks.dispatch.clone(),
             prepare_tiles,
             tiles,
             tiles_info: lines.tiles.queue_info.clone(),
@@ -998,7 +1096,6 @@ impl GpuContext {
             line_queue_info: lines.strips.queue_info.clone(),
             line_dispatch: lines.strips.dispatch.clone(),
             resolve,
-            accumulator,
         })
     }
 }

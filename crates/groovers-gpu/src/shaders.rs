@@ -59,6 +59,10 @@ pub const AUTO_LINES_OFF: u32 = 1 << 16;
 /// pixel whose footprint meets a feature is asked on its own (`GROOVERS_AUTO_TILES=off`, for the
 /// test that the tiles change no pixel).
 pub const AUTO_TILES_OFF: u32 = 1 << 17;
+/// A bit of the frame's `flags.w` that makes "auto" list every block of pixels for its
+/// per-pixel classifying pass, bare or not (auto_classify.wgsl `cs_auto_blocks`;
+/// `GROOVERS_AUTO_BLOCKS=off`, for the test that the blocks change no pixel).
+pub const AUTO_BLOCKS_OFF: u32 = 1 << 18;
 /// Pixels a side of the square tiles of "auto"'s tile pass: one invocation a tile whose pixels'
 /// footprints meet a feature, which asks whether any line cuts the tile's square
 /// (auto_tiles.wgsl), so that the pixels of a tile none cuts skip the line-sampling passes.
@@ -100,6 +104,7 @@ const SAMPLES: &str = include_str!("../shaders/surface/samples.wgsl");
 const ACCUMULATE: &str = include_str!("../shaders/surface/accumulate.wgsl");
 const QUEUED: &str = include_str!("../shaders/surface/queued.wgsl");
 const AUTO_CLASSIFY: &str = include_str!("../shaders/surface/auto_classify.wgsl");
+const BLOCKS: &str = include_str!("../shaders/surface/blocks.wgsl");
 const AUTO_TILES: &str = include_str!("../shaders/surface/auto_tiles.wgsl");
 const AUTO_PASS: &str = include_str!("../shaders/surface/auto_pass.wgsl");
 const LINES: &str = include_str!("../shaders/surface/lines.wgsl");
@@ -131,6 +136,7 @@ fn prelude() -> String {
         ("AUTO_LINE", AUTO_LINE),
         ("AUTO_LINES_OFF", AUTO_LINES_OFF),
         ("AUTO_TILES_OFF", AUTO_TILES_OFF),
+        ("AUTO_BLOCKS_OFF", AUTO_BLOCKS_OFF),
         ("MAX_LINE_REGIONS", MAX_LINE_REGIONS),
         ("ACCUMULATOR_ONE", ACCUMULATOR_ONE),
         ("SUB_CELLS", SUB_CELLS),
@@ -208,11 +214,12 @@ pub fn supersample_resolve() -> String {
     ])
 }
 
-/// "auto" antialiasing, 1: `cs_auto_classify`, the pixels whose footprint needs more than their
-/// point sample queued for `cs_auto_isolated` (or, with line sampling off, for samples), those
-/// whose footprint meets a feature by their tiles, for `cs_auto_tiles`.
+/// "auto" antialiasing, 1: `cs_auto_blocks`, the blocks of pixels whose footprint is not bare
+/// listed, then `cs_auto_classify` over their pixels: those whose footprint needs more than
+/// their point sample queued for `cs_auto_isolated` (or, with line sampling off, for samples),
+/// those whose footprint meets a feature by their tiles, for `cs_auto_tiles`.
 pub fn auto_classify() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, AUTO_CLASSIFY])
+    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, BLOCKS, AUTO_CLASSIFY])
 }
 
 /// "auto" antialiasing, 1a: `cs_auto_tiles`, the pixels of each queued tile that some line cuts
@@ -262,7 +269,14 @@ pub fn lines_pass() -> String {
 
 /// "auto" antialiasing, 3: `cs_auto_resolve`, each queued pixel's mean encoded.
 pub fn auto_resolve() -> String {
-    assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, SAMPLES, AUTO_RESOLVE])
+    assemble(&[
+        wgsl::FRAME,
+        wgsl::LIGHTING,
+        COMMON,
+        SAMPLES,
+        BLOCKS,
+        AUTO_RESOLVE,
+    ])
 }
 
 /// A mesh's passes: `vs_shell`, `fs_shell_exit` and `fs_mesh`, the whole tracer in each

@@ -1,6 +1,9 @@
-// auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), its first pass: which pixels
-// need more than their point sample, and how they get it. One compute invocation a pixel of the
-// whole image. A pixel that needs more than its point sample goes to auto_isolated.wgsl, which
+// auto_classify.wgsl — `render.antialias` = "auto" (paper §4.6), its first passes: which pixels
+// need more than their point sample, and how they get it. `cs_auto_blocks` asks the test below
+// of each block of SUPERSAMPLE_GROUP_SIDE × SUPERSAMPLE_GROUP_SIDE pixels, one invocation a
+// block, and lists the blocks whose footprint is not bare; `cs_auto_classify` asks it of each
+// pixel of the listed blocks, one workgroup a block. A pixel that needs more than its point
+// sample goes to auto_isolated.wgsl, which
 // line-samples it (lines.wgsl, traced by lines_pass.wgsl a ray a strip) or queues it for
 // auto_pass.wgsl's samples; with line sampling off it is queued for those here. A pixel whose
 // footprint meets a feature goes there only through auto_tiles.wgsl: its tile of AUTO_TILE ×
@@ -29,7 +32,8 @@
 @group(1) @binding(1) var<storage, read_write> queue_info: array<atomic<u32>>;
 // Per cell, 8 × 8 sub-cell bits (bit 8·j + i, low word first), as first_pass.wgsl reads them.
 @group(1) @binding(2) var occupancy_tex: texture_2d<u32>;
-// auto_pass.wgsl's accumulator (cleared before this pass).
+// auto_pass.wgsl's accumulator: `cs_auto_classify` clears it for the pixels of the listed
+// blocks, the only ones the later passes touch.
 @group(1) @binding(3) var<storage, read_write> accumulator: array<u32>;
 // The pixels that need more than their point sample, for auto_isolated.wgsl, and [0] their
 // count.
@@ -41,6 +45,11 @@
 // i, j from it), and [0] their count (atomic).
 @group(1) @binding(6) var<storage, read_write> tiles: array<u32>;
 @group(1) @binding(7) var<storage, read_write> tiles_info: array<atomic<u32>>;
+// The blocks of pixels whose footprint is not bare, one index each (blocks.wgsl), and [0] their
+// count (atomic), [1] the workgroups a row of `cs_auto_classify`'s dispatch (prepare.wgsl
+// `cs_prepare_blocks`).
+@group(1) @binding(8) var<storage, read_write> blocks: array<u32>;
+@group(1) @binding(9) var<storage, read_write> blocks_info: array<atomic<u32>>;
 
 // Per tile of this workgroup's pixels (row by row), the mask of its pixels that need more than
 // their point sample and whose footprint meets a feature.
@@ -53,6 +62,12 @@ const MAX_FOOTPRINT_CELLS: u32 = 16u;
 // How far the box grows, as a fraction of a cell: the corner rays are rounded in f32, and the
 // first pass keeps the same margin from cell lines (open_base.wgsl `CELL_MARGIN`).
 const FOOTPRINT_MARGIN: f32 = 1e-3;
+// A block's test stands for its pixels' only if each pixel's box lies in the block's, but the
+// pixels' corner rays are rounded apart from the block's: the block's box grows by this share
+// of how far a rounding of its corner rays' directions can move their points (a point's
+// distance along the ray over the ray's slope; about a hundred f32 ulps), and a corner ray
+// counts as looking down, or up, only this far from the horizon, so that its pixels' do too.
+const BLOCK_ROUNDING: f32 = 1e-5;
 
 // A texture-space box, lo ≤ hi.
 struct Box {
@@ -110,16 +125,24 @@ const FOOTPRINT_BARE_OUTLINE: u32 = 1u;
 const FOOTPRINT_MORE: u32 = 2u;
 const FOOTPRINT_SAMPLED: u32 = 3u;
 
-fn footprint_kind(pixel: vec2<u32>) -> u32 {
+// What the footprint of the square of `side` pixels from image point `origin` asks for: a
+// pixel's (side 1, `rounding` 0), or a block's, grown for its pixels' rounding (`rounding` =
+// BLOCK_ROUNDING). Each step is monotone in the square (its rays are a convex bundle, so the
+// points where its pixels' rays cross a plane lie in the hull of its corners'), so a block
+// whose footprint is bare has only bare pixels.
+fn footprint_kind(origin: vec2<f32>, side: f32, rounding: f32) -> u32 {
     let h = load_header();
     var b = Box(vec2<f32>(INF), vec2<f32>(-INF));
     var down = 0u;
+    var up = 0u;
+    var reach = 0.0;
     for (var c = 0u; c < 4u; c++) {
-        let r = camera_ray(vec2<f32>(pixel) + vec2<f32>(f32(c & 1u), f32(c >> 1u)));
+        let r = camera_ray(origin + side * vec2<f32>(f32(c & 1u), f32(c >> 1u)));
         if (r.o.z <= frame.proxy.z) {
             return FOOTPRINT_SAMPLED;
         }
-        if (r.d.z >= 0.0) {
+        if (r.d.z >= -rounding) {
+            up += u32(r.d.z > rounding);
             continue;
         }
         down++;
@@ -129,16 +152,17 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
         let bottom = ray_at(r, -r.o.z / r.d.z).xy;
         b.lo = min(b.lo, min(top, bottom));
         b.hi = max(b.hi, max(top, bottom));
+        reach = max(reach, (-r.o.z / r.d.z) / -r.d.z + length(bottom));
     }
-    // No corner looks down: d.z is linear across the pixel (camera_ray), so no ray of it does.
-    if (down == 0u) {
+    // No corner looks down: d.z is linear across the square (camera_ray), so no ray of it does.
+    if (up == 4u || (down == 0u && rounding == 0.0)) {
         return FOOTPRINT_BARE;
     }
-    // Across the horizon: some of the pixel's rays run off to infinity.
+    // Across the horizon: some of the square's rays run off to infinity.
     if (down < 4u) {
         return FOOTPRINT_SAMPLED;
     }
-    let grow = FOOTPRINT_MARGIN * h.cell;
+    let grow = FOOTPRINT_MARGIN * h.cell + rounding * reach;
     b.lo -= grow;
     b.hi += grow;
     // Wholly off the plane: every ray misses the proxy, the pixel is background.
@@ -194,15 +218,44 @@ fn footprint_kind(pixel: vec2<u32>) -> u32 {
     return select(FOOTPRINT_BARE, FOOTPRINT_BARE_OUTLINE, outline);
 }
 
+// One invocation a block of pixels (the whole image's, in workgroups of 8 × 8 blocks): a block
+// whose footprint is bare has only bare pixels, which keep their point samples; the others are
+// listed for `cs_auto_classify` (all of them with `AUTO_BLOCKS_OFF`, for the test that the
+// blocks change no pixel). On a CPU rasteriser (lavapipe) the per-pixel pass over the whole
+// image cost about three times a bare view's point-sampled frame.
+@compute @workgroup_size(8, 8, 1)
+fn cs_auto_blocks(@builtin(global_invocation_id) id: vec3<u32>) {
+    let per_row = blocks_per_row();
+    let rows = (u32(frame.view.y) + SUPERSAMPLE_GROUP_SIDE - 1u) / SUPERSAMPLE_GROUP_SIDE;
+    if (id.x >= per_row || id.y >= rows) {
+        return;
+    }
+    let side = f32(SUPERSAMPLE_GROUP_SIDE);
+    if ((frame.flags.w & AUTO_BLOCKS_OFF) == 0u
+        && footprint_kind(vec2<f32>(id.xy) * side, side, BLOCK_ROUNDING) == FOOTPRINT_BARE) {
+        return;
+    }
+    let slot = atomicAdd(&blocks_info[0], 1u);
+    blocks[slot] = id.y * per_row + id.x;
+}
+
+// One workgroup a block `cs_auto_blocks` listed (prepare.wgsl `cs_prepare_blocks` sizes the
+// dispatch), one invocation a pixel of it.
 @compute @workgroup_size(SUPERSAMPLE_GROUP_SIDE, SUPERSAMPLE_GROUP_SIDE, 1)
-fn cs_auto_classify(@builtin(global_invocation_id) id: vec3<u32>,
+fn cs_auto_classify(@builtin(workgroup_id) group: vec3<u32>,
                     @builtin(local_invocation_id) local: vec3<u32>) {
+    let id = block_pixel(blocks[group.y * atomicLoad(&blocks_info[1]) + group.x], local.xy);
     let width = u32(frame.view.x);
     var kind = FOOTPRINT_BARE;
     if (id.x < width && id.y < u32(frame.view.y)) {
-        kind = footprint_kind(id.xy);
+        kind = footprint_kind(vec2<f32>(id.xy), 1.0, 0.0);
     }
     let index = id.y * width + id.x;
+    if (id.x < width && id.y < u32(frame.view.y)) {
+        for (var k = 0u; k < 4u; k++) {
+            accumulator[4u * index + k] = 0u;
+        }
+    }
     let lines = (frame.flags.w & AUTO_LINES_OFF) == 0u;
     let tile = (local.y / AUTO_TILE) * GROUP_TILES + local.x / AUTO_TILE;
     if ((!lines && kind != FOOTPRINT_BARE) || kind == FOOTPRINT_SAMPLED) {
