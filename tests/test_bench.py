@@ -1,6 +1,6 @@
 """The benches' own code at tiny sizes: the comparison (benches/frame.py, issue 4), where every
-method renders and gets its error figures; the shimmer and specialisation benches. No timing
-is asserted."""
+method renders and gets its error figures; the shimmer, antialiasing-quality and
+specialisation benches. No timing is asserted."""
 
 from __future__ import annotations
 
@@ -87,3 +87,15 @@ def test_specialization_bench_times_both_pipelines_and_finds_them_identical() ->
     for row in rows:
         assert row["identical"] is True
         assert row["specialised / general"] == row["specialised ms"] / row["general ms"]
+
+
+@pytest.mark.gpu
+def test_antialias_quality_bench_scores_every_mode_against_the_reference() -> None:
+    quality = _load("antialias_quality")
+    assert "example:brick-wall" in quality.names() and "thin_grooves" in quality.names()
+    rows = quality.run(["oblique_crossing"])
+    assert len(rows) == 1
+    row = rows[0]
+    # Point sampling aliases where "auto" does not (the tests' bars sit between them).
+    assert row["auto dB"] > row["none dB"] + 15 and row["auto off"] < row["none off"]
+    assert len(quality.markdown(rows).splitlines()) == 2 + len(rows)
