@@ -270,7 +270,8 @@ TILE_TEST_SIZE = (4 * WIDTH, 4 * HEIGHT)
 @pytest.mark.gpu
 # Not thin_grooves: its strips overflow the strip queue, and which pixels find room (the others
 # are sampled) depends on the order the pixels are queued in, tiles or not.
-@pytest.mark.parametrize("name", sorted(EXAMPLE_SCENES) + sorted(set(LINE_SCENES) - {"thin_grooves"}))
+@pytest.mark.parametrize("name", sorted(scenes.ALL) + sorted(EXAMPLE_SCENES)
+                         + sorted(set(LINE_SCENES) - {"thin_grooves"}))
 @pytest.mark.parametrize("switch", ["GROOVERS_AUTO_TILES", "GROOVERS_AUTO_BLOCKS"])
 def test_the_tiles_and_blocks_change_no_pixel(name: str, switch: str,
                                               monkeypatch: pytest.MonkeyPatch) -> None:

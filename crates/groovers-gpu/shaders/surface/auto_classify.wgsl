@@ -66,7 +66,8 @@ const FOOTPRINT_MARGIN: f32 = 1e-3;
 // pixels' corner rays are rounded apart from the block's: the block's box grows by this share
 // of how far a rounding of its corner rays' directions can move their points (a point's
 // distance along the ray over the ray's slope; about a hundred f32 ulps), and a corner ray
-// counts as looking down, or up, only this far from the horizon, so that its pixels' do too.
+// counts as looking down, or up, only this far from the horizon, and as starting above the
+// slab's top only by more than this share of its height, so that its pixels' do too.
 const BLOCK_ROUNDING: f32 = 1e-5;
 
 // A texture-space box, lo ≤ hi.
@@ -138,7 +139,8 @@ fn footprint_kind(origin: vec2<f32>, side: f32, rounding: f32) -> u32 {
     var reach = 0.0;
     for (var c = 0u; c < 4u; c++) {
         let r = camera_ray(origin + side * vec2<f32>(f32(c & 1u), f32(c >> 1u)));
-        if (r.o.z <= frame.proxy.z) {
+        // (An orthographic camera's origins vary across the square, linearly.)
+        if (r.o.z <= frame.proxy.z + rounding * abs(r.o.z)) {
             return FOOTPRINT_SAMPLED;
         }
         if (r.d.z >= -rounding) {
