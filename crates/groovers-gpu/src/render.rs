@@ -971,6 +971,23 @@ impl GpuContext {
             })
         };
         let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
+        // A sizing pass's group (prepare.wgsl) over a queue's length and dispatch arguments.
+        let prepare = |label, q: &TraceQueue| {
+            group(
+                label,
+                &p.prepare_layout,
+                &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: q.queue_info.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: q.dispatch.as_entire_binding(),
+                    },
+                ],
+            )
+        };
         let classify = group(
             "groovers auto classify",
             &p.classify_layout,
@@ -990,14 +1007,7 @@ impl GpuContext {
                 entry(9, lines.blocks.queue_info.as_entire_binding()),
             ],
         );
-        let prepare_blocks = group(
-            "groovers prepare blocks",
-            &p.prepare_layout,
-            &[
-                entry(0, lines.blocks.queue_info.as_entire_binding()),
-                entry(1, lines.blocks.dispatch.as_entire_binding()),
-            ],
-        );
+        let prepare_blocks = prepare("groovers prepare blocks", &lines.blocks);
         let resolve = group(
             "groovers auto resolve",
             &p.resolve_layout,
@@ -1008,14 +1018,7 @@ impl GpuContext {
                 entry(3, lines.blocks.queue_info.as_entire_binding()),
             ],
         );
-        let prepare_tiles = group(
-            "groovers prepare tiles",
-            &p.prepare_layout,
-            &[
-                entry(0, lines.tiles.queue_info.as_entire_binding()),
-                entry(1, lines.tiles.dispatch.as_entire_binding()),
-            ],
-        );
+        let prepare_tiles = prepare("groovers prepare tiles", &lines.tiles);
         let tiles = group(
             "groovers auto tiles",
             &p.tiles_layout,
@@ -1026,14 +1029,7 @@ impl GpuContext {
                 entry(3, lines.candidates.queue_info.as_entire_binding()),
             ],
         );
-        let prepare_isolated = group(
-            "groovers prepare isolated",
-            &p.prepare_layout,
-            &[
-                entry(0, lines.candidates.queue_info.as_entire_binding()),
-                entry(1, lines.candidates.dispatch.as_entire_binding()),
-            ],
-        );
+        let prepare_isolated = prepare("groovers prepare isolated", &lines.candidates);
         let isolated = group(
             "groovers auto isolated",
             &p.isolated_layout,
@@ -1060,14 +1056,7 @@ impl GpuContext {
                 ),
             ],
         );
-        let prepare_lines = group(
-            "groovers prepare lines",
-            &p.prepare_layout,
-            &[
-                entry(0, lines.strips.queue_info.as_entire_binding()),
-                entry(1, lines.strips.dispatch.as_entire_binding()),
-            ],
-        );
+        let prepare_lines = prepare("groovers prepare lines", &lines.strips);
         let line_pass = group(
             "groovers auto lines",
             &p.lines_layout,
