@@ -222,17 +222,16 @@ pub fn auto_classify() -> String {
     assemble(&[wgsl::FRAME, wgsl::LIGHTING, COMMON, BLOCKS, AUTO_CLASSIFY])
 }
 
+/// The line-sampling test of a square (lines.wgsl `line_members`, its cuts, meeting.wgsl), as
+/// the tile pass and the isolated-feature pass both ask it.
+const LINE_TEST: [&str; 5] = [wgsl::FRAME, wgsl::LIGHTING, COMMON, LINES, MEETING];
+
 /// "auto" antialiasing, 1a: `cs_auto_tiles`, the pixels of each queued tile that some line cuts
 /// (lines.wgsl, meeting.wgsl) queued for `cs_auto_isolated`.
 pub fn auto_tiles() -> String {
-    assemble(&[
-        wgsl::FRAME,
-        wgsl::LIGHTING,
-        COMMON,
-        LINES,
-        MEETING,
-        AUTO_TILES,
-    ])
+    let mut files = LINE_TEST.to_vec();
+    files.push(AUTO_TILES);
+    assemble(&files)
 }
 
 /// "auto" antialiasing, 2: `cs_auto`, each sample of the queued pixels ([`auto_pattern`]) shaded,
@@ -248,15 +247,9 @@ pub fn auto_pass() -> String {
 /// prism, or bare base across the outline, cut into strips (lines.wgsl), the others queued for
 /// samples.
 pub fn auto_isolated() -> String {
-    assemble(&[
-        wgsl::FRAME,
-        wgsl::LIGHTING,
-        COMMON,
-        LINES,
-        MEETING,
-        QUEUED,
-        AUTO_ISOLATED,
-    ])
+    let mut files = LINE_TEST.to_vec();
+    files.extend([QUEUED, AUTO_ISOLATED]);
+    assemble(&files)
 }
 
 /// "auto" antialiasing, 2: `cs_lines`, the ray through each queued strip of the line-sampled

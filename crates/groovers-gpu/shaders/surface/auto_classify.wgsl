@@ -154,7 +154,9 @@ fn footprint_kind(origin: vec2<f32>, side: f32, rounding: f32) -> u32 {
         let bottom = ray_at(r, -r.o.z / r.d.z).xy;
         b.lo = min(b.lo, min(top, bottom));
         b.hi = max(b.hi, max(top, bottom));
-        reach = max(reach, (-r.o.z / r.d.z) / -r.d.z + length(bottom));
+        if (rounding > 0.0) {
+            reach = max(reach, (-r.o.z / r.d.z) / -r.d.z + length(bottom));
+        }
     }
     // No corner looks down: d.z is linear across the square (camera_ray), so no ray of it does.
     if (up == 4u || (down == 0u && rounding == 0.0)) {

@@ -48,13 +48,13 @@ fn tile_cuts(q: Square) -> Cuts {
 // test.
 const TILE_CUT_MARGIN: f32 = 1e-3;
 
-// Whether some line of `cuts` (the tile's) crosses, or comes within TILE_CUT_MARGIN of, the
-// square of the pixel at `p` in the tile.
+// Whether some line of `cuts` (the tile's, each divided by its steeper gradient: `steeper`)
+// crosses, or comes within TILE_CUT_MARGIN of, the square of the pixel at `p` in the tile.
 fn near_pixel(cuts: Cuts, p: vec2<u32>) -> bool {
     let side = 1.0 / f32(AUTO_TILE);
     let lo = vec2<f32>(p) * side;
     for (var i = 0u; i < cuts.n; i++) {
-        let l = cuts.line[i] / max(abs(cuts.line[i].y), abs(cuts.line[i].z));
+        let l = cuts.line[i];
         let at = l.x + dot(l.yz, lo);
         let f = vec4<f32>(at, at + l.y * side, at + l.z * side, at + (l.y + l.z) * side);
         if (min(min(f.x, f.y), min(f.z, f.w)) < TILE_CUT_MARGIN
@@ -79,10 +79,15 @@ fn cs_auto_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     // The tile's pixels that some line of its comes near (all of them where it cannot tell).
     var cut = more;
     if (!cuts.overflow) {
+        // Each line in units of its steeper axis, once for the tile's pixels.
+        var steeper = cuts;
+        for (var i = 0u; i < cuts.n; i++) {
+            steeper.line[i] = cuts.line[i] / max(abs(cuts.line[i].y), abs(cuts.line[i].z));
+        }
         cut = 0u;
         for (var k = 0u; k < AUTO_TILE * AUTO_TILE; k++) {
             let p = vec2<u32>(k % AUTO_TILE, k / AUTO_TILE);
-            if (((more >> k) & 1u) != 0u && near_pixel(cuts, p)) {
+            if (((more >> k) & 1u) != 0u && near_pixel(steeper, p)) {
                 cut |= 1u << k;
             }
         }
