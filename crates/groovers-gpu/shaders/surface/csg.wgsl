@@ -110,10 +110,37 @@ fn earlier(best: Event, e: Event, tol: f32) -> Event {
     return best;
 }
 
-// The earliest event of the cell's segments and the base plane strictly after t_after. The march
-// stops at t_until (the cell's far side): a round cap the ray cannot reach before it is left out
-// (segment_event), which changes nothing the march does.
-fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32, t_until: f32) -> Event {
+// Each kept entry's own earliest event after the march's point (next_event), kept from one
+// search to the next while it lies ahead.
+var<private> ahead: array<Event, MAX_KEPT>;
+
+// The earliest event of the cell's segments and the base plane strictly after t_after: each
+// entry's own earliest event, then the earliest of these (ties by kind, then list order). The
+// march stops at t_until (the cell's far side): a round cap the ray cannot reach before it is
+// left out (segment_event), which changes nothing the march does. `first`: the march's first
+// search in the cell.
+//
+// Over the kept entries, an entry's earliest event is searched for again only once the march
+// has reached it: at the first search every entry, then almost always just the one whose event
+// the march crossed. The others' events still lie ahead, and they are still those entries'
+// earliest: an entry's events do not depend on where the search starts, but for lying after it
+// (and the round caps left out, which lie past the cell's side from that start on). On a CPU
+// rasteriser a loop costs its body each turn whichever lanes need it, so the search's loop
+// turns over those entries only: on the 1000 scratches the march searched every kept entry
+// again at every step (docs/performance.md).
+fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32, t_until: f32,
+              first: bool) -> Event {
+    let tol = h.epsilon;
+    let cached = list_at == KEPT;
+    // The kept entries to search: those whose event the march has reached.
+    var todo = 0u;
+    if (cached) {
+        for (var j = 0u; j < count; j++) {
+            if (first || ahead[j].t <= t_after) {
+                todo |= 1u << j;
+            }
+        }
+    }
     var best = no_event();
     if (r.d.z != 0.0) {
         let tz = -r.o.z / r.d.z;
@@ -121,10 +148,33 @@ fn next_event(h: Header, list_at: u32, count: u32, r: Ray, t_after: f32, t_until
             best = Event(tz, KIND_BASE, 0u, 0u);
         }
     }
-    for (var j = 0u; j < count; j++) {
+    // One call site of segment_event, so that it is inlined once: over the entries in `todo`,
+    // or over every entry of a list too long to keep.
+    var j = 0u;
+    loop {
+        if (cached) {
+            if (todo == 0u) {
+                break;
+            }
+            j = countTrailingZeros(todo);
+            todo &= todo - 1u;
+        } else if (j >= count) {
+            break;
+        }
         let entry = march_entry(list_at, j);
-        best = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after,
-                             t_until, best);
+        let e = segment_event(h, load_segment(h, entry.seg), entry.seg, entry.ends, r, t_after,
+                              t_until);
+        if (cached) {
+            ahead[j] = e;
+        } else {
+            best = earlier(best, e, tol);
+            j++;
+        }
+    }
+    if (cached) {
+        for (var k = 0u; k < count; k++) {
+            best = earlier(best, ahead[k], tol);
+        }
     }
     return best;
 }
@@ -247,7 +297,7 @@ fn march_cell(h: Header, list_at: u32, count: u32, r: Ray, ta: f32, tb: f32) -> 
     let n_kept = keep.x;
     let kept_at = keep.y;
     for (var step = 0u; step < MAX_MARCH_STEPS; step++) {
-        let e = next_event(h, kept_at, n_kept, r, after, tb);
+        let e = next_event(h, kept_at, n_kept, r, after, tb, !started);
         if (!started) {
             started = true;
             if (e.t <= ta + tol) {

@@ -111,9 +111,9 @@ fn classify(s: Segment, x: vec3<f32>, ends: bool) -> u32 {
 // its ends near the cell: a plain list entry) the segment is an infinite prism there: its events
 // are the profile edges' and the wedge walls', and every point of them in the cell lies
 // between the end lines (crates/groovers-core/src/bake/end_cells.rs).
-fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32, t_until: f32,
-                 best_in: Event) -> Event {
-    var best = best_in;
+fn segment_event(h: Header, s: Segment, k: u32, ends: bool, r: Ray, t_after: f32, t_until: f32)
+    -> Event {
+    var best = no_event();
     let p = load_profile(s.profile);
     let tol = h.epsilon;
     // The ray in the segment's cross-section: q(t) = q0 + t·qd (x lateral, y height).
