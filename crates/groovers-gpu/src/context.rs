@@ -231,6 +231,12 @@ impl GpuContext {
         let result = f();
         let validation = pollster::block_on(validation.pop());
         let oom = pollster::block_on(oom.pop());
+        if validation.is_some() || oom.is_some() {
+            // A lost device's callback runs when the device is next polled; until then the
+            // calls on it fail as invalid objects (a buffer written through the queue), which
+            // is what the loss looks like to them. Poll once so that the loss is told as such.
+            let _ = self.device.poll(wgpu::PollType::Poll);
+        }
         if let Some(why) = self.lost() {
             return Err(GpuError::DeviceLost(why));
         }

@@ -24,7 +24,7 @@ use std::sync::{Mutex, OnceLock};
 /// resolve them (`auto_classify.wgsl`, `auto_tiles.wgsl`, `auto_isolated.wgsl`,
 /// `auto_pass.wgsl`, `lines_pass.wgsl`, `auto_resolve.wgsl`; paper §4.6).
 struct SurfacePipeline {
-    /// Group 0 of both passes: frame uniform, grid and data textures, AOV buffers.
+    /// Group 0 of both passes: frame uniform, grid texture, data buffer, AOV buffers.
     layout: wgpu::BindGroupLayout,
     /// Group 1 of the first pass: the queue, its length and the occupancy bits.
     first_layout: wgpu::BindGroupLayout,

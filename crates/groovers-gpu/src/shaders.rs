@@ -10,6 +10,7 @@
 //! |---|---|
 //! | [`wgsl::FRAME`], [`wgsl::LIGHTING`] | shared with every renderer: the frame's type, the camera ray, the proxy's vertex stage, AOV writes, Blinn-Phong lighting |
 //! | `common.wgsl` | bindings, packed-record loaders (paper §3.1) |
+//! | `data_buffer.wgsl`, `data_texture.wgsl` | the data texture's texels read from a storage buffer (the renderer) or from the texture (the exported shader) |
 //! | `feature.wgsl` | one feature in its cross-section: classes and events (§4.2) |
 //! | `ends.wgsl` | round caps and the other ends (§4.4) |
 //! | `csg.wgsl` | several features in a cell, exactly (§4.3) |
@@ -88,6 +89,8 @@ pub const MAX_SAMPLES: u32 =
 const _: () = assert!((MAX_SAMPLES as u64) * (ACCUMULATOR_ONE as u64) < u32::MAX as u64);
 
 const COMMON: &str = include_str!("../shaders/surface/common.wgsl");
+const DATA_BUFFER: &str = include_str!("../shaders/surface/data_buffer.wgsl");
+const DATA_TEXTURE: &str = include_str!("../shaders/surface/data_texture.wgsl");
 const FEATURE: &str = include_str!("../shaders/surface/feature.wgsl");
 const ENDS: &str = include_str!("../shaders/surface/ends.wgsl");
 const CSG: &str = include_str!("../shaders/surface/csg.wgsl");
@@ -151,13 +154,37 @@ fn prelude() -> String {
     ]) + "\n"
 }
 
-fn assemble(files: &[&str]) -> String {
+/// How a module reads the data texture's texels (binding 2 and `fn texel`, which `common.wgsl`
+/// leaves to one of two files).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DataTexels {
+    /// From a storage buffer (`data_buffer.wgsl`): the renderer's modules.
+    Buffer,
+    /// From the rgba32float texture (`data_texture.wgsl`): the exported shader.
+    Texture,
+}
+
+/// The prelude, then `files` in order; where they hold `common.wgsl`, the data access `data`
+/// right after it.
+fn assemble_reading(files: &[&str], data: DataTexels) -> String {
     let mut source = prelude();
-    for file in files {
+    for &file in files {
         source += file;
         source.push('\n');
+        if file == COMMON {
+            source += match data {
+                DataTexels::Buffer => DATA_BUFFER,
+                DataTexels::Texture => DATA_TEXTURE,
+            };
+            source.push('\n');
+        }
     }
     source
+}
+
+/// A module of the renderer: `files`, the data read from a storage buffer.
+fn assemble(files: &[&str]) -> String {
+    assemble_reading(files, DataTexels::Buffer)
 }
 
 /// Pass 1: `vs_proxy` (wgsl::FRAME) and `fs_first`.
@@ -194,6 +221,14 @@ pub fn full_pass() -> String {
     let mut files = TRACER.to_vec();
     files.push(FULL_PASS);
     assemble(&files)
+}
+
+/// The one-pass renderer reading the data texture itself, as an engine binds it: the exported
+/// shader's code ([`crate::export::module_source`]).
+pub fn full_pass_on_textures() -> String {
+    let mut files = TRACER.to_vec();
+    files.push(FULL_PASS);
+    assemble_reading(&files, DataTexels::Texture)
 }
 
 /// Antialiasing by supersampling, 1: `cs_supersample`, the whole tracer for each sample ray.

@@ -1,4 +1,5 @@
-//! A baked surface uploaded to the GPU: the grid texture and the data texture (paper §3.1).
+//! A baked surface uploaded to the GPU: the grid texture and the data texture (paper §3.1), the
+//! latter as a storage buffer of its texels.
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
@@ -45,7 +46,8 @@ impl Passes {
 /// The textures of a baked surface on one device, and what the frame uniform needs of it.
 pub struct GpuSurface {
     pub(crate) grid_view: wgpu::TextureView,
-    pub(crate) data_view: wgpu::TextureView,
+    /// The data texture's texels in a storage buffer (`shaders/surface/data_buffer.wgsl`).
+    pub(crate) data: wgpu::Buffer,
     /// Per cell, its 8 × 8 sub-cell occupancy bits (the first pass's bare-base test).
     pub(crate) occupancy_view: wgpu::TextureView,
     /// Height of the proxy geometry: the highest protrusion (docs/semantics.md, "The mesh's extent").
@@ -55,7 +57,7 @@ pub struct GpuSurface {
     /// What of the tracer's code its pipelines keep (round caps, perturbations; the AOV writes
     /// are kept or dropped per frame, `Specialization::for_frame`).
     pub specialization: Specialization,
-    /// Bytes uploaded (all textures).
+    /// Bytes uploaded (the textures and the data buffer).
     pub bytes: usize,
     /// The texture-space rectangle the surface covers (the plane's size).
     pub extent: glam::DVec2,
@@ -68,15 +70,22 @@ impl GpuSurface {
     pub fn upload(ctx: &GpuContext, baked: &BakedSurface) -> Result<Self, GpuError> {
         let max = ctx.max_texture_side();
         let t = &baked.textures;
-        for (what, w, h) in [
-            ("grid texture", baked.grid.nx, baked.grid.ny),
-            ("data texture", t.data_width, t.data_height),
-        ] {
-            if w > max || h > max {
-                return Err(GpuError::TooLarge(format!(
-                    "the {what} is {w}x{h} texels, more than this adapter's limit of {max} per side"
-                )));
-            }
+        let (w, h) = (baked.grid.nx, baked.grid.ny);
+        if w > max || h > max {
+            return Err(GpuError::TooLarge(format!(
+                "the grid texture is {w}x{h} texels, more than this adapter's limit of {max} per side"
+            )));
+        }
+        let data_bytes = std::mem::size_of_val(t.data_texels.as_slice()) as u64;
+        let limits = ctx.limits();
+        let max_data = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        if data_bytes > max_data {
+            return Err(GpuError::TooLarge(format!(
+                "the data texture is {data_bytes} bytes, more than the {max_data} bytes this \
+                 adapter binds as one storage buffer"
+            )));
         }
         ctx.checked(|| {
             let grid = upload_texture(
@@ -87,14 +96,16 @@ impl GpuSurface {
                 wgpu::TextureFormat::Rgba32Uint,
                 bytemuck::cast_slice(&t.grid_texels),
             );
-            let data = upload_texture(
-                ctx,
-                "groovers data",
-                t.data_width,
-                t.data_height,
-                wgpu::TextureFormat::Rgba32Float,
-                bytemuck::cast_slice(&t.data_texels),
-            );
+            // Created unmapped and written through the queue: `create_buffer_init` maps the
+            // buffer at creation, which panics on a lost device instead of failing the upload.
+            let data = ctx.device().create_buffer(&wgpu::BufferDescriptor {
+                label: Some("groovers data"),
+                size: data_bytes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            ctx.queue()
+                .write_buffer(&data, 0, bytemuck::cast_slice(&t.data_texels));
             let occupancy_bits = occupancy(baked);
             let occupancy = upload_texture(
                 ctx,
@@ -114,7 +125,7 @@ impl GpuSurface {
                 specialization: Specialization::of(baked),
                 grid_view: grid.create_view(&Default::default()),
                 occupancy_view: occupancy.create_view(&Default::default()),
-                data_view: data.create_view(&Default::default()),
+                data,
                 h_top: baked.slab.1,
                 bytes: baked.grid_bytes() + baked.data_bytes() + occupancy_bits.len() * 8,
                 extent: baked.grid.extent,
@@ -138,8 +149,8 @@ impl GpuSurface {
     }
 }
 
-/// Group 0 of every surface pass, the mesh's too: frame uniform, grid and data textures, AOV
-/// buffers.
+/// Group 0 of every surface pass, the mesh's too: frame uniform, grid texture, the data
+/// texture's texels (a storage buffer), AOV buffers.
 pub(crate) fn surface_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let shaded = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
     let texture = |binding, sample_type| {
@@ -150,7 +161,7 @@ pub(crate) fn surface_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
         entries: &[
             layout::uniform(0, wgpu::ShaderStages::VERTEX | shaded),
             texture(1, wgpu::TextureSampleType::Uint),
-            texture(2, wgpu::TextureSampleType::Float { filterable: false }),
+            layout::storage_in(2, shaded, true),
             layout::storage_in(3, shaded, false),
             layout::storage_in(4, shaded, false),
             layout::storage_in(5, shaded, false),
@@ -178,7 +189,7 @@ pub(crate) fn surface_group(
         },
         wgpu::BindGroupEntry {
             binding: 2,
-            resource: wgpu::BindingResource::TextureView(&surface.data_view),
+            resource: surface.data.as_entire_binding(),
         },
     ];
     entries.extend(targets.aov_entries(3));

@@ -19,8 +19,10 @@
 @group(0) @binding(0) var<uniform> frame: Frame;
 // Per cell: [list texel offset, count | flags << 24, bits(h_max), bits(h_min)].
 @group(0) @binding(1) var grid_tex: texture_2d<u32>;
-// Header, profiles, materials, segments and cell lists (docs/baked-format.md).
-@group(0) @binding(2) var data_tex: texture_2d<f32>;
+// Binding 2, the data texture's texels (header, profiles, materials, segments and cell lists:
+// docs/baked-format.md), and `fn texel`, which reads them: data_buffer.wgsl (the renderer) or
+// data_texture.wgsl (the exported shader), whichever the module is assembled with
+// (crates/groovers-gpu/src/shaders.rs).
 @group(0) @binding(3) var<storage, read_write> out_position: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> out_normal: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read_write> out_depth: array<f32>;
@@ -80,15 +82,7 @@ const KIND_CLIP: u32 = 3u;
 const KIND_NONE: u32 = 4u;
 
 // ---------------------------------------------------------------------------------------------
-// Data texture access
-
-// The data texture is always DATA_WIDTH = 2^DATA_WIDTH_LOG2 texels wide (docs/baked-format.md),
-// so a texel index becomes coordinates by mask and shift: integer division is slow on some
-// targets (lavapipe divides lane by lane).
-fn texel(i: u32) -> vec4<f32> {
-    let mask = (1u << DATA_WIDTH_LOG2) - 1u;
-    return textureLoad(data_tex, vec2<u32>(i & mask, i >> DATA_WIDTH_LOG2), 0);
-}
+// Data texture access (`fn texel`: data_buffer.wgsl or data_texture.wgsl)
 
 // One float of a run of values packed four to a texel from texel `base`.
 fn packed(base: u32, i: u32) -> f32 {

@@ -1,4 +1,4 @@
-//! The exported shader: the one-pass renderer ([`crate::shaders::full_pass`]) as one
+//! The exported shader: the one-pass renderer ([`crate::shaders::full_pass_on_textures`]) as one
 //! self-contained WGSL module, its prelude constants included, after a header that tells an
 //! engine what to bind and set (the same facts the manifest lists, docs/export.md).
 
@@ -51,5 +51,5 @@ const HEADER: &str = "\
 
 /// The exported module: the `HEADER` notes, then the one-pass renderer's WGSL.
 pub fn module_source() -> String {
-    format!("{HEADER}{}", shaders::full_pass())
+    format!("{HEADER}{}", shaders::full_pass_on_textures())
 }
