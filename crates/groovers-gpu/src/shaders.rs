@@ -218,17 +218,20 @@ pub fn trace_pass() -> String {
 
 /// The one-pass renderer: `vs_proxy` (wgsl::FRAME) and `fs_full`.
 pub fn full_pass() -> String {
-    let mut files = TRACER.to_vec();
-    files.push(FULL_PASS);
-    assemble(&files)
+    full_pass_reading(DataTexels::Buffer)
 }
 
 /// The one-pass renderer reading the data texture itself, as an engine binds it: the exported
 /// shader's code ([`crate::export::module_source`]).
 pub fn full_pass_on_textures() -> String {
+    full_pass_reading(DataTexels::Texture)
+}
+
+/// The one-pass renderer, its data read as `data` says.
+fn full_pass_reading(data: DataTexels) -> String {
     let mut files = TRACER.to_vec();
     files.push(FULL_PASS);
-    assemble_reading(&files, DataTexels::Texture)
+    assemble_reading(&files, data)
 }
 
 /// Antialiasing by supersampling, 1: `cs_supersample`, the whole tracer for each sample ray.
