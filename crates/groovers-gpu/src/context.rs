@@ -85,6 +85,17 @@ impl GpuContext {
     /// Opens the first adapter wgpu finds for `backend`, with that adapter's own limits
     /// (lavapipe allows 16384² textures, more than wgpu's defaults).
     pub fn new(backend: Backend) -> Result<Self, GpuError> {
+        Self::with_limits(backend, |adapter| adapter)
+    }
+
+    /// As [`GpuContext::new`], with the device's limits chosen by `limits` from the adapter's:
+    /// to check that a surface fits a smaller GPU than this one (`wgpu::Limits::default()`, say,
+    /// WebGPU's), or to reach the refusals of surfaces too large for a device. Limits above the
+    /// adapter's are refused with [`GpuError::Device`].
+    pub fn with_limits(
+        backend: Backend,
+        limits: impl FnOnce(wgpu::Limits) -> wgpu::Limits,
+    ) -> Result<Self, GpuError> {
         // "auto" asks the primary APIs first and GL only where they have nothing: probing GL
         // needs a display server and complains on stderr where there is none.
         let tries: &[wgpu::Backends] = match backend {
@@ -116,7 +127,7 @@ impl GpuContext {
             ))
         })?;
         let info = adapter.get_info();
-        let limits = adapter.limits();
+        let limits = limits(adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("groovers"),
             required_features: wgpu::Features::empty(),

@@ -1,0 +1,120 @@
+//! Surfaces larger than the device allows are refused before anything is uploaded, with an
+//! error that names the size and the limit (`GpuSurface::upload`): reached with a device whose
+//! limits are set below the adapter's (`GpuContext::with_limits`), so a small surface stands for
+//! one too large for a real GPU.
+
+use groovers_core::{BakedSurface, parse_scene_json};
+use groovers_gpu::{Backend, GpuContext, GpuError, GpuSurface};
+
+/// The brick wall example, baked: a few hundred segments on an "auto" grid.
+fn brick_wall() -> BakedSurface {
+    let text = include_str!("../../../examples/brick-wall.json");
+    let scene = parse_scene_json(text).expect("the example loads");
+    BakedSurface::bake(&scene.surface, &scene.mesh).expect("the example bakes")
+}
+
+/// A device whose limits `limits` makes from the adapter's, or None where there is no adapter
+/// (and GROOVERS_REQUIRE_GPU is not set).
+fn context(limits: impl FnOnce(wgpu::Limits) -> wgpu::Limits) -> Option<GpuContext> {
+    match GpuContext::with_limits(Backend::Auto, limits) {
+        Ok(c) => Some(c),
+        Err(GpuError::NoAdapter(e)) => {
+            assert!(
+                std::env::var("GROOVERS_REQUIRE_GPU").as_deref() != Ok("1"),
+                "GROOVERS_REQUIRE_GPU=1 but no adapter: {e}"
+            );
+            eprintln!("skipped: no adapter ({e})");
+            None
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn data_larger_than_one_storage_buffer_binding_is_refused_with_both_sizes() {
+    let baked = brick_wall();
+    let bytes = baked.data_bytes() as u64;
+    let Some(small) = context(|l| wgpu::Limits {
+        max_storage_buffer_binding_size: bytes - 16,
+        ..l
+    }) else {
+        return;
+    };
+    match GpuSurface::upload(&small, &baked) {
+        Err(GpuError::TooLarge(message)) => {
+            assert!(message.contains(&format!("{bytes} bytes")), "{message}");
+            assert!(
+                message.contains(&format!("{} bytes", bytes - 16)),
+                "{message}"
+            );
+        }
+        Err(e) => panic!("expected TooLarge, got {e}"),
+        Ok(_) => panic!("a surface larger than the binding limit was uploaded"),
+    }
+    // The limit is inclusive: data of exactly the largest binding uploads.
+    let exact = context(|l| wgpu::Limits {
+        max_storage_buffer_binding_size: bytes,
+        ..l
+    })
+    .expect("the adapter opened above opens again");
+    GpuSurface::upload(&exact, &baked).expect("data of exactly the limit uploads");
+}
+
+#[test]
+fn data_larger_than_the_largest_buffer_is_refused() {
+    let baked = brick_wall();
+    let bytes = baked.data_bytes() as u64;
+    let Some(small) = context(|l| wgpu::Limits {
+        max_buffer_size: bytes - 16,
+        ..l
+    }) else {
+        return;
+    };
+    match GpuSurface::upload(&small, &baked) {
+        Err(GpuError::TooLarge(message)) => {
+            assert!(
+                message.contains(&format!("{} bytes", bytes - 16)),
+                "{message}"
+            )
+        }
+        Err(e) => panic!("expected TooLarge, got {e}"),
+        Ok(_) => panic!("a surface larger than the buffer limit was uploaded"),
+    }
+}
+
+#[test]
+fn a_grid_wider_than_the_largest_texture_is_refused_with_its_size() {
+    let baked = brick_wall();
+    let (nx, ny) = (baked.grid.nx, baked.grid.ny);
+    let side = nx.max(ny) - 1;
+    let Some(small) = context(|l| wgpu::Limits {
+        max_texture_dimension_2d: side,
+        ..l
+    }) else {
+        return;
+    };
+    match GpuSurface::upload(&small, &baked) {
+        Err(GpuError::TooLarge(message)) => {
+            assert!(message.contains(&format!("{nx}x{ny} texels")), "{message}");
+            assert!(message.contains(&format!("limit of {side}")), "{message}");
+        }
+        Err(e) => panic!("expected TooLarge, got {e}"),
+        Ok(_) => panic!("a grid wider than the texture limit was uploaded"),
+    }
+}
+
+#[test]
+fn limits_above_the_adapters_are_refused() {
+    let Some(adapter) = context(|l| l) else {
+        return;
+    };
+    let above = adapter.limits().max_texture_dimension_2d + 1;
+    match GpuContext::with_limits(Backend::Auto, |l| wgpu::Limits {
+        max_texture_dimension_2d: above,
+        ..l
+    }) {
+        Err(GpuError::Device(_)) => {}
+        Err(e) => panic!("expected Device, got {e}"),
+        Ok(_) => panic!("a device above the adapter's limits was opened"),
+    }
+}
