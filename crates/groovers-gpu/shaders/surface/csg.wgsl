@@ -188,10 +188,17 @@ struct Hit {
     // Unit normal of the surface hit, facing the ray.
     normal: vec3<f32>,
     material: u32,
+    // Where the surface is a profile edge: its segment and the edge (from point `edge` to the
+    // next); NO_SEGMENT for every other surface.
+    segment: u32,
+    edge: u32,
 };
 
+// `Hit.segment` of a surface that is no profile edge (the base, walls, caps' seams).
+const NO_SEGMENT: u32 = 0xffffffffu;
+
 fn no_hit() -> Hit {
-    return Hit(false, INF, vec3<f32>(0.0, 0.0, 1.0), 0u);
+    return Hit(false, INF, vec3<f32>(0.0, 0.0, 1.0), 0u, NO_SEGMENT, 0u);
 }
 
 fn facing(n: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
@@ -209,8 +216,10 @@ fn cut_material(inside: Solidity, own: u32) -> u32 {
 fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
     var n = vec3<f32>(0.0, 0.0, 1.0);
     var material = h.base_material;
+    var segment = NO_SEGMENT;
     switch e.kind {
         case KIND_EDGE: {
+            segment = e.seg;
             let s = load_segment(h, e.seg);
             let p = load_profile(s.profile);
             let edge = profile_point(p, e.part + 1u) - profile_point(p, e.part);
@@ -259,7 +268,7 @@ fn surface_hit(h: Header, r: Ray, e: Event, t: f32, inside: Solidity) -> Hit {
             // only surface every cell shares.
         }
     }
-    return Hit(true, t, facing(n, r.d), material);
+    return Hit(true, t, facing(n, r.d), material, segment, e.part);
 }
 
 // The first solid interval a cell march found: where it starts, the event that opened it (the

@@ -21,12 +21,12 @@ fn outside_hit(h: Header, r: Ray, t0: f32, t1: f32) -> Hit {
         if (min(d.z, d.w) < min(d.x, d.y)) {
             n = vec3<f32>(0.0, 1.0, 0.0);
         }
-        return Hit(true, t0, facing(n, r.d), base_material);
+        return Hit(true, t0, facing(n, r.d), base_material, NO_SEGMENT, 0u);
     }
     if (r.d.z < 0.0) {
         let tz = -r.o.z / r.d.z;
         if (tz >= t0 && tz <= t1) {
-            return Hit(true, tz, vec3<f32>(0.0, 0.0, 1.0), base_material);
+            return Hit(true, tz, vec3<f32>(0.0, 0.0, 1.0), base_material, NO_SEGMENT, 0u);
         }
     }
     return no_hit();

@@ -151,6 +151,79 @@ fn shade_sample(pos: vec2<f32>, index: u32, aovs: bool) -> Sample {
     return shade_ray(h, eye_ray.d, r, t0, 1.0, t_end, plane_local(), index, aovs);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Shadow rays that leave a groove through its mouth (§4.2's 2D solve, in the profile's plane)
+
+// The distance from point p to segment ab.
+fn point_segment_distance(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>) -> f32 {
+    let ab = b - a;
+    let t = clamp(dot(p - a, ab) / max(dot(ab, ab), 1e-30), 0.0, 1.0);
+    return length(p - (a + ab * t));
+}
+
+// Whether segments ab and cd cross or come within m of each other.
+fn segments_near(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, d: vec2<f32>, m: f32) -> bool {
+    let ab = b - a;
+    let cd = d - c;
+    let sides_cd = (ab.x * (c.y - a.y) - ab.y * (c.x - a.x))
+        * (ab.x * (d.y - a.y) - ab.y * (d.x - a.x));
+    let sides_ab = (cd.x * (a.y - c.y) - cd.y * (a.x - c.x))
+        * (cd.x * (b.y - c.y) - cd.y * (b.x - c.x));
+    if (sides_cd <= 0.0 && sides_ab <= 0.0) {
+        return true;
+    }
+    return min(min(point_segment_distance(c, a, b), point_segment_distance(d, a, b)),
+               min(point_segment_distance(a, c, d), point_segment_distance(b, c, d))) < m;
+}
+
+// Whether the shadow ray from `x` (texture space) on the profile edge `hit` names, towards
+// unit direction `l`, certainly meets no solid: on a surface of grooves only (nothing above the
+// base), a ray inside one segment's groove, R below y = 0 between its end lines, is in air
+// whatever else lies there (other grooves only take material away, docs/semantics.md), and
+// above the base all is air. So where the straight path from x up to the base, in the
+// segment's cross-section, stays inside R (it crosses no other edge of the profile and reaches
+// y = 0 inside its mouth) and between the segment's end lines and within the grid's rectangle
+// at both ends, the ray is not traced: tracing it would find nothing. Every test keeps a margin
+// of a thousandth of the profile's width, so that only rays well clear of every edge, end line
+// and the rectangle's sides are skipped; the rest are traced as before.
+fn leaves_groove_unblocked(h: Header, hit: Hit, x: vec3<f32>, l: vec3<f32>) -> bool {
+    if (hit.segment == NO_SEGMENT || h.h_max > 0.0 || l.z <= 0.0 || x.z >= 0.0) {
+        return false;
+    }
+    let s = load_segment(h, hit.segment);
+    if (s.perturbed) {
+        return false;
+    }
+    let p = load_profile(s.profile);
+    let first = profile_point(p, 0u);
+    let last = profile_point(p, p.n_points - 1u);
+    let m = 1e-3 * (last.x - first.x);
+    // Where the path reaches the base, in texture space; both ends must lie between the end
+    // lines (past them a cap or another segment's end, traced) and inside the rectangle.
+    let top = x.xy + l.xy * (-x.z / l.z);
+    for (var k = 0u; k < 2u; k++) {
+        let q = select(top, x.xy, k == 0u);
+        if (dot(s.start.xy, q) < s.start.z + m || dot(s.end.xy, q) < s.end.z + m
+            || any(q < vec2<f32>(m)) || any(q > h.extent - vec2<f32>(m))) {
+            return false;
+        }
+    }
+    // The path in the cross-section: from the hit up to y = 0, which it must reach inside the
+    // mouth, and crossing no edge but the one it starts on.
+    let a = vec2<f32>(dot(x.xy - s.a, s.left), x.z);
+    let b = vec2<f32>(dot(top - s.a, s.left), 0.0);
+    if (b.x <= first.x + m || b.x >= last.x - m) {
+        return false;
+    }
+    for (var i = 0u; i + 1u < p.n_points; i++) {
+        if (i != hit.edge
+            && segments_near(a, b, profile_point(p, i), profile_point(p, i + 1u), m)) {
+            return false;
+        }
+    }
+    return true;
+}
+
 // The whole tracer for the texture-space ray `r` (unit direction), which the eye's ray (unit
 // world direction `view`) reaches at world distance `t0`; `world_per_texture` turns a length
 // along `r` into one along the eye's ray. The primary hit is looked for up to `t_end`; `local`
@@ -228,7 +301,9 @@ fn shade_ray(h: Header, view: vec3<f32>, r: Ray, t0: f32, world_per_texture: f32
             // A shadow ray that starts at or above the slab's top has nothing to cross (a hit
             // on the base of a surface with nothing above it, the commonest hit of all): it is
             // not traced, which is what tracing it would find.
-            if (frame.flags.y != 0u && t_stop > t_start) {
+            // Nor does one that leaves a groove through its mouth with nothing in its way.
+            if (frame.flags.y != 0u && t_stop > t_start
+                && !leaves_groove_unblocked(h, surface, x_tex, l)) {
                 trace_next = true;
                 break;
             }
