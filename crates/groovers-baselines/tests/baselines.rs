@@ -105,19 +105,11 @@ fn top_down(lights: &str, shadows: bool) -> String {
 
 const SIDE: u32 = 64;
 
+#[path = "../../groovers-gpu/tests/support/adapter.rs"]
+mod adapter;
+
 fn context() -> Option<GpuContext> {
-    match GpuContext::new(Backend::Auto) {
-        Ok(c) => Some(c),
-        Err(GpuError::NoAdapter(e)) => {
-            assert!(
-                std::env::var("GROOVERS_REQUIRE_GPU").as_deref() != Ok("1"),
-                "GROOVERS_REQUIRE_GPU=1 but no adapter: {e}"
-            );
-            eprintln!("skipped: no adapter ({e})");
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
+    adapter::or_skip(GpuContext::new(Backend::Auto))
 }
 
 fn all_aovs() -> Aovs {

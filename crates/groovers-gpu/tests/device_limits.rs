@@ -6,6 +6,9 @@
 use groovers_core::{BakedSurface, parse_scene_json};
 use groovers_gpu::{Backend, GpuContext, GpuError, GpuSurface};
 
+#[path = "support/adapter.rs"]
+mod adapter;
+
 /// The brick wall example, baked: a few hundred segments on an "auto" grid.
 fn brick_wall() -> BakedSurface {
     let text = include_str!("../../../examples/brick-wall.json");
@@ -16,17 +19,20 @@ fn brick_wall() -> BakedSurface {
 /// A device whose limits `limits` makes from the adapter's, or None where there is no adapter
 /// (and GROOVERS_REQUIRE_GPU is not set).
 fn context(limits: impl FnOnce(wgpu::Limits) -> wgpu::Limits) -> Option<GpuContext> {
-    match GpuContext::with_limits(Backend::Auto, limits) {
-        Ok(c) => Some(c),
-        Err(GpuError::NoAdapter(e)) => {
-            assert!(
-                std::env::var("GROOVERS_REQUIRE_GPU").as_deref() != Ok("1"),
-                "GROOVERS_REQUIRE_GPU=1 but no adapter: {e}"
-            );
-            eprintln!("skipped: no adapter ({e})");
-            None
-        }
-        Err(e) => panic!("{e}"),
+    adapter::or_skip(GpuContext::with_limits(Backend::Auto, limits))
+}
+
+/// The message of the `TooLarge` error that uploading `baked` to a device with the limits
+/// `limits` makes must fail with, or None where there is no adapter.
+fn refusal(
+    baked: &BakedSurface,
+    limits: impl FnOnce(wgpu::Limits) -> wgpu::Limits,
+) -> Option<String> {
+    let ctx = context(limits)?;
+    match GpuSurface::upload(&ctx, baked) {
+        Err(GpuError::TooLarge(message)) => Some(message),
+        Err(e) => panic!("expected TooLarge, got {e}"),
+        Ok(_) => panic!("a surface over the device's limits was uploaded"),
     }
 }
 
@@ -34,23 +40,15 @@ fn context(limits: impl FnOnce(wgpu::Limits) -> wgpu::Limits) -> Option<GpuConte
 fn data_larger_than_one_storage_buffer_binding_is_refused_with_both_sizes() {
     let baked = brick_wall();
     let bytes = baked.data_bytes() as u64;
-    let Some(small) = context(|l| wgpu::Limits {
+    let Some(message) = refusal(&baked, |l| wgpu::Limits {
         max_storage_buffer_binding_size: bytes - 16,
         ..l
     }) else {
         return;
     };
-    match GpuSurface::upload(&small, &baked) {
-        Err(GpuError::TooLarge(message)) => {
-            assert!(message.contains(&format!("{bytes} bytes")), "{message}");
-            assert!(
-                message.contains(&format!("{} bytes", bytes - 16)),
-                "{message}"
-            );
-        }
-        Err(e) => panic!("expected TooLarge, got {e}"),
-        Ok(_) => panic!("a surface larger than the binding limit was uploaded"),
-    }
+    assert!(message.contains(&format!("{bytes} bytes")), "{message}");
+    let limit = format!("{} bytes", bytes - 16);
+    assert!(message.contains(&limit), "{message}");
     // The limit is inclusive: data of exactly the largest binding uploads.
     let exact = context(|l| wgpu::Limits {
         max_storage_buffer_binding_size: bytes,
@@ -64,22 +62,14 @@ fn data_larger_than_one_storage_buffer_binding_is_refused_with_both_sizes() {
 fn data_larger_than_the_largest_buffer_is_refused() {
     let baked = brick_wall();
     let bytes = baked.data_bytes() as u64;
-    let Some(small) = context(|l| wgpu::Limits {
+    let Some(message) = refusal(&baked, |l| wgpu::Limits {
         max_buffer_size: bytes - 16,
         ..l
     }) else {
         return;
     };
-    match GpuSurface::upload(&small, &baked) {
-        Err(GpuError::TooLarge(message)) => {
-            assert!(
-                message.contains(&format!("{} bytes", bytes - 16)),
-                "{message}"
-            )
-        }
-        Err(e) => panic!("expected TooLarge, got {e}"),
-        Ok(_) => panic!("a surface larger than the buffer limit was uploaded"),
-    }
+    let limit = format!("{} bytes", bytes - 16);
+    assert!(message.contains(&limit), "{message}");
 }
 
 #[test]
@@ -87,20 +77,14 @@ fn a_grid_wider_than_the_largest_texture_is_refused_with_its_size() {
     let baked = brick_wall();
     let (nx, ny) = (baked.grid.nx, baked.grid.ny);
     let side = nx.max(ny) - 1;
-    let Some(small) = context(|l| wgpu::Limits {
+    let Some(message) = refusal(&baked, |l| wgpu::Limits {
         max_texture_dimension_2d: side,
         ..l
     }) else {
         return;
     };
-    match GpuSurface::upload(&small, &baked) {
-        Err(GpuError::TooLarge(message)) => {
-            assert!(message.contains(&format!("{nx}x{ny} texels")), "{message}");
-            assert!(message.contains(&format!("limit of {side}")), "{message}");
-        }
-        Err(e) => panic!("expected TooLarge, got {e}"),
-        Ok(_) => panic!("a grid wider than the texture limit was uploaded"),
-    }
+    assert!(message.contains(&format!("{nx}x{ny} texels")), "{message}");
+    assert!(message.contains(&format!("limit of {side}")), "{message}");
 }
 
 #[test]
