@@ -1,6 +1,7 @@
 // pixel.wgsl — one pixel, whole: the primary ray traced through the grid (grid_walk.wgsl), a
-// shadow ray towards each light (§4.2's hard shadows, through the same data), Blinn-Phong
-// shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
+// shadow ray towards each light (§4.2's hard shadows, through the same data; not traced where
+// nothing can block it: from bare base with nothing above, or out of one groove through its
+// mouth, `leaves_groove_unblocked`), Blinn-Phong shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
 // (full_pass.wgsl) both call `shade_pixel`, each from one call site; the supersampling pass
 // (supersample_pass.wgsl) and the "auto" pass (auto_pass.wgsl) call `shade_sample` from one each.
 
