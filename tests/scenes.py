@@ -130,6 +130,39 @@ def ortho_oblique_mixed() -> dict[str, Any]:
     )
 
 
+def grooves_low_sun() -> dict[str, Any]:
+    """Grooves only, under a light low across them, seen close over a wide W (two valleys with a
+    peak between them below the base, so R is not convex): on the near valley's lit wall some
+    shadow rays leave through the mouth, which the renderer decides without tracing them
+    (docs/performance.md "Shadow rays that leave a groove through its mouth"), and some would
+    reach the mouth but meet the peak on their way, which it must trace. A renderer that took the
+    second for the first (its edge test left out) colours about 4 % of the compared pixels
+    wrongly."""
+    scene = _scene(
+        _persp([0.5, 0.75, 0.3], [0.5, 0.42, -0.06]),
+        [
+            _path([[0.05, 0.45], [0.95, 0.47]], "w"),
+            _path([[0.05, 0.2], [0.95, 0.22]], "v"),
+            _path([[0.05, 0.72], [0.95, 0.7]], "square"),
+            _path([[0.05, 0.9], [0.95, 0.88]], "dovetail"),
+            _path([[0.3, 0.05], [0.33, 0.95]], "v"),
+        ],
+    )
+    # Two valleys with a peak between them below the base: R is not convex, so a ray from one
+    # valley that would reach the mouth can meet the peak on its way.
+    scene["surface"]["profiles"]["w"] = {
+        "points": [[-0.14, 0], [-0.07, -0.1], [0, -0.04], [0.07, -0.1], [0.14, 0]]}
+    scene["lights"] = [{"type": "directional", "to_light": [0.15, 0.8, 0.45], "intensity": 1.0},
+                       {"type": "point", "position": [0.2, 0.9, 0.12], "intensity": 0.05}]
+    return scene
+
+
+#: Scenes for one part of the renderer each, held to the ground truth beside `ALL`.
+PARTS = {
+    "grooves_low_sun": grooves_low_sun,
+}
+
+
 ALL = {
     "oblique_crossing": oblique_crossing,
     "grazing_square": grazing_square,

@@ -23,8 +23,8 @@ from agreement import compare
 
 AOVS = ("color", "position", "normal", "material", "depth")
 
-#: Every ground-truth scene, the perturbed ones (paper §4.5) included.
-SCENES = {**scenes.ALL, **scenes.PERTURBED}
+#: Every ground-truth scene, the perturbed ones (paper §4.5) and those of one part included.
+SCENES = {**scenes.ALL, **scenes.PERTURBED, **scenes.PARTS}
 
 
 #: The ground truth of each scene, traced once for the three renders.
@@ -72,5 +72,10 @@ def test_scenes_exercise_what_they_claim() -> None:
     lit = shadows["lit"][..., 0]
     hit = shadows["material"] >= 0
     assert (hit & ~lit).mean() > 0.05, "the low light casts visible shadows"
+    grooves = groundtruth.trace(scenes.grooves_low_sun())
+    inside = (grooves["material"] >= 0) & (grooves["position"][..., 2] < -0.005)
+    lit = grooves["lit"][..., 0]
+    assert (inside & lit).mean() > 0.02, "some groove walls see the low light"
+    assert (inside & ~lit).mean() > 0.02, "some groove walls are shaded by their groove"
     dove = groundtruth.trace(scenes.dovetail_grazing())
     assert np.any(dove["position"][..., 2] < -0.04), "the undercut floor is seen"
