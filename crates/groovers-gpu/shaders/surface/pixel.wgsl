@@ -186,7 +186,8 @@ fn segments_near(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, d: vec2<f32>, m: f32)
 // y = 0 inside its mouth) and between the segment's end lines and within the grid's rectangle
 // at both ends, the ray is not traced: tracing it would find nothing. Every test keeps a margin
 // of a thousandth of the profile's width, so that only rays well clear of every edge, end line
-// and the rectangle's sides are skipped; the rest are traced as before.
+// and the rectangle's sides are skipped (and at least 16 ε: on a surface far larger than its
+// profiles, where f32 coordinates round coarsely, fewer are); the rest are traced as before.
 fn leaves_groove_unblocked(h: Header, hit: Hit, x: vec3<f32>, l: vec3<f32>) -> bool {
     if (hit.segment == NO_SEGMENT || h.h_max > 0.0 || l.z <= 0.0 || x.z >= 0.0) {
         return false;
@@ -198,7 +199,9 @@ fn leaves_groove_unblocked(h: Header, hit: Hit, x: vec3<f32>, l: vec3<f32>) -> b
     let p = load_profile(s.profile);
     let first = profile_point(p, 0u);
     let last = profile_point(p, p.n_points - 1u);
-    let m = 1e-3 * (last.x - first.x);
+    // A thousandth of the width, and never within the tracer's own tolerances (ε, and the
+    // shadow ray's 10 ε start) nor the rounding of f32 coordinates far from the origin.
+    let m = max(1e-3 * (last.x - first.x), 16.0 * h.epsilon);
     // Where the path reaches the base, in texture space; both ends must lie between the end
     // lines (past them a cap or another segment's end, traced) and inside the rectangle.
     let top = x.xy + l.xy * (-x.z / l.z);
