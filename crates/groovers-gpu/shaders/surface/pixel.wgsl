@@ -1,9 +1,10 @@
 // pixel.wgsl — one pixel, whole: the primary ray traced through the grid (grid_walk.wgsl), a
 // shadow ray towards each light (§4.2's hard shadows, through the same data; not traced where
 // nothing can block it: from bare base with nothing above, or out of one groove through its
-// mouth, `leaves_groove_unblocked`), Blinn-Phong shading and the AOVs. The trace pass (trace_pass.wgsl) and the one-pass renderer
-// (full_pass.wgsl) both call `shade_pixel`, each from one call site; the supersampling pass
-// (supersample_pass.wgsl) and the "auto" pass (auto_pass.wgsl) call `shade_sample` from one each.
+// mouth, `leaves_groove_unblocked`), Blinn-Phong shading and the AOVs. The trace pass
+// (trace_pass.wgsl) and the one-pass renderer (full_pass.wgsl) both call `shade_pixel`, each
+// from one call site; the supersampling pass (supersample_pass.wgsl) and the "auto" pass
+// (auto_pass.wgsl) call `shade_sample` from one each.
 
 // What one ray through the image shows: whether it hits, and the hit's linear RGB colour
 // (before clamping).
@@ -185,9 +186,8 @@ fn segments_near(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, d: vec2<f32>, m: f32)
 // segment's cross-section, stays inside R (it crosses no other edge of the profile and reaches
 // y = 0 inside its mouth) and between the segment's end lines and within the grid's rectangle
 // at both ends, the ray is not traced: tracing it would find nothing. Every test keeps a margin
-// of a thousandth of the profile's width, so that only rays well clear of every edge, end line
-// and the rectangle's sides are skipped (and at least 16 ε: on a surface far larger than its
-// profiles, where f32 coordinates round coarsely, fewer are); the rest are traced as before.
+// (`m` below), so that only rays well clear of every edge, end line and the rectangle's sides are
+// not traced; the rest are traced as before.
 fn leaves_groove_unblocked(h: Header, hit: Hit, x: vec3<f32>, l: vec3<f32>) -> bool {
     if (hit.segment == NO_SEGMENT || h.h_max > 0.0 || l.z <= 0.0 || x.z >= 0.0) {
         return false;
