@@ -68,6 +68,12 @@ fn frame_light(i: u32, x: vec3<f32>) -> LightSample {
     return light_sample(i, x);
 }
 
+// The 2D cross product: positive where b turns counterclockwise from a (the cross-section's
+// solves in pixel.wgsl and lines.wgsl).
+fn cross2(a: vec2<f32>, b: vec2<f32>) -> f32 {
+    return a.x * b.y - a.y * b.x;
+}
+
 // Whether an end of kind `kind` (a clip texel's w) is a round cap.
 fn is_round(kind: f32) -> bool {
     return ROUND_ENDS && kind == END_ROUND;

@@ -63,10 +63,6 @@ const LINE_MIN_AREA: f32 = 1e-6;
 // How far the footprint grows, as a fraction of a cell (auto_classify.wgsl's margin).
 const LINE_MARGIN: f32 = 1e-3;
 
-fn cross2(a: vec2<f32>, b: vec2<f32>) -> f32 {
-    return a.x * b.y - a.y * b.x;
-}
-
 // A texture-space point in segment s's cross-section plane: (lateral offset, height).
 fn section_point_of(s: Segment, x: vec3<f32>) -> vec2<f32> {
     return vec2<f32>(dot(x.xy - s.a, s.left), x.z);

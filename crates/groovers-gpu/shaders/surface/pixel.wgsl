@@ -167,10 +167,9 @@ fn point_segment_distance(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>) -> f32 {
 fn segments_near(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, d: vec2<f32>, m: f32) -> bool {
     let ab = b - a;
     let cd = d - c;
-    let sides_cd = (ab.x * (c.y - a.y) - ab.y * (c.x - a.x))
-        * (ab.x * (d.y - a.y) - ab.y * (d.x - a.x));
-    let sides_ab = (cd.x * (a.y - c.y) - cd.y * (a.x - c.x))
-        * (cd.x * (b.y - c.y) - cd.y * (b.x - c.x));
+    // Each one's ends on opposite sides of the other's line (or on it): they cross.
+    let sides_cd = cross2(ab, c - a) * cross2(ab, d - a);
+    let sides_ab = cross2(cd, a - c) * cross2(cd, b - c);
     if (sides_cd <= 0.0 && sides_ab <= 0.0) {
         return true;
     }
