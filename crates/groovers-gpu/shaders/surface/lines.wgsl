@@ -153,21 +153,52 @@ fn unit_square() -> Polygon {
     return q;
 }
 
+// Polygons are read and written only at constant indices: a vertex count or a region's number
+// that differs between invocations is compared with each slot in a loop of constant length
+// (which the shader compiler unrolls), never used as an index, and a turn over a polygon's
+// vertices reads each at slot 0 and moves the rest down (`without_first`). A CPU rasteriser
+// (lavapipe) reads and writes a private array at a run-time index lane by lane; with the
+// indices constant, `regions_of` and with it an "auto" frame of the brick wall far took about
+// 90 ms less (docs/performance.md, the same images bit for bit).
+
+// Polygon q with p written at slot k (q's own vertices elsewhere).
+fn with_vertex_at(q: Polygon, k: u32, p: vec2<f32>) -> Polygon {
+    var out = q;
+    for (var j = 0u; j < POLYGON_MAX; j++) {
+        if (j == k) {
+            out.v[j] = p;
+        }
+    }
+    return out;
+}
+
+// Polygon q's vertices moved down one slot, the first dropped: the vertex a turn over them
+// reads next is always at slot 0.
+fn without_first(q: Polygon) -> Polygon {
+    var out = q;
+    for (var j = 0u; j + 1u < POLYGON_MAX; j++) {
+        out.v[j] = q.v[j + 1u];
+    }
+    return out;
+}
+
 // The part of polygon q where l > 0 (Sutherland–Hodgman).
 fn clip(q: Polygon, l: Linear) -> Polygon {
     var out: Polygon;
     out.n = 0u;
+    var rest = q;
     for (var i = 0u; i < q.n; i++) {
-        let a = q.v[i];
-        let b = q.v[(i + 1u) % q.n];
+        let a = rest.v[0];
+        let b = select(q.v[0], rest.v[1], i + 1u < q.n);
+        rest = without_first(rest);
         let fa = l.c + dot(l.g, a);
         let fb = l.c + dot(l.g, b);
         if (fa > 0.0 && out.n < POLYGON_MAX) {
-            out.v[out.n] = a;
+            out = with_vertex_at(out, out.n, a);
             out.n++;
         }
         if ((fa > 0.0) != (fb > 0.0) && out.n < POLYGON_MAX) {
-            out.v[out.n] = a + (b - a) * (fa / (fa - fb));
+            out = with_vertex_at(out, out.n, a + (b - a) * (fa / (fa - fb)));
             out.n++;
         }
     }
@@ -178,9 +209,11 @@ fn clip(q: Polygon, l: Linear) -> Polygon {
 fn moments(q: Polygon) -> vec3<f32> {
     var twice_area = 0.0;
     var m = vec2<f32>(0.0);
+    var rest = q;
     for (var i = 0u; i < q.n; i++) {
-        let a = q.v[i];
-        let b = q.v[(i + 1u) % q.n];
+        let a = rest.v[0];
+        let b = select(q.v[0], rest.v[1], i + 1u < q.n);
+        rest = without_first(rest);
         let c = cross2(a, b);
         twice_area += c;
         m += (a + b) * c;
@@ -283,56 +316,69 @@ struct Regions {
     overflow: bool,
 };
 
+// Which of c's regions line `line` passes through (bit r for region r): those with vertices on
+// both sides of it.
+fn regions_crossed(c: ptr<function, Regions>, line: vec3<f32>) -> u32 {
+    var crossed = 0u;
+    for (var r = 0u; r < MAX_LINE_REGIONS; r++) {
+        var lo = INF;
+        var hi = -INF;
+        for (var i = 0u; i < POLYGON_MAX; i++) {
+            let f = line.x + dot(line.yz, (*c).part[r].v[i]);
+            if (i < (*c).part[r].n) {
+                lo = min(lo, f);
+                hi = max(hi, f);
+            }
+        }
+        if (r < (*c).n && lo < 0.0 && hi > 0.0) {
+            crossed |= 1u << r;
+        }
+    }
+    return crossed;
+}
+
 // Cuts every region that each line passes through in two. A cut that would leave a part of less
 // than LINE_MIN_AREA is not made: the line passes within rounding of the region's side (a
 // shadow line through a vertex), and the part's rays go with the rest, at most that share of
 // the pixel. The lines are taken in order, and for each the regions there were when it was
-// reached. An invocation's next region to cut is searched for in a loop of its own, and the
-// cutting, the costly code, follows it once a cut: on a CPU rasteriser (lavapipe) a group runs
-// a loop's body as long as any of its invocations needs it, so with the cutting inside the loop
-// over the regions, inside the loop over the lines, it ran once for every (line, region) pair
-// that any invocation cut.
+// reached (a cut changes only the region it cuts and appends the other half, so which of them
+// the line crosses is known when it is reached). An invocation's next region to cut is
+// searched for in a loop of its own, and the cutting, the costly code, follows it once a cut:
+// on a CPU rasteriser (lavapipe) a group runs a loop's body as long as any of its invocations
+// needs it, so with the cutting inside the loop over the regions, inside the loop over the
+// lines, it ran once for every (line, region) pair that any invocation cut.
 fn regions_of(cuts: ptr<function, Cuts>) -> Regions {
     var c: Regions;
     c.part[0] = unit_square();
     c.moments[0] = moments(c.part[0]);
     c.n = 1u;
     c.overflow = (*cuts).overflow;
-    // The line, the region to try next, and the regions there were when the line was reached.
+    if (c.overflow || (*cuts).n == 0u) {
+        return c;
+    }
+    // The line being cut along, and the regions it crosses that are still to cut.
     var k = 0u;
-    var r = 0u;
-    var n = c.n;
+    var pending = regions_crossed(&c, (*cuts).line[0]);
     loop {
-        // Only a region with vertices on both sides of the line is cut.
-        var found = false;
-        while (!found && !c.overflow && k < (*cuts).n) {
-            if (r == n) {
-                k++;
-                r = 0u;
-                n = c.n;
-                continue;
-            }
-            let line = (*cuts).line[k];
-            var lo = INF;
-            var hi = -INF;
-            for (var i = 0u; i < c.part[r].n; i++) {
-                let f = line.x + dot(line.yz, c.part[r].v[i]);
-                lo = min(lo, f);
-                hi = max(hi, f);
-            }
-            found = lo < 0.0 && hi > 0.0;
-            if (!found) {
-                r++;
-            }
+        while (pending == 0u && k + 1u < (*cuts).n) {
+            k++;
+            pending = regions_crossed(&c, (*cuts).line[k]);
         }
-        if (!found) {
+        if (pending == 0u) {
             break;
+        }
+        let r = firstTrailingBit(pending);
+        pending &= pending - 1u;
+        var part = c.part[0];
+        for (var j = 1u; j < MAX_LINE_REGIONS; j++) {
+            if (j == r) {
+                part = c.part[j];
+            }
         }
         let line = (*cuts).line[k];
         let l = Linear(line.x, line.yz);
-        let above = clip(c.part[r], l);
-        let below = clip(c.part[r], Linear(-l.c, -l.g));
-        r++;
+        let above = clip(part, l);
+        let below = clip(part, Linear(-l.c, -l.g));
         let m_above = moments(above);
         let m_below = moments(below);
         if (m_above.x < LINE_MIN_AREA || m_below.x < LINE_MIN_AREA) {
@@ -342,10 +388,16 @@ fn regions_of(cuts: ptr<function, Cuts>) -> Regions {
             c.overflow = true;
             break;
         }
-        c.part[r - 1u] = above;
-        c.moments[r - 1u] = m_above;
-        c.part[c.n] = below;
-        c.moments[c.n] = m_below;
+        for (var j = 0u; j < MAX_LINE_REGIONS; j++) {
+            if (j == r) {
+                c.part[j] = above;
+                c.moments[j] = m_above;
+            }
+            if (j == c.n) {
+                c.part[j] = below;
+                c.moments[j] = m_below;
+            }
+        }
         c.n++;
     }
     return c;
