@@ -9,6 +9,12 @@ discontinuities count: the tracer's `discontinuity_mask` (radius 1), which inclu
 Features are often a small part of an image, so agreement is also reported over the compared
 pixels where the tracer sees a feature (not the bare base: `surface_id` ≠ 0), where a wrong
 cap or join cannot hide among many correct base pixels.
+
+The mask leaves out every pixel of a thin wall (all its pixels lie next to an edge), so shading
+is also held pixel by pixel where the renderer hit, masked or not: its colour against the
+tracer's shading of the renderer's own hit (`groundtruth.shade_hits`: the renderer's point,
+normal and material, the tracer's lights and shadow rays), within the same 2 levels
+(`shading_agreement`).
 """
 
 from __future__ import annotations
@@ -69,3 +75,11 @@ def compare(render: dict[str, np.ndarray], truth: dict[str, np.ndarray]) -> Agre
         feature_pixels=nf,
         feature=float((feature & pos_ok & nrm_ok & mat_ok).sum()) / max(nf, 1),
     )
+
+
+def shading_agreement(color: np.ndarray, shaded: np.ndarray, held: np.ndarray) -> float:
+    """The fraction of the pixels `held` (those `groundtruth.shade_hits` holds for) whose
+    colour `color` (H, W, ≥ 3) is within COLOR_TOL in every channel of `shaded`, the tracer's
+    shading of the same hits."""
+    d = np.abs(color[..., :3].astype(int) - shaded[..., :3].astype(int)).max(axis=-1)
+    return float(((d <= COLOR_TOL) & held).sum()) / max(int(held.sum()), 1)

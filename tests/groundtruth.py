@@ -64,7 +64,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["trace", "reference", "discontinuity_mask"]
+__all__ = ["trace", "shade_hits", "reference", "discontinuity_mask"]
 
 _MAX_SAMPLES_PER_CHUNK = 1_500_000
 
@@ -1022,6 +1022,78 @@ def _lights(scene: dict):
     return out
 
 
+def _render_settings(scene: dict) -> dict:
+    """The scene's `render` block with its defaults (docs/scene-format.md)."""
+    return {"width": 640, "height": 480, "shadows": True, **scene.get("render", {})}
+
+
+def _primary_rays(surf: "_Surface", cam: dict, H: int, O: np.ndarray, D: np.ndarray):
+    """Which of the rays (O, D) can meet the surface, where each enters and leaves the slab, and
+    the sample step (module docstring): (indices, t in, t out, step)."""
+    # The proxy: "the mesh lifted to the highest protrusion h_top; a primary ray that does not
+    # cross it misses".  A ray whose origin is at or below h_top starts at its origin.
+    eta = surf.eps
+    oz, dz = O[:, 2], D[:, 2]
+    above = oz > surf.h_top
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tp = (surf.h_top - oz) / dz
+    P = O + np.where(np.isfinite(tp), tp, 0)[:, None] * D
+    crosses = (dz < 0) & (P[:, 0] >= 0) & (P[:, 0] <= surf.sx) & (P[:, 1] >= 0) & (P[:, 1] <= surf.sy)
+    cand = np.flatnonzero(~above | crosses)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta = np.where(above, np.maximum(0.0, (surf.h_top + eta - oz) / dz), 0.0)[cand]
+    tb = surf.slab_end(O[cand], D[cand], ta)
+    # Distances to the proxy bound the pixel footprint from below; rays starting inside the slab
+    # use the feature size instead of their zero distance.
+    step = _sample_step(surf, _pixel_footprint(cam, H, np.maximum(ta, surf.feature_size)))
+    return cand, ta, tb, step
+
+
+def _shade(scene: dict, surf: "_Surface", render: dict, X, Xa, nrm, mat, D, step, thin):
+    """The colour of hits X of rays of direction D (normals nrm, materials mat), with each
+    shadow ray traced from Xa, a point just off X on the air side: linear RGB before clamping,
+    whether each light reaches each hit, and the hits whose shadow rays pass a perturbed
+    feature's too-thin places (`thin`, see `trace`)."""
+    # Shading: "ambient·diffuse + sum over lights with N·L > 0 that reach the point ... of
+    # intensity·colour·(diffuse·(N·L) + specular·max(0, N·H)^shininess), with V = -ray
+    # direction, H = normalise(L + V), point lights scaled by 1/d^2".
+    props = surf.materials
+    diffuse = np.array([m["diffuse"] for m in props], dtype=float)[mat]
+    specular = np.array([m.get("specular", [0, 0, 0]) for m in props], dtype=float)[mat]
+    shininess = np.array([float(m.get("shininess", 1)) for m in props])[mat]
+    ambient = np.asarray(scene.get("ambient", [0, 0, 0]), dtype=float)
+    rgb = ambient * diffuse
+    lights = _lights(scene)
+    lit = np.zeros((len(X), len(lights)), dtype=bool)
+    unresolved = np.zeros(len(X), dtype=bool)
+    offset = 1e-5 * surf.size  # shadow rays start this far along L, off the surface
+    for li, (kind, vec, col) in enumerate(lights):
+        if kind == "directional":
+            L = np.tile(vec, (len(X), 1))
+            dist = np.full(len(X), np.inf)
+            scale = np.ones(len(X))
+        else:
+            to = vec - X
+            dist = np.linalg.norm(to, axis=1)
+            L = to / dist[:, None]
+            scale = 1.0 / dist**2
+        NL = np.einsum("ij,ij->i", nrm, L)
+        reach = NL > 0
+        if render["shadows"] and reach.any():
+            r = np.flatnonzero(reach)
+            sta = np.full(r.size, offset)
+            stb = np.minimum(surf.slab_end(Xa[r], L[r], sta), dist[r])
+            reach[r] = ~surf.march(Xa[r], L[r], sta, stb, step, first_hit=False)
+            if thin:
+                unresolved[r] |= surf.crosses(thin, Xa[r], L[r], sta, stb, step)
+        Hv = _unit(L - D)
+        NH = np.maximum(0.0, np.einsum("ij,ij->i", nrm, Hv))
+        term = diffuse * NL[:, None] + specular * np.power(NH[:, None], shininess[:, None])
+        rgb = rgb + np.where(reach[:, None], col * scale[:, None] * term, 0.0)
+        lit[:, li] = reach
+    return rgb, lit, unresolved
+
+
 # --------------------------------------------------------------------------------------------
 # Public API
 # --------------------------------------------------------------------------------------------
@@ -1042,30 +1114,13 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
     width/height default to scene["render"].  Only plane meshes are supported.
     """
     surf = _Surface(scene)
-    render = {"width": 640, "height": 480, "shadows": True, **scene.get("render", {})}
+    render = _render_settings(scene)
     W = int(width if width is not None else render["width"])
     H = int(height if height is not None else render["height"])
-    cam = scene["camera"]
-    O, D = _camera_rays(cam, W, H)
+    O, D = _camera_rays(scene["camera"], W, H)
     npix = W * H
-
-    # The proxy: "the mesh lifted to the highest protrusion h_top; a primary ray that does not
-    # cross it misses".  A ray whose origin is at or below h_top starts at its origin.
-    eta = surf.eps
-    oz, dz = O[:, 2], D[:, 2]
-    above = oz > surf.h_top
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tp = (surf.h_top - oz) / dz
-    P = O + np.where(np.isfinite(tp), tp, 0)[:, None] * D
-    crosses = (dz < 0) & (P[:, 0] >= 0) & (P[:, 0] <= surf.sx) & (P[:, 1] >= 0) & (P[:, 1] <= surf.sy)
-    cand = np.flatnonzero(~above | crosses)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ta = np.where(above, np.maximum(0.0, (surf.h_top + eta - oz) / dz), 0.0)[cand]
+    cand, ta, tb, step = _primary_rays(surf, scene["camera"], H, O, D)
     Oc, Dc = O[cand], D[cand]
-    tb = surf.slab_end(Oc, Dc, ta)
-    # Distances to the proxy bound the pixel footprint from below; rays starting inside the slab
-    # use the feature size instead of their zero distance.
-    step = _sample_step(surf, _pixel_footprint(cam, H, np.maximum(ta, surf.feature_size)))
 
     hit, lo, hi = surf.march(Oc, Dc, ta, tb, step, first_hit=True)
     # Rays through a perturbed feature's too-thin places (module docstring): "unresolved".
@@ -1081,42 +1136,11 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
     thit = 0.5 * (lo + hi)
     X = Oh + thit[:, None] * Dh
 
-    # Shading: "ambient·diffuse + sum over lights with N·L > 0 that reach the point ... of
-    # intensity·colour·(diffuse·(N·L) + specular·max(0, N·H)^shininess), with V = -ray
-    # direction, H = normalise(L + V), point lights scaled by 1/d^2".
-    props = surf.materials
-    diffuse = np.array([m["diffuse"] for m in props], dtype=float)[mat]
-    specular = np.array([m.get("specular", [0, 0, 0]) for m in props], dtype=float)[mat]
-    shininess = np.array([float(m.get("shininess", 1)) for m in props])[mat]
-    ambient = np.asarray(scene.get("ambient", [0, 0, 0]), dtype=float)
-    rgb = ambient * diffuse
+    rgb, reach, shadow_unresolved = _shade(scene, surf, render, X, Xa, nrm, mat, Dh, step, thin)
+    unresolved[hits] |= shadow_unresolved
     lights = _lights(scene)
     lit = np.zeros((npix, len(lights)), dtype=bool)
-    offset = 1e-5 * surf.size  # shadow rays start this far along L, off the surface
-    for li, (kind, vec, col) in enumerate(lights):
-        if kind == "directional":
-            L = np.tile(vec, (len(X), 1))
-            dist = np.full(len(X), np.inf)
-            scale = np.ones(len(X))
-        else:
-            to = vec - X
-            dist = np.linalg.norm(to, axis=1)
-            L = to / dist[:, None]
-            scale = 1.0 / dist**2
-        NL = np.einsum("ij,ij->i", nrm, L)
-        reach = NL > 0
-        if render["shadows"] and reach.any():
-            r = np.flatnonzero(reach)
-            sta = np.full(r.size, offset)
-            stb = np.minimum(surf.slab_end(Xa[r], L[r], sta), dist[r])
-            reach[r] = ~surf.march(Xa[r], L[r], sta, stb, step, first_hit=False)
-            if thin:
-                unresolved[hits[r]] |= surf.crosses(thin, Xa[r], L[r], sta, stb, step)
-        Hv = _unit(L - Dh)
-        NH = np.maximum(0.0, np.einsum("ij,ij->i", nrm, Hv))
-        term = diffuse * NL[:, None] + specular * np.power(NH[:, None], shininess[:, None])
-        rgb = rgb + np.where(reach[:, None], col * scale[:, None] * term, 0.0)
-        lit[hits, li] = reach
+    lit[hits] = reach
 
     bg = np.asarray(scene.get("background", [0, 0, 0, 1]), dtype=float)
     # Each ray's colour before encoding, "clamped to [0, 1] before averaging" (docs/semantics.md
@@ -1155,6 +1179,52 @@ def trace(scene: dict, width: int | None = None, height: int | None = None) -> d
         "linear": linear.reshape(H, W, 4),
         "unresolved": unresolved.reshape(H, W),
     }
+
+
+def shade_hits(scene: dict, found: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The colour this tracer gives to the hits another renderer found: each pixel's point,
+    normal and material as `found` gives them (AOVs "position", "normal", "material" of a frame
+    of `found`'s size, of `scene`'s camera), shaded by this tracer's rules with its own shadow
+    rays.
+
+    Where the renderer found the right surface this is the colour it must show, wherever the
+    pixel lies: next to a discontinuity too, where `discontinuity_mask` leaves the pixel out of
+    the other comparisons (a thin wall is all edge pixels). Each shadow ray starts at the found
+    last point in air before the found one along the pixel's ray (as `trace`'s start from the
+    air side of their bracket): the found point may lie just inside the solid (rounded in f32, or
+    within a perturbed feature's tolerance), and the ray came to it through air. Returns the sRGB
+    colour (H, W, 3) and the pixels it holds for: those the renderer hit, with air within
+    1e-3 × the surface size back along the ray, and no shadow ray through a perturbed feature's
+    too-thin places (`trace`).
+    """
+    surf = _Surface(scene)
+    H, W = found["material"].shape
+    O, D = _camera_rays(scene["camera"], W, H)
+    _, _, _, step = _primary_rays(surf, scene["camera"], H, O, D)
+    mat = found["material"].reshape(-1)
+    hits = np.flatnonzero(mat >= 0)
+    X = found["position"].reshape(-1, 4)[hits, :3].astype(float)
+    nrm = found["normal"].reshape(-1, 4)[hits, :3].astype(float)
+    nrm = nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
+    Dh = D[hits]
+    # The first of these steps back along the ray that reaches air.
+    Xa = X.copy()
+    in_air = ~surf.solid(Xa)
+    for back in (1e-6, 1e-5, 1e-4, 1e-3):
+        todo = np.flatnonzero(~in_air)
+        if todo.size == 0:
+            break
+        Xb = X[todo] - back * surf.size * Dh[todo]
+        air = ~surf.solid(Xb)
+        Xa[todo[air]] = Xb[air]
+        in_air[todo[air]] = True
+    rgb, _, unresolved = _shade(scene, surf, _render_settings(scene), X, Xa, nrm, mat[hits],
+                                Dh, step, surf.thin_boxes(step))
+    color = np.zeros((H * W, 3), dtype=np.uint8)
+    color[hits] = srgb_encode(rgb)
+    held = np.zeros(H * W, dtype=bool)
+    held[hits] = in_air & ~unresolved
+    return color.reshape(H, W, 3), held.reshape(H, W)
 
 
 def reference(scene: dict, width: int | None = None, height: int | None = None,

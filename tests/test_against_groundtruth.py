@@ -1,7 +1,9 @@
 """Renders compared with the independent ground-truth tracer (issue 2, item 9; docs/testing.md).
 
 At least 99 % of the pixels away from discontinuities must agree in position (within 1e-3) and in
-material; normals and colour are held to the same 99 % (tolerances in agreement.py).
+material; normals and colour are held to the same 99 % (tolerances in agreement.py), and so is
+the colour of every pixel the renderer hit, next to a discontinuity too, against the tracer's
+shading of the renderer's own hit (`groundtruth.shade_hits`).
 
 Each scene is rendered three ways: with the renderer the surface chooses, and with each of the one-
 and two-pass renderers forced (`GROOVERS_PASSES`, docs/performance.md), so that both pipelines are
@@ -19,7 +21,7 @@ import groovers
 from groovers import _render as render_module
 import groundtruth
 import scenes
-from agreement import compare
+from agreement import compare, shading_agreement
 
 AOVS = ("color", "position", "normal", "material", "depth")
 
@@ -60,6 +62,10 @@ def test_render_agrees_with_ground_truth(name: str, passes: str) -> None:
     assert result.feature_pixels >= 100, "the features must be seen"
     for aov in ("position", "material", "normal", "color", "feature"):
         assert getattr(result, aov) >= 0.99, f"{name} ({passes} passes): {aov} agrees in only {getattr(result, aov):.4f} ({result})"
+    shaded, held = groundtruth.shade_hits(scene, render)
+    assert held.sum() > 0.9 * (render["material"] >= 0).sum(), "the shading is held where it hit"
+    shading = shading_agreement(render["color"], shaded, held)
+    assert shading >= 0.99, f"{name} ({passes} passes): the shading of its own hits agrees in only {shading:.4f}"
 
 
 @pytest.mark.gpu

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import scenes
-from groundtruth import discontinuity_mask, trace
+from groundtruth import discontinuity_mask, shade_hits, trace
 
 # Material indices follow the listing order; the base ("stone") is deliberately not first.
 MATERIALS = {
@@ -397,6 +397,37 @@ def test_discontinuity_mask_marks_walls_only():
     # Same material and normal on both sides: only the depth jump (and the surface) tells.
     b = {k: v for k, v in a.items() if k != "surface_id"}
     np.testing.assert_array_equal(discontinuity_mask(b)[1], near_wall)
+
+
+@pytest.mark.parametrize("name", ["low_sun_shadows", "grooves_low_sun", "perturbed_ridge_cut"])
+def test_shade_hits_gives_the_tracers_own_hits_its_colours(name):
+    # Told the tracer's own hits (rounded to f32, as a renderer's AOVs are), `shade_hits` shades
+    # them as `trace` did: the same lights and shadow rays from (nearly) the same points. Only a
+    # point within rounding of a shadow's edge may go the other way.
+    scene = {**scenes.ALL, **scenes.PARTS, **scenes.PERTURBED}[name]()
+    a = trace(scene, 96, 72)
+    shaded, held = shade_hits(scene, a)
+    hit = a["material"] >= 0
+    assert held[hit].mean() > 0.999 and not held[~hit].any()
+    same = np.all(shaded == a["color"][..., :3], axis=-1)
+    assert same[held].mean() > 0.999
+
+
+def test_shade_hits_holds_the_pixels_the_mask_leaves_out():
+    # A thin wall is all edge pixels, so a wrong shade there hides from the masked comparison;
+    # `shade_hits` checks every hit. Here every masked pixel of the tracer's own frame is made
+    # 60 levels brighter, as a renderer lighting a wall its shadow rays should not reach would:
+    # the pixels away from edges still agree, and the shading of the hits does not.
+    scene = scenes.grooves_low_sun()
+    a = trace(scene, 96, 72)
+    mask = discontinuity_mask(a, radius=1)
+    wrong = a["color"][..., :3].astype(int)
+    wrong[mask] = np.minimum(wrong[mask] + 60, 255)
+    shaded, held = shade_hits(scene, a)
+    same = np.all(np.abs(shaded.astype(int) - wrong) <= 2, axis=-1)
+    assert np.all(same[held & ~mask])
+    assert (held & mask).sum() > 0.1 * held.sum()
+    assert not np.any(same[held & mask & (a["color"][..., :3].max(axis=-1) < 190)])
 
 
 # ---------------------------------------------------------------------------------------------
