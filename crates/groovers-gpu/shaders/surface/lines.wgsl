@@ -720,15 +720,40 @@ fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
     return true;
 }
 
+// Whether the end rules of segment s's end `e` (0 its start, 1 its end) act nowhere on the
+// plane: the half-strip past its end line, where they act (docs/semantics.md; a round cap lies
+// in it), lies beyond one of the plane's sides by at most `margin`. On the plane the segment is
+// then its infinite prism, cut off by that side. The rays that pass the side are those of the
+// members' outline clips (CLIP_OUTLINE, `line_members`). Every joint of the brick wall ends so,
+// in a round cap on the plane's edge.
+fn end_off_plane(s: Segment, e: u32, margin: f32) -> bool {
+    let p = load_profile(s.profile);
+    let reach = max(p.x_max, -p.x_min);
+    let at = select(s.a, s.a + s.dir * s.length, e == 1u);
+    // Into the segment: the half-strip is at − t·d + x·left, t ≥ 0, x_min ≤ x ≤ x_max.
+    let d = select(s.dir, -s.dir, e == 1u);
+    var off = false;
+    for (var axis = 0u; axis < 2u; axis++) {
+        // How far the half-strip reaches across the end point along this axis (left's part).
+        let across = reach * abs(d[1u - axis]);
+        off = off || (d[axis] > 0.0 && at[axis] + across <= margin)
+            || (d[axis] < 0.0 && at[axis] - across >= frame.proxy[axis] - margin);
+    }
+    return off;
+}
+
 // Whether segment s is its infinite prism over the rectangle, but for ends that cut it along a
 // plane (`plane_end`): the rectangle lies between s's two end lines by 16 ε (docs/semantics.md:
 // the end rules act only past those lines), or past one of them only where that end is such
-// an end, whose plane (an intersected or butt end's) is added to the members'; false also
-// where the members have no room for it.
+// an end, whose plane (an intersected or butt end's) is added to the members', or one whose
+// rules act only off the plane (`end_off_plane`); false also where the members have no room
+// for a plane.
 fn prism_but_plane_ends(m: ptr<function, Members>, h: Header, s: Segment, r: Rect) -> bool {
     let margin = 16.0 * h.epsilon;
-    let start = inside_clip(s.start, r, margin) || (plane_end(s.start.w) && add_clip(m, s.start));
-    return start && (inside_clip(s.end, r, margin) || (plane_end(s.end.w) && add_clip(m, s.end)));
+    let start = inside_clip(s.start, r, margin) || (plane_end(s.start.w) && add_clip(m, s.start))
+        || end_off_plane(s, 0u, margin);
+    return start && (inside_clip(s.end, r, margin) || (plane_end(s.end.w) && add_clip(m, s.end))
+        || end_off_plane(s, 1u, margin));
 }
 
 // Whether the rectangle lies wholly past one of segment s's ends that cuts it along a plane
