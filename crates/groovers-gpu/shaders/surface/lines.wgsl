@@ -155,11 +155,11 @@ fn unit_square() -> Polygon {
 
 // Polygons are read and written only at constant indices: a vertex count or a region's number
 // that differs between invocations is compared with each slot in a loop of constant length
-// (which the shader compiler unrolls), never used as an index, and a turn over a polygon's
+// (which the shader compiler can unroll), never used as an index, and a turn over a polygon's
 // vertices reads each at slot 0 and moves the rest down (`without_first`). A CPU rasteriser
-// (lavapipe) reads and writes a private array at a run-time index lane by lane; with the
-// indices constant, `regions_of` and with it an "auto" frame of the brick wall far took about
-// 90 ms less (docs/performance.md, the same images bit for bit).
+// (lavapipe) seems to read and write a private array at a run-time index lane by lane: with
+// the indices constant, `regions_of` and with it an "auto" frame of the brick wall far took
+// about 90 ms less (docs/performance.md, the same images bit for bit).
 
 // Polygon q with p written at slot k (q's own vertices elsewhere).
 fn with_vertex_at(q: Polygon, k: u32, p: vec2<f32>) -> Polygon {
