@@ -1189,9 +1189,9 @@ def shade_hits(scene: dict, found: dict[str, np.ndarray]) -> tuple[np.ndarray, n
 
     Where the renderer found the right surface this is the colour it must show, wherever the
     pixel lies: next to a discontinuity too, where `discontinuity_mask` leaves the pixel out of
-    the other comparisons (a thin wall is all edge pixels). Each shadow ray starts at the found
-    last point in air before the found one along the pixel's ray (as `trace`'s start from the
-    air side of their bracket): the found point may lie just inside the solid (rounded in f32, or
+    the other comparisons (a thin wall is all edge pixels). Each shadow ray starts at the last
+    point in air before the found one along the pixel's ray (as `trace`'s start from the air
+    side of their bracket): the found point may lie just inside the solid (rounded in f32, or
     within a perturbed feature's tolerance), and the ray came to it through air. Returns the sRGB
     colour (H, W, 3) and the pixels it holds for: those the renderer hit, with air within
     1e-3 × the surface size back along the ray, and no shadow ray through a perturbed feature's
