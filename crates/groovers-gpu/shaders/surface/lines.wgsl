@@ -721,12 +721,18 @@ fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
 }
 
 // Whether the end rules of segment s's end `e` (0 its start, 1 its end) act nowhere on the
-// plane: the half-strip past its end line, where they act (docs/semantics.md; a round cap lies
-// in it), lies beyond one of the plane's sides by at most `margin`. On the plane the segment is
-// then its infinite prism, cut off by that side. The rays that pass the side are those of the
-// members' outline clips (CLIP_OUTLINE, `line_members`). Every joint of the brick wall ends so,
-// in a round cap on the plane's edge.
+// plane: the end is free (a round cap or a butt end, whose end line crosses the axis square at
+// the end point; a mitre's and an intersected end's lines are slanted), and the half-strip past
+// its end line, where the rules act (docs/semantics.md; a round cap lies in it), lies beyond
+// one of the plane's sides by at most `margin`. On the plane the segment is then its infinite
+// prism, cut off by that side. The rays that pass the side are those of the members' outline
+// clips (CLIP_OUTLINE, `line_members`). Every joint of the brick wall ends so, in a round cap on
+// the plane's edge.
 fn end_off_plane(s: Segment, e: u32, margin: f32) -> bool {
+    let kind = select(s.start.w, s.end.w, e == 1u);
+    if (kind != END_ROUND && kind != END_BUTT) {
+        return false;
+    }
     let p = load_profile(s.profile);
     let reach = max(p.x_max, -p.x_min);
     let at = select(s.a, s.a + s.dir * s.length, e == 1u);
