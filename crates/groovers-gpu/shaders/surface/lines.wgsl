@@ -724,10 +724,10 @@ fn add_clip(m: ptr<function, Members>, clip: vec4<f32>) -> bool {
 // plane: the end is free (a round cap or a butt end, whose end line crosses the axis square at
 // the end point; a mitre's and an intersected end's lines are slanted), and the half-strip past
 // its end line, where the rules act (docs/semantics.md; a round cap lies in it), lies beyond
-// one of the plane's sides by at most `margin`. On the plane the segment is then its infinite
-// prism, cut off by that side. The rays that pass the side are those of the members' outline
-// clips (CLIP_OUTLINE, `line_members`). Every joint of the brick wall ends so, in a round cap on
-// the plane's edge.
+// one of the plane's sides, reaching at most `margin` onto the plane. On the plane the segment
+// is then its infinite prism, cut off by that side. The rays that pass the side are those of
+// the members' outline clips (CLIP_OUTLINE, `line_members`). Every joint of the brick wall ends
+// so, in a round cap on the plane's edge.
 fn end_off_plane(s: Segment, e: u32, margin: f32) -> bool {
     let kind = select(s.start.w, s.end.w, e == 1u);
     if (kind != END_ROUND && kind != END_BUTT) {
