@@ -59,7 +59,7 @@ def compare(render: dict[str, np.ndarray], truth: dict[str, np.ndarray]) -> Agre
     same_hit = hit_r == hit_t
     dpos = np.abs(render["position"][..., :3] - truth["position"][..., :3]).max(axis=-1)
     dnrm = np.abs(render["normal"][..., :3] - truth["normal"][..., :3]).max(axis=-1)
-    dcol = np.abs(render["color"].astype(int) - truth["color"].astype(int)).max(axis=-1)
+    dcol = _colour_difference(render["color"], truth["color"])
     frac = lambda ok: float((ok & keep).sum()) / max(n, 1)  # noqa: E731
     pos_ok = same_hit & (dpos <= POSITION_TOL)
     nrm_ok = same_hit & (dnrm <= NORMAL_TOL)
@@ -81,5 +81,10 @@ def shading_agreement(color: np.ndarray, shaded: np.ndarray, held: np.ndarray) -
     """The fraction of the pixels `held` (those `groundtruth.shade_hits` holds for) whose
     colour `color` (H, W, ≥ 3) is within COLOR_TOL in every channel of `shaded`, the tracer's
     shading of the same hits."""
-    d = np.abs(color[..., :3].astype(int) - shaded[..., :3].astype(int)).max(axis=-1)
+    d = _colour_difference(color[..., :3], shaded[..., :3])
     return float(((d <= COLOR_TOL) & held).sum()) / max(int(held.sum()), 1)
+
+
+def _colour_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per pixel, the largest difference in any channel of two uint8 images."""
+    return np.abs(a.astype(int) - b.astype(int)).max(axis=-1)

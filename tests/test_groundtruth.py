@@ -423,7 +423,8 @@ def test_shade_hits_holds_the_pixels_the_mask_leaves_out():
     mask = discontinuity_mask(a, radius=1)
     wrong = a["color"][..., :3].astype(int)
     wrong[mask] = np.minimum(wrong[mask] + 60, 255)
-    shaded, held = shade_hits(scene, a)
+    # The wrong frame is what `shade_hits` is given, so that it cannot pass by echoing colours.
+    shaded, held = shade_hits(scene, {**a, "color": wrong.astype(np.uint8)})
     same = np.all(np.abs(shaded.astype(int) - wrong) <= 2, axis=-1)
     assert np.all(same[held & ~mask])
     assert (held & mask).sum() > 0.1 * held.sum()
